@@ -1,0 +1,56 @@
+cmake_minimum_required(VERSION 3.25)
+project(GridFuse VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(GRIDFUSE_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+option(GRIDFUSE_BUILD_TESTS "Build the test suite" ON)
+option(GRIDFUSE_BUILD_BENCH "Build the benchmarks" ON)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_CXX_VISIBILITY_PRESET hidden)
+set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)
+include(GridFuseWarnings)
+include(GridFuseSanitizers)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp 0.7 REQUIRED)
+find_package(Boost 1.74 REQUIRED COMPONENTS filesystem)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# Plugins land in one folder of the build tree so the CLI finds them without flags.
+set(GRIDFUSE_PLUGIN_BUILD_DIR ${CMAKE_BINARY_DIR}/plugins)
+set(GRIDFUSE_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/gridfuse/plugins)
+include(GridFusePlugin)
+
+if(GRIDFUSE_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+
+add_subdirectory(core)
+add_subdirectory(plugins)
+add_subdirectory(drivers)
+add_subdirectory(apps/gridfuse)
+if(GRIDFUSE_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+if(GRIDFUSE_BUILD_BENCH)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  endif()
+endif()
+
+install(DIRECTORY configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/gridfuse/configs)

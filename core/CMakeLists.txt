@@ -1,0 +1,43 @@
+add_library(gridfuse_core SHARED
+  src/blackboard.cpp
+  src/config_node.cpp
+  src/error.cpp
+  src/geometry.cpp
+  src/image_io.cpp
+  src/ops.cpp
+  src/performance.cpp
+  src/plugin.cpp
+  src/registry.cpp
+  src/session.cpp
+  src/session_config.cpp
+)
+add_library(gridfuse::core ALIAS gridfuse_core)
+set_target_properties(gridfuse_core PROPERTIES
+  OUTPUT_NAME gridfuse_core
+  VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR}
+  EXPORT_NAME core)
+target_include_directories(gridfuse_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(gridfuse_core
+  PUBLIC Eigen3::Eigen yaml-cpp Boost::headers
+  PRIVATE nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+# boost::dll::fs = std::filesystem: the importing side needs no Boost library.
+target_compile_definitions(gridfuse_core PRIVATE
+  BOOST_DLL_USE_STD_FS
+  GRIDFUSE_VERSION="${PROJECT_VERSION}"
+  GRIDFUSE_BUILD_PLUGIN_DIR="${GRIDFUSE_PLUGIN_BUILD_DIR}")
+gridfuse_set_warnings(gridfuse_core)
+
+install(TARGETS gridfuse_core EXPORT GridFuseTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+if(GRIDFUSE_BUILD_TESTS)
+  add_executable(gridfuse_core_tests
+    test/blackboard_test.cpp test/config_test.cpp test/grid_test.cpp test/image_io_test.cpp
+    test/measures_test.cpp)
+  target_link_libraries(gridfuse_core_tests PRIVATE gridfuse::core GTest::gtest_main)
+  gtest_discover_tests(gridfuse_core_tests)
+endif()

@@ -1,0 +1,61 @@
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gridfuse/export.hpp"
+#include "gridfuse/readings.hpp"
+
+namespace gridfuse {
+
+/// When a channel was last written: a per-channel sequence number (0 = never) and the
+/// simulated time of the write.
+struct ChannelStamp {
+  std::uint64_t seq = 0;
+  double time = 0.0;  ///< [s]
+};
+
+/// Named, typed channels shared by drivers, logical sensors and fusion algorithms.
+///
+/// Channels are declared with their type before the session starts (so wiring mistakes are
+/// configuration errors); every write bumps the channel's sequence number.
+class GRIDFUSE_API Blackboard {
+ public:
+  /// Declares a channel. Re-declaring with the same type is a no-op.
+  /// @throws ConfigError if the channel exists with another type.
+  void declare(const std::string& name, ChannelType type);
+
+  [[nodiscard]] std::optional<ChannelType> typeOf(const std::string& name) const;
+  [[nodiscard]] std::vector<std::string> channels() const;
+
+  /// Stores `value` as the latest value of `name` at simulated time `time` [s].
+  /// @throws Error if the channel is undeclared or `value` has another type.
+  void write(const std::string& name, ChannelValue value, double time);
+
+  [[nodiscard]] ChannelStamp stamp(const std::string& name) const;
+  /// True if `name` was written after the reader saw sequence number `seen`.
+  [[nodiscard]] bool newerThan(const std::string& name, std::uint64_t seen) const {
+    return stamp(name).seq > seen;
+  }
+
+  /// Latest value, or nullptr if never written (or of another type).
+  template <typename T>
+  [[nodiscard]] const T* latest(const std::string& name) const {
+    const ChannelValue* v = latestValue(name);
+    return v ? std::get_if<T>(v) : nullptr;
+  }
+  [[nodiscard]] const ChannelValue* latestValue(const std::string& name) const;
+
+ private:
+  struct Channel {
+    ChannelType type;
+    std::optional<ChannelValue> value;
+    ChannelStamp stamp;
+  };
+  std::map<std::string, Channel> channels_;
+};
+
+}  // namespace gridfuse

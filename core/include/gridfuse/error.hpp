@@ -1,0 +1,59 @@
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+#include "gridfuse/export.hpp"
+
+namespace gridfuse {
+
+/// Root of every error a user can cause (bad configuration, bad plugin, bad data).
+class GRIDFUSE_API Error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+  ~Error() override;
+};
+
+/// A configuration problem; the message reads `file:line:col: key.path: what is wrong`.
+class GRIDFUSE_API ConfigError : public Error {
+ public:
+  using Error::Error;
+  ~ConfigError() override;
+};
+
+/// A plugin library could not be found, loaded, or does not fit this host.
+class GRIDFUSE_API PluginLoadError : public Error {
+ public:
+  using Error::Error;
+  ~PluginLoadError() override;
+};
+
+/// A plugin was built against another plugin API version or build fingerprint.
+class GRIDFUSE_API ApiVersionMismatch : public PluginLoadError {
+ public:
+  using PluginLoadError::PluginLoadError;
+  ~ApiVersionMismatch() override;
+};
+
+/// A plugin instance failed while the session ran; the message names the instance.
+class GRIDFUSE_API PluginError : public Error {
+ public:
+  using Error::Error;
+  ~PluginError() override;
+};
+
+/// A driver could not produce readings (missing log file, device failure, ...).
+class GRIDFUSE_API DriverError : public Error {
+ public:
+  using Error::Error;
+  ~DriverError() override;
+};
+
+/// Input data is malformed (a grid CSV with ragged rows, a corrupt log line, ...).
+class GRIDFUSE_API DataError : public Error {
+ public:
+  using Error::Error;
+  ~DataError() override;
+};
+
+}  // namespace gridfuse

@@ -1,0 +1,59 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <cassert>
+#include <cstdint>
+#include <utility>
+
+#include "gridfuse/grid/geometry.hpp"
+
+namespace gridfuse {
+
+/// A grid of values over a `GridGeometry`: a value type (copyable, movable, comparable).
+///
+/// Storage is a row-major Eigen array, so whole-grid Eigen expressions work on `data()` and a
+/// row of the grid (one X strip) is contiguous.
+template <typename T>
+class BasicGrid {
+ public:
+  using Scalar = T;
+  using Array = Eigen::Array<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+  explicit BasicGrid(GridGeometry geometry, T fill = T{0})
+      : geometry_(std::move(geometry)), data_(Array::Constant(geometry_.rows(), geometry_.cols(), fill)) {}
+
+  /// @pre `data` has `geometry.rows()` × `geometry.cols()` entries.
+  BasicGrid(GridGeometry geometry, Array data) : geometry_(std::move(geometry)), data_(std::move(data)) {
+    assert(data_.rows() == geometry_.rows() && data_.cols() == geometry_.cols());
+  }
+
+  [[nodiscard]] const GridGeometry& geometry() const { return geometry_; }
+  [[nodiscard]] int rows() const { return geometry_.rows(); }
+  [[nodiscard]] int cols() const { return geometry_.cols(); }
+
+  [[nodiscard]] const Array& data() const { return data_; }
+  [[nodiscard]] Array& data() { return data_; }
+
+  [[nodiscard]] T operator()(int row, int col) const { return data_(row, col); }
+  [[nodiscard]] T& operator()(int row, int col) { return data_(row, col); }
+  [[nodiscard]] T at(Index idx) const { return data_(idx.row, idx.col); }
+  [[nodiscard]] T& at(Index idx) { return data_(idx.row, idx.col); }
+
+  /// Sets every cell to `value`.
+  void fill(T value) { data_.setConstant(value); }
+
+  friend bool operator==(const BasicGrid& a, const BasicGrid& b) {
+    return a.geometry_ == b.geometry_ && (a.data_ == b.data_).all();
+  }
+
+ private:
+  GridGeometry geometry_;
+  Array data_;
+};
+
+/// Non-binary occupancy grid: 0 = empty, n > 0 = times a sensor declared the cell occupied.
+using Grid = BasicGrid<std::int32_t>;
+/// Real-valued grid (weights, probabilities, log-odds).
+using WeightGrid = BasicGrid<float>;
+
+}  // namespace gridfuse

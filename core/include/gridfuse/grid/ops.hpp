@@ -1,0 +1,59 @@
+#pragma once
+
+#include <iosfwd>
+#include <string>
+#include <string_view>
+
+#include "gridfuse/export.hpp"
+#include "gridfuse/grid/grid.hpp"
+#include "gridfuse/grid/pose.hpp"
+
+namespace gridfuse {
+
+/// How a local grid updates the cells of a global grid it is pasted into.
+enum class PasteRule {
+  kOverwriteNonzero,  ///< SPEC 2.2 (thesis): non-zero local cells overwrite, zeros leave it
+  kMax,               ///< keep the larger of global and local value
+  kOverwrite,         ///< every covered cell takes the local value, zeros included
+};
+
+/// Parses `overwrite_nonzero`, `max` or `overwrite`; `std::nullopt` otherwise.
+GRIDFUSE_API std::optional<PasteRule> parsePasteRule(std::string_view text);
+GRIDFUSE_API std::string_view toString(PasteRule rule);
+
+/// Cells > 0 become 1, all others 0.
+GRIDFUSE_API Grid binarize(const Grid& grid);
+
+/// Resamples `src` onto `dst`: each destination cell takes the value of the source cell that
+/// contains its centre (0 outside the source). Going from 10 cm to 5 cm cells over the same
+/// extent turns every source cell into a 2 × 2 block (SPEC 4.1).
+GRIDFUSE_API Grid resample(const Grid& src, const GridGeometry& dst);
+
+/// Re-expresses a robot-frame grid made at pose `from` in the robot frame at pose `to`
+/// (SPEC 2.3 staleness shift). The translation is first truncated toward zero to whole cells,
+/// so for straight forward motion this is exactly "new row = old row − trunc(ΔX / cell)"; any
+/// rotation is then applied with nearest-cell (containing-cell) resampling. Uncovered cells are 0.
+GRIDFUSE_API Grid rigidShift(const Grid& grid, const Pose2D& from, const Pose2D& to);
+
+/// Moves the content of `grid` by whole cells: `d_rows` along X, `d_cols` along Y (positive =
+/// forward / to the left). Vacated cells become 0; content leaving the grid is dropped.
+GRIDFUSE_API Grid translateCells(const Grid& grid, int d_rows, int d_cols);
+
+/// Pastes a robot-frame `local` grid into `global` with the robot at `pose` (global frame).
+///
+/// SPEC 2.2: the robot translation is floored to whole global cells, so for yaw = 0 local cell
+/// (i, j) lands exactly on global cell (i + ⌊x_r / c⌋, j + offset). For a rotated pose each global
+/// cell in the footprint pulls the local cell containing its centre (no holes, no double writes).
+/// Cells outside the global grid are dropped.
+GRIDFUSE_API void paste(Grid& global, const Grid& local, const Pose2D& pose, PasteRule rule);
+
+/// Writes one line per row (X cell), comma-separated integers per column (Y cell).
+GRIDFUSE_API void writeCsv(std::ostream& out, const Grid& grid);
+/// Reads a CSV grid written by `writeCsv` (any integers; blank lines ignored).
+/// @throws DataError naming `source:line` for ragged rows or non-integer fields.
+GRIDFUSE_API Grid::Array readCsvArray(std::istream& in, const std::string& source);
+/// Reads a CSV grid file.
+/// @throws DataError if the file cannot be opened or is malformed.
+GRIDFUSE_API Grid::Array readCsvFile(const std::string& path);
+
+}  // namespace gridfuse

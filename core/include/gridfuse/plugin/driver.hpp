@@ -1,0 +1,67 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gridfuse/export.hpp"
+#include "gridfuse/plugin/context.hpp"
+#include "gridfuse/plugin/params.hpp"
+#include "gridfuse/readings.hpp"
+
+namespace gridfuse {
+
+/// One channel a driver publishes, relative to the instance (`sonar` → `<instance>/sonar`).
+struct ChannelSpec {
+  std::string name;
+  ChannelType type;
+};
+
+/// Where a driver's `step()` puts its readings.
+class GRIDFUSE_API DriverOutput {
+ public:
+  virtual ~DriverOutput();
+  /// Publishes `value` on the driver's channel `channel` at the current simulated time.
+  virtual void publish(const std::string& channel, ChannelValue value) = 0;
+};
+
+/// Counters a driver reports for the manifest.
+struct DriverStats {
+  std::uint64_t readings = 0;       ///< readings published
+  std::uint64_t skipped_lines = 0;  ///< malformed input lines skipped (log replay)
+  std::uint64_t ignored_lines = 0;  ///< well-formed lines of message types the driver ignores
+};
+
+/// Produces raw readings (hardware, simulator or log replay) in simulated time.
+///
+/// Lifecycle: the host calls `configure()` once, then alternates `nextTime()` and `step()`
+/// until `nextTime()` returns `std::nullopt` or the session ends.
+class GRIDFUSE_API Driver {
+ public:
+  virtual ~Driver();
+
+  /// Stores the context, then calls `onConfigure()`.
+  void configure(const PluginContext& context, const Params& params) {
+    context_ = context;
+    onConfigure(params);
+  }
+  [[nodiscard]] const PluginContext& context() const { return context_; }
+
+  /// Channels this driver publishes (declared on the blackboard before the first step).
+  [[nodiscard]] virtual std::vector<ChannelSpec> channels() const = 0;
+  /// Simulated time [s] of the next reading, `std::nullopt` when the driver has no more.
+  [[nodiscard]] virtual std::optional<double> nextTime() const = 0;
+  /// Publishes the readings due at `nextTime()` and advances.
+  virtual void step(DriverOutput& out) = 0;
+  /// Counters for the manifest (optional).
+  [[nodiscard]] virtual DriverStats stats() const { return {}; }
+
+ protected:
+  virtual void onConfigure(const Params& params) = 0;
+
+ private:
+  PluginContext context_;
+};
+
+}  // namespace gridfuse

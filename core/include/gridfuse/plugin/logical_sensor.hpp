@@ -1,0 +1,37 @@
+#pragma once
+
+#include <optional>
+
+#include "gridfuse/export.hpp"
+#include "gridfuse/plugin/context.hpp"
+#include "gridfuse/plugin/params.hpp"
+#include "gridfuse/readings.hpp"
+
+namespace gridfuse {
+
+/// A mapping algorithm: turns one physical sensor's readings into local grid maps (SPEC 4).
+class GRIDFUSE_API LogicalSensor {
+ public:
+  virtual ~LogicalSensor();
+
+  /// Stores the context, then calls `onConfigure()`.
+  void configure(const PluginContext& context, const Params& params) {
+    context_ = context;
+    onConfigure(params);
+  }
+  [[nodiscard]] const PluginContext& context() const { return context_; }
+
+  /// The channel type this sensor reads (checked against the wiring before the first cycle).
+  [[nodiscard]] virtual ChannelType inputType() const = 0;
+  /// Maps one reading to a local grid over `context().local_grid`, expressed in the robot frame
+  /// of the returned pose; `std::nullopt` if this reading yields no new map.
+  [[nodiscard]] virtual std::optional<LocalGrid> update(const ChannelValue& reading) = 0;
+
+ protected:
+  virtual void onConfigure(const Params& params) = 0;
+
+ private:
+  PluginContext context_;
+};
+
+}  // namespace gridfuse

@@ -1,0 +1,85 @@
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gridfuse/export.hpp"
+#include "gridfuse/plugin/driver.hpp"
+#include "gridfuse/plugin/fusion_algorithm.hpp"
+#include "gridfuse/plugin/logical_sensor.hpp"
+#include "gridfuse/plugin/params.hpp"
+
+namespace gridfuse {
+
+/// A loaded, compatible plugin library.
+struct PluginEntry {
+  PluginInfo info;
+  std::filesystem::path file;
+  std::shared_ptr<void> library;  ///< keeps the shared library mapped (type-erased)
+};
+
+/// A file in the search path that looks like a GridFuse plugin but cannot be used.
+struct RejectedPlugin {
+  std::filesystem::path file;
+  std::string reason;
+};
+
+/// Where to look for plugins, in priority order (SPEC of the core issue): `--plugin-path`
+/// flags, then `GRIDFUSE_PLUGIN_PATH` (colon-separated), then the session's `plugin_paths`,
+/// then the build/install default next to the running executable.
+struct SearchPath {
+  std::vector<std::filesystem::path> cli;
+  std::vector<std::filesystem::path> session;
+  bool use_environment = true;
+  bool use_default = true;
+
+  [[nodiscard]] GRIDFUSE_API std::vector<std::filesystem::path> resolve() const;
+};
+
+/// The plugin libraries found in a search path, loaded with Boost.DLL.
+///
+/// Scanning skips files that are not GridFuse plugins (no `gridfuse` section), records files
+/// that are plugins but unusable (load failure, API version or fingerprint mismatch) without
+/// calling into them, and loads the rest. Objects created here hold their library alive: it is
+/// unmapped only after the registry and the last object of the plugin are gone.
+class GRIDFUSE_API PluginRegistry {
+ public:
+  explicit PluginRegistry(std::vector<std::filesystem::path> search_path);
+
+  [[nodiscard]] const std::vector<std::filesystem::path>& searchPath() const { return path_; }
+  [[nodiscard]] const std::vector<PluginEntry>& plugins() const { return plugins_; }
+  [[nodiscard]] const std::vector<RejectedPlugin>& rejected() const { return rejected_; }
+
+  /// The plugin of `kind` called `name`, or a plugin file given by path (contains '/' or ends in
+  /// `.so`), loaded on demand.
+  /// @throws PluginLoadError naming the plugin and listing every available plugin of that kind
+  /// (and the rejected files), or naming the file and why it was refused.
+  const PluginEntry& find(PluginKind kind, const std::string& name);
+
+  /// @throws PluginLoadError as `find`, or if the factory throws.
+  std::shared_ptr<Driver> createDriver(const std::string& name);
+  std::shared_ptr<LogicalSensor> createLogicalSensor(const std::string& name);
+  std::shared_ptr<FusionAlgorithm> createFusion(const std::string& name);
+
+  /// Inspects one file without adding it: the entry, or the reason it is not usable.
+  /// `std::nullopt` reason + no entry means "not a GridFuse plugin".
+  struct Probe {
+    std::optional<PluginEntry> entry;
+    std::optional<std::string> rejection;
+  };
+  static Probe probe(const std::filesystem::path& file);
+
+ private:
+  std::vector<std::filesystem::path> path_;
+  std::vector<PluginEntry> plugins_;
+  std::vector<RejectedPlugin> rejected_;
+};
+
+/// Default plugin folder: `<exe>/../lib/gridfuse/plugins` when installed, and the build tree's
+/// plugin folder (compiled in) otherwise.
+GRIDFUSE_API std::vector<std::filesystem::path> defaultPluginDirs();
+
+}  // namespace gridfuse

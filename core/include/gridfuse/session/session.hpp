@@ -1,0 +1,103 @@
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gridfuse/blackboard/blackboard.hpp"
+#include "gridfuse/export.hpp"
+#include "gridfuse/grid/grid.hpp"
+#include "gridfuse/measures/performance.hpp"
+#include "gridfuse/plugin/driver.hpp"
+#include "gridfuse/plugin/fusion_algorithm.hpp"
+#include "gridfuse/plugin/logical_sensor.hpp"
+#include "gridfuse/registry/registry.hpp"
+#include "gridfuse/session/session_config.hpp"
+
+namespace gridfuse {
+
+/// How to run a session.
+struct RunOptions {
+  std::filesystem::path out_dir;  ///< empty = keep results in memory only
+  bool save_cycles = false;       ///< also write every local and fused grid per cycle
+  bool progress = false;          ///< progress line on stderr (only if stderr is a terminal)
+  bool realtime = false;          ///< pace simulated time with the wall clock
+};
+
+/// What a finished run did.
+struct RunResult {
+  int cycles = 0;
+  double distance_cm = 0.0;
+  double sim_time_s = 0.0;
+  double wall_s = 0.0;
+  std::string end_reason;  ///< "distance", "cycles", "time" or "input exhausted"
+  std::uint64_t skipped_lines = 0;
+};
+
+/// One fusion cycle as seen by an observer (tests, `--save-cycles`).
+struct CycleView {
+  int cycle = 0;
+  Pose2D pose;
+  const std::vector<Grid>* inputs = nullptr;  ///< per logical sensor, shifted and faulted
+  std::vector<std::pair<std::string, const Grid*>> fused;  ///< per fusion instance
+};
+
+/// One row of `measures/<fusion>.csv`.
+struct MeasureRow {
+  int cycle = 0;
+  int sensor = 0;  ///< index into the session's logical sensors
+  TypeIRates type1;
+  double type2 = 0.0;
+  SensorReport report;
+};
+
+/// A configured session: plugins instantiated, configured and wired, every channel type
+/// checked. Constructing it is `gridfuse validate`; `run()` is `gridfuse run`.
+class GRIDFUSE_API Session {
+ public:
+  /// @throws ConfigError for wiring/parameter problems, PluginLoadError for plugin problems,
+  /// PluginError if a plugin fails while configuring (message names the instance).
+  Session(SessionConfig config, PluginRegistry& registry, bool strict = false);
+  ~Session();
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
+
+  /// Runs to the end condition and, if `options.out_dir` is set, writes all outputs atomically
+  /// (the manifest last; a failed run leaves no manifest).
+  /// @throws PluginError / DriverError / DataError on runtime failures.
+  RunResult run(const RunOptions& options);
+
+  /// Called after every fusion cycle.
+  void setObserver(std::function<void(const CycleView&)> observer) {
+    observer_ = std::move(observer);
+  }
+
+  [[nodiscard]] const SessionConfig& config() const { return config_; }
+  [[nodiscard]] const std::vector<std::string>& sensorNames() const { return sensor_names_; }
+  [[nodiscard]] std::vector<std::string> fusionNames() const;
+  /// Global map of a fusion instance / of a logical sensor. @throws Error for unknown names.
+  [[nodiscard]] const Grid& fusedGlobal(const std::string& fusion) const;
+  [[nodiscard]] const Grid& sensorGlobal(const std::string& sensor) const;
+  [[nodiscard]] const std::vector<MeasureRow>& measures(const std::string& fusion) const;
+  [[nodiscard]] const std::string& poseChannel() const { return pose_channel_; }
+
+ private:
+  struct Impl;
+  SessionConfig config_;
+  std::vector<std::string> sensor_names_;
+  std::string pose_channel_;
+  std::function<void(const CycleView&)> observer_;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Seed of one instance, derived from the session seed and the instance name (SplitMix64 of
+/// seed ⊕ FNV-1a(name)), so adding an instance never changes another instance's randomness.
+GRIDFUSE_API std::uint64_t instanceSeed(std::uint64_t session_seed, const std::string& instance);
+
+/// The GridFuse version string.
+GRIDFUSE_API const char* version();
+
+}  // namespace gridfuse

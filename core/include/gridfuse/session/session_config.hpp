@@ -1,0 +1,78 @@
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gridfuse/config/config_node.hpp"
+#include "gridfuse/export.hpp"
+#include "gridfuse/grid/geometry.hpp"
+#include "gridfuse/grid/ops.hpp"
+
+namespace gridfuse {
+
+/// When a session stops (whichever comes first; drivers running dry always stops it).
+struct EndCondition {
+  std::optional<double> distance_cm;  ///< path length travelled [cm]
+  std::optional<int> cycles;          ///< fusion cycles
+  std::optional<double> time_s;       ///< simulated time [s]
+};
+
+/// One `drivers:` / `logical_sensors:` / `fusion:` entry.
+struct InstanceConfig {
+  std::string name;
+  std::string plugin;
+  std::string input;  ///< logical sensors: `<driver>/<channel>`
+  ConfigNode params;  ///< the `params:` map (may be undefined)
+  ConfigNode node;    ///< the whole entry (for error locations)
+};
+
+/// Fault injection on one logical sensor's LGM (SPEC 9.1).
+struct FaultConfig {
+  enum class Mode { kEmpty, kFull, kShift };
+  std::string sensor;
+  Mode mode = Mode::kEmpty;
+  double dx_cm = 0.0;
+  double dy_cm = 0.0;
+  int from_cycle = 0;
+  std::optional<int> to_cycle;  ///< inclusive
+  ConfigNode node;
+
+  [[nodiscard]] bool activeAt(int cycle) const {
+    return cycle >= from_cycle && (!to_cycle || cycle <= *to_cycle);
+  }
+};
+
+/// A parsed, validated session file (structure only; plugins are resolved by `Session`).
+struct SessionConfig {
+  std::string name;
+  std::uint64_t seed = 1;
+  EndCondition end;
+  std::string pose_channel;  ///< `<driver>/<channel>` with the robot pose; empty = auto
+  GridGeometry local_grid{1, 1, 1.0, {0.0, 0.0}};
+  GridGeometry global_grid{1, 1, 1.0, {0.0, 0.0}};
+  PasteRule global_update = PasteRule::kOverwriteNonzero;
+  std::vector<std::filesystem::path> plugin_paths;  ///< resolved against the file's folder
+  std::vector<InstanceConfig> drivers;
+  std::vector<InstanceConfig> logical_sensors;
+  std::vector<InstanceConfig> fusion;
+  std::vector<FaultConfig> faults;
+  std::vector<std::string> formats{"csv", "pgm", "png"};
+  ConfigNode root;
+  std::filesystem::path file;
+
+  [[nodiscard]] std::filesystem::path dir() const { return file.parent_path(); }
+};
+
+/// Parses a session document (strict keys; every error `file:line:col: key.path: message`).
+/// @throws ConfigError.
+GRIDFUSE_API SessionConfig parseSession(const ConfigNode& root);
+
+/// Loads a session file, applies `--set key.path=value` overrides, and parses it.
+/// @throws ConfigError.
+GRIDFUSE_API SessionConfig loadSession(const std::filesystem::path& file,
+                                       const std::vector<std::string>& overrides = {});
+
+}  // namespace gridfuse

@@ -1,0 +1,62 @@
+#include "gridfuse/grid/geometry.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "gridfuse/error.hpp"
+
+namespace gridfuse {
+
+GridGeometry::GridGeometry(int rows, int cols, double cell_cm, Eigen::Vector2d origin_cm)
+    : rows_(rows), cols_(cols), cell_cm_(cell_cm), origin_(std::move(origin_cm)) {
+  if (rows <= 0 || cols <= 0) {
+    std::ostringstream msg;
+    msg << "grid must have at least one cell, got " << rows << " x " << cols;
+    throw ConfigError(msg.str());
+  }
+  if (!(cell_cm > 0.0) || !std::isfinite(cell_cm)) {
+    throw ConfigError("cell size must be a positive number of centimetres");
+  }
+  if (!origin_.allFinite()) throw ConfigError("grid origin must be finite");
+}
+
+namespace {
+int wholeCells(double size_cm, double cell_cm, const char* axis) {
+  const double n = size_cm / cell_cm;
+  const double rounded = std::round(n);
+  if (!(size_cm > 0.0) || std::abs(n - rounded) > 1e-9 * std::max(1.0, n)) {
+    std::ostringstream msg;
+    msg << axis << " extent " << size_cm << " cm is not a positive whole number of " << cell_cm
+        << " cm cells";
+    throw ConfigError(msg.str());
+  }
+  return static_cast<int>(rounded);
+}
+}  // namespace
+
+GridGeometry GridGeometry::fromExtent(double size_x_cm, double size_y_cm, double cell_cm,
+                                      Eigen::Vector2d origin_cm) {
+  if (!(cell_cm > 0.0) || !std::isfinite(cell_cm)) {
+    throw ConfigError("cell size must be a positive number of centimetres");
+  }
+  return GridGeometry(wholeCells(size_x_cm, cell_cm, "X"), wholeCells(size_y_cm, cell_cm, "Y"),
+                      cell_cm, std::move(origin_cm));
+}
+
+GridGeometry GridGeometry::centred(double size_x_cm, double size_y_cm, double cell_cm) {
+  return fromExtent(size_x_cm, size_y_cm, cell_cm, Eigen::Vector2d(0.0, -size_y_cm / 2.0));
+}
+
+Index GridGeometry::unboundedIndexOf(const Eigen::Vector2d& p) const {
+  const Eigen::Vector2d q = (p - origin_) / cell_cm_;
+  return {static_cast<int>(std::floor(q.x())), static_cast<int>(std::floor(q.y()))};
+}
+
+std::optional<Index> GridGeometry::indexOf(const Eigen::Vector2d& p) const {
+  const Eigen::Vector2d q = (p - origin_) / cell_cm_;
+  // Compare in floating point first so huge coordinates cannot overflow the int conversion.
+  if (!(q.x() >= 0.0 && q.y() >= 0.0 && q.x() < rows_ && q.y() < cols_)) return std::nullopt;
+  return Index{static_cast<int>(q.x()), static_cast<int>(q.y())};
+}
+
+}  // namespace gridfuse

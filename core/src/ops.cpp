@@ -1,0 +1,223 @@
+#include "gridfuse/grid/ops.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <istream>
+#include <limits>
+#include <ostream>
+#include <sstream>
+#include <vector>
+
+#include "gridfuse/error.hpp"
+
+namespace gridfuse {
+
+std::optional<PasteRule> parsePasteRule(std::string_view text) {
+  if (text == "overwrite_nonzero") return PasteRule::kOverwriteNonzero;
+  if (text == "max") return PasteRule::kMax;
+  if (text == "overwrite") return PasteRule::kOverwrite;
+  return std::nullopt;
+}
+
+std::string_view toString(PasteRule rule) {
+  switch (rule) {
+    case PasteRule::kOverwriteNonzero:
+      return "overwrite_nonzero";
+    case PasteRule::kMax:
+      return "max";
+    case PasteRule::kOverwrite:
+      return "overwrite";
+  }
+  return "?";
+}
+
+Grid binarize(const Grid& grid) {
+  return Grid(grid.geometry(), (grid.data() > 0).cast<std::int32_t>());
+}
+
+Grid resample(const Grid& src, const GridGeometry& dst) {
+  Grid out(dst);
+  const GridGeometry& sg = src.geometry();
+  for (int i = 0; i < dst.rows(); ++i) {
+    for (int j = 0; j < dst.cols(); ++j) {
+      if (const auto idx = sg.indexOf(dst.cellCenter({i, j}))) out(i, j) = src.at(*idx);
+    }
+  }
+  return out;
+}
+
+Grid translateCells(const Grid& grid, int d_rows, int d_cols) {
+  Grid out(grid.geometry());
+  const int rows = grid.rows(), cols = grid.cols();
+  const int r0 = std::max(0, d_rows), r1 = std::min(rows, rows + d_rows);
+  const int c0 = std::max(0, d_cols), c1 = std::min(cols, cols + d_cols);
+  if (r0 < r1 && c0 < c1) {
+    out.data().block(r0, c0, r1 - r0, c1 - c0) =
+        grid.data().block(r0 - d_rows, c0 - d_cols, r1 - r0, c1 - c0);
+  }
+  return out;
+}
+
+namespace {
+
+// True when the rotation is negligible: the transform is then a pure whole-cell translation.
+bool noRotation(double yaw) { return std::abs(Pose2D::normalizeAngle(yaw)) < 1e-9; }
+
+// Whole cells in `v` cells, truncated toward zero / floored, tolerant to the rounding noise of
+// pose arithmetic (9.999999999 cm must count as two 5 cm cells).
+constexpr double kCellEps = 1e-9;
+double truncCells(double v) { return std::trunc(v + (v > 0 ? kCellEps : -kCellEps)); }
+double floorCells(double v) { return std::floor(v + kCellEps); }
+
+}  // namespace
+
+Grid rigidShift(const Grid& grid, const Pose2D& from, const Pose2D& to) {
+  // delta = pose of the new frame in the old frame; a point p (new frame) is delta.apply(p) (old).
+  Pose2D delta = from.between(to);
+  const double c = grid.geometry().cellCm();
+  const double dr = truncCells(delta.x / c), dc = truncCells(delta.y / c);  // SPEC 2.3
+  if (noRotation(delta.yaw)) {
+    return translateCells(grid, -static_cast<int>(dr), -static_cast<int>(dc));
+  }
+  delta.x = dr * c;
+  delta.y = dc * c;
+  const GridGeometry& g = grid.geometry();
+  Grid out(g);
+  for (int i = 0; i < g.rows(); ++i) {
+    for (int j = 0; j < g.cols(); ++j) {
+      if (const auto idx = g.indexOf(delta.apply(g.cellCenter({i, j})))) out(i, j) = grid.at(*idx);
+    }
+  }
+  return out;
+}
+
+namespace {
+
+inline void applyRule(std::int32_t& dst, std::int32_t v, PasteRule rule) {
+  switch (rule) {
+    case PasteRule::kOverwriteNonzero:
+      if (v != 0) dst = v;
+      break;
+    case PasteRule::kMax:
+      dst = std::max(dst, v);
+      break;
+    case PasteRule::kOverwrite:
+      dst = v;
+      break;
+  }
+}
+
+}  // namespace
+
+void paste(Grid& global, const Grid& local, const Pose2D& pose, PasteRule rule) {
+  const GridGeometry& gg = global.geometry();
+  const GridGeometry& lg = local.geometry();
+  const double c = gg.cellCm();
+  // SPEC 2.2: the robot position is floored to whole global cells.
+  Pose2D q = pose;
+  q.x = gg.origin().x() + c * floorCells((pose.x - gg.origin().x()) / c);
+  q.y = gg.origin().y() + c * floorCells((pose.y - gg.origin().y()) / c);
+
+  if (noRotation(pose.yaw) && lg.cellCm() == c) {
+    // Fast path: a whole-cell block copy.
+    const Eigen::Vector2d corner = q.apply(lg.origin()) - gg.origin();
+    const int r_off = static_cast<int>(std::lround(corner.x() / c));
+    const int c_off = static_cast<int>(std::lround(corner.y() / c));
+    const int r0 = std::max(0, r_off), r1 = std::min(gg.rows(), r_off + lg.rows());
+    const int c0 = std::max(0, c_off), c1 = std::min(gg.cols(), c_off + lg.cols());
+    for (int i = r0; i < r1; ++i) {
+      for (int j = c0; j < c1; ++j) applyRule(global(i, j), local(i - r_off, j - c_off), rule);
+    }
+    return;
+  }
+
+  // General SE(2): bounding box of the transformed local extent, then pull per global cell.
+  const Eigen::Vector2d o = lg.origin();
+  const Eigen::Vector2d corners[4] = {q.apply(o), q.apply(o + Eigen::Vector2d(lg.sizeXCm(), 0)),
+                                      q.apply(o + Eigen::Vector2d(0, lg.sizeYCm())),
+                                      q.apply(o + Eigen::Vector2d(lg.sizeXCm(), lg.sizeYCm()))};
+  Eigen::Vector2d lo = corners[0], hi = corners[0];
+  for (const auto& p : corners) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const Index a = gg.unboundedIndexOf(lo), b = gg.unboundedIndexOf(hi);
+  const int r0 = std::max(0, a.row), r1 = std::min(gg.rows() - 1, b.row);
+  const int c0 = std::max(0, a.col), c1 = std::min(gg.cols() - 1, b.col);
+  const Pose2D inv = q.inverse();
+  for (int i = r0; i <= r1; ++i) {
+    for (int j = c0; j <= c1; ++j) {
+      if (const auto idx = lg.indexOf(inv.apply(gg.cellCenter({i, j})))) {
+        applyRule(global(i, j), local.at(*idx), rule);
+      }
+    }
+  }
+}
+
+void writeCsv(std::ostream& out, const Grid& grid) {
+  std::string line;
+  char buf[16];
+  for (int i = 0; i < grid.rows(); ++i) {
+    line.clear();
+    for (int j = 0; j < grid.cols(); ++j) {
+      if (j) line.push_back(',');
+      const auto res = std::to_chars(buf, buf + sizeof buf, grid(i, j));
+      line.append(buf, res.ptr);
+    }
+    line.push_back('\n');
+    out << line;
+  }
+}
+
+Grid::Array readCsvArray(std::istream& in, const std::string& source) {
+  std::vector<std::int32_t> values;
+  long cols = -1, rows = 0, line_no = 0;
+  std::string line;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.find_first_not_of(" \t") == std::string::npos) continue;
+    long n = 0;
+    const char* p = line.data();
+    const char* end = p + line.size();
+    while (true) {
+      while (p < end && (*p == ' ' || *p == '\t')) ++p;
+      std::int32_t v = 0;
+      const auto res = std::from_chars(p, end, v);
+      if (res.ec != std::errc()) {
+        throw DataError(source + ":" + std::to_string(line_no) + ": field " +
+                        std::to_string(n + 1) + " is not an integer");
+      }
+      p = res.ptr;
+      while (p < end && (*p == ' ' || *p == '\t')) ++p;
+      values.push_back(v);
+      ++n;
+      if (p == end) break;
+      if (*p != ',') {
+        throw DataError(source + ":" + std::to_string(line_no) + ": field " + std::to_string(n) +
+                        " is not an integer");
+      }
+      ++p;
+    }
+    if (cols < 0) cols = n;
+    if (n != cols) {
+      throw DataError(source + ":" + std::to_string(line_no) + ": expected " +
+                      std::to_string(cols) + " fields like line 1, found " + std::to_string(n));
+    }
+    ++rows;
+  }
+  if (rows == 0) throw DataError(source + ": no grid rows");
+  Grid::Array a(rows, cols);
+  std::copy(values.begin(), values.end(), a.data());
+  return a;
+}
+
+Grid::Array readCsvFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw DataError(path + ": cannot open file");
+  return readCsvArray(in, path);
+}
+
+}  // namespace gridfuse

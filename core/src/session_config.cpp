@@ -1,0 +1,195 @@
+#include "gridfuse/session/session_config.hpp"
+
+#include <cctype>
+#include <set>
+
+namespace gridfuse {
+
+namespace {
+
+bool validName(const std::string& s) {
+  if (s.empty()) return false;
+  for (const char c : s) {
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) {
+      return false;
+    }
+  }
+  return true;
+}
+
+std::vector<InstanceConfig> parseInstances(const ConfigNode& list, bool with_input,
+                                           std::set<std::string>& names) {
+  list.expectSequence();
+  std::vector<InstanceConfig> out;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const ConfigNode e = list[i];
+    if (with_input) {
+      e.expectMap({"name", "plugin", "input", "params"});
+    } else {
+      e.expectMap({"name", "plugin", "params"});
+    }
+    InstanceConfig c;
+    c.node = e;
+    c.name = e.require<std::string>("name");
+    if (!validName(c.name)) {
+      e["name"].fail("instance names use letters, digits, '_', '-' and '.' only");
+    }
+    if (!names.insert(c.name).second) e["name"].fail("duplicate instance name '" + c.name + "'");
+    c.plugin = e.require<std::string>("plugin");
+    if (with_input) {
+      c.input = e.require<std::string>("input");
+      if (c.input.find('/') == std::string::npos) {
+        e["input"].fail("expected '<driver>/<channel>', e.g. 'lab/sonar'");
+      }
+    }
+    c.params = e["params"];
+    if (c.params.defined() && !c.params.isMap()) c.params.fail("expected a map of parameters");
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+GridGeometry parseGrid(const ConfigNode& n, bool global, double local_cell) {
+  if (global) {
+    n.expectMap({"size_x_cm", "size_y_cm", "cell_cm", "origin_x_cm", "origin_y_cm", "update"});
+  } else {
+    n.expectMap({"size_x_cm", "size_y_cm", "cell_cm"});
+  }
+  const double sx = n.require<double>("size_x_cm");
+  const double sy = n.require<double>("size_y_cm");
+  const double cell = global ? n.get<double>("cell_cm", local_cell) : n.require<double>("cell_cm");
+  const double ox = global ? n.get<double>("origin_x_cm", 0.0) : 0.0;
+  const double oy = global ? n.get<double>("origin_y_cm", -sy / 2.0) : -sy / 2.0;
+  try {
+    return GridGeometry::fromExtent(sx, sy, cell, {ox, oy});
+  } catch (const ConfigError& e) {
+    n.fail(e.what());
+  }
+}
+
+}  // namespace
+
+SessionConfig parseSession(const ConfigNode& root) {
+  SessionConfig cfg;
+  cfg.root = root;
+  cfg.file = root.file();
+  root.expectMap({"session", "local_grid", "global_grid", "plugin_paths", "drivers",
+                  "logical_sensors", "fusion", "faults", "outputs"});
+
+  const ConfigNode s = root.requireChild("session");
+  s.expectMap({"name", "seed", "end", "pose"});
+  cfg.name = s.require<std::string>("name");
+  cfg.seed = s.get<unsigned long>("seed", 1);
+  cfg.pose_channel = s.get<std::string>("pose", "");
+  const ConfigNode end = s["end"];
+  if (end.defined()) {
+    end.expectMap({"distance_cm", "cycles", "time_s"});
+    if (end["distance_cm"].defined()) {
+      cfg.end.distance_cm = end["distance_cm"].as<double>();
+      if (*cfg.end.distance_cm <= 0) end["distance_cm"].fail("must be positive");
+    }
+    if (end["cycles"].defined()) {
+      cfg.end.cycles = end["cycles"].as<int>();
+      if (*cfg.end.cycles <= 0) end["cycles"].fail("must be positive");
+    }
+    if (end["time_s"].defined()) {
+      cfg.end.time_s = end["time_s"].as<double>();
+      if (*cfg.end.time_s <= 0) end["time_s"].fail("must be positive");
+    }
+  }
+
+  cfg.local_grid = parseGrid(root.requireChild("local_grid"), false, 0.0);
+  const ConfigNode gg = root.requireChild("global_grid");
+  cfg.global_grid = parseGrid(gg, true, cfg.local_grid.cellCm());
+  if (gg["update"].defined()) {
+    const auto rule = parsePasteRule(gg["update"].as<std::string>());
+    if (!rule) gg["update"].fail("expected 'overwrite_nonzero', 'max' or 'overwrite'");
+    cfg.global_update = *rule;
+  }
+
+  const ConfigNode pp = root["plugin_paths"];
+  pp.expectSequence();
+  for (std::size_t i = 0; i < pp.size(); ++i) {
+    std::filesystem::path p = pp[i].as<std::string>();
+    cfg.plugin_paths.push_back(p.is_absolute() ? p : cfg.dir() / p);
+  }
+
+  std::set<std::string> names;
+  cfg.drivers = parseInstances(root.requireChild("drivers"), false, names);
+  if (cfg.drivers.empty()) root["drivers"].fail("a session needs at least one driver");
+  cfg.logical_sensors = parseInstances(root.requireChild("logical_sensors"), true, names);
+  if (cfg.logical_sensors.empty()) {
+    root["logical_sensors"].fail("a session needs at least one logical sensor");
+  }
+  cfg.fusion = parseInstances(root["fusion"], false, names);
+
+  const ConfigNode faults = root["faults"];
+  faults.expectSequence();
+  for (std::size_t i = 0; i < faults.size(); ++i) {
+    const ConfigNode f = faults[i];
+    f.expectMap({"sensor", "mode", "dx_cm", "dy_cm", "from_cycle", "to_cycle"});
+    FaultConfig fc;
+    fc.node = f;
+    fc.sensor = f.require<std::string>("sensor");
+    bool known = false;
+    for (const auto& ls : cfg.logical_sensors) known = known || ls.name == fc.sensor;
+    if (!known) f["sensor"].fail("no logical sensor named '" + fc.sensor + "'");
+    const std::string mode = f.require<std::string>("mode");
+    if (mode == "empty") {
+      fc.mode = FaultConfig::Mode::kEmpty;
+    } else if (mode == "full") {
+      fc.mode = FaultConfig::Mode::kFull;
+    } else if (mode == "shift") {
+      fc.mode = FaultConfig::Mode::kShift;
+    } else {
+      f["mode"].fail("expected 'empty', 'full' or 'shift', got '" + mode + "'");
+    }
+    const bool has_d = f["dx_cm"].defined() || f["dy_cm"].defined();
+    if (fc.mode == FaultConfig::Mode::kShift && !has_d) f.fail("mode 'shift' needs dx_cm and/or dy_cm");
+    if (fc.mode != FaultConfig::Mode::kShift && has_d) {
+      (f["dx_cm"].defined() ? f["dx_cm"] : f["dy_cm"]).fail("only mode 'shift' takes an offset");
+    }
+    fc.dx_cm = f.get<double>("dx_cm", 0.0);
+    fc.dy_cm = f.get<double>("dy_cm", 0.0);
+    fc.from_cycle = f.get<int>("from_cycle", 0);
+    if (fc.from_cycle < 0) f["from_cycle"].fail("must be >= 0");
+    if (f["to_cycle"].defined()) {
+      fc.to_cycle = f["to_cycle"].as<int>();
+      if (*fc.to_cycle < fc.from_cycle) f["to_cycle"].fail("must be >= from_cycle");
+    }
+    cfg.faults.push_back(std::move(fc));
+  }
+
+  const ConfigNode out = root["outputs"];
+  if (out.defined()) {
+    out.expectMap({"formats"});
+    const ConfigNode fm = out["formats"];
+    if (fm.defined()) {
+      fm.expectSequence();
+      cfg.formats.clear();
+      for (std::size_t i = 0; i < fm.size(); ++i) {
+        const std::string f = fm[i].as<std::string>();
+        if (f != "csv" && f != "pgm" && f != "png") {
+          fm[i].fail("expected 'csv', 'pgm' or 'png', got '" + f + "'");
+        }
+        cfg.formats.push_back(f);
+      }
+    }
+  }
+  return cfg;
+}
+
+SessionConfig loadSession(const std::filesystem::path& file,
+                          const std::vector<std::string>& overrides) {
+  ConfigNode root = ConfigNode::loadFile(file);
+  for (const std::string& o : overrides) {
+    const auto eq = o.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw ConfigError("--set " + o + ": expected key.path=value");
+    }
+    root.override(o.substr(0, eq), o.substr(eq + 1));
+  }
+  return parseSession(root);
+}
+
+}  // namespace gridfuse

@@ -1,0 +1,213 @@
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "gridfuse/error.hpp"
+#include "gridfuse/grid/ops.hpp"
+
+namespace gridfuse {
+namespace {
+
+GridGeometry lab() { return GridGeometry::centred(140, 240, 5); }  // SPEC 2.1: 28 x 48
+
+Grid numbered(const GridGeometry& g) {
+  Grid out(g);
+  for (int i = 0; i < g.rows(); ++i)
+    for (int j = 0; j < g.cols(); ++j) out(i, j) = 1 + i * g.cols() + j;
+  return out;
+}
+
+TEST(GridGeometry, ThesisLocalGridHas28By48Cells) {
+  const GridGeometry g = lab();
+  EXPECT_EQ(g.rows(), 28);
+  EXPECT_EQ(g.cols(), 48);
+  EXPECT_EQ(g.origin(), Eigen::Vector2d(0, -120));
+  // Column 0 is the right-most strip; Y = 0 is the boundary between columns 23 and 24.
+  EXPECT_EQ(g.indexOf({0.0, -120.0}), (Index{0, 0}));
+  EXPECT_EQ(g.indexOf({4.999, -0.001})->col, 23);
+  EXPECT_EQ(g.indexOf({4.999, 0.0})->col, 24);
+  EXPECT_EQ(g.indexOf({139.999, 119.999}), (Index{27, 47}));
+  EXPECT_FALSE(g.indexOf({140.0, 0.0}));
+  EXPECT_FALSE(g.indexOf({-0.001, 0.0}));
+  EXPECT_FALSE(g.indexOf({0.0, 120.0}));
+  EXPECT_FALSE(g.indexOf({1e300, 0.0}));
+  EXPECT_EQ(g.cellCenter({0, 0}), Eigen::Vector2d(2.5, -117.5));
+}
+
+TEST(GridGeometry, RejectsBadExtents) {
+  EXPECT_THROW(GridGeometry::centred(141, 240, 5), ConfigError);
+  EXPECT_THROW(GridGeometry::centred(140, 240, 0), ConfigError);
+  EXPECT_THROW(GridGeometry::centred(-140, 240, 5), ConfigError);
+  EXPECT_THROW(GridGeometry(0, 4, 5, {0, 0}), ConfigError);
+  EXPECT_NO_THROW(GridGeometry::centred(140, 240, 10));
+}
+
+TEST(Resample, TenToFiveCentimetresIsABlockCopy) {
+  const GridGeometry coarse = GridGeometry::centred(140, 240, 10);
+  const Grid src = numbered(coarse);
+  const Grid fine = resample(src, lab());
+  for (int i = 0; i < 28; ++i)
+    for (int j = 0; j < 48; ++j) ASSERT_EQ(fine(i, j), src(i / 2, j / 2)) << i << "," << j;
+}
+
+TEST(Binarize, CountsBecomeOnes) {
+  Grid g(GridGeometry(1, 4, 5, {0, 0}));
+  g.data() << 0, 3, -1, 12;
+  const Grid b = binarize(g);
+  EXPECT_EQ(b(0, 0), 0);
+  EXPECT_EQ(b(0, 1), 1);
+  EXPECT_EQ(b(0, 2), 0);
+  EXPECT_EQ(b(0, 3), 1);
+}
+
+TEST(RigidShift, StraightMotionTruncatesTowardZero) {
+  const Grid src = numbered(lab());
+  const Pose2D from{0, 0, 0};
+  // ΔX = 12 cm → trunc(2.4) = 2 rows: new row i holds old row i + 2.
+  Grid s = rigidShift(src, from, {12, 0, 0});
+  for (int i = 0; i < 26; ++i) EXPECT_EQ(s(i, 7), src(i + 2, 7));
+  EXPECT_EQ(s(26, 7), 0);
+  EXPECT_EQ(s(27, 7), 0);
+  // ΔX = 4.9 cm → no shift at all.
+  EXPECT_EQ(rigidShift(src, from, {4.9, 0, 0}), src);
+  // Backwards 7 cm → trunc(-1.4) = -1: new row i holds old row i − 1.
+  s = rigidShift(src, from, {-7, 0, 0});
+  EXPECT_EQ(s(0, 3), 0);
+  EXPECT_EQ(s(5, 3), src(4, 3));
+  // Lateral 10 cm to the left: content moves two columns to the right (lower j).
+  s = rigidShift(src, from, {0, 10, 0});
+  EXPECT_EQ(s(3, 0), src(3, 2));
+  EXPECT_EQ(s(3, 47), 0);
+}
+
+TEST(RigidShift, RotationInPlaceResamplesNearestCell) {
+  Grid src(lab());
+  // The point 52.5 cm ahead, 2.5 cm left lies in old cell (10, 24).
+  src(10, 24) = 7;
+  // After turning 90° left in place the same floor point is 2.5 cm ahead, 52.5 cm to the right.
+  const Grid s = rigidShift(src, {0, 0, 0}, {0, 0, M_PI / 2});
+  EXPECT_EQ(s(0, 13), 7);
+  EXPECT_EQ(s.data().sum(), 7);
+}
+
+TEST(RigidShift, ComposesPoseDifferencesNotAbsolutePoses) {
+  Grid src(lab());
+  src(20, 24) = 5;
+  // Same relative motion (10 cm forward along the heading) from a rotated start pose.
+  const Pose2D from{100, 50, M_PI / 3};
+  const Pose2D to = from.compose({10, 0, 0});
+  const Grid s = rigidShift(src, from, to);
+  EXPECT_EQ(s(18, 24), 5);
+}
+
+TEST(TranslateCells, MovesContentAndZeroesVacatedCells) {
+  const Grid src = numbered(lab());
+  const Grid t = translateCells(src, 8, -8);
+  EXPECT_EQ(t(8, 0), src(0, 8));
+  EXPECT_EQ(t(27, 39), src(19, 47));
+  EXPECT_EQ(t(7, 0), 0);
+  EXPECT_EQ(t(8, 40), 0);
+  EXPECT_EQ(translateCells(src, 100, 0).data().sum(), 0);
+}
+
+TEST(Paste, StraightMotionUsesFlooredRowOffset) {
+  const GridGeometry global = GridGeometry::centred(800, 240, 5);  // SPEC 2.2: 160 x 48
+  const Grid local = numbered(lab());
+  for (const double xr : {0.0, 7.0, 8.0, 10.0, 399.9}) {
+    Grid g(global);
+    paste(g, local, {xr, 0, 0}, PasteRule::kOverwrite);
+    const int off = static_cast<int>(std::floor(xr / 5));
+    EXPECT_EQ(g(off, 0), local(0, 0)) << xr;
+    EXPECT_EQ(g(off + 27, 47), local(27, 47)) << xr;
+    if (off > 0) EXPECT_EQ(g(off - 1, 0), 0) << xr;
+    EXPECT_EQ(g.data().sum(), local.data().sum()) << xr;
+  }
+}
+
+TEST(Paste, WiderGlobalGridCentresTheColumns) {
+  Grid g(GridGeometry::centred(800, 300, 5));  // 60 columns
+  paste(g, numbered(lab()), {0, 0, 0}, PasteRule::kOverwrite);
+  EXPECT_EQ(g(0, 6), 1);  // (60 − 48) / 2 = 6
+  EXPECT_EQ(g(0, 5), 0);
+}
+
+TEST(Paste, CellsOutsideTheGlobalGridAreDropped) {
+  Grid g(GridGeometry::centred(800, 240, 5));
+  const Grid local = numbered(lab());
+  paste(g, local, {790, 0, 0}, PasteRule::kOverwrite);
+  EXPECT_EQ(g(158, 0), local(0, 0));
+  EXPECT_EQ(g(159, 47), local(1, 47));
+  EXPECT_EQ((g.data() != 0).count(), 2 * 48);
+}
+
+TEST(Paste, Rules) {
+  Grid g(GridGeometry(1, 3, 5, {0, 0}));
+  g.data() << 4, 4, 4;
+  Grid l(GridGeometry(1, 3, 5, {0, 0}));
+  l.data() << 0, 2, 9;
+  Grid a = g;
+  paste(a, l, {}, PasteRule::kOverwriteNonzero);
+  EXPECT_TRUE((a.data() == (Grid::Array(1, 3) << 4, 2, 9).finished()).all());
+  Grid b = g;
+  paste(b, l, {}, PasteRule::kMax);
+  EXPECT_TRUE((b.data() == (Grid::Array(1, 3) << 4, 4, 9).finished()).all());
+  Grid c = g;
+  paste(c, l, {}, PasteRule::kOverwrite);
+  EXPECT_TRUE((c.data() == l.data()).all());
+}
+
+TEST(Paste, QuarterTurnMapsEveryCellExactlyOnce) {
+  // Global 5 m square centred on the origin; robot at the origin facing +Y (90°).
+  Grid g(GridGeometry(100, 100, 5, {-250, -250}));
+  const Grid local = numbered(lab());
+  paste(g, local, {0, 0, M_PI / 2}, PasteRule::kOverwrite);
+  // Local (x, y) → global (−y, x): row 73 − j, column 50 + i.
+  for (int i = 0; i < 28; ++i)
+    for (int j = 0; j < 48; ++j) ASSERT_EQ(g(73 - j, 50 + i), local(i, j)) << i << "," << j;
+  EXPECT_EQ((g.data() != 0).count(), 28 * 48);
+}
+
+TEST(Paste, ObliquePoseCoversTheFootprintArea) {
+  Grid g(GridGeometry(200, 200, 5, {-500, -500}));
+  Grid local(lab(), 1);
+  paste(g, local, {33, -12, M_PI / 5}, PasteRule::kOverwrite);
+  const double covered = static_cast<double>((g.data() != 0).count());
+  EXPECT_NEAR(covered, 28 * 48, 0.05 * 28 * 48);
+  // Every written cell's centre lies inside the rotated footprint (pulled, not pushed).
+  const Pose2D q{30, -15, M_PI / 5};  // translation floored to the 5 cm lattice
+  for (int i = 0; i < 200; ++i)
+    for (int j = 0; j < 200; ++j)
+      if (g(i, j)) ASSERT_TRUE(lab().indexOf(q.inverse().apply(g.geometry().cellCenter({i, j}))));
+}
+
+TEST(Csv, RoundTripAndLayout) {
+  Grid g(GridGeometry(2, 3, 5, {0, 0}));
+  g.data() << 0, 12, -3, 4, 5, 600;
+  std::ostringstream out;
+  writeCsv(out, g);
+  EXPECT_EQ(out.str(), "0,12,-3\n4,5,600\n");
+  std::istringstream in(out.str());
+  EXPECT_TRUE((readCsvArray(in, "x.csv") == g.data()).all());
+}
+
+TEST(Csv, MalformedInputNamesTheLine) {
+  std::istringstream ragged("1,2,3\n4,5\n");
+  try {
+    (void)readCsvArray(ragged, "m.csv");
+    ADD_FAILURE() << "no error";
+  } catch (const DataError& e) {
+    EXPECT_STREQ(e.what(), "m.csv:2: expected 3 fields like line 1, found 2");
+  }
+  std::istringstream text("1,2\n3,x\n");
+  try {
+    (void)readCsvArray(text, "m.csv");
+    ADD_FAILURE() << "no error";
+  } catch (const DataError& e) {
+    EXPECT_STREQ(e.what(), "m.csv:2: field 2 is not an integer");
+  }
+  std::istringstream crlf("1,2\r\n3,4\r\n");
+  EXPECT_EQ(readCsvArray(crlf, "m.csv").sum(), 10);
+}
+
+}  // namespace
+}  // namespace gridfuse

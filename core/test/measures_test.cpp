@@ -1,0 +1,79 @@
+#include <gtest/gtest.h>
+
+#include "gridfuse/measures/performance.hpp"
+
+namespace gridfuse {
+namespace {
+
+Grid make(int rows, int cols, std::initializer_list<int> values) {
+  Grid g(GridGeometry(rows, cols, 5, {0, 0}));
+  auto it = values.begin();
+  for (int i = 0; i < rows; ++i)
+    for (int j = 0; j < cols; ++j) g(i, j) = *it++;
+  return g;
+}
+
+TEST(TypeII, ThesisFigure4) {
+  const Grid ls1 = make(4, 4, {20, 0, 10, 0, 0, 12, 20, 0, 0, 0, 0, 0, 4, 0, 0, 0});
+  const Grid ls2 = make(4, 4, {15, 17, 0, 24, 12, 0, 0, 0, 0, 0, 0, 0, 0, 20, 0, 0});
+  const Grid fm = make(4, 4, {0, 24, 2, 14, 7, 5, 0, 25, 0, 0, 11, 6, 4, 10, 0, 0});
+  const double r1 = typeIIRaw(ls1, fm), r2 = typeIIRaw(ls2, fm);
+  EXPECT_NEAR(r1, 17.96, 1e-12);  // (8/2)² + (7/5)² + 0²
+  EXPECT_NEAR(r2, 49.0 / 576 + 100.0 / 196 + 25.0 / 49 + 1.0, 1e-12);
+  EXPECT_NEAR(r2, 2.1055, 1e-4);
+  const auto pm = typeIINormalized({r1, r2});
+  EXPECT_DOUBLE_EQ(pm[0], 1.0);
+  EXPECT_NEAR(pm[1], 0.1172, 1e-4);
+  EXPECT_EQ(typeIINormalized({0.0, 0.0}), (std::vector<double>{0.0, 0.0}));
+}
+
+TEST(TypeI, RatesNormalisedByTheFusedClasses) {
+  // fused: 2 occupied, 2 empty; LS agrees on one occupied and one empty cell.
+  const Grid fused = make(1, 4, {1, 3, 0, 0});
+  const Grid ls = make(1, 4, {5, 0, 2, 0});
+  const TypeIRates r = typeI(ls, fused);
+  EXPECT_DOUBLE_EQ(r.tt, 0.5);
+  EXPECT_DOUBLE_EQ(r.ft, 0.5);
+  EXPECT_DOUBLE_EQ(r.ff, 0.5);
+  EXPECT_DOUBLE_EQ(r.tf, 0.5);
+  EXPECT_DOUBLE_EQ(r.um(), 0.0);
+  const TypeIRates same = typeI(fused, fused);
+  EXPECT_DOUBLE_EQ(same.um(), 1.0);
+  const Grid inverse = make(1, 4, {0, 0, 1, 1});
+  EXPECT_DOUBLE_EQ(typeI(inverse, fused).um(), -1.0);
+}
+
+TEST(TypeI, DegenerateFusedMaps) {
+  // Fused all empty: TT borrows the FF rate, FT = 1 − TT.
+  const Grid empty = make(1, 4, {0, 0, 0, 0});
+  const TypeIRates a = typeI(make(1, 4, {1, 0, 0, 0}), empty);
+  EXPECT_DOUBLE_EQ(a.ff, 0.75);
+  EXPECT_DOUBLE_EQ(a.tf, 0.25);
+  EXPECT_DOUBLE_EQ(a.tt, 0.75);
+  EXPECT_DOUBLE_EQ(a.ft, 0.25);
+  // Fused all occupied: FF borrows the TT rate, TF = 1 − FF.
+  const Grid full = make(1, 4, {1, 1, 1, 1});
+  const TypeIRates b = typeI(make(1, 4, {1, 0, 0, 0}), full);
+  EXPECT_DOUBLE_EQ(b.tt, 0.25);
+  EXPECT_DOUBLE_EQ(b.ft, 0.75);
+  EXPECT_DOUBLE_EQ(b.ff, 0.25);
+  EXPECT_DOUBLE_EQ(b.tf, 0.75);
+}
+
+TEST(TypeI, UnitedMeasureStaysInRange) {
+  std::uint32_t s = 12345;  // fixed seed (LCG), printed by the test name
+  auto next = [&] { return s = s * 1664525u + 1013904223u; };
+  for (int trial = 0; trial < 200; ++trial) {
+    Grid a(GridGeometry(6, 7, 5, {0, 0})), b(a.geometry());
+    for (int i = 0; i < 42; ++i) {
+      a.data()(i) = static_cast<int>(next() % 3);
+      b.data()(i) = static_cast<int>(next() % 2);
+    }
+    const double um = typeI(a, b).um();
+    ASSERT_GE(um, -1.0);
+    ASSERT_LE(um, 1.0);
+  }
+}
+
+}  // namespace
+}  // namespace gridfuse
