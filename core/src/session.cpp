@@ -171,6 +171,7 @@ Session::Session(SessionConfig config, PluginRegistry& registry, bool strict)
     c.strict = strict;
     return c;
   };
+  // Plugin lookups and construction; load errors are reported at the `plugin:` key.
   auto create = [&](const InstanceConfig& inst, auto&& make) {
     try {
       return make(inst.plugin);
@@ -185,7 +186,7 @@ Session::Session(SessionConfig config, PluginRegistry& registry, bool strict)
   for (const InstanceConfig& inst : config_.drivers) {
     Impl::DriverSlot d;
     d.cfg = inst;
-    d.info = registry.find(PluginKind::kDriver, inst.plugin).info;
+    d.info = create(inst, [&](const std::string& n) { return registry.find(PluginKind::kDriver, n).info; });
     d.plugin = create(inst, [&](const std::string& n) { return registry.createDriver(n); });
     const Params params(inst.params, d.info.params);
     d.params = resolvedParams(params);
@@ -225,7 +226,7 @@ Session::Session(SessionConfig config, PluginRegistry& registry, bool strict)
 
   for (const InstanceConfig& inst : config_.logical_sensors) {
     Impl::SensorSlot s{inst, {}, nullptr, 0, std::nullopt, Grid(config_.global_grid), {}};
-    s.info = registry.find(PluginKind::kLogicalSensor, inst.plugin).info;
+    s.info = create(inst, [&](const std::string& n) { return registry.find(PluginKind::kLogicalSensor, n).info; });
     s.plugin = create(inst, [&](const std::string& n) { return registry.createLogicalSensor(n); });
     const Params params(inst.params, s.info.params);
     s.params = resolvedParams(params);
@@ -250,7 +251,7 @@ Session::Session(SessionConfig config, PluginRegistry& registry, bool strict)
 
   for (const InstanceConfig& inst : config_.fusion) {
     Impl::FusionSlot f{inst, {}, nullptr, Grid(config_.global_grid), Grid(config_.local_grid), {}, {}};
-    f.info = registry.find(PluginKind::kFusion, inst.plugin).info;
+    f.info = create(inst, [&](const std::string& n) { return registry.find(PluginKind::kFusion, n).info; });
     f.plugin = create(inst, [&](const std::string& n) { return registry.createFusion(n); });
     const Params params(inst.params, f.info.params);
     f.params = resolvedParams(params);

@@ -67,17 +67,17 @@ inline constexpr const char* kCreateSymbol = "gridfuse_create";
 #define GRIDFUSE_PLUGIN(Kind, Class, InfoFunction)                                                \
   namespace gridfuse_plugin_export {                                                              \
   using Base = ::gridfuse::detail::KindBase<::gridfuse::PluginKind::k##Kind>::type;               \
-  int apiVersion() { return ::gridfuse::kPluginApiVersion; }                                      \
-  const char* buildFingerprint() { return ::gridfuse::kBuildFingerprint; }                        \
-  ::gridfuse::PluginInfo info() {                                                                 \
+  int exportedApiVersion() { return ::gridfuse::kPluginApiVersion; }                                      \
+  const char* exportedFingerprint() { return ::gridfuse::kBuildFingerprint; }                        \
+  ::gridfuse::PluginInfo exportedInfo() {                                                                 \
     ::gridfuse::PluginInfo i = InfoFunction();                                                    \
     i.kind = ::gridfuse::PluginKind::k##Kind;                                                     \
     return i;                                                                                     \
   }                                                                                               \
-  Base* create() { return new Class(); }                                                          \
+  Base* exportedCreate() { return new Class(); }                                                          \
   }                                                                                               \
-  BOOST_DLL_ALIAS_SECTIONED(gridfuse_plugin_export::apiVersion, gridfuse_api_version, gridfuse)   \
-  BOOST_DLL_ALIAS_SECTIONED(gridfuse_plugin_export::buildFingerprint, gridfuse_build_fingerprint, \
+  BOOST_DLL_ALIAS_SECTIONED(gridfuse_plugin_export::exportedApiVersion, gridfuse_api_version, gridfuse)   \
+  BOOST_DLL_ALIAS_SECTIONED(gridfuse_plugin_export::exportedFingerprint, gridfuse_build_fingerprint, \
                             gridfuse)                                                             \
-  BOOST_DLL_ALIAS_SECTIONED(gridfuse_plugin_export::info, gridfuse_info, gridfuse)                \
-  BOOST_DLL_ALIAS_SECTIONED(gridfuse_plugin_export::create, gridfuse_create, gridfuse)
+  BOOST_DLL_ALIAS_SECTIONED(gridfuse_plugin_export::exportedInfo, gridfuse_info, gridfuse)                \
+  BOOST_DLL_ALIAS_SECTIONED(gridfuse_plugin_export::exportedCreate, gridfuse_create, gridfuse)

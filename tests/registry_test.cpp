@@ -1,0 +1,136 @@
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <fstream>
+#include <string>
+
+#include "gridfuse/error.hpp"
+#include "gridfuse/registry/registry.hpp"
+
+namespace gridfuse {
+namespace {
+
+namespace fs = std::filesystem;
+
+PluginRegistry testRegistry() { return PluginRegistry({GRIDFUSE_TEST_PLUGIN_DIR}); }
+
+bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+bool isMapped(const std::string& file) {
+  std::ifstream maps("/proc/self/maps");
+  std::string line;
+  const std::string name = fs::path(file).filename().string();
+  while (std::getline(maps, line)) {
+    if (contains(line, name)) return true;
+  }
+  return false;
+}
+
+TEST(Registry, ScanFindsPluginsAndSkipsNonPlugins) {
+  const PluginRegistry reg = testRegistry();
+  std::vector<std::string> names;
+  for (const auto& e : reg.plugins()) names.push_back(e.info.name);
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"test_fake_driver", "test_fake_fusion", "test_fake_sensor",
+                                             "test_lifetime_probe"}));
+  for (const auto& r : reg.rejected()) {
+    EXPECT_FALSE(contains(r.file.string(), "no_exports")) << "non-plugins are skipped silently";
+  }
+}
+
+TEST(Registry, WrongApiVersionIsRefusedNamingFileAndVersions) {
+  const PluginRegistry reg = testRegistry();
+  const auto it = std::find_if(reg.rejected().begin(), reg.rejected().end(),
+                               [](const RejectedPlugin& r) { return contains(r.file.string(), "bad_version"); });
+  ASSERT_NE(it, reg.rejected().end());
+  EXPECT_EQ(it->reason, "was built for plugin API version 999, this host uses version 1");
+  PluginRegistry r2 = testRegistry();
+  try {
+    r2.find(PluginKind::kFusion, GRIDFUSE_BAD_VERSION_PLUGIN);
+    ADD_FAILURE();
+  } catch (const ApiVersionMismatch& e) {
+    EXPECT_EQ(std::string(e.what()), std::string("plugin file ") + GRIDFUSE_BAD_VERSION_PLUGIN +
+                                         " was built for plugin API version 999, this host uses version 1");
+  }
+}
+
+TEST(Registry, MissingFactoryIsRefused) {
+  const PluginRegistry reg = testRegistry();
+  const auto it = std::find_if(reg.rejected().begin(), reg.rejected().end(),
+                               [](const RejectedPlugin& r) { return contains(r.file.string(), "no_factory"); });
+  ASSERT_NE(it, reg.rejected().end());
+  EXPECT_EQ(it->reason, "does not export 'gridfuse_info'");
+}
+
+TEST(Registry, LibraryExportingNothingIsRefusedWhenNamed) {
+  PluginRegistry reg = testRegistry();
+  try {
+    reg.find(PluginKind::kFusion, GRIDFUSE_NO_EXPORTS_PLUGIN);
+    ADD_FAILURE();
+  } catch (const PluginLoadError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              std::string("plugin file ") + GRIDFUSE_NO_EXPORTS_PLUGIN +
+                  " is not a GridFuse plugin (it exports no 'gridfuse_api_version' in section 'gridfuse')");
+  }
+}
+
+TEST(Registry, UnknownNameListsAvailablePluginsOfThatKind) {
+  PluginRegistry reg = testRegistry();
+  try {
+    reg.find(PluginKind::kFusion, "vot");
+    ADD_FAILURE();
+  } catch (const PluginLoadError& e) {
+    const std::string msg = e.what();
+    EXPECT_TRUE(contains(msg, "unknown fusion plugin 'vot'; available fusion plugins: "
+                              "test_fake_fusion, test_lifetime_probe; searched: " GRIDFUSE_TEST_PLUGIN_DIR))
+        << msg;
+    EXPECT_TRUE(contains(msg, "bad_version")) << "rejected files are listed: " << msg;
+  }
+  try {
+    reg.find(PluginKind::kDriver, "test_fake_fusion");
+    ADD_FAILURE();
+  } catch (const PluginLoadError& e) {
+    EXPECT_TRUE(contains(e.what(), "('test_fake_fusion' is a fusion plugin)")) << e.what();
+  }
+}
+
+TEST(Registry, DescribesParameters) {
+  PluginRegistry reg = testRegistry();
+  const PluginEntry& e = reg.find(PluginKind::kDriver, "test_fake_driver");
+  EXPECT_EQ(e.info.kind, PluginKind::kDriver);
+  EXPECT_EQ(e.info.version, "1.0.0");
+  ASSERT_EQ(e.info.params.size(), 6u);
+  EXPECT_EQ(e.info.params[0].name, "period_s");
+  EXPECT_EQ(e.info.params[0].unit, "s");
+}
+
+TEST(Registry, LibraryUnloadsOnlyAfterTheLastObject) {
+  const fs::path log = fs::temp_directory_path() / ("gridfuse_lifetime_" + std::to_string(::getpid()));
+  fs::remove(log);
+  std::shared_ptr<FusionAlgorithm> obj;
+  {
+    PluginRegistry reg({});
+    obj = reg.createFusion(GRIDFUSE_LIFETIME_PLUGIN);
+    const ConfigNode n = ConfigNode::loadString("p: {log_file: '" + log.string() + "'}", "t");
+    PluginContext ctx;
+    const Params params(n["p"], reg.find(PluginKind::kFusion, GRIDFUSE_LIFETIME_PLUGIN).info.params);
+    obj->configure(ctx, params);
+  }
+  // The registry is gone; the object alone keeps the library mapped.
+  EXPECT_TRUE(isMapped(GRIDFUSE_LIFETIME_PLUGIN));
+  std::shared_ptr<FusionAlgorithm> copy = obj;
+  obj.reset();
+  EXPECT_TRUE(isMapped(GRIDFUSE_LIFETIME_PLUGIN));
+  copy.reset();
+  EXPECT_FALSE(isMapped(GRIDFUSE_LIFETIME_PLUGIN)) << "built with -fno-gnu-unique, so dlclose unmaps it";
+  std::ifstream in(log);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "destructor mapped=1");
+  fs::remove(log);
+}
+
+}  // namespace
+}  // namespace gridfuse

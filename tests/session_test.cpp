@@ -1,0 +1,233 @@
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "gridfuse/error.hpp"
+#include "gridfuse/session/session.hpp"
+
+namespace gridfuse {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Two straight-driving fake robots: `a` (pose source) every 1 s, `b` every 2.5 s from 0.5 s.
+const char* kBase = R"(session: {name: t, seed: 7, pose: a/pose}
+local_grid: {size_x_cm: 140, size_y_cm: 240, cell_cm: 5}
+global_grid: {size_x_cm: 800, size_y_cm: 240}
+plugin_paths: [PLUGINS]
+drivers:
+  - {name: a, plugin: test_fake_driver, params: {period_s: 1.0, count: 10}}
+  - {name: b, plugin: test_fake_driver, params: {period_s: 2.5, offset_s: 0.5, count: 4}}
+logical_sensors:
+  - {name: LA, plugin: test_fake_sensor, input: a/scan, params: {row: 2, col: 10}}
+  - {name: LB, plugin: test_fake_sensor, input: b/scan, params: {row: 20, col: 30, value: 5}}
+fusion:
+  - {name: F, plugin: test_fake_fusion}
+)";
+
+class SessionTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("gridfuse_session_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  fs::path write(std::string yaml, const std::string& name = "s.yaml") {
+    const auto at = yaml.find("PLUGINS");
+    if (at != std::string::npos) yaml.replace(at, 7, GRIDFUSE_TEST_PLUGIN_DIR);
+    std::ofstream(dir_ / name) << yaml;
+    return dir_ / name;
+  }
+  static std::string replace(std::string s, const std::string& from, const std::string& to) {
+    const auto at = s.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return s.replace(at, from.size(), to);
+  }
+  std::unique_ptr<Session> open(const std::string& yaml) {
+    SessionConfig cfg = loadSession(write(yaml));
+    registry_ = std::make_unique<PluginRegistry>(SearchPath{{}, cfg.plugin_paths, false, false}.resolve());
+    return std::make_unique<Session>(cfg, *registry_);
+  }
+  std::string errorOf(const std::string& yaml) {
+    try {
+      auto s = open(yaml);
+      s->run({});
+    } catch (const Error& e) {
+      std::string msg = e.what();
+      const std::string prefix = (dir_ / "s.yaml").string();
+      if (msg.starts_with(prefix)) msg.replace(0, prefix.size(), "s.yaml");
+      return msg;
+    }
+    return "(no error)";
+  }
+  static std::string slurp(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  }
+
+  fs::path dir_;
+  std::unique_ptr<PluginRegistry> registry_;
+};
+
+TEST_F(SessionTest, OneCycleForEveryNewLocalGridInTimeOrder) {
+  auto s = open(kBase);
+  std::vector<double> xs;
+  s->setObserver([&](const CycleView& v) { xs.push_back(v.pose.x); });
+  const RunResult r = s->run({});
+  // a: t = 0..9 (10 readings); b: t = 0.5, 3, 5.5, 8 (4 readings); ties go to the earlier driver.
+  EXPECT_EQ(r.cycles, 14);
+  EXPECT_EQ(r.end_reason, "input exhausted");
+  EXPECT_DOUBLE_EQ(r.sim_time_s, 9.0);
+  EXPECT_DOUBLE_EQ(r.distance_cm, 90.0);
+  // The pose comes from a/pose only: b's readings do not move the robot.
+  EXPECT_EQ(xs, (std::vector<double>{0, 0, 10, 20, 30, 30, 40, 50, 50, 60, 70, 80, 80, 90}));
+}
+
+TEST_F(SessionTest, StaleGridsAreShiftedByTheMotionSinceTheyWereMade) {
+  auto s = open(kBase);
+  std::vector<int> lb_row;  // row of LB's mark in each cycle's input (−1: none)
+  s->setObserver([&](const CycleView& v) {
+    const Grid& g = (*v.inputs)[1];
+    int row = -1;
+    for (int i = 0; i < g.rows(); ++i)
+      if (g(i, 30)) row = i;
+    lb_row.push_back(row);
+  });
+  s->run({});
+  // LB's grid made at t = 0.5 (its own pose x = 5 cm); at t = 1 (x = 10) ΔX = 5 → 1 row;
+  // t = 2 (x = 20): ΔX = 15 → 3 rows; refreshed at t = 3 (made at x = 30) → row 20 again.
+  ASSERT_GE(lb_row.size(), 6u);
+  EXPECT_EQ(lb_row[0], -1);  // cycle at t = 0: LB has produced nothing yet (zero grid)
+  EXPECT_EQ(lb_row[1], 21);  // t = 0.5: LB's own grid at the pose of a (x = 0): ΔX = −5 → −1 row
+  EXPECT_EQ(lb_row[2], 19);
+  EXPECT_EQ(lb_row[3], 17);
+  EXPECT_EQ(lb_row[4], 15);  // t = 3, a steps first (x = 30), LB still from x = 5: 25 cm → 5 rows
+  EXPECT_EQ(lb_row[5], 20);  // t = 3, b: fresh grid made at x = 30
+}
+
+TEST_F(SessionTest, FaultsReplaceTheLocalGridInTheirCycles) {
+  const std::string yaml = std::string(kBase) +
+                           "faults:\n"
+                           "  - {sensor: LA, mode: full, from_cycle: 2, to_cycle: 3}\n"
+                           "  - {sensor: LB, mode: empty}\n"
+                           "  - {sensor: LA, mode: shift, dx_cm: 10, dy_cm: -20, from_cycle: 5}\n";
+  auto s = open(yaml);
+  std::vector<long> la_sum, lb_sum;
+  std::vector<std::pair<int, int>> la_mark;
+  s->setObserver([&](const CycleView& v) {
+    la_sum.push_back((*v.inputs)[0].data().sum());
+    lb_sum.push_back((*v.inputs)[1].data().sum());
+    const Grid& g = (*v.inputs)[0];
+    std::pair<int, int> at{-1, -1};
+    for (int i = 0; i < g.rows(); ++i)
+      for (int j = 0; j < g.cols(); ++j)
+        if (g(i, j)) at = {i, j};
+    la_mark.push_back(at);
+  });
+  s->run({});
+  EXPECT_EQ(la_sum[1], 1);
+  EXPECT_EQ(la_sum[2], 28 * 48);
+  EXPECT_EQ(la_sum[3], 28 * 48);
+  EXPECT_EQ(la_sum[4], 1);
+  for (const long v : lb_sum) EXPECT_EQ(v, 0);
+  EXPECT_EQ(la_mark[4], (std::pair<int, int>{2, 10}));
+  EXPECT_EQ(la_mark[5], (std::pair<int, int>{4, 6}));  // +2 rows, −4 columns
+}
+
+TEST_F(SessionTest, OutputsAreCompleteAndDeterministic) {
+  auto run = [&](const std::string& out) {
+    auto s = open(kBase);
+    RunOptions o;
+    o.out_dir = dir_ / out;
+    return s->run(o);
+  };
+  run("o1");
+  run("o2");
+  for (const char* f : {"global/F.csv", "global/F.pgm", "global/F.yaml", "global/F.png", "ls/LA.csv",
+                        "ls/LB.png", "measures/F.csv", "manifest.json"}) {
+    EXPECT_TRUE(fs::exists(dir_ / "o1" / f)) << f;
+    if (std::string(f) != "manifest.json") EXPECT_EQ(slurp(dir_ / "o1" / f), slurp(dir_ / "o2" / f)) << f;
+  }
+  for (const auto& e : fs::recursive_directory_iterator(dir_ / "o1")) {
+    EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
+  }
+  const std::string measures = slurp(dir_ / "o1" / "measures" / "F.csv");
+  std::istringstream lines(measures);
+  std::string header, row;
+  std::getline(lines, header);
+  std::getline(lines, row);
+  EXPECT_EQ(header, "cycle,sensor,TT,FF,TF,FT,UM,type2,weight,sum");
+  EXPECT_EQ(row, "0,LA,1,1,0,0,1,0,0.5,1");  // cycle 0: only LA's mark, fused = LA
+  const std::string manifest = slurp(dir_ / "o1" / "manifest.json");
+  EXPECT_NE(manifest.find("\"status\": \"ok\""), std::string::npos);
+  EXPECT_NE(manifest.find("\"cycles\": 14"), std::string::npos);
+  EXPECT_NE(manifest.find("\"skipped_lines\": 6"), std::string::npos);  // fake driver reports 3 each
+  // The global map of F holds LA's marks along the 90 cm path: row 2 + floor(x / 5).
+  const Grid::Array g = readCsvFile((dir_ / "o1" / "global" / "F.csv").string());
+  EXPECT_EQ(g(2, 10), 1);
+  EXPECT_EQ(g(20, 10), 1);
+}
+
+TEST_F(SessionTest, PluginThrowingInConfigureNamesTheInstance) {
+  EXPECT_EQ(errorOf(replace(kBase, "plugin: test_fake_fusion}", "plugin: test_fake_fusion, params: {throw_in_configure: true}}")),
+            "instance 'F' (plugin 'test_fake_fusion') failed in configure: deliberate failure in configure");
+}
+
+TEST_F(SessionTest, PluginThrowingMidSessionLeavesNoManifest) {
+  auto s = open(replace(kBase, "plugin: test_fake_fusion}", "plugin: test_fake_fusion, params: {throw_at_cycle: 3}}"));
+  RunOptions o;
+  o.out_dir = dir_ / "out";
+  fs::create_directories(o.out_dir);
+  std::ofstream(o.out_dir / "manifest.json") << "{\"status\": \"ok\"}";  // from an earlier run
+  try {
+    s->run(o);
+    ADD_FAILURE();
+  } catch (const PluginError& e) {
+    EXPECT_STREQ(e.what(), "instance 'F' (plugin 'test_fake_fusion') failed in fuse: deliberate failure at cycle 3");
+  }
+  EXPECT_FALSE(fs::exists(o.out_dir / "manifest.json"));
+}
+
+TEST_F(SessionTest, WiringErrorsAreConfigurationErrors) {
+  EXPECT_EQ(errorOf(replace(kBase, "plugin: test_fake_fusion}", "plugin: nope}")).substr(0, 128),
+            "s.yaml:12:23: fusion[0].plugin: unknown fusion plugin 'nope'; available fusion plugins: "
+            "test_fake_fusion, test_lifetime_probe; searched:");
+  EXPECT_EQ(errorOf(replace(kBase, "input: a/scan", "input: a/pose")),
+            "s.yaml:9:49: logical_sensors[0].input: channel 'a/pose' carries Pose2D but plugin "
+            "'test_fake_sensor' reads RangeScan");
+  EXPECT_EQ(errorOf(replace(kBase, "input: a/scan", "input: a/scna")),
+            "s.yaml:9:49: logical_sensors[0].input: no channel 'a/scna'; RangeScan channels: a/scan, b/scan");
+  EXPECT_EQ(errorOf(replace(kBase, "{row: 2, col: 10}", "{row: 2, col: 99}")),
+            "s.yaml:9:79: logical_sensors[0].params.col: outside the local grid");
+  EXPECT_EQ(errorOf(replace(kBase, "pose: a/pose}", "pose: a/scan}")),
+            "s.yaml:1:35: session.pose: 'a/scan' is not a Pose2D channel; pose channels: a/pose, b/pose");
+  EXPECT_EQ(errorOf(replace(kBase, "{name: t, seed: 7, pose: a/pose}", "{name: t}")),
+            "s.yaml:1:10: session: several pose channels (a/pose, b/pose); set session.pose");
+}
+
+TEST_F(SessionTest, EndConditions) {
+  auto s = open(replace(kBase, "seed: 7,", "seed: 7, end: {cycles: 4},"));
+  EXPECT_EQ(s->run({}).cycles, 4);
+  auto d = open(replace(kBase, "seed: 7,", "seed: 7, end: {distance_cm: 35},"));
+  const RunResult r = d->run({});
+  EXPECT_EQ(r.end_reason, "distance");
+  EXPECT_DOUBLE_EQ(r.distance_cm, 40.0);
+  EXPECT_EQ(r.cycles, 6);  // t = 0, 0.5, 1, 2, 3(a), 3(b); stops when a reaches x = 40
+}
+
+TEST(InstanceSeed, DependsOnSeedAndName) {
+  EXPECT_EQ(instanceSeed(1, "US1"), instanceSeed(1, "US1"));
+  EXPECT_NE(instanceSeed(1, "US1"), instanceSeed(2, "US1"));
+  EXPECT_NE(instanceSeed(1, "US1"), instanceSeed(1, "US2"));
+}
+
+}  // namespace
+}  // namespace gridfuse
