@@ -197,7 +197,7 @@ TEST_F(SessionTest, PluginThrowingMidSessionLeavesNoManifest) {
 }
 
 TEST_F(SessionTest, WiringErrorsAreConfigurationErrors) {
-  EXPECT_EQ(errorOf(replace(kBase, "plugin: test_fake_fusion}", "plugin: nope}")).substr(0, 128),
+  EXPECT_EQ(errorOf(replace(kBase, "plugin: test_fake_fusion}", "plugin: nope}")).substr(0, 136),
             "s.yaml:12:23: fusion[0].plugin: unknown fusion plugin 'nope'; available fusion plugins: "
             "test_fake_fusion, test_lifetime_probe; searched:");
   EXPECT_EQ(errorOf(replace(kBase, "input: a/scan", "input: a/pose")),
