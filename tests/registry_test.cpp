@@ -16,7 +16,9 @@ namespace fs = std::filesystem;
 
 PluginRegistry testRegistry() { return PluginRegistry({GRIDFUSE_TEST_PLUGIN_DIR}); }
 
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
 
 bool isMapped(const std::string& file) {
   std::ifstream maps("/proc/self/maps");
@@ -33,8 +35,8 @@ TEST(Registry, ScanFindsPluginsAndSkipsNonPlugins) {
   std::vector<std::string> names;
   for (const auto& e : reg.plugins()) names.push_back(e.info.name);
   std::sort(names.begin(), names.end());
-  EXPECT_EQ(names, (std::vector<std::string>{"test_fake_driver", "test_fake_fusion", "test_fake_sensor",
-                                             "test_lifetime_probe"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"test_fake_driver", "test_fake_fusion",
+                                             "test_fake_sensor", "test_lifetime_probe"}));
   for (const auto& r : reg.rejected()) {
     EXPECT_FALSE(contains(r.file.string(), "no_exports")) << "non-plugins are skipped silently";
   }
@@ -42,8 +44,9 @@ TEST(Registry, ScanFindsPluginsAndSkipsNonPlugins) {
 
 TEST(Registry, WrongApiVersionIsRefusedNamingFileAndVersions) {
   const PluginRegistry reg = testRegistry();
-  const auto it = std::find_if(reg.rejected().begin(), reg.rejected().end(),
-                               [](const RejectedPlugin& r) { return contains(r.file.string(), "bad_version"); });
+  const auto it = std::find_if(
+      reg.rejected().begin(), reg.rejected().end(),
+      [](const RejectedPlugin& r) { return contains(r.file.string(), "bad_version"); });
   ASSERT_NE(it, reg.rejected().end());
   EXPECT_EQ(it->reason, "was built for plugin API version 999, this host uses version 1");
   PluginRegistry r2 = testRegistry();
@@ -51,15 +54,17 @@ TEST(Registry, WrongApiVersionIsRefusedNamingFileAndVersions) {
     r2.find(PluginKind::kFusion, GRIDFUSE_BAD_VERSION_PLUGIN);
     ADD_FAILURE();
   } catch (const ApiVersionMismatch& e) {
-    EXPECT_EQ(std::string(e.what()), std::string("plugin file ") + GRIDFUSE_BAD_VERSION_PLUGIN +
-                                         " was built for plugin API version 999, this host uses version 1");
+    EXPECT_EQ(std::string(e.what()),
+              std::string("plugin file ") + GRIDFUSE_BAD_VERSION_PLUGIN +
+                  " was built for plugin API version 999, this host uses version 1");
   }
 }
 
 TEST(Registry, MissingFactoryIsRefused) {
   const PluginRegistry reg = testRegistry();
-  const auto it = std::find_if(reg.rejected().begin(), reg.rejected().end(),
-                               [](const RejectedPlugin& r) { return contains(r.file.string(), "no_factory"); });
+  const auto it =
+      std::find_if(reg.rejected().begin(), reg.rejected().end(),
+                   [](const RejectedPlugin& r) { return contains(r.file.string(), "no_factory"); });
   ASSERT_NE(it, reg.rejected().end());
   EXPECT_EQ(it->reason, "does not export 'gridfuse_info'");
 }
@@ -70,9 +75,9 @@ TEST(Registry, LibraryExportingNothingIsRefusedWhenNamed) {
     reg.find(PluginKind::kFusion, GRIDFUSE_NO_EXPORTS_PLUGIN);
     ADD_FAILURE();
   } catch (const PluginLoadError& e) {
-    EXPECT_EQ(std::string(e.what()),
-              std::string("plugin file ") + GRIDFUSE_NO_EXPORTS_PLUGIN +
-                  " is not a GridFuse plugin (it exports no 'gridfuse_api_version' in section 'gridfuse')");
+    EXPECT_EQ(std::string(e.what()), std::string("plugin file ") + GRIDFUSE_NO_EXPORTS_PLUGIN +
+                                         " is not a GridFuse plugin (it exports no "
+                                         "'gridfuse_api_version' in section 'gridfuse')");
   }
 }
 
@@ -83,8 +88,10 @@ TEST(Registry, UnknownNameListsAvailablePluginsOfThatKind) {
     ADD_FAILURE();
   } catch (const PluginLoadError& e) {
     const std::string msg = e.what();
-    EXPECT_TRUE(contains(msg, "unknown fusion plugin 'vot'; available fusion plugins: "
-                              "test_fake_fusion, test_lifetime_probe; searched: " GRIDFUSE_TEST_PLUGIN_DIR))
+    EXPECT_TRUE(
+        contains(msg,
+                 "unknown fusion plugin 'vot'; available fusion plugins: "
+                 "test_fake_fusion, test_lifetime_probe; searched: " GRIDFUSE_TEST_PLUGIN_DIR))
         << msg;
     EXPECT_TRUE(contains(msg, "bad_version")) << "rejected files are listed: " << msg;
   }
@@ -107,7 +114,8 @@ TEST(Registry, DescribesParameters) {
 }
 
 TEST(Registry, LibraryUnloadsOnlyAfterTheLastObject) {
-  const fs::path log = fs::temp_directory_path() / ("gridfuse_lifetime_" + std::to_string(::getpid()));
+  const fs::path log =
+      fs::temp_directory_path() / ("gridfuse_lifetime_" + std::to_string(::getpid()));
   fs::remove(log);
   std::shared_ptr<FusionAlgorithm> obj;
   {
@@ -115,7 +123,8 @@ TEST(Registry, LibraryUnloadsOnlyAfterTheLastObject) {
     obj = reg.createFusion(GRIDFUSE_LIFETIME_PLUGIN);
     const ConfigNode n = ConfigNode::loadString("p: {log_file: '" + log.string() + "'}", "t");
     PluginContext ctx;
-    const Params params(n["p"], reg.find(PluginKind::kFusion, GRIDFUSE_LIFETIME_PLUGIN).info.params);
+    const Params params(n["p"],
+                        reg.find(PluginKind::kFusion, GRIDFUSE_LIFETIME_PLUGIN).info.params);
     obj->configure(ctx, params);
   }
   // The registry is gone; the object alone keeps the library mapped.
@@ -124,7 +133,8 @@ TEST(Registry, LibraryUnloadsOnlyAfterTheLastObject) {
   obj.reset();
   EXPECT_TRUE(isMapped(GRIDFUSE_LIFETIME_PLUGIN));
   copy.reset();
-  EXPECT_FALSE(isMapped(GRIDFUSE_LIFETIME_PLUGIN)) << "built with -fno-gnu-unique, so dlclose unmaps it";
+  EXPECT_FALSE(isMapped(GRIDFUSE_LIFETIME_PLUGIN))
+      << "built with -fno-gnu-unique, so dlclose unmaps it";
   std::ifstream in(log);
   std::string line;
   std::getline(in, line);

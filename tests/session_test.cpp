@@ -51,7 +51,8 @@ class SessionTest : public ::testing::Test {
   }
   std::unique_ptr<Session> open(const std::string& yaml) {
     SessionConfig cfg = loadSession(write(yaml));
-    registry_ = std::make_unique<PluginRegistry>(SearchPath{{}, cfg.plugin_paths, false, false}.resolve());
+    registry_ =
+        std::make_unique<PluginRegistry>(SearchPath{{}, cfg.plugin_paths, false, false}.resolve());
     return std::make_unique<Session>(cfg, *registry_);
   }
   std::string errorOf(const std::string& yaml) {
@@ -151,10 +152,11 @@ TEST_F(SessionTest, OutputsAreCompleteAndDeterministic) {
   };
   run("o1");
   run("o2");
-  for (const char* f : {"global/F.csv", "global/F.pgm", "global/F.yaml", "global/F.png", "ls/LA.csv",
-                        "ls/LB.png", "measures/F.csv", "manifest.json"}) {
+  for (const char* f : {"global/F.csv", "global/F.pgm", "global/F.yaml", "global/F.png",
+                        "ls/LA.csv", "ls/LB.png", "measures/F.csv", "manifest.json"}) {
     EXPECT_TRUE(fs::exists(dir_ / "o1" / f)) << f;
-    if (std::string(f) != "manifest.json") EXPECT_EQ(slurp(dir_ / "o1" / f), slurp(dir_ / "o2" / f)) << f;
+    if (std::string(f) != "manifest.json")
+      EXPECT_EQ(slurp(dir_ / "o1" / f), slurp(dir_ / "o2" / f)) << f;
   }
   for (const auto& e : fs::recursive_directory_iterator(dir_ / "o1")) {
     EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
@@ -169,7 +171,8 @@ TEST_F(SessionTest, OutputsAreCompleteAndDeterministic) {
   const std::string manifest = slurp(dir_ / "o1" / "manifest.json");
   EXPECT_NE(manifest.find("\"status\": \"ok\""), std::string::npos);
   EXPECT_NE(manifest.find("\"cycles\": 14"), std::string::npos);
-  EXPECT_NE(manifest.find("\"skipped_lines\": 6"), std::string::npos);  // fake driver reports 3 each
+  EXPECT_NE(manifest.find("\"skipped_lines\": 6"),
+            std::string::npos);  // fake driver reports 3 each
   // The global map of F holds LA's marks along the 90 cm path: row 2 + floor(x / 5).
   const Grid::Array g = readCsvFile((dir_ / "o1" / "global" / "F.csv").string());
   EXPECT_EQ(g(2, 10), 1);
@@ -177,12 +180,15 @@ TEST_F(SessionTest, OutputsAreCompleteAndDeterministic) {
 }
 
 TEST_F(SessionTest, PluginThrowingInConfigureNamesTheInstance) {
-  EXPECT_EQ(errorOf(replace(kBase, "plugin: test_fake_fusion}", "plugin: test_fake_fusion, params: {throw_in_configure: true}}")),
-            "instance 'F' (plugin 'test_fake_fusion') failed in configure: deliberate failure in configure");
+  EXPECT_EQ(errorOf(replace(kBase, "plugin: test_fake_fusion}",
+                            "plugin: test_fake_fusion, params: {throw_in_configure: true}}")),
+            "instance 'F' (plugin 'test_fake_fusion') failed in configure: deliberate failure in "
+            "configure");
 }
 
 TEST_F(SessionTest, PluginThrowingMidSessionLeavesNoManifest) {
-  auto s = open(replace(kBase, "plugin: test_fake_fusion}", "plugin: test_fake_fusion, params: {throw_at_cycle: 3}}"));
+  auto s = open(replace(kBase, "plugin: test_fake_fusion}",
+                        "plugin: test_fake_fusion, params: {throw_at_cycle: 3}}"));
   RunOptions o;
   o.out_dir = dir_ / "out";
   fs::create_directories(o.out_dir);
@@ -191,24 +197,29 @@ TEST_F(SessionTest, PluginThrowingMidSessionLeavesNoManifest) {
     s->run(o);
     ADD_FAILURE();
   } catch (const PluginError& e) {
-    EXPECT_STREQ(e.what(), "instance 'F' (plugin 'test_fake_fusion') failed in fuse: deliberate failure at cycle 3");
+    EXPECT_STREQ(
+        e.what(),
+        "instance 'F' (plugin 'test_fake_fusion') failed in fuse: deliberate failure at cycle 3");
   }
   EXPECT_FALSE(fs::exists(o.out_dir / "manifest.json"));
 }
 
 TEST_F(SessionTest, WiringErrorsAreConfigurationErrors) {
-  EXPECT_EQ(errorOf(replace(kBase, "plugin: test_fake_fusion}", "plugin: nope}")).substr(0, 136),
-            "s.yaml:12:23: fusion[0].plugin: unknown fusion plugin 'nope'; available fusion plugins: "
-            "test_fake_fusion, test_lifetime_probe; searched:");
+  EXPECT_EQ(
+      errorOf(replace(kBase, "plugin: test_fake_fusion}", "plugin: nope}")).substr(0, 136),
+      "s.yaml:12:23: fusion[0].plugin: unknown fusion plugin 'nope'; available fusion plugins: "
+      "test_fake_fusion, test_lifetime_probe; searched:");
   EXPECT_EQ(errorOf(replace(kBase, "input: a/scan", "input: a/pose")),
             "s.yaml:9:49: logical_sensors[0].input: channel 'a/pose' carries Pose2D but plugin "
             "'test_fake_sensor' reads RangeScan");
   EXPECT_EQ(errorOf(replace(kBase, "input: a/scan", "input: a/scna")),
-            "s.yaml:9:49: logical_sensors[0].input: no channel 'a/scna'; RangeScan channels: a/scan, b/scan");
+            "s.yaml:9:49: logical_sensors[0].input: no channel 'a/scna'; RangeScan channels: "
+            "a/scan, b/scan");
   EXPECT_EQ(errorOf(replace(kBase, "{row: 2, col: 10}", "{row: 2, col: 99}")),
             "s.yaml:9:79: logical_sensors[0].params.col: outside the local grid");
-  EXPECT_EQ(errorOf(replace(kBase, "pose: a/pose}", "pose: a/scan}")),
-            "s.yaml:1:35: session.pose: 'a/scan' is not a Pose2D channel; pose channels: a/pose, b/pose");
+  EXPECT_EQ(
+      errorOf(replace(kBase, "pose: a/pose}", "pose: a/scan}")),
+      "s.yaml:1:35: session.pose: 'a/scan' is not a Pose2D channel; pose channels: a/pose, b/pose");
   EXPECT_EQ(errorOf(replace(kBase, "{name: t, seed: 7, pose: a/pose}", "{name: t}")),
             "s.yaml:1:10: session: several pose channels (a/pose, b/pose); set session.pose");
 }

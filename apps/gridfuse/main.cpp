@@ -63,7 +63,8 @@ int listPlugins(const Common& common, bool json) {
     std::cout << out.dump(2) << "\n";
     return kOk;
   }
-  for (const PluginKind kind : {PluginKind::kDriver, PluginKind::kLogicalSensor, PluginKind::kFusion}) {
+  for (const PluginKind kind :
+       {PluginKind::kDriver, PluginKind::kLogicalSensor, PluginKind::kFusion}) {
     std::cout << gridfuse::toString(kind) << " plugins:\n";
     bool any = false;
     for (const auto& e : reg.plugins()) {
@@ -75,15 +76,18 @@ int listPlugins(const Common& common, bool json) {
         std::cout << "    " << s.name << " (" << typeName(s.type);
         if (!s.unit.empty()) std::cout << ", " << s.unit;
         std::cout << ")";
-        if (!s.default_value.empty()) std::cout << " = " << s.default_value;
-        else std::cout << " [required]";
+        if (!s.default_value.empty())
+          std::cout << " = " << s.default_value;
+        else
+          std::cout << " [required]";
         if (s.min || s.max) {
           std::cout << " in [" << (s.min ? std::to_string(*s.min) : "-inf") << ", "
                     << (s.max ? std::to_string(*s.max) : "inf") << "]";
         }
         if (!s.choices.empty()) {
           std::cout << " one of {";
-          for (std::size_t i = 0; i < s.choices.size(); ++i) std::cout << (i ? ", " : "") << s.choices[i];
+          for (std::size_t i = 0; i < s.choices.size(); ++i)
+            std::cout << (i ? ", " : "") << s.choices[i];
           std::cout << "}";
         }
         std::cout << ": " << s.description << "\n";
@@ -115,17 +119,24 @@ int main(int argc, char** argv) {
   bool strict = false, save_cycles = false, realtime = false, json = false;
 
   auto* run = app.add_subcommand("run", "Run a session and write maps, measures and a manifest");
-  run->add_option("session", session_file, "Session file (YAML)")->required()->check(CLI::ExistingFile);
+  run->add_option("session", session_file, "Session file (YAML)")
+      ->required()
+      ->check(CLI::ExistingFile);
   run->add_option("--out", out_dir, "Output folder (default: out/<session name>)");
   run->add_option("--seed", seed, "Override session.seed");
-  run->add_option("--plugin-path", common.plugin_paths, "Extra plugin folder (searched first; repeatable)");
-  run->add_option("--set", overrides, "Override a value: key.path=value (repeatable), e.g. session.end.cycles=5");
+  run->add_option("--plugin-path", common.plugin_paths,
+                  "Extra plugin folder (searched first; repeatable)");
+  run->add_option("--set", overrides,
+                  "Override a value: key.path=value (repeatable), e.g. session.end.cycles=5");
   run->add_flag("--strict", strict, "Turn recoverable input problems (bad log lines) into errors");
-  run->add_flag("--save-cycles", save_cycles, "Also write every local and fused grid of every cycle");
+  run->add_flag("--save-cycles", save_cycles,
+                "Also write every local and fused grid of every cycle");
   run->add_flag("--realtime", realtime, "Pace simulated time with the wall clock");
 
   auto* validate = app.add_subcommand("validate", "Check a session file fully without running it");
-  validate->add_option("session", session_file, "Session file (YAML)")->required()->check(CLI::ExistingFile);
+  validate->add_option("session", session_file, "Session file (YAML)")
+      ->required()
+      ->check(CLI::ExistingFile);
   validate->add_option("--plugin-path", common.plugin_paths, "Extra plugin folder (repeatable)");
   validate->add_option("--set", overrides, "Override a value: key.path=value (repeatable)");
 

@@ -85,7 +85,8 @@ ConfigNode ConfigNode::operator[](const std::string& key) const {
   const YAML::Node& self = node_;
   YAML::Node child = self[key];
   // A missing key yields an invalid yaml-cpp node that throws on most calls: replace it.
-  if (!child.IsDefined()) return ConfigNode(YAML::Node(YAML::NodeType::Undefined), p, source_, mark_);
+  if (!child.IsDefined())
+    return ConfigNode(YAML::Node(YAML::NodeType::Undefined), p, source_, mark_);
   const YAML::Mark m = child.Mark();
   return ConfigNode(child, p, source_, m.is_null() ? mark_ : m);
 }
@@ -145,7 +146,8 @@ namespace {
 
 template <typename T>
 T convertScalar(const ConfigNode& n, const char* what) {
-  if (!n.yaml().IsScalar()) n.fail(std::string("expected ") + what + ", got " + describeKind(n.yaml()));
+  if (!n.yaml().IsScalar())
+    n.fail(std::string("expected ") + what + ", got " + describeKind(n.yaml()));
   try {
     return n.yaml().as<T>();
   } catch (const YAML::Exception&) {
@@ -193,9 +195,7 @@ void ConfigNode::override(const std::string& key_path, const std::string& value)
   };
   std::vector<Seg> segs;
   std::size_t i = 0;
-  auto bad = [&](const std::string& why) {
-    throw ConfigError("--set " + key_path + ": " + why);
-  };
+  auto bad = [&](const std::string& why) { throw ConfigError("--set " + key_path + ": " + why); };
   while (i < key_path.size()) {
     if (key_path[i] == '[') {
       const std::size_t close = key_path.find(']', i);
@@ -237,7 +237,8 @@ void ConfigNode::override(const std::string& key_path, const std::string& value)
         cur.reset(cur[static_cast<std::size_t>(segs[s].index)]);
       }
     } else {
-      if (cur.IsDefined() && !cur.IsNull() && !cur.IsMap()) bad("'" + segs[s].key + "' is not inside a map");
+      if (cur.IsDefined() && !cur.IsNull() && !cur.IsMap())
+        bad("'" + segs[s].key + "' is not inside a map");
       if (last) {
         cur[segs[s].key] = parsed;
       } else {

@@ -82,7 +82,8 @@ std::string encodePng(int width, int height, const std::vector<std::uint8_t>& rg
   raw.reserve((stride + 1) * static_cast<std::size_t>(height));
   for (int y = 0; y < height; ++y) {
     raw.push_back('\0');
-    raw.append(reinterpret_cast<const char*>(rgb.data()) + static_cast<std::size_t>(y) * stride, stride);
+    raw.append(reinterpret_cast<const char*>(rgb.data()) + static_cast<std::size_t>(y) * stride,
+               stride);
   }
   // zlib stream of stored (uncompressed) deflate blocks: simple, exact and fast.
   std::string z;
@@ -126,7 +127,8 @@ std::string encodeMapPgm(const Grid& grid) {
   for (int y = 0; y < h; ++y) {
     const int col = h - 1 - y;
     for (int x = 0; x < w; ++x) {
-      out[header + static_cast<std::size_t>(y) * w + x] = static_cast<char>(grid(x, col) > 0 ? 0 : 254);
+      out[header + static_cast<std::size_t>(y) * w + x] =
+          static_cast<char>(grid(x, col) > 0 ? 0 : 254);
     }
   }
   return out;
@@ -150,11 +152,8 @@ int defaultPngScale(const Grid& grid) {
 std::string encodeCountPng(const Grid& grid, int scale) {
   scale = std::max(1, scale);
   // A perceptually ordered scale from pale yellow through orange and red to near black.
-  constexpr std::array<std::array<double, 3>, 5> kStops{{{255, 237, 160},
-                                                         {254, 178, 76},
-                                                         {240, 59, 32},
-                                                         {150, 0, 40},
-                                                         {30, 0, 20}}};
+  constexpr std::array<std::array<double, 3>, 5> kStops{
+      {{255, 237, 160}, {254, 178, 76}, {240, 59, 32}, {150, 0, 40}, {30, 0, 20}}};
   const int w = grid.rows() * scale, h = grid.cols() * scale;
   const double mx = std::max(1, grid.data().maxCoeff());
   std::vector<std::uint8_t> rgb(static_cast<std::size_t>(w) * h * 3, 255);
@@ -168,12 +167,14 @@ std::string encodeCountPng(const Grid& grid, int scale) {
       const double f = pos - static_cast<double>(k);
       std::array<std::uint8_t, 3> c{};
       for (int ch = 0; ch < 3; ++ch) {
-        c[ch] = static_cast<std::uint8_t>(std::lround(kStops[k][ch] * (1 - f) + kStops[k + 1][ch] * f));
+        c[ch] =
+            static_cast<std::uint8_t>(std::lround(kStops[k][ch] * (1 - f) + kStops[k + 1][ch] * f));
       }
       const int col = grid.cols() - 1 - j;
       for (int dy = 0; dy < scale; ++dy) {
         for (int dx = 0; dx < scale; ++dx) {
-          const std::size_t p = (static_cast<std::size_t>(col * scale + dy) * w + i * scale + dx) * 3;
+          const std::size_t p =
+              (static_cast<std::size_t>(col * scale + dy) * w + i * scale + dx) * 3;
           rgb[p] = c[0];
           rgb[p + 1] = c[1];
           rgb[p + 2] = c[2];

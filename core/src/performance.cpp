@@ -54,4 +54,18 @@ std::vector<double> typeIINormalized(const std::vector<double>& raw) {
   return out;
 }
 
+double agreement(const Grid& sensor, const Grid& fused) {
+  assert(sensor.rows() == fused.rows() && sensor.cols() == fused.cols());
+  const auto l = sensor.data().max(0).cast<double>();
+  const auto f = fused.data().max(0).cast<double>();
+  const auto union_mask = (l > 0) || (f > 0);
+  const double n_union = static_cast<double>(union_mask.count());
+  const double value_sum = ((l > 0) && (f > 0)).select(l.min(f) / l.max(f).max(1.0), 0.0).sum();
+  const double a_occ = n_union > 0 ? value_sum / n_union : 1.0;
+  const auto fused_empty = (f <= 0);
+  const double n_empty = static_cast<double>(fused_empty.count());
+  const double a_emp = n_empty > 0 ? static_cast<double>((fused_empty && (l <= 0)).count()) / n_empty : a_occ;
+  return 0.5 * (a_occ + a_emp);
+}
+
 }  // namespace gridfuse

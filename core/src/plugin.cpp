@@ -107,7 +107,8 @@ void Params::check(const ParamSpec& spec, const ConfigNode& v) const {
       if (std::find(spec.choices.begin(), spec.choices.end(), s) == spec.choices.end()) {
         std::string list;
         for (std::size_t i = 0; i < spec.choices.size(); ++i) {
-          list += (i ? (i + 1 == spec.choices.size() ? " or '" : ", '") : "'") + spec.choices[i] + "'";
+          list +=
+              (i ? (i + 1 == spec.choices.size() ? " or '" : ", '") : "'") + spec.choices[i] + "'";
         }
         v.fail("expected " + list + ", got '" + s + "'");
       }

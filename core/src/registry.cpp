@@ -209,7 +209,8 @@ const PluginEntry& PluginRegistry::find(PluginKind kind, const std::string& name
   msg << "; searched:";
   if (path_.empty()) msg << " (no folders)";
   for (const fs::path& d : path_) msg << " " << d.string();
-  for (const RejectedPlugin& r : rejected_) msg << "; refused " << r.file.string() << ": it " << r.reason;
+  for (const RejectedPlugin& r : rejected_)
+    msg << "; refused " << r.file.string() << ": it " << r.reason;
   throw PluginLoadError(msg.str());
 }
 

@@ -177,7 +177,8 @@ Session::Session(SessionConfig config, PluginRegistry& registry, bool strict)
       return make(inst.plugin);
     } catch (const PluginLoadError& e) {
       const std::string where = inst.node["plugin"].location() + ": " + inst.node["plugin"].path();
-      if (dynamic_cast<const ApiVersionMismatch*>(&e)) throw ApiVersionMismatch(where + ": " + e.what());
+      if (dynamic_cast<const ApiVersionMismatch*>(&e))
+        throw ApiVersionMismatch(where + ": " + e.what());
       throw PluginLoadError(where + ": " + e.what());
     }
   };
@@ -186,7 +187,8 @@ Session::Session(SessionConfig config, PluginRegistry& registry, bool strict)
   for (const InstanceConfig& inst : config_.drivers) {
     Impl::DriverSlot d;
     d.cfg = inst;
-    d.info = create(inst, [&](const std::string& n) { return registry.find(PluginKind::kDriver, n).info; });
+    d.info = create(
+        inst, [&](const std::string& n) { return registry.find(PluginKind::kDriver, n).info; });
     d.plugin = create(inst, [&](const std::string& n) { return registry.createDriver(n); });
     const Params params(inst.params, d.info.params);
     d.params = resolvedParams(params);
@@ -217,7 +219,8 @@ Session::Session(SessionConfig config, PluginRegistry& registry, bool strict)
   } else if (pose_channels.size() == 1) {
     pose_channel_ = pose_channels.front();
   } else if (pose_channels.empty()) {
-    config_.root["drivers"].fail("no driver publishes a Pose2D channel; the session needs the robot pose");
+    config_.root["drivers"].fail(
+        "no driver publishes a Pose2D channel; the session needs the robot pose");
   } else {
     std::string list;
     for (const auto& c : pose_channels) list += (list.empty() ? "" : ", ") + c;
@@ -226,7 +229,9 @@ Session::Session(SessionConfig config, PluginRegistry& registry, bool strict)
 
   for (const InstanceConfig& inst : config_.logical_sensors) {
     Impl::SensorSlot s{inst, {}, nullptr, 0, std::nullopt, Grid(config_.global_grid), {}};
-    s.info = create(inst, [&](const std::string& n) { return registry.find(PluginKind::kLogicalSensor, n).info; });
+    s.info = create(inst, [&](const std::string& n) {
+      return registry.find(PluginKind::kLogicalSensor, n).info;
+    });
     s.plugin = create(inst, [&](const std::string& n) { return registry.createLogicalSensor(n); });
     const Params params(inst.params, s.info.params);
     s.params = resolvedParams(params);
@@ -242,16 +247,19 @@ Session::Session(SessionConfig config, PluginRegistry& registry, bool strict)
                               " channels: " + (list.empty() ? "(none)" : list));
     }
     if (*has != wants) {
-      inst.node["input"].fail("channel '" + inst.input + "' carries " + std::string(toString(*has)) +
-                              " but plugin '" + inst.plugin + "' reads " + std::string(toString(wants)));
+      inst.node["input"].fail("channel '" + inst.input + "' carries " +
+                              std::string(toString(*has)) + " but plugin '" + inst.plugin +
+                              "' reads " + std::string(toString(wants)));
     }
     bb.declare("ls/" + inst.name, ChannelType::kLocalGrid);
     impl_->sensors.push_back(std::move(s));
   }
 
   for (const InstanceConfig& inst : config_.fusion) {
-    Impl::FusionSlot f{inst, {}, nullptr, Grid(config_.global_grid), Grid(config_.local_grid), {}, {}};
-    f.info = create(inst, [&](const std::string& n) { return registry.find(PluginKind::kFusion, n).info; });
+    Impl::FusionSlot f{inst, {}, nullptr, Grid(config_.global_grid), Grid(config_.local_grid),
+                       {},   {}};
+    f.info = create(
+        inst, [&](const std::string& n) { return registry.find(PluginKind::kFusion, n).info; });
     f.plugin = create(inst, [&](const std::string& n) { return registry.createFusion(n); });
     const Params params(inst.params, f.info.params);
     f.params = resolvedParams(params);
@@ -306,7 +314,8 @@ Grid applyFault(const Grid& g, const FaultConfig& f) {
   return g;
 }
 
-std::string measuresCsv(const std::vector<MeasureRow>& rows, const std::vector<std::string>& sensors) {
+std::string measuresCsv(const std::vector<MeasureRow>& rows,
+                        const std::vector<std::string>& sensors) {
   std::vector<std::string> extra;
   for (const auto& r : rows) {
     for (const auto& [name, v] : r.report.values) {
@@ -370,7 +379,8 @@ RunResult Session::run(const RunOptions& options) {
     std::size_t best = im.drivers.size();
     double best_t = 0.0;
     for (std::size_t d = 0; d < im.drivers.size(); ++d) {
-      const auto t = guarded(im.drivers[d].cfg, "nextTime", [&] { return im.drivers[d].plugin->nextTime(); });
+      const auto t =
+          guarded(im.drivers[d].cfg, "nextTime", [&] { return im.drivers[d].plugin->nextTime(); });
       if (t && (best == im.drivers.size() || *t < best_t)) {
         best = d;
         best_t = *t;
@@ -445,9 +455,9 @@ RunResult Session::run(const RunOptions& options) {
                           "') returned a fused grid that does not match the local grid");
       }
       if (!fo.sensors.empty() && fo.sensors.size() != inputs.size()) {
-        throw PluginError("instance '" + f.cfg.name + "' (plugin '" + f.cfg.plugin + "') reported " +
-                          std::to_string(fo.sensors.size()) + " sensors, the session has " +
-                          std::to_string(inputs.size()));
+        throw PluginError("instance '" + f.cfg.name + "' (plugin '" + f.cfg.plugin +
+                          "') reported " + std::to_string(fo.sensors.size()) +
+                          " sensors, the session has " + std::to_string(inputs.size()));
       }
       std::vector<double> raw2(inputs.size());
       for (std::size_t k = 0; k < inputs.size(); ++k) raw2[k] = typeIIRaw(inputs[k], fo.fused);
@@ -470,7 +480,8 @@ RunResult Session::run(const RunOptions& options) {
       char dir[16];
       std::snprintf(dir, sizeof dir, "%04d", cycle);
       for (std::size_t k = 0; k < inputs.size(); ++k) {
-        writeFileAtomic(out / "cycles" / dir / ("ls_" + sensor_names_[k] + ".csv"), gridCsv(inputs[k]));
+        writeFileAtomic(out / "cycles" / dir / ("ls_" + sensor_names_[k] + ".csv"),
+                        gridCsv(inputs[k]));
       }
     }
     if (observer_) observer_(view);
@@ -479,8 +490,8 @@ RunResult Session::run(const RunOptions& options) {
     if (show_progress && Clock::now() - last_progress > std::chrono::milliseconds(200)) {
       last_progress = Clock::now();
       const double el = std::chrono::duration<double>(last_progress - wall0).count();
-      std::fprintf(stderr, "\rcycle %d  distance %.1f cm  %.0f cycles/s   ", cycle, result.distance_cm,
-                   cycle / std::max(el, 1e-9));
+      std::fprintf(stderr, "\rcycle %d  distance %.1f cm  %.0f cycles/s   ", cycle,
+                   result.distance_cm, cycle / std::max(el, 1e-9));
     }
     if (config_.end.cycles && cycle >= *config_.end.cycles) {
       result.end_reason = "cycles";
@@ -490,7 +501,8 @@ RunResult Session::run(const RunOptions& options) {
   if (show_progress) std::fprintf(stderr, "\n");
 
   for (const auto& d : im.drivers) {
-    result.skipped_lines += guarded(d.cfg, "stats", [&] { return d.plugin->stats(); }).skipped_lines;
+    result.skipped_lines +=
+        guarded(d.cfg, "stats", [&] { return d.plugin->stats(); }).skipped_lines;
   }
   result.wall_s = std::chrono::duration<double>(Clock::now() - wall0).count();
   if (out.empty()) return result;

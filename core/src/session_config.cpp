@@ -145,7 +145,8 @@ SessionConfig parseSession(const ConfigNode& root) {
       f["mode"].fail("expected 'empty', 'full' or 'shift', got '" + mode + "'");
     }
     const bool has_d = f["dx_cm"].defined() || f["dy_cm"].defined();
-    if (fc.mode == FaultConfig::Mode::kShift && !has_d) f.fail("mode 'shift' needs dx_cm and/or dy_cm");
+    if (fc.mode == FaultConfig::Mode::kShift && !has_d)
+      f.fail("mode 'shift' needs dx_cm and/or dy_cm");
     if (fc.mode != FaultConfig::Mode::kShift && has_d) {
       (f["dx_cm"].defined() ? f["dx_cm"] : f["dy_cm"]).fail("only mode 'shift' takes an offset");
     }

@@ -79,10 +79,12 @@ TEST(SessionConfig, SemanticErrors) {
             "s.yaml:12:12: fusion[0].name: duplicate instance name 'US1'");
   EXPECT_EQ(errorOf(replace(kSession, "sensor: US1", "sensor: US9")),
             "s.yaml:14:14: faults[0].sensor: no logical sensor named 'US9'");
-  EXPECT_EQ(errorOf(replace(kSession, "size_x_cm: 140", "size_x_cm: 141")),
-            "s.yaml:2:13: local_grid: X extent 141 cm is not a positive whole number of 5 cm cells");
-  EXPECT_EQ(errorOf(replace(kSession, "input: lab/sonar", "input: sonar")),
-            "s.yaml:9:12: logical_sensors[0].input: expected '<driver>/<channel>', e.g. 'lab/sonar'");
+  EXPECT_EQ(
+      errorOf(replace(kSession, "size_x_cm: 140", "size_x_cm: 141")),
+      "s.yaml:2:13: local_grid: X extent 141 cm is not a positive whole number of 5 cm cells");
+  EXPECT_EQ(
+      errorOf(replace(kSession, "input: lab/sonar", "input: sonar")),
+      "s.yaml:9:12: logical_sensors[0].input: expected '<driver>/<channel>', e.g. 'lab/sonar'");
 }
 
 TEST(SessionConfig, MalformedYamlHasALocation) {
@@ -101,16 +103,31 @@ TEST(ConfigNode, OverrideReplacesAndIsReportedAsSet) {
     (void)parseSession(root);
     ADD_FAILURE();
   } catch (const ConfigError& e) {
-    EXPECT_STREQ(e.what(), "--set session.seed: session.seed: expected a non-negative integer, got 'x'");
+    EXPECT_STREQ(e.what(),
+                 "--set session.seed: session.seed: expected a non-negative integer, got 'x'");
   }
   EXPECT_THROW(root.override("drivers[7].name", "x"), ConfigError);
 }
 
 std::vector<ParamSpec> specs() {
   return {{"cell_cm", ParamType::kNumber, "cm", "10", 0.5, 100.0, {}, "cell size"},
-          {"combine", ParamType::kChoice, "", "or", std::nullopt, std::nullopt, {"or", "probabilistic"}, "rule"},
+          {"combine",
+           ParamType::kChoice,
+           "",
+           "or",
+           std::nullopt,
+           std::nullopt,
+           {"or", "probabilistic"},
+           "rule"},
           {"stride", ParamType::kInt, "", "", 1.0, std::nullopt, {}, "beam stride"},
-          {"radii_cm", ParamType::kNumberList, "cm", "[0, 2, 4]", 0.0, std::nullopt, {}, "stamp radii"}};
+          {"radii_cm",
+           ParamType::kNumberList,
+           "cm",
+           "[0, 2, 4]",
+           0.0,
+           std::nullopt,
+           {},
+           "stamp radii"}};
 }
 
 std::string paramError(const std::string& yaml) {
@@ -124,7 +141,8 @@ std::string paramError(const std::string& yaml) {
 }
 
 TEST(Params, DefaultsAndValues) {
-  const ConfigNode n = ConfigNode::loadString("params: {stride: 3, combine: probabilistic}", "p.yaml");
+  const ConfigNode n =
+      ConfigNode::loadString("params: {stride: 3, combine: probabilistic}", "p.yaml");
   const Params p(n["params"], specs());
   EXPECT_EQ(p.integer("stride"), 3);
   EXPECT_EQ(p.text("combine"), "probabilistic");
@@ -136,7 +154,8 @@ TEST(Params, DefaultsAndValues) {
 
 TEST(Params, SchemaViolationsAreLocated) {
   EXPECT_EQ(paramError("params: {stride: 1, cel_cm: 5}"),
-            "p.yaml:1:21: params.cel_cm: unknown key; allowed keys: 'cell_cm', 'combine', 'stride', 'radii_cm'");
+            "p.yaml:1:21: params.cel_cm: unknown key; allowed keys: 'cell_cm', 'combine', "
+            "'stride', 'radii_cm'");
   EXPECT_EQ(paramError("params: {stride: 0}"),
             "p.yaml:1:18: params.stride: value 0 is outside the allowed range [1, inf]");
   EXPECT_EQ(paramError("params: {stride: 1, combine: and}"),

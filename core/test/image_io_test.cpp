@@ -53,7 +53,8 @@ TEST(AtomicWrite, LeavesOnlyTheFinalFile) {
   std::getline(in, s);
   EXPECT_EQ(s, "hello");
   int files = 0;
-  for (const auto& e : std::filesystem::directory_iterator(dir / "sub")) files += e.is_regular_file();
+  for (const auto& e : std::filesystem::directory_iterator(dir / "sub"))
+    files += e.is_regular_file();
   EXPECT_EQ(files, 1);
   std::filesystem::remove_all(dir);
 }

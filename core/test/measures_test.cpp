@@ -77,3 +77,48 @@ TEST(TypeI, UnitedMeasureStaysInRange) {
 
 }  // namespace
 }  // namespace gridfuse
+
+namespace gridfuse {
+namespace {
+
+TEST(Agreement, IdenticalMapsScoreOne) {
+  const Grid a = make(2, 3, {0, 4, 0, 12, 0, 1});
+  EXPECT_DOUBLE_EQ(agreement(a, a), 1.0);
+  const Grid zero = make(2, 3, {0, 0, 0, 0, 0, 0});
+  EXPECT_DOUBLE_EQ(agreement(zero, zero), 1.0);
+}
+
+TEST(Agreement, HandComputedValue) {
+  const Grid fused = make(2, 3, {0, 2, 6, 3, 0, 0});
+  const Grid ls = make(2, 3, {0, 4, 6, 0, 0, 5});
+  // Union = {(0,1), (0,2), (1,0), (1,2)}: ratios 0.5, 1, 0, 0 → A_occ = 1.5 / 4 = 0.375.
+  // Fused empty = {(0,0), (1,1), (1,2)}: sensor empty on 2 → A_emp = 2/3.
+  EXPECT_NEAR(agreement(ls, fused), 0.5 * (0.375 + 2.0 / 3.0), 1e-12);
+}
+
+TEST(Agreement, MonotoneInDisagreement) {
+  const Grid fused = make(1, 6, {5, 5, 5, 0, 0, 0});
+  Grid ls = fused;
+  double prev = agreement(ls, fused);
+  // Each step adds one more disagreement: a value moved away, a missed cell, a false mark.
+  const std::vector<std::pair<int, int>> steps{{0, 3}, {1, 0}, {3, 2}, {4, 7}, {2, 0}};
+  for (const auto& [col, value] : steps) {
+    ls(0, col) = value;
+    const double now = agreement(ls, fused);
+    EXPECT_LT(now, prev) << "after setting column " << col << " to " << value;
+    prev = now;
+  }
+  EXPECT_GE(prev, 0.0);
+}
+
+TEST(SmoothedMeasure, TwoCycleAverage) {
+  SmoothedMeasure m(0.8);
+  EXPECT_DOUBLE_EQ(m.value(), 0.8);
+  m.push(0.4);
+  EXPECT_DOUBLE_EQ(m.value(), 0.6);
+  m.push(0.2);
+  EXPECT_DOUBLE_EQ(m.value(), 0.3);
+}
+
+}  // namespace
+}  // namespace gridfuse

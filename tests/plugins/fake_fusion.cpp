@@ -8,7 +8,8 @@ namespace {
 class FakeFusion final : public gridfuse::FusionAlgorithm {
  public:
   gridfuse::FusionOutput fuse(const gridfuse::FusionInput& in) override {
-    if (in.cycle == throw_at_) throw std::runtime_error("deliberate failure at cycle " + std::to_string(in.cycle));
+    if (in.cycle == throw_at_)
+      throw std::runtime_error("deliberate failure at cycle " + std::to_string(in.cycle));
     gridfuse::Grid out(context().local_grid);
     std::vector<gridfuse::SensorReport> reports;
     for (const auto& g : *in.grids) {
@@ -23,7 +24,8 @@ class FakeFusion final : public gridfuse::FusionAlgorithm {
 
  protected:
   void onConfigure(const gridfuse::Params& p) override {
-    if (p.boolean("throw_in_configure")) throw std::runtime_error("deliberate failure in configure");
+    if (p.boolean("throw_in_configure"))
+      throw std::runtime_error("deliberate failure in configure");
     throw_at_ = p.integer("throw_at_cycle");
   }
 
@@ -33,10 +35,28 @@ class FakeFusion final : public gridfuse::FusionAlgorithm {
 
 gridfuse::PluginInfo info() {
   using gridfuse::ParamType;
-  return {"test_fake_fusion", gridfuse::PluginKind::kFusion, "1.0.0", "cell-wise max",
-          {{"throw_in_configure", ParamType::kBool, "", "false", std::nullopt, std::nullopt, {}, "fail in configure"},
-           {"throw_at_cycle", ParamType::kInt, "", "-1", -1.0, std::nullopt, {}, "fail in this cycle"},
-           {"mode", ParamType::kChoice, "", "max", std::nullopt, std::nullopt, {"max", "min"}, "unused choice"}}};
+  return {
+      "test_fake_fusion",
+      gridfuse::PluginKind::kFusion,
+      "1.0.0",
+      "cell-wise max",
+      {{"throw_in_configure",
+        ParamType::kBool,
+        "",
+        "false",
+        std::nullopt,
+        std::nullopt,
+        {},
+        "fail in configure"},
+       {"throw_at_cycle", ParamType::kInt, "", "-1", -1.0, std::nullopt, {}, "fail in this cycle"},
+       {"mode",
+        ParamType::kChoice,
+        "",
+        "max",
+        std::nullopt,
+        std::nullopt,
+        {"max", "min"},
+        "unused choice"}}};
 }
 
 }  // namespace

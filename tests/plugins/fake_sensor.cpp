@@ -33,11 +33,15 @@ class FakeSensor final : public gridfuse::LogicalSensor {
 
 gridfuse::PluginInfo info() {
   using gridfuse::ParamType;
-  return {"test_fake_sensor", gridfuse::PluginKind::kLogicalSensor, "1.0.0", "marks one cell",
-          {{"row", ParamType::kInt, "", "0", 0.0, std::nullopt, {}, "row to mark"},
-           {"col", ParamType::kInt, "", "0", 0.0, std::nullopt, {}, "column to mark"},
-           {"value", ParamType::kInt, "", "1", 1.0, std::nullopt, {}, "count written"},
-           {"skip_every", ParamType::kInt, "", "0", 0.0, std::nullopt, {}, "drop every n-th reading"}}};
+  return {
+      "test_fake_sensor",
+      gridfuse::PluginKind::kLogicalSensor,
+      "1.0.0",
+      "marks one cell",
+      {{"row", ParamType::kInt, "", "0", 0.0, std::nullopt, {}, "row to mark"},
+       {"col", ParamType::kInt, "", "0", 0.0, std::nullopt, {}, "column to mark"},
+       {"value", ParamType::kInt, "", "1", 1.0, std::nullopt, {}, "count written"},
+       {"skip_every", ParamType::kInt, "", "0", 0.0, std::nullopt, {}, "drop every n-th reading"}}};
 }
 
 }  // namespace

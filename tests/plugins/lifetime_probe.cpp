@@ -15,7 +15,8 @@ bool selfMapped() {
 class LifetimeProbe final : public gridfuse::FusionAlgorithm {
  public:
   ~LifetimeProbe() override {
-    if (!log_.empty()) std::ofstream(log_, std::ios::app) << "destructor mapped=" << selfMapped() << "\n";
+    if (!log_.empty())
+      std::ofstream(log_, std::ios::app) << "destructor mapped=" << selfMapped() << "\n";
   }
   gridfuse::FusionOutput fuse(const gridfuse::FusionInput&) override {
     return {gridfuse::Grid(context().local_grid), {}};
@@ -29,8 +30,18 @@ class LifetimeProbe final : public gridfuse::FusionAlgorithm {
 };
 
 gridfuse::PluginInfo info() {
-  return {"test_lifetime_probe", gridfuse::PluginKind::kFusion, "1.0.0", "records its destructor",
-          {{"log_file", gridfuse::ParamType::kString, "", "''", std::nullopt, std::nullopt, {}, "where to record"}}};
+  return {"test_lifetime_probe",
+          gridfuse::PluginKind::kFusion,
+          "1.0.0",
+          "records its destructor",
+          {{"log_file",
+            gridfuse::ParamType::kString,
+            "",
+            "''",
+            std::nullopt,
+            std::nullopt,
+            {},
+            "where to record"}}};
 }
 
 }  // namespace

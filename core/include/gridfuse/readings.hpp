@@ -12,22 +12,22 @@ namespace gridfuse {
 
 /// One planar laser scan. Beam n points along `start_angle + n·increment` in the sensor frame.
 struct RangeScan {
-  Pose2D pose;                    ///< robot pose at capture (odometry/world frame, [cm], [rad])
-  Pose2D mount;                   ///< sensor pose in the robot frame
-  double start_angle = 0.0;       ///< [rad] bearing of beam 0 (sensor frame)
-  double increment = 0.0;         ///< [rad] between consecutive beams
-  double max_range_cm = 0.0;      ///< [cm] readings at or beyond this are "no return"
-  std::vector<float> ranges_cm;   ///< [cm]; NaN or negative = invalid
+  Pose2D pose;                   ///< robot pose at capture (odometry/world frame, [cm], [rad])
+  Pose2D mount;                  ///< sensor pose in the robot frame
+  double start_angle = 0.0;      ///< [rad] bearing of beam 0 (sensor frame)
+  double increment = 0.0;        ///< [rad] between consecutive beams
+  double max_range_cm = 0.0;     ///< [cm] readings at or beyond this are "no return"
+  std::vector<float> ranges_cm;  ///< [cm]; NaN or negative = invalid
 };
 
 /// One reading of a ring of range transducers (sonar).
 struct SonarRanges {
   struct Transducer {
-    Pose2D mount;        ///< transducer pose in the robot frame ([cm], [rad])
-    double range_cm;     ///< [cm]
+    Pose2D mount;     ///< transducer pose in the robot frame ([cm], [rad])
+    double range_cm;  ///< [cm]
   };
-  Pose2D pose;                         ///< robot pose at capture
-  double max_range_cm = 0.0;           ///< [cm]
+  Pose2D pose;                ///< robot pose at capture
+  double max_range_cm = 0.0;  ///< [cm]
   std::vector<Transducer> transducers;
 };
 

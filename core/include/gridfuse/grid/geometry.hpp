@@ -35,7 +35,7 @@ class GRIDFUSE_API GridGeometry {
   [[nodiscard]] int rows() const { return rows_; }
   [[nodiscard]] int cols() const { return cols_; }
   [[nodiscard]] long cells() const { return static_cast<long>(rows_) * cols_; }
-  [[nodiscard]] double cellCm() const { return cell_cm_; }             ///< [cm/cell]
+  [[nodiscard]] double cellCm() const { return cell_cm_; }                 ///< [cm/cell]
   [[nodiscard]] const Eigen::Vector2d& origin() const { return origin_; }  ///< [cm]
   [[nodiscard]] double sizeXCm() const { return rows_ * cell_cm_; }
   [[nodiscard]] double sizeYCm() const { return cols_ * cell_cm_; }

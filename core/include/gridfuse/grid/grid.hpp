@@ -20,10 +20,12 @@ class BasicGrid {
   using Array = Eigen::Array<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
   explicit BasicGrid(GridGeometry geometry, T fill = T{0})
-      : geometry_(std::move(geometry)), data_(Array::Constant(geometry_.rows(), geometry_.cols(), fill)) {}
+      : geometry_(std::move(geometry)),
+        data_(Array::Constant(geometry_.rows(), geometry_.cols(), fill)) {}
 
   /// @pre `data` has `geometry.rows()` × `geometry.cols()` entries.
-  BasicGrid(GridGeometry geometry, Array data) : geometry_(std::move(geometry)), data_(std::move(data)) {
+  BasicGrid(GridGeometry geometry, Array data)
+      : geometry_(std::move(geometry)), data_(std::move(data)) {
     assert(data_.rows() == geometry_.rows() && data_.cols() == geometry_.cols());
   }
 

@@ -18,7 +18,8 @@ struct Pose2D {
     return {x + c * p.x() - s * p.y(), y + s * p.x() + c * p.y()};
   }
 
-  /// Composition: `this ∘ other`, i.e. `other` expressed in this pose's frame, lifted to the parent.
+  /// Composition: `this ∘ other`, i.e. `other` expressed in this pose's frame, lifted to the
+  /// parent.
   [[nodiscard]] Pose2D compose(const Pose2D& other) const {
     const Eigen::Vector2d t = apply({other.x, other.y});
     return {t.x(), t.y(), normalizeAngle(yaw + other.yaw), other.stamp};

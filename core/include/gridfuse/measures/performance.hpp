@@ -32,4 +32,34 @@ GRIDFUSE_API double typeIIRaw(const Grid& sensor, const Grid& fused);
 /// Type II normalised across sensors: raw / max raw (all 0 if the max is 0) (SPEC 5.2).
 GRIDFUSE_API std::vector<double> typeIINormalized(const std::vector<double>& raw);
 
+/// GridFuse's `agreement` measure (SPEC 6.5, not from the thesis), in [0, 1]:
+///   ½ · (A_occ + A_emp), where
+///   A_occ = mean over cells occupied in either map of min(l, f) / max(l, f) (0 where only one
+///           map marks the cell; 1 if neither map has an occupied cell), and
+///   A_emp = share of the fused map's empty cells that the sensor also leaves empty (A_occ if the
+///           fused map has no empty cell).
+/// Identical maps score 1; every added disagreement (a cell marked by one map only, a value
+/// further from the other, an empty cell the sensor marks) lowers it. Unlike Type II it rewards
+/// agreement on empty cells and on values, and unlike Type I it sees the counts.
+/// @pre both grids have the same shape.
+GRIDFUSE_API double agreement(const Grid& sensor, const Grid& fused);
+
+/// Two-cycle smoothing of a performance measure (SPEC 5.3): the value used at cycle t is
+/// (p^{t−1} + p^{t−2}) / 2, with p^{−1} = p^{−2} = the configured initial value.
+class SmoothedMeasure {
+ public:
+  explicit SmoothedMeasure(double initial = 0.0) : last_(initial), before_(initial) {}
+  /// The value to use in the coming cycle.
+  [[nodiscard]] double value() const { return 0.5 * (last_ + before_); }
+  /// Records the measure computed from this cycle's feedback.
+  void push(double p) {
+    before_ = last_;
+    last_ = p;
+  }
+
+ private:
+  double last_;
+  double before_;
+};
+
 }  // namespace gridfuse

@@ -64,20 +64,21 @@ inline constexpr const char* kCreateSymbol = "gridfuse_create";
 ///     GRIDFUSE_PLUGIN(Fusion, gridfuse::plugins::Vote, gridfuse::plugins::voteInfo)
 ///
 /// The host reads the API version and fingerprint first and calls nothing else if they differ.
-#define GRIDFUSE_PLUGIN(Kind, Class, InfoFunction)                                                \
-  namespace gridfuse_plugin_export {                                                              \
-  using Base = ::gridfuse::detail::KindBase<::gridfuse::PluginKind::k##Kind>::type;               \
-  int exportedApiVersion() { return ::gridfuse::kPluginApiVersion; }                                      \
-  const char* exportedFingerprint() { return ::gridfuse::kBuildFingerprint; }                        \
-  ::gridfuse::PluginInfo exportedInfo() {                                                                 \
-    ::gridfuse::PluginInfo i = InfoFunction();                                                    \
-    i.kind = ::gridfuse::PluginKind::k##Kind;                                                     \
-    return i;                                                                                     \
-  }                                                                                               \
-  Base* exportedCreate() { return new Class(); }                                                          \
-  }                                                                                               \
-  BOOST_DLL_ALIAS_SECTIONED(gridfuse_plugin_export::exportedApiVersion, gridfuse_api_version, gridfuse)   \
-  BOOST_DLL_ALIAS_SECTIONED(gridfuse_plugin_export::exportedFingerprint, gridfuse_build_fingerprint, \
-                            gridfuse)                                                             \
-  BOOST_DLL_ALIAS_SECTIONED(gridfuse_plugin_export::exportedInfo, gridfuse_info, gridfuse)                \
+#define GRIDFUSE_PLUGIN(Kind, Class, InfoFunction)                                            \
+  namespace gridfuse_plugin_export {                                                          \
+  using Base = ::gridfuse::detail::KindBase<::gridfuse::PluginKind::k##Kind>::type;           \
+  int exportedApiVersion() { return ::gridfuse::kPluginApiVersion; }                          \
+  const char* exportedFingerprint() { return ::gridfuse::kBuildFingerprint; }                 \
+  ::gridfuse::PluginInfo exportedInfo() {                                                     \
+    ::gridfuse::PluginInfo i = InfoFunction();                                                \
+    i.kind = ::gridfuse::PluginKind::k##Kind;                                                 \
+    return i;                                                                                 \
+  }                                                                                           \
+  Base* exportedCreate() { return new Class(); }                                              \
+  }                                                                                           \
+  BOOST_DLL_ALIAS_SECTIONED(gridfuse_plugin_export::exportedApiVersion, gridfuse_api_version, \
+                            gridfuse)                                                         \
+  BOOST_DLL_ALIAS_SECTIONED(gridfuse_plugin_export::exportedFingerprint,                      \
+                            gridfuse_build_fingerprint, gridfuse)                             \
+  BOOST_DLL_ALIAS_SECTIONED(gridfuse_plugin_export::exportedInfo, gridfuse_info, gridfuse)    \
   BOOST_DLL_ALIAS_SECTIONED(gridfuse_plugin_export::exportedCreate, gridfuse_create, gridfuse)

@@ -11,12 +11,12 @@ namespace gridfuse {
 
 /// What the host tells a plugin instance when it configures it.
 struct PluginContext {
-  std::string instance;                ///< instance name from the session file (e.g. "US1")
-  std::uint64_t seed = 0;              ///< this instance's seed, derived from the session seed
+  std::string instance;    ///< instance name from the session file (e.g. "US1")
+  std::uint64_t seed = 0;  ///< this instance's seed, derived from the session seed
   GridGeometry local_grid{1, 1, 1.0, {0.0, 0.0}};  ///< the common local grid (SPEC 2.1)
-  std::vector<std::string> sensors;    ///< logical-sensor names, session order (fusion input order)
-  std::filesystem::path session_dir;   ///< folder of the session file (resolve relative paths here)
-  bool strict = false;                 ///< `--strict`: turn recoverable input problems into errors
+  std::vector<std::string> sensors;   ///< logical-sensor names, session order (fusion input order)
+  std::filesystem::path session_dir;  ///< folder of the session file (resolve relative paths here)
+  bool strict = false;                ///< `--strict`: turn recoverable input problems into errors
 };
 
 }  // namespace gridfuse

@@ -41,7 +41,7 @@ struct ParamSpec {
 
 /// What a plugin says about itself; returned by its exported `gridfuse_info` function.
 struct PluginInfo {
-  std::string name;     ///< type name used in session files (`plugin: vote`)
+  std::string name;  ///< type name used in session files (`plugin: vote`)
   PluginKind kind = PluginKind::kFusion;
   std::string version;  ///< plugin's own semantic version
   std::string summary;  ///< one line
