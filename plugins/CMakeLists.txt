@@ -12,3 +12,4 @@ function(gridfuse_add_plugin_test plugin)
 endfunction()
 
 add_subdirectory(vote)
+add_subdirectory(afl)

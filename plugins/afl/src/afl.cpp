@@ -1,0 +1,110 @@
+#include "afl.hpp"
+
+#include <gridfuse/plugin/api.hpp>
+#include <set>
+
+namespace gridfuse::plugins {
+
+PluginInfo aflInfo() {
+  return {"afl",
+          PluginKind::kFusion,
+          "1.0.0",
+          "adaptive fuzzy logic (Cohen): Mamdani rules on each sensor's Type I rates",
+          {{"initial", ParamType::kTable, "", "", std::nullopt, std::nullopt, {},
+            "initial rates per logical sensor: {NAME: {tt: 0..1, ff: 0..1}} (every sensor required)"},
+           {"defuzzify", ParamType::kChoice, "", "centroid", std::nullopt, std::nullopt,
+            {"centroid", "area_weighted_sum"},
+            "Mamdani centroid (SPEC), or the thesis code's unnormalised sum of area × centroid"},
+           {"sets", ParamType::kTable, "", "{low: [0, 0, 0.3, 0.45], average: [0.4, 0.45, 0.55, 0.6], high: [0.55, 0.7, 1, 1]}",
+            std::nullopt, std::nullopt, {}, "trapezoids (a, b, c, d) shared by all inputs and outputs"}}};
+}
+
+AflCrisp aflInfer(const FuzzySets& s, const TypeIRates& r, Defuzzify how) {
+  // One clipped consequent per rule, in the order of the SPEC table.
+  const std::array<Clipped, 6> occupy{{{s.low, s.low(r.tt)},
+                                       {s.average, s.average(r.tt)},
+                                       {s.high, s.high(r.tt)},
+                                       {s.high, s.low(r.tf)},
+                                       {s.average, s.average(r.tf)},
+                                       {s.low, s.high(r.tf)}}};
+  const std::array<Clipped, 6> empty{{{s.low, s.low(r.ff)},
+                                      {s.average, s.average(r.ff)},
+                                      {s.high, s.high(r.ff)},
+                                      {s.high, s.low(r.ft)},
+                                      {s.average, s.average(r.ft)},
+                                      {s.low, s.high(r.ft)}}};
+  if (how == Defuzzify::kCentroid) return {centroid(occupy), centroid(empty)};
+  // Thesis code (SPEC 11.4): Σ over rules of area × centroid = Σ of each clipped set's moment.
+  AflCrisp out;
+  for (const Clipped& c : occupy) out.occupy += integrate(std::span(&c, 1)).moment;
+  for (const Clipped& c : empty) out.empty += integrate(std::span(&c, 1)).moment;
+  return out;
+}
+
+namespace {
+
+Trapezoid parseSet(const ConfigNode& n) {
+  if (!n.isSequence() || n.size() != 4) n.fail("expected [a, b, c, d]");
+  Trapezoid t{n[0].as<double>(), n[1].as<double>(), n[2].as<double>(), n[3].as<double>()};
+  if (!(0 <= t.a && t.a <= t.b && t.b <= t.c && t.c <= t.d && t.d <= 1)) {
+    n.fail("expected 0 <= a <= b <= c <= d <= 1");
+  }
+  return t;
+}
+
+}  // namespace
+
+void Afl::onConfigure(const Params& params) {
+  defuzzify_ = params.text("defuzzify") == "centroid" ? Defuzzify::kCentroid : Defuzzify::kAreaWeightedSum;
+  const ConfigNode sets = params.node("sets");
+  sets.expectMap({"low", "average", "high"});
+  if (sets["low"].defined()) sets_.low = parseSet(sets["low"]);
+  if (sets["average"].defined()) sets_.average = parseSet(sets["average"]);
+  if (sets["high"].defined()) sets_.high = parseSet(sets["high"]);
+
+  const ConfigNode init = params.node("initial");
+  init.expectMap(context().sensors);
+  rates_.clear();
+  for (const std::string& name : context().sensors) {
+    const ConfigNode e = init[name];
+    if (!e.defined()) e.fail("no initial rates for logical sensor '" + name + "' (SPEC 5.3: required)");
+    e.expectMap({"tt", "ff"});
+    const double tt = e.require<double>("tt"), ff = e.require<double>("ff");
+    if (tt < 0 || tt > 1) e["tt"].fail("must be within [0, 1]");
+    if (ff < 0 || ff > 1) e["ff"].fail("must be within [0, 1]");
+    // SPEC 11.8: TF = 1 − FF and FT = 1 − TT initially.
+    rates_.push_back({SmoothedMeasure(tt), SmoothedMeasure(ff), SmoothedMeasure(1 - ff), SmoothedMeasure(1 - tt)});
+  }
+}
+
+FusionOutput Afl::fuse(const FusionInput& input) {
+  const std::vector<Grid>& grids = *input.grids;
+  const GridGeometry& g = context().local_grid;
+  Eigen::ArrayXXd occupy = Eigen::ArrayXXd::Zero(g.rows(), g.cols());
+  Eigen::ArrayXXd empty = Eigen::ArrayXXd::Zero(g.rows(), g.cols());
+  std::vector<SensorReport> reports(grids.size());
+  for (std::size_t i = 0; i < grids.size(); ++i) {
+    const Rates& r = rates_[i];
+    const TypeIRates used{r.tt.value(), r.ff.value(), r.tf.value(), r.ft.value()};
+    const AflCrisp crisp = aflInfer(sets_, used, defuzzify_);
+    // Per cell only a sum over sensors: the inference itself is independent of grid size.
+    const auto marked = (grids[i].data() > 0);
+    occupy += marked.cast<double>() * crisp.occupy;
+    empty += (!marked).cast<double>() * crisp.empty;
+    reports[i].values = {{"occupy", crisp.occupy}, {"empty", crisp.empty}, {"tt_used", used.tt},
+                         {"ff_used", used.ff},     {"tf_used", used.tf},   {"ft_used", used.ft}};
+  }
+  Grid fused(g, (occupy > empty).cast<std::int32_t>());  // tie → empty (SPEC 11.5)
+  for (std::size_t i = 0; i < grids.size(); ++i) {
+    const TypeIRates fb = typeI(grids[i], fused);
+    rates_[i].tt.push(fb.tt);
+    rates_[i].ff.push(fb.ff);
+    rates_[i].tf.push(fb.tf);
+    rates_[i].ft.push(fb.ft);
+  }
+  return {std::move(fused), std::move(reports)};
+}
+
+}  // namespace gridfuse::plugins
+
+GRIDFUSE_PLUGIN(Fusion, gridfuse::plugins::Afl, gridfuse::plugins::aflInfo)

@@ -1,0 +1,54 @@
+#pragma once
+
+#include <array>
+#include <gridfuse/measures/performance.hpp>
+#include <gridfuse/plugin/fusion_algorithm.hpp>
+
+#include "fuzzy.hpp"
+
+namespace gridfuse::plugins {
+
+/// The three fuzzy sets shared by every input and output of AFL (SPEC 6.2).
+struct FuzzySets {
+  Trapezoid low{0, 0, 0.3, 0.45};
+  Trapezoid average{0.4, 0.45, 0.55, 0.6};
+  Trapezoid high{0.55, 0.7, 1, 1};
+};
+
+enum class Defuzzify { kCentroid, kAreaWeightedSum };
+
+/// Crisp outputs of the twelve rules for one logical sensor.
+struct AflCrisp {
+  double occupy = 0;
+  double empty = 0;
+};
+
+/// Mamdani inference of SPEC 6.2 for one sensor's Type I rates.
+///   Occupy: TT Low/Avg/High → Low/Avg/High, TF Low/Avg/High → High/Avg/Low;
+///   Empty:  FF Low/Avg/High → Low/Avg/High, FT Low/Avg/High → High/Avg/Low.
+[[nodiscard]] AflCrisp aflInfer(const FuzzySets& sets, const TypeIRates& rates, Defuzzify how);
+
+/// AFL — adaptive fuzzy logic fusion (Cohen's "1010" variant, SPEC 6.2).
+///
+/// Per cycle: each sensor's smoothed TT/FF/TF/FT give crisp Occupy_i and Empty_i; a cell is
+/// occupied iff Σ_{u_i > 0} Occupy_i > Σ_{u_i = 0} Empty_i (ties → empty, SPEC 11.5). Then the
+/// rates are recomputed against the fused map and smoothed over two cycles (SPEC 5.3).
+class Afl final : public FusionAlgorithm {
+ public:
+  FusionOutput fuse(const FusionInput& input) override;
+
+ protected:
+  void onConfigure(const Params& params) override;
+
+ private:
+  struct Rates {
+    SmoothedMeasure tt, ff, tf, ft;
+  };
+  FuzzySets sets_;
+  Defuzzify defuzzify_ = Defuzzify::kCentroid;
+  std::vector<Rates> rates_;  // per sensor, session order
+};
+
+PluginInfo aflInfo();
+
+}  // namespace gridfuse::plugins
