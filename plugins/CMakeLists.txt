@@ -13,3 +13,4 @@ endfunction()
 
 add_subdirectory(vote)
 add_subdirectory(afl)
+add_subdirectory(adpwa)

@@ -11,6 +11,20 @@
 #include "gridfuse/plugin/context.hpp"
 #include "gridfuse/plugin/params.hpp"
 
+#include <ostream>
+
+namespace gridfuse {
+/// Readable grids in GoogleTest failure messages.
+inline void PrintTo(const Grid& g, std::ostream* os) {
+  *os << g.rows() << "x" << g.cols() << " {";
+  for (int i = 0; i < g.rows(); ++i) {
+    *os << (i ? "; " : "");
+    for (int j = 0; j < g.cols(); ++j) *os << (j ? " " : "") << g(i, j);
+  }
+  *os << "}";
+}
+}  // namespace gridfuse
+
 namespace gridfuse::testing {
 
 /// Parameters of `info` from a YAML flow map, e.g. `{min_votes: majority}`.

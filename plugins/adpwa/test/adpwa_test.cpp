@@ -1,0 +1,120 @@
+#include <gtest/gtest.h>
+
+#include "adpwa.hpp"
+#include "plugin_test_support.hpp"
+
+namespace gridfuse::plugins {
+namespace {
+
+using testing::contextFor;
+using testing::gridOf;
+using testing::paramsFrom;
+
+AdpWa make(const GridGeometry& g, std::vector<std::string> names, const std::string& yaml) {
+  AdpWa a;
+  a.configure(contextFor(g, std::move(names)), paramsFrom(adpwaInfo().params, yaml));
+  return a;
+}
+
+TEST(Enhancement, ThesisFigure6WithTheSpecCorrection) {
+  const Grid in = gridOf(5, 5, {10, 5, 0, 0, 0, 5, 0, 0, 10, 5, 12, 9, 0, 7, 6, 0, 0, 5, 0, 0, 0, 0, 12, 5, 0});
+  const Grid expected =
+      gridOf(5, 5, {15, 0, 0, 0, 0, 14, 0, 0, 0, 13, 0, 0, 0, 14, 14, 0, 0, 14, 0, 0, 0, 0, 0, 0, 0});
+  EXPECT_EQ(enhance(in), expected);  // row 2, column 1 is 5 + ⌈36/4⌉ = 14, not the figure's 13
+}
+
+TEST(AdpWa, AverageIsTruncated) {
+  const GridGeometry g(1, 2, 5, {0, 0});
+  AdpWa a = make(g, {"A", "B", "C"}, "{initial_weights: {A: 1, B: 1, C: 1}}");
+  const std::vector<Grid> in{gridOf(1, 2, {7, 1}), gridOf(1, 2, {4, 0}), gridOf(1, 2, {0, 2})};
+  // Avg(0,0) = (7 + 4) / 2 = 5 (5.5 truncated); Avg(0,1) = (1 + 2) / 2 = 1.
+  EXPECT_EQ(a.fuse({0, &in, {}}).fused, gridOf(1, 2, {5, 1}));
+}
+
+struct KeepCase {
+  const char* keep;
+  const char* normalize;
+  std::initializer_list<int> expected;
+};
+
+TEST(AdpWa, KeepRulesTimesNormalisations) {
+  // Weights (1, 0.5). Cells: (10,0) (0,10) (10,10) (7,4) (0,0).
+  //   Avg:         10     10     10      5     0
+  //   W, none:     10      5     15      9     0
+  //   W, all:    6.67   3.33     10      6     0
+  const std::vector<Grid> in{gridOf(1, 5, {10, 0, 10, 7, 0}), gridOf(1, 5, {0, 10, 10, 4, 0})};
+  for (const KeepCase& k : {KeepCase{"weighted_at_least_average", "none", {10, 0, 10, 5, 0}},
+                            KeepCase{"weighted_at_least_average", "all_sensors", {0, 0, 10, 5, 0}},
+                            KeepCase{"average_above_weighted", "none", {0, 10, 0, 0, 0}},
+                            KeepCase{"average_above_weighted", "all_sensors", {10, 10, 0, 0, 0}}}) {
+    AdpWa a = make(in[0].geometry(), {"A", "B"},
+                   std::string("{initial_weights: {A: 1.0, B: 0.5}, keep: ") + k.keep + ", normalize: " + k.normalize + "}");
+    EXPECT_EQ(a.fuse({0, &in, {}}).fused, gridOf(1, 5, k.expected)) << k.keep << " / " << k.normalize;
+  }
+}
+
+TEST(AdpWa, AllZeroWeightsWithAllSensorsFallBackToEqualWeights) {
+  const std::vector<Grid> in{gridOf(1, 2, {10, 10}), gridOf(1, 2, {0, 10})};
+  AdpWa a = make(in[0].geometry(), {"A", "B"}, "{initial_weights: {A: 0, B: 0}, normalize: all_sensors}");
+  const FusionOutput out = a.fuse({0, &in, {}});
+  EXPECT_EQ(out.fused, gridOf(1, 2, {0, 10}));  // W = mean: 5 < 10, 10 ≥ 10
+  EXPECT_DOUBLE_EQ(out.sensors[0].weight, 0.5);
+  EXPECT_DOUBLE_EQ(out.sensors[1].weight, 0.5);
+}
+
+TEST(AdpWa, ThreeCyclesOfFeedbackByHand) {
+  // A = [5 5 0 0], B = [0 5 5 0], initial weights (1, 0.3), Type I UM, keep W ≥ Avg, D = 1.
+  // Cycle 0: W = (5, 6.5, 1.5, 0) vs Avg 5 → F = [5 5 0 0] = A. UM(A) = 1, UM(B) = 0.5+0.5−1 = 0.
+  // Cycle 1: w = ((1+1)/2, (0+0.3)/2) = (1, 0.15) → F = [5 5 0 0] again; UM = (1, 0).
+  // Cycle 2: w = (1, (0+0)/2) = (1, 0): B no longer counts.
+  const std::vector<Grid> in{gridOf(1, 4, {5, 5, 0, 0}), gridOf(1, 4, {0, 5, 5, 0})};
+  AdpWa a = make(in[0].geometry(), {"A", "B"}, "{initial_weights: {A: 1.0, B: 0.3}}");
+  const std::vector<std::pair<double, double>> weights{{1.0, 0.3}, {1.0, 0.15}, {1.0, 0.0}};
+  for (int cycle = 0; cycle < 3; ++cycle) {
+    const FusionOutput out = a.fuse({cycle, &in, {}});
+    EXPECT_EQ(out.fused, gridOf(1, 4, {5, 5, 0, 0})) << cycle;
+    EXPECT_DOUBLE_EQ(out.sensors[0].weight, weights[cycle].first) << cycle;
+    EXPECT_NEAR(out.sensors[1].weight, weights[cycle].second, 1e-12) << cycle;
+    EXPECT_DOUBLE_EQ(out.sensors[0].values[0].second, 1.0);
+    EXPECT_DOUBLE_EQ(out.sensors[1].values[0].second, 0.0);
+  }
+}
+
+TEST(AdpWa, NegativeMeasureGivesWeightZero) {
+  // B is the inverse of the fused map: UM = −1 → smoothed (−1 + 0.3)/2 < 0 → clamped to 0.
+  const std::vector<Grid> in{gridOf(1, 2, {5, 0}), gridOf(1, 2, {0, 5})};
+  AdpWa a = make(in[0].geometry(), {"A", "B"}, "{initial_weights: {A: 1.0, B: 0.3}}");
+  (void)a.fuse({0, &in, {}});
+  EXPECT_DOUBLE_EQ(a.fuse({1, &in, {}}).sensors[1].weight, 0.0);
+}
+
+TEST(AdpWa, AgreementMeasureScoresAPerfectSensorOne) {
+  const std::vector<Grid> in{gridOf(1, 3, {5, 0, 2}), gridOf(1, 3, {0, 9, 0})};
+  AdpWa a = make(in[0].geometry(), {"A", "B"}, "{initial_weights: {A: 1.0, B: 0.0}, performance_measure: agreement}");
+  const FusionOutput out = a.fuse({0, &in, {}});
+  EXPECT_EQ(out.fused, in[0]);
+  EXPECT_DOUBLE_EQ(out.sensors[0].values[0].second, 1.0);
+  EXPECT_LT(out.sensors[1].values[0].second, 1.0);
+}
+
+TEST(AdpWa, Deterministic) {
+  const std::vector<Grid> in{gridOf(2, 2, {5, 1, 0, 3}), gridOf(2, 2, {0, 2, 7, 3})};
+  for (const char* pm : {"type1", "type2", "agreement"}) {
+    const std::string y = std::string("{initial_weights: {A: 0.7, B: 0.4}, enhancement: true, performance_measure: ") + pm + "}";
+    AdpWa a = make(in[0].geometry(), {"A", "B"}, y), b = make(in[0].geometry(), {"A", "B"}, y);
+    for (int c = 0; c < 4; ++c) {
+      const FusionOutput x = a.fuse({c, &in, {}}), z = b.fuse({c, &in, {}});
+      ASSERT_EQ(x.fused, z.fused);
+      ASSERT_EQ(x.sensors[1].weight, z.sensors[1].weight);
+    }
+  }
+}
+
+TEST(AdpWa, MissingInitialWeightIsAnError) {
+  const auto ctx = contextFor(GridGeometry(1, 1, 5, {0, 0}), {"US1", "US2"});
+  EXPECT_EQ(testing::configureError<AdpWa>(adpwaInfo, ctx, "{initial_weights: {US1: 0.3}}"),
+            "test.yaml:1:27: params.initial_weights.US2: no initial weight for logical sensor 'US2' (SPEC 5.3: required)");
+}
+
+}  // namespace
+}  // namespace gridfuse::plugins
