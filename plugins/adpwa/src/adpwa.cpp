@@ -25,7 +25,7 @@ PluginInfo adpwaInfo() {
 
 Grid enhance(const Grid& grid) {
   const int r = grid.rows(), c = grid.cols();
-  using A = Eigen::ArrayXXi;
+  using A = Grid::Array;
   // Zero-padded copies let every neighbour be a shifted block: no per-cell branches.
   A v = A::Zero(r + 2, c + 2), occ = A::Zero(r + 2, c + 2), in = A::Zero(r + 2, c + 2);
   v.block(1, 1, r, c) = grid.data().max(0);
@@ -89,16 +89,17 @@ FusionOutput AdpWa::fuse(const FusionInput& input) {
   }
 
   const GridGeometry& g = context().local_grid;
-  Eigen::ArrayXXi sum = Eigen::ArrayXXi::Zero(g.rows(), g.cols());
-  Eigen::ArrayXXi count = Eigen::ArrayXXi::Zero(g.rows(), g.cols());
-  Eigen::ArrayXXd weighted = Eigen::ArrayXXd::Zero(g.rows(), g.cols());
+  using Real = Eigen::Array<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  Grid::Array sum = Grid::Array::Zero(g.rows(), g.cols());
+  Grid::Array count = Grid::Array::Zero(g.rows(), g.cols());
+  Real weighted = Real::Zero(g.rows(), g.cols());
   for (std::size_t i = 0; i < n; ++i) {
     const auto v = u[i].data().max(0);
     sum += v;
     count += (v > 0).cast<int>();
     weighted += v.cast<double>() * (w[i] / divisor);
   }
-  const Eigen::ArrayXXi avg = sum / count.max(1);  // integer mean of the non-zero values
+  const Grid::Array avg = sum / count.max(1);  // integer mean of the non-zero values
   const auto avg_d = avg.cast<double>();
   const auto keep = keep_ == Keep::kWeightedAtLeastAverage ? ((avg > 0) && (weighted >= avg_d)).eval()
                                                           : ((avg > 0) && (avg_d > weighted)).eval();

@@ -80,8 +80,9 @@ void Afl::onConfigure(const Params& params) {
 FusionOutput Afl::fuse(const FusionInput& input) {
   const std::vector<Grid>& grids = *input.grids;
   const GridGeometry& g = context().local_grid;
-  Eigen::ArrayXXd occupy = Eigen::ArrayXXd::Zero(g.rows(), g.cols());
-  Eigen::ArrayXXd empty = Eigen::ArrayXXd::Zero(g.rows(), g.cols());
+  using Real = Eigen::Array<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  Real occupy = Real::Zero(g.rows(), g.cols());
+  Real empty = Real::Zero(g.rows(), g.cols());
   std::vector<SensorReport> reports(grids.size());
   for (std::size_t i = 0; i < grids.size(); ++i) {
     const Rates& r = rates_[i];

@@ -1,0 +1,2 @@
+gridfuse_add_plugin(gridfuse_log_odds SOURCES src/log_odds.cpp)
+gridfuse_add_plugin_test(gridfuse_log_odds SOURCES test/log_odds_test.cpp)
