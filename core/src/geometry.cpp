@@ -39,8 +39,9 @@ GridGeometry GridGeometry::fromExtent(double size_x_cm, double size_y_cm, double
   if (!(cell_cm > 0.0) || !std::isfinite(cell_cm)) {
     throw ConfigError("cell size must be a positive number of centimetres");
   }
-  return GridGeometry(wholeCells(size_x_cm, cell_cm, "X"), wholeCells(size_y_cm, cell_cm, "Y"),
-                      cell_cm, std::move(origin_cm));
+  const int rows = wholeCells(size_x_cm, cell_cm, "X");  // X first: errors in a fixed order
+  const int cols = wholeCells(size_y_cm, cell_cm, "Y");
+  return GridGeometry(rows, cols, cell_cm, std::move(origin_cm));
 }
 
 GridGeometry GridGeometry::centred(double size_x_cm, double size_y_cm, double cell_cm) {

@@ -553,10 +553,17 @@ RunResult Session::run(const RunOptions& options) {
                        {"skipped_lines", st.skipped_lines},
                        {"ignored_lines", st.ignored_lines}});
   }
-  for (const auto& s : im.sensors) addPlugin(s.cfg, s.info, s.params);
+  Json sensors = Json::array();
+  for (const auto& s : im.sensors) {
+    addPlugin(s.cfg, s.info, s.params);
+    Json counters = Json::object();
+    for (const auto& [name, value] : s.plugin->counters()) counters[name] = value;
+    sensors.push_back({{"name", s.cfg.name}, {"counters", counters}});
+  }
   for (const auto& f : im.fusions) addPlugin(f.cfg, f.info, f.params);
   m["plugins"] = plugins;
   m["drivers"] = drivers;
+  m["logical_sensors"] = sensors;
   m["config"] = yamlToJson(config_.root.yaml());
   // Wall time is the only non-deterministic field; it is kept apart so tests can ignore it.
   m["wall_time_s"] = result.wall_s;

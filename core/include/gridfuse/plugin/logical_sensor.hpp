@@ -1,6 +1,10 @@
 #pragma once
 
+#include <cstdint>
 #include <optional>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "gridfuse/export.hpp"
 #include "gridfuse/plugin/context.hpp"
@@ -26,6 +30,10 @@ class GRIDFUSE_API LogicalSensor {
   /// Maps one reading to a local grid over `context().local_grid`, expressed in the robot frame
   /// of the returned pose; `std::nullopt` if this reading yields no new map.
   [[nodiscard]] virtual std::optional<LocalGrid> update(const ChannelValue& reading) = 0;
+  /// Named counters for the manifest, e.g. readings skipped as invalid (optional).
+  [[nodiscard]] virtual std::vector<std::pair<std::string, std::uint64_t>> counters() const {
+    return {};
+  }
 
  protected:
   virtual void onConfigure(const Params& params) = 0;

@@ -1,0 +1,2 @@
+gridfuse_add_plugin(gridfuse_sonar_grid SOURCES src/sonar_grid.cpp)
+gridfuse_add_plugin_test(gridfuse_sonar_grid SOURCES test/sonar_grid_test.cpp)

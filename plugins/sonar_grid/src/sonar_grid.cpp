@@ -1,0 +1,117 @@
+#include "sonar_grid.hpp"
+
+#include <cmath>
+#include <gridfuse/error.hpp>
+#include <gridfuse/grid/ops.hpp>
+#include <gridfuse/plugin/api.hpp>
+
+namespace gridfuse::plugins {
+
+PluginInfo sonarGridInfo() {
+  return {"sonar_grid",
+          PluginKind::kLogicalSensor,
+          "1.0.0",
+          "sonar cone model with three-valued per-transducer maps combined by OR or probabilistic table",
+          {{"combine", ParamType::kChoice, "", "or", std::nullopt, std::nullopt, {"or", "probabilistic"},
+            "transducer combination table: 'or' (US1) or 'probabilistic' (US2, Ribo & Pinz)"},
+           {"logm_cell_cm", ParamType::kNumber, "cm", "10", 0.5, 100.0, {}, "cell size of the sonar's own map"},
+           {"cone_half_width_deg", ParamType::kNumber, "deg", "5", 0.0, 90.0, {}, "half-width of the cone"},
+           {"angle_step_deg", ParamType::kNumber, "deg", "1", 0.01, 90.0, {}, "bearing offset step inside the cone"},
+           {"distance_step_cm", ParamType::kNumber, "cm", "1", 0.01, 100.0, {}, "step along each bearing"},
+           {"arc_cm", ParamType::kNumber, "cm", "10", 0.0, 1000.0, {}, "depth of the occupied arc beyond the range"},
+           {"mounts", ParamType::kTable, "[x cm, y cm, bearing deg] per transducer",
+            "[[-54.5, 11.5, 50], [-51, 8, 30], [-49, 2.5, 10], [-49, -2.5, -10], [-51, -8, -30], [-54.5, -11.5, -50]]",
+            std::nullopt, std::nullopt, {}, "transducer poses relative to the local-grid origin, in reading order"},
+           {"max_range_arc", ParamType::kBool, "", "false", std::nullopt, std::nullopt, {},
+            "draw the occupied arc for readings at the maximum range (no echo) too"}}};
+}
+
+std::int32_t combineCells(std::int32_t i, std::int32_t j, SonarCombine rule) {
+  const bool iu = i == kUnknown, ju = j == kUnknown;
+  const bool io = i > 0, jo = j > 0;
+  const bool ie = i == 0, je = j == 0;
+  if (iu && ju) return kUnknown;
+  if (rule == SonarCombine::kOr) {
+    // Any occupied → the larger count; otherwise empty wins over unknown.
+    if (io || jo) return std::max(io ? i : 0, jo ? j : 0);
+    return 0;
+  }
+  // Probabilistic (US2): empty on either side wins; occupied with occupied/unknown → Max.
+  if (ie || je) return 0;
+  return std::max(io ? i : 0, jo ? j : 0);
+}
+
+Grid::Array sonarMap(const GridGeometry& logm, const Pose2D& mount, double range_cm, const SonarModel& m, bool arc) {
+  Grid::Array map = Grid::Array::Constant(logm.rows(), logm.cols(), kUnknown);
+  const int n_angles = static_cast<int>(std::floor(2 * m.half_width_deg / m.angle_step_deg + 1e-9));
+  const double reach = range_cm + (arc ? m.arc_cm : 0.0);
+  const int n_steps = static_cast<int>(std::floor(reach / m.distance_step_cm + 1e-9));
+  for (int a = 0; a <= n_angles; ++a) {
+    const double bearing = mount.yaw + degToRad(-m.half_width_deg + a * m.angle_step_deg);
+    const double c = std::cos(bearing), s = std::sin(bearing);
+    for (int k = 1; k <= n_steps; ++k) {
+      const double d = k * m.distance_step_cm;
+      const auto idx = logm.indexOf({mount.x + d * c, mount.y + d * s});
+      if (!idx) continue;
+      std::int32_t& cell = map(idx->row, idx->col);
+      if (d <= range_cm + 1e-9) {
+        cell = cell == kUnknown ? 0 : std::max(0, cell - 1);  // inside the arc: empty evidence
+      } else {
+        cell = cell == kUnknown ? 1 : cell + 1;  // the arc: occupied evidence
+      }
+    }
+  }
+  return map;
+}
+
+void SonarGrid::onConfigure(const Params& params) {
+  combine_ = params.text("combine") == "or" ? SonarCombine::kOr : SonarCombine::kProbabilistic;
+  model_ = {params.number("cone_half_width_deg"), params.number("angle_step_deg"), params.number("distance_step_cm"),
+            params.number("arc_cm")};
+  max_range_arc_ = params.boolean("max_range_arc");
+  const GridGeometry& lg = context().local_grid;
+  try {
+    logm_ = GridGeometry::fromExtent(lg.sizeXCm(), lg.sizeYCm(), params.number("logm_cell_cm"), lg.origin());
+  } catch (const ConfigError& e) {
+    params.fail("logm_cell_cm", std::string("the local grid must be a whole number of LOGM cells: ") + e.what());
+  }
+  const ConfigNode mounts = params.node("mounts");
+  if (!mounts.isSequence() || mounts.size() == 0) mounts.fail("expected a list of [x, y, bearing] triples");
+  mounts_.clear();
+  for (std::size_t i = 0; i < mounts.size(); ++i) {
+    const ConfigNode m = mounts[i];
+    if (!m.isSequence() || m.size() != 3) m.fail("expected [x cm, y cm, bearing deg]");
+    mounts_.push_back({m[0].as<double>(), m[1].as<double>(), degToRad(m[2].as<double>())});
+  }
+}
+
+std::optional<LocalGrid> SonarGrid::update(const ChannelValue& reading) {
+  const auto& sonar = std::get<SonarRanges>(reading);
+  if (sonar.transducers.size() != mounts_.size()) {
+    throw DataError("sonar reading has " + std::to_string(sonar.transducers.size()) + " transducers, " +
+                    "the 'mounts' parameter describes " + std::to_string(mounts_.size()));
+  }
+  ++readings_;
+  Grid::Array combined = Grid::Array::Constant(logm_->rows(), logm_->cols(), kUnknown);
+  for (std::size_t t = 0; t < mounts_.size(); ++t) {
+    const double r = sonar.transducers[t].range_cm;
+    if (!std::isfinite(r) || r < 0) {
+      ++invalid_;
+      continue;
+    }
+    const bool at_max = sonar.max_range_cm > 0 && r >= sonar.max_range_cm;
+    max_range_ += at_max;
+    const Grid::Array map = sonarMap(*logm_, mounts_[t], r, model_, !at_max || max_range_arc_);
+    // Serial combination: map 1 with map 2, the result with map 3, ... (SPEC 4.1). An all-UNKNOWN
+    // start is the identity of both tables, so the first map passes through unchanged.
+    combined = combined.binaryExpr(map, [rule = combine_](std::int32_t a, std::int32_t b) {
+      return combineCells(a, b, rule);
+    });
+  }
+  const Grid logm(*logm_, (combined == kUnknown).select(0, combined));  // UNKNOWN → 0
+  return LocalGrid{resample(logm, context().local_grid), sonar.pose};
+}
+
+}  // namespace gridfuse::plugins
+
+GRIDFUSE_PLUGIN(LogicalSensor, gridfuse::plugins::SonarGrid, gridfuse::plugins::sonarGridInfo)

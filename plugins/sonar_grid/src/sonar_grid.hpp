@@ -1,0 +1,51 @@
+#pragma once
+
+#include <gridfuse/plugin/logical_sensor.hpp>
+
+namespace gridfuse::plugins {
+
+/// Three-valued cell of one transducer's map (SPEC 4.1). Counts are ≥ 0; `kUnknown` is a
+/// separate state that never leaves this plugin (no magic 500 in any output).
+inline constexpr std::int32_t kUnknown = -1;
+
+enum class SonarCombine { kOr, kProbabilistic };
+
+/// Combines two three-valued cells with the US1 (logical OR) or US2 (probabilistic) table.
+[[nodiscard]] std::int32_t combineCells(std::int32_t i, std::int32_t j, SonarCombine rule);
+
+/// Geometry of the cone model, in human units (SPEC 4.1).
+struct SonarModel {
+  double half_width_deg = 5;    ///< cone half-width [deg]
+  double angle_step_deg = 1;    ///< bearing offset step [deg]
+  double distance_step_cm = 1;  ///< step along each bearing [cm]
+  double arc_cm = 10;           ///< depth of the occupied arc behind the range [cm]
+};
+
+/// One transducer's three-valued map for range `range_cm` from `mount` (robot frame), on `logm`.
+[[nodiscard]] Grid::Array sonarMap(const GridGeometry& logm, const Pose2D& mount, double range_cm,
+                                   const SonarModel& model, bool arc);
+
+/// US1 / US2: sonar ring → local grid (SPEC 4.1).
+class SonarGrid final : public LogicalSensor {
+ public:
+  ChannelType inputType() const override { return ChannelType::kSonarRanges; }
+  std::optional<LocalGrid> update(const ChannelValue& reading) override;
+  std::vector<std::pair<std::string, std::uint64_t>> counters() const override {
+    return {{"readings", readings_}, {"invalid_ranges", invalid_}, {"max_range_ranges", max_range_}};
+  }
+
+ protected:
+  void onConfigure(const Params& params) override;
+
+ private:
+  SonarCombine combine_ = SonarCombine::kOr;
+  SonarModel model_;
+  std::optional<GridGeometry> logm_;
+  std::vector<Pose2D> mounts_;
+  bool max_range_arc_ = false;
+  std::uint64_t readings_ = 0, invalid_ = 0, max_range_ = 0;
+};
+
+PluginInfo sonarGridInfo();
+
+}  // namespace gridfuse::plugins
