@@ -1,0 +1,130 @@
+#include <gtest/gtest.h>
+
+#include <random>
+#include <set>
+
+#include "laser_endpoints.hpp"
+#include "plugin_test_support.hpp"
+
+namespace gridfuse::plugins {
+namespace {
+
+using testing::contextFor;
+using testing::paramsFrom;
+
+const GridGeometry kLocal = GridGeometry::centred(140, 240, 5);
+
+LaserEndpoints make(const std::string& yaml) {
+  LaserEndpoints l;
+  l.configure(contextFor(kLocal), paramsFrom(laserEndpointsInfo().params, yaml));
+  return l;
+}
+
+RangeScan scan(double start_deg, double inc_deg, std::vector<float> ranges, double max_range = 800) {
+  RangeScan s;
+  s.start_angle = degToRad(start_deg);
+  s.increment = degToRad(inc_deg);
+  s.max_range_cm = max_range;
+  s.ranges_cm = std::move(ranges);
+  return s;
+}
+
+TEST(LaserEndpoints, OneBeamStampsTwelvePerRadiusAroundTheEndpoint) {
+  // Mount (−60, 2.5): r = 112.5 along X ends at (52.5, 2.5), the centre of cell (10, 24).
+  LaserEndpoints l = make("{mount: [-60, 2.5, 0]}");
+  const Grid g = l.update(scan(0, 1, {112.5f}))->grid;
+  EXPECT_EQ(g(10, 24), 24);  // ρ = 0 (12×) and ρ = 2 (12 points, all inside the 5 cm cell)
+  // ρ = 4: ψ = 330, 0, 30 → ahead; 60, 90, 120 → left; 150, 180, 210 → behind; 240..300 → right.
+  EXPECT_EQ(g(11, 24), 3);
+  EXPECT_EQ(g(10, 25), 3);
+  EXPECT_EQ(g(9, 24), 3);
+  EXPECT_EQ(g(10, 23), 3);
+  EXPECT_EQ(g.data().sum(), 36);
+  EXPECT_EQ((g.data() != 0).count(), 5);
+}
+
+TEST(LaserEndpoints, ThesisScanGeometryAndStride) {
+  // 181 beams at (n − 90)°: beam n = 90 points straight ahead, n = 0 to the right.
+  std::vector<float> r(181, 800.0f);
+  for (int n = 84; n <= 96; ++n) r[static_cast<std::size_t>(n)] = 150.0f;
+  LaserEndpoints l1 = make("{stride: 1, stamp_radii_cm: [0]}"), l2 = make("{stride: 3, stamp_radii_cm: [0]}");
+  const Grid g1 = l1.update(scan(-90, 1, r))->grid, g2 = l2.update(scan(-90, 1, r))->grid;
+  EXPECT_EQ(g1.data().sum(), 13 * 12);
+  EXPECT_EQ(g2.data().sum(), 5 * 12);  // beams 84, 87, 90, 93, 96
+  // Beam 90: endpoint (−60 + 150, 0) = (90, 0) → row 18, column 24.
+  EXPECT_GE(g1(18, 24), 12);
+  EXPECT_EQ(l1.counters()[1].second, 13u);
+  EXPECT_EQ(l1.counters()[2].second, 181u - 13u);
+}
+
+TEST(LaserEndpoints, AngleConventionsDoNotMatter) {
+  // The same physical beam (20° left, 100 cm) in three scan layouts.
+  std::vector<float> a(181, 800.0f), b(361, 800.0f), c(181, 800.0f);
+  a[110] = 100.0f;  // −90° + 110·1°
+  b[220] = 100.0f;  // −90° + 220·0.5°
+  c[70] = 100.0f;   // +90° − 70·1° (left to right)
+  const Grid ga = make("{}").update(scan(-90, 1, a))->grid;
+  const Grid gb = make("{}").update(scan(-90, 0.5, b))->grid;
+  const Grid gc = make("{}").update(scan(90, -1, c))->grid;
+  EXPECT_EQ(ga, gb);
+  EXPECT_EQ(ga, gc);
+  EXPECT_EQ(ga.data().sum(), 36);
+}
+
+TEST(LaserEndpoints, InvalidReadingsAreSkippedAndCounted) {
+  LaserEndpoints l = make("{}");
+  const Grid g = l.update(scan(-1, 1, {std::nanf(""), -5.0f, 800.0f, 900.0f}))->grid;
+  EXPECT_EQ(g.data().sum(), 0);
+  const auto c = l.counters();
+  EXPECT_EQ(c[1].second, 0u);
+  EXPECT_EQ(c[2].second, 2u);
+  EXPECT_EQ(c[3].second, 2u);
+  // An explicit max_range_cm overrides the scan's.
+  EXPECT_EQ(make("{max_range_cm: 100}").update(scan(0, 1, {150.0f}))->grid.data().sum(), 0);
+}
+
+std::vector<Index> bruteForce(const GridGeometry& g, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  std::vector<Index> out;
+  const int n = 200000;
+  for (int k = 0; k <= n; ++k) {
+    const Eigen::Vector2d p = a + (b - a) * (static_cast<double>(k) / n);
+    const auto idx = g.indexOf(p);
+    if (idx && (out.empty() || !(out.back() == *idx))) out.push_back(*idx);
+  }
+  return out;
+}
+
+TEST(Traverse, MatchesDenseSamplingOnRandomSegments) {
+  const unsigned seed = 4242;  // fixed, printed on failure
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> x(-30, 170), y(-150, 150);
+  for (int trial = 0; trial < 300; ++trial) {
+    const Eigen::Vector2d a(x(rng), y(rng)), b(x(rng), y(rng));
+    std::vector<Index> cells;
+    traverse(kLocal, a, b, [&](Index i) { cells.push_back(i); });
+    const std::vector<Index> ref = bruteForce(kLocal, a, b);
+    // Dense sampling may miss a cell the segment only clips by less than its step; never more.
+    ASSERT_GE(cells.size(), ref.size()) << "seed " << seed << " trial " << trial;
+    std::size_t k = 0;
+    for (const Index& c : cells) {
+      if (k < ref.size() && c == ref[k]) ++k;
+    }
+    ASSERT_EQ(k, ref.size()) << "seed " << seed << " trial " << trial;
+    ASSERT_LE(cells.size(), ref.size() + 2) << "seed " << seed << " trial " << trial;
+  }
+}
+
+TEST(LaserEndpoints, RayFreeSpaceMarksTheBeamPath) {
+  LaserEndpoints l = make("{mount: [0, 2.5, 0], free_space: ray, stamp_radii_cm: [0]}");
+  const Grid g = l.update(scan(0, 1, {52.5f}))->grid;  // endpoint (52.5, 2.5): cell (10, 24)
+  EXPECT_EQ(g(10, 24), 12);
+  for (int row = 0; row < 10; ++row) EXPECT_EQ(g(row, 24), -1) << row;
+  EXPECT_EQ((g.data() == -1).count(), 10);
+  // A no-return beam clears all along its length inside the grid.
+  const Grid h = make("{mount: [0, 2.5, 0], free_space: ray}").update(scan(0, 1, {800.0f}))->grid;
+  EXPECT_EQ((h.data() == -1).count(), 28);
+  EXPECT_EQ((h.data() > 0).count(), 0);
+}
+
+}  // namespace
+}  // namespace gridfuse::plugins
