@@ -30,15 +30,6 @@ PluginInfo cameraBlobsInfo() {
             "re-express detections in the pose of the cycle's last image"}}};
 }
 
-double CameraCalibration::forward(double row) const {
-  double x = 0, p = 1;
-  for (const double c : x_poly) {
-    x += c * p;
-    p *= row;
-  }
-  return x;
-}
-
 std::vector<Blob> BlobDetector::detect(const Image& image) const {
   if (image.width <= 0 || image.height <= 0 ||
       image.bytes.size() != static_cast<std::size_t>(image.width) * image.height * image.channels ||
@@ -99,19 +90,7 @@ void CameraBlobs::onConfigure(const Params& params) {
   if (border.size() != 4) params.fail("border_px", "expected [row min, row max, col min, col max]");
   detector_.border = {border[0], border[1], border[2], border[3]};
 
-  const ConfigNode cal = params.node("calibration");
-  cal.expectMap({"x_poly", "lateral_gain", "lateral_col0", "lateral_row0", "lateral_offset"});
-  calibration_ = CameraCalibration{};
-  if (cal["x_poly"].defined()) {
-    const ConfigNode poly = cal["x_poly"];
-    if (!poly.isSequence() || poly.size() == 0) poly.fail("expected a list of coefficients c0, c1, ...");
-    calibration_.x_poly.clear();
-    for (std::size_t i = 0; i < poly.size(); ++i) calibration_.x_poly.push_back(poly[i].as<double>());
-  }
-  calibration_.lateral_gain = cal.get<double>("lateral_gain", calibration_.lateral_gain);
-  calibration_.lateral_col0 = cal.get<double>("lateral_col0", calibration_.lateral_col0);
-  calibration_.lateral_row0 = cal.get<double>("lateral_row0", calibration_.lateral_row0);
-  calibration_.lateral_offset = cal.get<double>("lateral_offset", calibration_.lateral_offset);
+  calibration_ = parseCameraCalibration(params.node("calibration"));
 
   const std::vector<double> pivot = params.numbers("pivot_cm");
   if (pivot.size() != 2) params.fail("pivot_cm", "expected [x cm, y cm]");

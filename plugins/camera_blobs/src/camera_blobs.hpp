@@ -2,26 +2,9 @@
 
 #include <array>
 #include <gridfuse/plugin/logical_sensor.hpp>
+#include <gridfuse/sensors/camera_calibration.hpp>
 
 namespace gridfuse::plugins {
-
-/// Pixel → ground calibration of SPEC 4.3 (thesis Appendix V), in the camera-pivot frame.
-struct CameraCalibration {
-  std::vector<double> x_poly{406.14, -2.3348, 0.007846, -1.54e-5, 1.59e-8, -6.17e-12};  ///< X(ρ) = Σ cₖ ρᵏ [cm]
-  double lateral_gain = 60.459;   ///< [cm]
-  double lateral_col0 = 385;      ///< [px] column of the optical axis
-  double lateral_row0 = 117;      ///< [px]
-  double lateral_offset = 0.2418; ///< [cm]
-
-  /// Forward distance X(ρ) [cm] of image row ρ.
-  [[nodiscard]] double forward(double row) const;
-  /// Lateral distance to the right Y_r [cm] of pixel (row, col).
-  [[nodiscard]] double right(double row, double col) const {
-    return lateral_gain * (col - lateral_col0) / (row + lateral_row0) + lateral_offset;
-  }
-  /// Ground point in the camera frame (X forward, Y left) [cm] of pixel (row, col).
-  [[nodiscard]] Eigen::Vector2d ground(double row, double col) const { return {forward(row), -right(row, col)}; }
-};
 
 /// A blob accepted by the pipeline: image-moment centroid [px] and area [px²].
 struct Blob {

@@ -1,0 +1,47 @@
+#include "gridfuse/measures/map_quality.hpp"
+
+#include "gridfuse/error.hpp"
+
+namespace gridfuse {
+
+MapQuality mapQuality(const Grid::Array& map, const Grid::Array& truth) {
+  if (map.rows() < truth.rows() || map.cols() < truth.cols()) {
+    throw DataError("map of " + std::to_string(map.rows()) + " x " + std::to_string(map.cols()) +
+                    " cells is smaller than the truth map (" + std::to_string(truth.rows()) + " x " +
+                    std::to_string(truth.cols()) + ")");
+  }
+  const auto g = (map.topLeftCorner(truth.rows(), truth.cols()) > 0).cast<double>();
+  const auto t = (truth > 0).cast<double>();
+  const double s = static_cast<double>(truth.size());
+  const double o_t = t.sum(), e_t = s - o_t;
+  const double o_g = g.sum(), e_g = s - o_g;
+  double oo = 0, ee = 0, oe = 0, eo = 0;
+  if (o_t > 0) {
+    oo = (g * t).sum() / o_t;
+    eo = ((1 - g) * t).sum() / o_t;
+  }
+  if (e_t > 0) {
+    ee = ((1 - g) * (1 - t)).sum() / e_t;
+    oe = (g * (1 - t)).sum() / e_t;
+  }
+  if (o_t == 0) {
+    oo = ee;
+    eo = 1 - ee;
+  }
+  if (e_t == 0) {
+    ee = oo;
+    oe = 1 - oo;
+  }
+  // Occupancy / empty coefficients penalise maps with too many or too few marks.
+  double c_o = 0;
+  if (o_t > 0 || o_g > 0) c_o = (o_t > 0 && o_g / o_t <= 1) ? o_g / o_t : o_t / o_g;
+  double c_e;
+  if (e_t == s && e_g == s) {
+    c_e = c_o;
+  } else {
+    c_e = (e_t > 0 && e_g / e_t <= 1) ? e_g / e_t : (e_g > 0 ? e_t / e_g : 0.0);
+  }
+  return {c_o * oo, c_e * ee, (1 - c_e) * oe, (1 - c_o) * eo};
+}
+
+}  // namespace gridfuse
