@@ -14,6 +14,8 @@
 #include "gridfuse/error.hpp"
 #include "gridfuse/grid/ops.hpp"
 #include "gridfuse/io/image_io.hpp"
+#include "gridfuse/measures/map_quality.hpp"
+#include "gridfuse/world/world.hpp"
 
 #ifndef GRIDFUSE_VERSION
 #define GRIDFUSE_VERSION "0.0.0"
@@ -524,6 +526,47 @@ RunResult Session::run(const RunOptions& options) {
     writeFileAtomic(out / "measures" / (f.cfg.name + ".csv"), measuresCsv(f.rows, sensor_names_));
   }
   for (const auto& s : im.sensors) writeMap(out / "ls" / s.cfg.name, s.global, false);
+
+  // summary.md: cycles, pictures and, with a truth map, the SPEC 8 measures of every map.
+  std::optional<Grid> truth;
+  if (!config_.evaluation_world.empty()) {
+    truth = truthMap(loadWorld(config_.evaluation_world));
+    writeFileAtomic(out / "truth.csv", gridCsv(*truth));
+    writeFileAtomic(out / "truth.png", encodeCountPng(*truth, defaultPngScale(*truth)));
+  }
+  std::ostringstream md;
+  md << "# Session " << config_.name << "\n\n"
+     << "- cycles: " << result.cycles << "\n- distance: " << fmtNumber(result.distance_cm) << " cm\n"
+     << "- ended by: " << result.end_reason << "\n- seed: " << config_.seed << "\n"
+     << "- logical sensors: " << sensor_names_.size() << ", fusion algorithms: " << im.fusions.size() << "\n\n";
+  auto qualityRow = [&](const std::string& name, const Grid& g, const std::string& link) {
+    md << "| " << name << " |";
+    if (truth) {
+      const MapQuality q = mapQuality(g.data(), truth->data());
+      char buf[128];
+      std::snprintf(buf, sizeof buf, " %.3f | %.3f | %.3f | %.3f |", q.oo, q.ee, q.oe, q.eo);
+      md << buf;
+    }
+    md << " " << (link.empty() ? "" : "![" + name + "](" + link + ")") << " |\n";
+  };
+  auto header = [&](const char* what) {
+    md << "| " << what << " |" << (truth ? " OO ↑ | EE ↑ | OE ↓ | EO ↓ |" : "") << " map |\n|---|"
+       << (truth ? "---|---|---|---|" : "") << "---|\n";
+  };
+  if (truth && im.fusions.size() + im.sensors.size() > 0) {
+    md << "Map quality against the truth map of " << config_.evaluation_world.filename().string()
+       << " (SPEC 8, first " << truth->rows() << " x " << truth->cols() << " cells).\n\n";
+  }
+  const bool png = has("png");
+  if (!im.fusions.empty()) {
+    header("fusion");
+    for (const auto& f : im.fusions) qualityRow(f.cfg.name, f.global, png ? "global/" + f.cfg.name + ".png" : "");
+    md << "\n";
+  }
+  header("logical sensor");
+  for (const auto& s : im.sensors) qualityRow(s.cfg.name, s.global, png ? "ls/" + s.cfg.name + ".png" : "");
+  if (truth) md << "\nTruth map: ![truth](truth.png)\n";
+  writeFileAtomic(out / "summary.md", md.str());
 
   Json m;
   m["status"] = "ok";

@@ -74,7 +74,7 @@ SessionConfig parseSession(const ConfigNode& root) {
   cfg.root = root;
   cfg.file = root.file();
   root.expectMap({"session", "local_grid", "global_grid", "plugin_paths", "drivers",
-                  "logical_sensors", "fusion", "faults", "outputs"});
+                  "logical_sensors", "fusion", "faults", "outputs", "evaluation"});
 
   const ConfigNode s = root.requireChild("session");
   s.expectMap({"name", "seed", "end", "pose"});
@@ -159,6 +159,16 @@ SessionConfig parseSession(const ConfigNode& root) {
       if (*fc.to_cycle < fc.from_cycle) f["to_cycle"].fail("must be >= from_cycle");
     }
     cfg.faults.push_back(std::move(fc));
+  }
+
+  const ConfigNode ev = root["evaluation"];
+  if (ev.defined()) {
+    ev.expectMap({"world"});
+    std::filesystem::path w = ev.require<std::string>("world");
+    cfg.evaluation_world = w.is_absolute() ? w : cfg.dir() / w;
+    if (!std::filesystem::exists(cfg.evaluation_world)) {
+      ev["world"].fail("world file " + cfg.evaluation_world.string() + " does not exist");
+    }
   }
 
   const ConfigNode out = root["outputs"];

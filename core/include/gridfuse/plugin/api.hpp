@@ -66,6 +66,7 @@ inline constexpr const char* kCreateSymbol = "gridfuse_create";
 /// The host reads the API version and fingerprint first and calls nothing else if they differ.
 #define GRIDFUSE_PLUGIN(Kind, Class, InfoFunction)                                            \
   namespace gridfuse_plugin_export {                                                          \
+  namespace {                                                                                 \
   using Base = ::gridfuse::detail::KindBase<::gridfuse::PluginKind::k##Kind>::type;           \
   int exportedApiVersion() { return ::gridfuse::kPluginApiVersion; }                          \
   const char* exportedFingerprint() { return ::gridfuse::kBuildFingerprint; }                 \
@@ -75,6 +76,7 @@ inline constexpr const char* kCreateSymbol = "gridfuse_create";
     return i;                                                                                 \
   }                                                                                           \
   Base* exportedCreate() { return new Class(); }                                              \
+  }                                                                                           \
   }                                                                                           \
   BOOST_DLL_ALIAS_SECTIONED(gridfuse_plugin_export::exportedApiVersion, gridfuse_api_version, \
                             gridfuse)                                                         \

@@ -60,6 +60,7 @@ struct SessionConfig {
   std::vector<InstanceConfig> fusion;
   std::vector<FaultConfig> faults;
   std::vector<std::string> formats{"csv", "pgm", "png"};
+  std::filesystem::path evaluation_world;  ///< world whose truth map scores the maps (optional)
   ConfigNode root;
   std::filesystem::path file;
 
