@@ -6,5 +6,3 @@ scripts/install-deps.sh
 scripts/build.sh
 out=${OUT:-out/thesis-lab}
 build/apps/gridfuse/gridfuse run configs/thesis_lab.yaml --out "$out"
-echo
-echo "summary: $out/summary.md"

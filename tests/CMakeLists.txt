@@ -10,3 +10,19 @@ target_compile_definitions(gridfuse_integration_tests PRIVATE
   GRIDFUSE_NO_EXPORTS_PLUGIN="$<TARGET_FILE:test_no_exports>"
   GRIDFUSE_BAD_VERSION_PLUGIN="$<TARGET_FILE:test_bad_version>")
 gtest_discover_tests(gridfuse_integration_tests)
+
+# End-to-end tests through the real CLI and the shipped plugins and configs.
+add_executable(gridfuse_cli_tests cli_test.cpp)
+target_link_libraries(gridfuse_cli_tests PRIVATE gridfuse::core GTest::gtest_main nlohmann_json::nlohmann_json)
+add_dependencies(gridfuse_cli_tests gridfuse gridfuse_vote gridfuse_afl gridfuse_adpwa gridfuse_log_odds
+                 gridfuse_sonar_grid gridfuse_laser_endpoints gridfuse_camera_blobs gridfuse_sim_lab)
+target_compile_definitions(gridfuse_cli_tests PRIVATE GRIDFUSE_CLI="$<TARGET_FILE:gridfuse>"
+                                                      GRIDFUSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(gridfuse_cli_tests)
+
+# Every example session and design in configs/ must validate, so examples cannot go stale.
+file(GLOB _sessions ${PROJECT_SOURCE_DIR}/configs/*.yaml)
+foreach(s ${_sessions})
+  get_filename_component(_n ${s} NAME_WE)
+  add_test(NAME config_validates.${_n} COMMAND gridfuse validate ${s})
+endforeach()

@@ -175,6 +175,7 @@ int main(int argc, char** argv) {
               << "maps:     " << (opts.out_dir / "global").string() << "/\n"
               << "sensors:  " << (opts.out_dir / "ls").string() << "/\n"
               << "measures: " << (opts.out_dir / "measures").string() << "/\n"
+              << "summary:  " << (opts.out_dir / "summary.md").string() << "\n"
               << "manifest: " << (opts.out_dir / "manifest.json").string() << "\n";
     if (r.skipped_lines) std::cout << "skipped input lines: " << r.skipped_lines << "\n";
     return kOk;

@@ -1,0 +1,229 @@
+// End-to-end tests through the real `gridfuse` binary, its plugin loader and shipped configs.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "gridfuse/grid/ops.hpp"
+#include "gridfuse/world/world.hpp"
+
+namespace gridfuse {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int code = -1;
+  std::string out;  // stdout and stderr
+};
+
+Result gridfuse(const std::string& args) {
+  const std::string cmd = std::string(GRIDFUSE_CLI) + " " + args + " 2>&1";
+  Result r;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf{};
+  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) r.out.append(buf.data(), n);
+  const int status = ::pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+const std::string kLab = GRIDFUSE_SOURCE_DIR "/configs/thesis_lab.yaml";
+
+class ThesisLab : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(fs::temp_directory_path() / ("gridfuse_cli_" + std::to_string(::getpid())));
+    fs::remove_all(*dir_);
+    const Result r = gridfuse("run " + kLab + " --out " + (*dir_ / "a").string());
+    ASSERT_EQ(r.code, 0) << r.out;
+    world_ = new World(loadWorld(GRIDFUSE_SOURCE_DIR "/configs/worlds/thesis_lab.yaml"));
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(*dir_);
+    delete dir_;
+    delete world_;
+  }
+  static Grid::Array map(const std::string& rel, const fs::path& run = "a") {
+    return readCsvFile((*dir_ / run / rel).string());
+  }
+  // Distance [cm] from the centre of global cell (i, j) to the nearest cylinder surface / centre.
+  static double toSurface(int i, int j) {
+    double best = 1e9;
+    for (const Cylinder& c : world_->cylinders) {
+      best = std::min(best, std::abs(std::hypot(5 * i + 2.5 - c.x_cm, 5 * j + 2.5 - 120 - c.y_cm) - c.diameter_cm / 2));
+    }
+    return best;
+  }
+  static double toCentre(int i, int j) {
+    double best = 1e9;
+    for (const Cylinder& c : world_->cylinders) best = std::min(best, std::hypot(5 * i + 2.5 - c.x_cm, 5 * j + 2.5 - 120 - c.y_cm));
+    return best;
+  }
+  static inline fs::path* dir_ = nullptr;
+  static inline World* world_ = nullptr;
+};
+
+TEST_F(ThesisLab, RunsTo400cmWithAboutThirtyEightCycles) {
+  const auto m = nlohmann::json::parse(slurp(*dir_ / "a" / "manifest.json"));
+  EXPECT_EQ(m["status"], "ok");
+  EXPECT_GE(m["cycles"].get<int>(), 30);
+  EXPECT_LE(m["cycles"].get<int>(), 46);
+  EXPECT_GE(m["distance_cm"].get<double>(), 400);
+  EXPECT_LT(m["distance_cm"].get<double>(), 410);
+  EXPECT_EQ(m["end_reason"], "distance");
+  EXPECT_EQ(m["plugins"].size(), 18u);  // 1 driver, 7 logical sensors, 10 fusion instances
+  for (const char* f : {"OR", "AND", "MOST", "AFL", "AdpWA1", "AdpWA2", "AdpWA3", "AdpWA4", "LogOdds", "AdpWA-agreement"}) {
+    for (const char* ext : {".csv", ".pgm", ".yaml", ".png"}) {
+      EXPECT_TRUE(fs::exists(*dir_ / "a" / "global" / (std::string(f) + ext))) << f << ext;
+    }
+    EXPECT_TRUE(fs::exists(*dir_ / "a" / "measures" / (std::string(f) + ".csv"))) << f;
+  }
+  const std::string summary = slurp(*dir_ / "a" / "summary.md");
+  EXPECT_NE(summary.find("| AdpWA1 |"), std::string::npos);
+  EXPECT_NE(summary.find("| LASER1 |"), std::string::npos);
+}
+
+TEST_F(ThesisLab, SameSeedGivesByteIdenticalOutputs) {
+  ASSERT_EQ(gridfuse("run " + kLab + " --out " + (*dir_ / "b").string()).code, 0);
+  int compared = 0;
+  for (const auto& e : fs::recursive_directory_iterator(*dir_ / "a")) {
+    if (!e.is_regular_file() || e.path().filename() == "manifest.json") continue;
+    const fs::path other = *dir_ / "b" / fs::relative(e.path(), *dir_ / "a");
+    ASSERT_EQ(slurp(e.path()), slurp(other)) << e.path();
+    ++compared;
+  }
+  EXPECT_GT(compared, 60);
+  ASSERT_EQ(gridfuse("run " + kLab + " --seed 2 --out " + (*dir_ / "c").string()).code, 0);
+  EXPECT_NE(slurp(*dir_ / "a" / "ls" / "CAM2.csv"), slurp(*dir_ / "c" / "ls" / "CAM2.csv"));
+}
+
+TEST_F(ThesisLab, LaserMarksAreTightOnTheCylinders) {
+  // Error budget: 4 cm stamp + 3.5 cm half cell diagonal + laser noise (±1.5 cm systematic,
+  // σ 0.5) + odometry drift, plus the thesis's whole-cell flooring of the robot position when
+  // pasting (SPEC 2.2, up to 5 cm). Most marks are within 10 cm, none beyond 15 cm.
+  const Grid::Array l = map("ls/LASER1.csv");
+  int cells = 0, within10 = 0;
+  for (int i = 0; i < l.rows(); ++i)
+    for (int j = 0; j < l.cols(); ++j)
+      if (l(i, j) > 0) {
+        ++cells;
+        within10 += toSurface(i, j) <= 10.0;
+        EXPECT_LE(toSurface(i, j), 15.0) << i << "," << j;
+      }
+  EXPECT_GT(cells, 5 * 8);  // every cylinder is marked
+  EXPECT_GE(within10, 0.9 * cells) << within10 << " of " << cells;
+}
+
+TEST_F(ThesisLab, SonarDrawsWideArcs) {
+  const Grid::Array us = map("ls/US1.csv"), laser = map("ls/LASER1.csv");
+  int far = 0, total = 0;
+  for (int i = 0; i < us.rows(); ++i)
+    for (int j = 0; j < us.cols(); ++j)
+      if (us(i, j) > 0) {
+        ++total;
+        far += toSurface(i, j) > 10.0;
+      }
+  EXPECT_GT(total, 0);
+  // Arcs spread beyond the objects' surfaces, unlike the laser's marks.
+  EXPECT_GT(far, total / 5) << far << " of " << total;
+  EXPECT_GT(total, (laser > 0).count() / 2);
+}
+
+TEST_F(ThesisLab, CamerasSeeCylindersAndDecoys) {
+  const Grid::Array cam1 = map("ls/CAM1.csv"), cam2 = map("ls/CAM2.csv");
+  int near_cylinder = 0, away = 0;
+  for (int i = 0; i < cam1.rows(); ++i)
+    for (int j = 0; j < cam1.cols(); ++j) {
+      if (cam1(i, j) > 0 && toCentre(i, j) < 20) ++near_cylinder;
+      if (cam2(i, j) > 0 && toCentre(i, j) > 40) ++away;  // decoys lie away from the cylinders
+    }
+  EXPECT_GT(near_cylinder, 10);
+  EXPECT_GT(away, 10);
+}
+
+TEST_F(ThesisLab, LightsOffStopsTheCameraMarks) {
+  ASSERT_EQ(gridfuse("run " + kLab + " --set drivers[0].params.lights_off_from_cycle=0 --out " + (*dir_ / "dark").string()).code, 0);
+  for (const char* cam : {"CAM1", "CAM2", "CAM3"}) {
+    EXPECT_EQ(map(std::string("ls/") + cam + ".csv", "dark").sum(), 0) << cam;
+  }
+  ASSERT_EQ(gridfuse("run " + kLab + " --set drivers[0].params.lights_off_from_cycle=15 --out " + (*dir_ / "dusk").string()).code, 0);
+  // Cycle 15 happens at x ≈ 155 cm; the camera sees at most 140 cm ahead of the robot.
+  const Grid::Array c = map("ls/CAM2.csv", "dusk");
+  EXPECT_GT(c.sum(), 0);
+  EXPECT_EQ(c.bottomRows(c.rows() - 62).sum(), 0);
+  EXPECT_EQ(map("ls/LASER1.csv", "dusk").sum(), map("ls/LASER1.csv").sum());
+}
+
+TEST(Cli, ConfigErrorsNameFileLineColumn) {
+  const fs::path dir = fs::temp_directory_path() / ("gridfuse_cli_err_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::string lab = slurp(kLab);
+  lab.replace(lab.find("{combine: or}"), 13, "{combine: and}");
+  std::ofstream(dir / "bad.yaml") << lab;
+  // Worlds are found relative to the session file.
+  fs::create_directories(dir / "worlds");
+  fs::copy_file(GRIDFUSE_SOURCE_DIR "/configs/worlds/thesis_lab.yaml", dir / "worlds" / "thesis_lab.yaml",
+                fs::copy_options::overwrite_existing);
+  Result r = gridfuse("validate " + (dir / "bad.yaml").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("bad.yaml:21:73: logical_sensors[0].params.combine: expected 'or' or 'probabilistic', got 'and'"),
+            std::string::npos)
+      << r.out;
+  std::string unknown = slurp(kLab);
+  unknown.replace(unknown.find("plugin: sonar_grid"), 18, "plugin: sonar_gird");
+  std::ofstream(dir / "unknown.yaml") << unknown;
+  r = gridfuse("validate " + (dir / "unknown.yaml").string());
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("unknown logical-sensor plugin 'sonar_gird'; available logical-sensor plugins: "
+                       "camera_blobs, laser_endpoints, sonar_grid"),
+            std::string::npos)
+      << r.out;
+  r = gridfuse("run " + kLab + " --set session.end.cycles=oops --out " + (dir / "o").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("--set session.end.cycles: session.end.cycles: expected an integer, got 'oops'"), std::string::npos)
+      << r.out;
+  EXPECT_EQ(gridfuse("run").code, 2);
+  fs::remove_all(dir);
+}
+
+TEST(Cli, SetOverridesAndSaveCycles) {
+  const fs::path dir = fs::temp_directory_path() / ("gridfuse_cli_set_" + std::to_string(::getpid()));
+  const Result r = gridfuse("run " + kLab + " --set 'session.end={cycles: 4}' --save-cycles --out " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("4 cycles"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(dir / "cycles" / "0003" / "ls_CAM1.csv"));
+  EXPECT_TRUE(fs::exists(dir / "cycles" / "0003" / "fused_AdpWA1.csv"));
+  EXPECT_FALSE(fs::exists(dir / "cycles" / "0004"));
+  fs::remove_all(dir);
+}
+
+TEST(Cli, PluginsListsEveryShippedPlugin) {
+  const Result r = gridfuse("plugins --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  std::vector<std::string> names;
+  for (const auto& p : j["plugins"]) names.push_back(p["name"]);
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"adpwa", "afl", "camera_blobs", "laser_endpoints", "log_odds",
+                                             "sim_lab", "sonar_grid", "vote"}));
+  for (const auto& p : j["plugins"]) {
+    for (const auto& q : p["params"]) EXPECT_FALSE(q["description"].get<std::string>().empty()) << p["name"];
+  }
+  EXPECT_EQ(gridfuse("plugins").code, 0);
+}
+
+}  // namespace
+}  // namespace gridfuse
