@@ -63,13 +63,15 @@ class ThesisLab : public ::testing::Test {
   static double toSurface(int i, int j) {
     double best = 1e9;
     for (const Cylinder& c : world_->cylinders) {
-      best = std::min(best, std::abs(std::hypot(5 * i + 2.5 - c.x_cm, 5 * j + 2.5 - 120 - c.y_cm) - c.diameter_cm / 2));
+      best = std::min(best, std::abs(std::hypot(5 * i + 2.5 - c.x_cm, 5 * j + 2.5 - 120 - c.y_cm) -
+                                     c.diameter_cm / 2));
     }
     return best;
   }
   static double toCentre(int i, int j) {
     double best = 1e9;
-    for (const Cylinder& c : world_->cylinders) best = std::min(best, std::hypot(5 * i + 2.5 - c.x_cm, 5 * j + 2.5 - 120 - c.y_cm));
+    for (const Cylinder& c : world_->cylinders)
+      best = std::min(best, std::hypot(5 * i + 2.5 - c.x_cm, 5 * j + 2.5 - 120 - c.y_cm));
     return best;
   }
   static inline fs::path* dir_ = nullptr;
@@ -85,7 +87,8 @@ TEST_F(ThesisLab, RunsTo400cmWithAboutThirtyEightCycles) {
   EXPECT_LT(m["distance_cm"].get<double>(), 410);
   EXPECT_EQ(m["end_reason"], "distance");
   EXPECT_EQ(m["plugins"].size(), 18u);  // 1 driver, 7 logical sensors, 10 fusion instances
-  for (const char* f : {"OR", "AND", "MOST", "AFL", "AdpWA1", "AdpWA2", "AdpWA3", "AdpWA4", "LogOdds", "AdpWA-agreement"}) {
+  for (const char* f : {"OR", "AND", "MOST", "AFL", "AdpWA1", "AdpWA2", "AdpWA3", "AdpWA4",
+                        "LogOdds", "AdpWA-agreement"}) {
     for (const char* ext : {".csv", ".pgm", ".yaml", ".png"}) {
       EXPECT_TRUE(fs::exists(*dir_ / "a" / "global" / (std::string(f) + ext))) << f << ext;
     }
@@ -155,11 +158,17 @@ TEST_F(ThesisLab, CamerasSeeCylindersAndDecoys) {
 }
 
 TEST_F(ThesisLab, LightsOffStopsTheCameraMarks) {
-  ASSERT_EQ(gridfuse("run " + kLab + " --set drivers[0].params.lights_off_from_cycle=0 --out " + (*dir_ / "dark").string()).code, 0);
+  ASSERT_EQ(gridfuse("run " + kLab + " --set drivers[0].params.lights_off_from_cycle=0 --out " +
+                     (*dir_ / "dark").string())
+                .code,
+            0);
   for (const char* cam : {"CAM1", "CAM2", "CAM3"}) {
     EXPECT_EQ(map(std::string("ls/") + cam + ".csv", "dark").sum(), 0) << cam;
   }
-  ASSERT_EQ(gridfuse("run " + kLab + " --set drivers[0].params.lights_off_from_cycle=15 --out " + (*dir_ / "dusk").string()).code, 0);
+  ASSERT_EQ(gridfuse("run " + kLab + " --set drivers[0].params.lights_off_from_cycle=15 --out " +
+                     (*dir_ / "dusk").string())
+                .code,
+            0);
   // Cycle 15 happens at x ≈ 155 cm; the camera sees at most 140 cm ahead of the robot.
   const Grid::Array c = map("ls/CAM2.csv", "dusk");
   EXPECT_GT(c.sum(), 0);
@@ -168,18 +177,20 @@ TEST_F(ThesisLab, LightsOffStopsTheCameraMarks) {
 }
 
 TEST(Cli, ConfigErrorsNameFileLineColumn) {
-  const fs::path dir = fs::temp_directory_path() / ("gridfuse_cli_err_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("gridfuse_cli_err_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   std::string lab = slurp(kLab);
   lab.replace(lab.find("{combine: or}"), 13, "{combine: and}");
   std::ofstream(dir / "bad.yaml") << lab;
   // Worlds are found relative to the session file.
   fs::create_directories(dir / "worlds");
-  fs::copy_file(GRIDFUSE_SOURCE_DIR "/configs/worlds/thesis_lab.yaml", dir / "worlds" / "thesis_lab.yaml",
-                fs::copy_options::overwrite_existing);
+  fs::copy_file(GRIDFUSE_SOURCE_DIR "/configs/worlds/thesis_lab.yaml",
+                dir / "worlds" / "thesis_lab.yaml", fs::copy_options::overwrite_existing);
   Result r = gridfuse("validate " + (dir / "bad.yaml").string());
   EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_NE(r.out.find("bad.yaml:21:73: logical_sensors[0].params.combine: expected 'or' or 'probabilistic', got 'and'"),
+  EXPECT_NE(r.out.find("bad.yaml:21:73: logical_sensors[0].params.combine: expected 'or' or "
+                       "'probabilistic', got 'and'"),
             std::string::npos)
       << r.out;
   std::string unknown = slurp(kLab);
@@ -187,21 +198,26 @@ TEST(Cli, ConfigErrorsNameFileLineColumn) {
   std::ofstream(dir / "unknown.yaml") << unknown;
   r = gridfuse("validate " + (dir / "unknown.yaml").string());
   EXPECT_EQ(r.code, 3) << r.out;
-  EXPECT_NE(r.out.find("unknown logical-sensor plugin 'sonar_gird'; available logical-sensor plugins: "
-                       "camera_blobs, laser_endpoints, sonar_grid"),
-            std::string::npos)
+  EXPECT_NE(
+      r.out.find("unknown logical-sensor plugin 'sonar_gird'; available logical-sensor plugins: "
+                 "camera_blobs, laser_endpoints, sonar_grid"),
+      std::string::npos)
       << r.out;
   r = gridfuse("run " + kLab + " --set session.end.cycles=oops --out " + (dir / "o").string());
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.out.find("--set session.end.cycles: session.end.cycles: expected an integer, got 'oops'"), std::string::npos)
+  EXPECT_NE(
+      r.out.find("--set session.end.cycles: session.end.cycles: expected an integer, got 'oops'"),
+      std::string::npos)
       << r.out;
   EXPECT_EQ(gridfuse("run").code, 2);
   fs::remove_all(dir);
 }
 
 TEST(Cli, SetOverridesAndSaveCycles) {
-  const fs::path dir = fs::temp_directory_path() / ("gridfuse_cli_set_" + std::to_string(::getpid()));
-  const Result r = gridfuse("run " + kLab + " --set 'session.end={cycles: 4}' --save-cycles --out " + dir.string());
+  const fs::path dir =
+      fs::temp_directory_path() / ("gridfuse_cli_set_" + std::to_string(::getpid()));
+  const Result r = gridfuse("run " + kLab +
+                            " --set 'session.end={cycles: 4}' --save-cycles --out " + dir.string());
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("4 cycles"), std::string::npos) << r.out;
   EXPECT_TRUE(fs::exists(dir / "cycles" / "0003" / "ls_CAM1.csv"));
@@ -217,10 +233,11 @@ TEST(Cli, PluginsListsEveryShippedPlugin) {
   std::vector<std::string> names;
   for (const auto& p : j["plugins"]) names.push_back(p["name"]);
   std::sort(names.begin(), names.end());
-  EXPECT_EQ(names, (std::vector<std::string>{"adpwa", "afl", "camera_blobs", "laser_endpoints", "log_odds",
-                                             "sim_lab", "sonar_grid", "vote"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"adpwa", "afl", "camera_blobs", "laser_endpoints",
+                                             "log_odds", "sim_lab", "sonar_grid", "vote"}));
   for (const auto& p : j["plugins"]) {
-    for (const auto& q : p["params"]) EXPECT_FALSE(q["description"].get<std::string>().empty()) << p["name"];
+    for (const auto& q : p["params"])
+      EXPECT_FALSE(q["description"].get<std::string>().empty()) << p["name"];
   }
   EXPECT_EQ(gridfuse("plugins").code, 0);
 }

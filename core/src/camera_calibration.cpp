@@ -8,7 +8,8 @@ CameraCalibration parseCameraCalibration(const ConfigNode& cal) {
   cal.expectMap({"x_poly", "lateral_gain", "lateral_col0", "lateral_row0", "lateral_offset"});
   if (cal["x_poly"].defined()) {
     const ConfigNode poly = cal["x_poly"];
-    if (!poly.isSequence() || poly.size() == 0) poly.fail("expected a list of coefficients c0, c1, ...");
+    if (!poly.isSequence() || poly.size() == 0)
+      poly.fail("expected a list of coefficients c0, c1, ...");
     c.x_poly.clear();
     for (std::size_t i = 0; i < poly.size(); ++i) c.x_poly.push_back(poly[i].as<double>());
   }

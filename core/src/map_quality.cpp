@@ -7,8 +7,8 @@ namespace gridfuse {
 MapQuality mapQuality(const Grid::Array& map, const Grid::Array& truth) {
   if (map.rows() < truth.rows() || map.cols() < truth.cols()) {
     throw DataError("map of " + std::to_string(map.rows()) + " x " + std::to_string(map.cols()) +
-                    " cells is smaller than the truth map (" + std::to_string(truth.rows()) + " x " +
-                    std::to_string(truth.cols()) + ")");
+                    " cells is smaller than the truth map (" + std::to_string(truth.rows()) +
+                    " x " + std::to_string(truth.cols()) + ")");
   }
   const auto g = (map.topLeftCorner(truth.rows(), truth.cols()) > 0).cast<double>();
   const auto t = (truth > 0).cast<double>();

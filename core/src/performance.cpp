@@ -64,7 +64,8 @@ double agreement(const Grid& sensor, const Grid& fused) {
   const double a_occ = n_union > 0 ? value_sum / n_union : 1.0;
   const auto fused_empty = (f <= 0);
   const double n_empty = static_cast<double>(fused_empty.count());
-  const double a_emp = n_empty > 0 ? static_cast<double>((fused_empty && (l <= 0)).count()) / n_empty : a_occ;
+  const double a_emp =
+      n_empty > 0 ? static_cast<double>((fused_empty && (l <= 0)).count()) / n_empty : a_occ;
   return 0.5 * (a_occ + a_emp);
 }
 

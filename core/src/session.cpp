@@ -402,7 +402,10 @@ RunResult Session::run(const RunOptions& options) {
     result.sim_time_s = best_t;
     Impl::DriverSlot& drv = im.drivers[best];
     drv.out->time = best_t;
+    auto t0 = Clock::now();
     guarded(drv.cfg, "step", [&] { drv.plugin->step(*drv.out); });
+    auto t1 = Clock::now();
+    result.drivers_s += std::chrono::duration<double>(t1 - t0).count();
 
     if (im.board.newerThan(pose_channel_, pose_seen)) {
       pose_seen = im.board.stamp(pose_channel_).seq;
@@ -432,6 +435,8 @@ RunResult Session::run(const RunOptions& options) {
       s.latest = std::move(*grid);
       fresh = true;
     }
+    t0 = Clock::now();
+    result.sensors_s += std::chrono::duration<double>(t0 - t1).count();
     if (!fresh) continue;
 
     // --- one fusion cycle (SPEC 3) ---
@@ -487,6 +492,7 @@ RunResult Session::run(const RunOptions& options) {
       }
     }
     if (observer_) observer_(view);
+    result.fusion_s += std::chrono::duration<double>(Clock::now() - t0).count();
     ++cycle;
     result.cycles = cycle;
     if (show_progress && Clock::now() - last_progress > std::chrono::milliseconds(200)) {
@@ -506,7 +512,8 @@ RunResult Session::run(const RunOptions& options) {
     result.skipped_lines +=
         guarded(d.cfg, "stats", [&] { return d.plugin->stats(); }).skipped_lines;
   }
-  result.wall_s = std::chrono::duration<double>(Clock::now() - wall0).count();
+  const auto outputs0 = Clock::now();
+  result.wall_s = std::chrono::duration<double>(outputs0 - wall0).count();
   if (out.empty()) return result;
 
   // --- outputs: every file atomically, the manifest last ---
@@ -536,9 +543,11 @@ RunResult Session::run(const RunOptions& options) {
   }
   std::ostringstream md;
   md << "# Session " << config_.name << "\n\n"
-     << "- cycles: " << result.cycles << "\n- distance: " << fmtNumber(result.distance_cm) << " cm\n"
+     << "- cycles: " << result.cycles << "\n- distance: " << fmtNumber(result.distance_cm)
+     << " cm\n"
      << "- ended by: " << result.end_reason << "\n- seed: " << config_.seed << "\n"
-     << "- logical sensors: " << sensor_names_.size() << ", fusion algorithms: " << im.fusions.size() << "\n\n";
+     << "- logical sensors: " << sensor_names_.size()
+     << ", fusion algorithms: " << im.fusions.size() << "\n\n";
   auto qualityRow = [&](const std::string& name, const Grid& g, const std::string& link) {
     md << "| " << name << " |";
     if (truth) {
@@ -560,11 +569,13 @@ RunResult Session::run(const RunOptions& options) {
   const bool png = has("png");
   if (!im.fusions.empty()) {
     header("fusion");
-    for (const auto& f : im.fusions) qualityRow(f.cfg.name, f.global, png ? "global/" + f.cfg.name + ".png" : "");
+    for (const auto& f : im.fusions)
+      qualityRow(f.cfg.name, f.global, png ? "global/" + f.cfg.name + ".png" : "");
     md << "\n";
   }
   header("logical sensor");
-  for (const auto& s : im.sensors) qualityRow(s.cfg.name, s.global, png ? "ls/" + s.cfg.name + ".png" : "");
+  for (const auto& s : im.sensors)
+    qualityRow(s.cfg.name, s.global, png ? "ls/" + s.cfg.name + ".png" : "");
   if (truth) md << "\nTruth map: ![truth](truth.png)\n";
   writeFileAtomic(out / "summary.md", md.str());
 
@@ -608,8 +619,14 @@ RunResult Session::run(const RunOptions& options) {
   m["drivers"] = drivers;
   m["logical_sensors"] = sensors;
   m["config"] = yamlToJson(config_.root.yaml());
-  // Wall time is the only non-deterministic field; it is kept apart so tests can ignore it.
+  // Wall times are the only non-deterministic fields; they are kept apart so tests can ignore them.
+  result.output_s = std::chrono::duration<double>(Clock::now() - outputs0).count();
+  result.wall_s += result.output_s;
   m["wall_time_s"] = result.wall_s;
+  m["timing_s"] = {{"drivers", result.drivers_s},
+                   {"logical_sensors", result.sensors_s},
+                   {"fusion", result.fusion_s},
+                   {"outputs", result.output_s}};
   writeFileAtomic(out / "manifest.json", m.dump(2) + "\n");
   return result;
 }

@@ -26,7 +26,9 @@ std::array<double, 2> parseRange(const ConfigNode& n) {
 }
 
 // Round half away from zero (SPEC 7).
-long roundAway(double v) { return static_cast<long>(v < 0 ? -std::floor(-v + 0.5) : std::floor(v + 0.5)); }
+long roundAway(double v) {
+  return static_cast<long>(v < 0 ? -std::floor(-v + 0.5) : std::floor(v + 0.5));
+}
 
 }  // namespace
 
@@ -106,7 +108,9 @@ World parseWorld(const ConfigNode& root) {
   return w;
 }
 
-World loadWorld(const std::filesystem::path& file) { return parseWorld(ConfigNode::loadFile(file)); }
+World loadWorld(const std::filesystem::path& file) {
+  return parseWorld(ConfigNode::loadFile(file));
+}
 
 std::vector<Decoy> drawDecoys(const World& world, std::uint64_t seed) {
   std::mt19937_64 rng(seed ^ 0xD3C0D3C0D3C0ULL);
@@ -125,7 +129,8 @@ std::vector<Decoy> drawDecoys(const World& world, std::uint64_t seed) {
         d.yaw = unit(rng) * M_PI / 2;
         bool clear = true;
         for (const Cylinder& c : world.cylinders) {
-          clear = clear && std::hypot(d.x_cm - c.x_cm, d.y_cm - c.y_cm) > c.diameter_cm / 2 + d.size_cm * 0.7072;
+          clear = clear && std::hypot(d.x_cm - c.x_cm, d.y_cm - c.y_cm) >
+                               c.diameter_cm / 2 + d.size_cm * 0.7072;
         }
         if (clear) {
           out.push_back(d);
@@ -150,7 +155,8 @@ Grid truthMap(const World& world) {
         const double th = a * t.angle_step_deg * M_PI / 180.0;
         const long i = roundAway((c.x_cm + rho * std::cos(th)) / t.cell_cm) - 1;
         const long j = roundAway((yr + rho * std::sin(th)) / t.cell_cm) - 1;
-        if (i >= 0 && i < t.rows && j >= 0 && j < t.cols) g(static_cast<int>(i), static_cast<int>(j)) = 1;
+        if (i >= 0 && i < t.rows && j >= 0 && j < t.cols)
+          g(static_cast<int>(i), static_cast<int>(j)) = 1;
       }
     }
   }

@@ -9,7 +9,8 @@ namespace {
 
 World oneCylinder() {
   return parseWorld(ConfigNode::loadString(
-      "floor: {length_cm: 574, width_cm: 240}\ncylinders: [{x_cm: 105, y_from_right_cm: 200}]\n", "w.yaml"));
+      "floor: {length_cm: 574, width_cm: 240}\ncylinders: [{x_cm: 105, y_from_right_cm: 200}]\n",
+      "w.yaml"));
 }
 
 TEST(TruthMap, RasterisesLikeTheThesisAnalysis) {
@@ -23,7 +24,8 @@ TEST(TruthMap, RasterisesLikeTheThesisAnalysis) {
   for (int i = 0; i < t.rows(); ++i)
     for (int j = 0; j < t.cols(); ++j)
       if (t(i, j)) {
-        r_lo = std::min(r_lo, i), r_hi = std::max(r_hi, i), c_lo = std::min(c_lo, j), c_hi = std::max(c_hi, j);
+        r_lo = std::min(r_lo, i), r_hi = std::max(r_hi, i), c_lo = std::min(c_lo, j),
+        c_hi = std::max(c_hi, j);
       }
   EXPECT_EQ(r_lo, 17);
   EXPECT_EQ(r_hi, 23);
@@ -49,7 +51,8 @@ TEST(Decoys, DeterministicPerSeedAndOffTheCylinders) {
   EXPECT_EQ(a[3].x_cm, b[3].x_cm);
   EXPECT_NE(a[3].x_cm, c[3].x_cm);
   for (const Decoy& d : a) {
-    for (const Cylinder& k : w.cylinders) EXPECT_GT(std::hypot(d.x_cm - k.x_cm, d.y_cm - k.y_cm), 12.5);
+    for (const Cylinder& k : w.cylinders)
+      EXPECT_GT(std::hypot(d.x_cm - k.x_cm, d.y_cm - k.y_cm), 12.5);
     EXPECT_GE(d.x_cm, 40);
     EXPECT_LE(d.x_cm, 540);
   }
@@ -57,11 +60,14 @@ TEST(Decoys, DeterministicPerSeedAndOffTheCylinders) {
 
 TEST(World, ErrorsAreLocated) {
   try {
-    (void)parseWorld(ConfigNode::loadString("floor: {length_cm: 574, width_cm: 240}\ncylinders: [{x: 1}]\n", "w.yaml"));
+    (void)parseWorld(ConfigNode::loadString(
+        "floor: {length_cm: 574, width_cm: 240}\ncylinders: [{x: 1}]\n", "w.yaml"));
     ADD_FAILURE();
   } catch (const ConfigError& e) {
-    EXPECT_STREQ(e.what(), "w.yaml:2:14: cylinders[0].x: unknown key; allowed keys: 'x_cm', 'y_from_right_cm', "
-                           "'diameter_cm', 'height_cm', 'colour'");
+    EXPECT_STREQ(
+        e.what(),
+        "w.yaml:2:14: cylinders[0].x: unknown key; allowed keys: 'x_cm', 'y_from_right_cm', "
+        "'diameter_cm', 'height_cm', 'colour'");
   }
 }
 

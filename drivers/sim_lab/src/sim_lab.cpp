@@ -13,43 +13,159 @@ PluginInfo simLabInfo() {
       PluginKind::kDriver,
       "1.0.0",
       "simulated thesis lab: Pioneer 2-AT with sonar ring, SICK-class laser and pan-tilt camera",
-      {{"world", T::kString, "path", "", std::nullopt, std::nullopt, {}, "world file (relative to the session file)"},
+      {{"world",
+        T::kString,
+        "path",
+        "",
+        std::nullopt,
+        std::nullopt,
+        {},
+        "world file (relative to the session file)"},
        {"speed_cm_s", T::kNumber, "cm/s", "10", 0.1, 200.0, {}, "forward speed along the path"},
-       {"start_x_cm", T::kNumber, "cm", "0", std::nullopt, std::nullopt, {}, "start position along the path"},
-       {"odom_sigma_cm_per_m", T::kNumber, "cm/√m", "0.5", 0.0, 100.0, {}, "odometry random-walk error in x and y"},
-       {"odom_yaw_sigma_deg_per_m", T::kNumber, "deg/√m", "0", 0.0, 45.0, {}, "odometry random-walk heading error"},
-       {"sonar_s", T::kNumber, "s", "0.35", 0.0, 60.0, {}, "duration of a sonar acquisition (0 disables the sonar)"},
-       {"laser_s", T::kNumber, "s", "0.35", 0.0, 60.0, {}, "duration of a laser acquisition (0 disables the laser)"},
-       {"camera_pan_s", T::kNumber, "s", "0.6", 0.0, 60.0, {}, "duration of one pan step + image (0 disables the camera)"},
-       {"sonar_mounts", T::kTable, "[cm, cm, deg]",
-        "[[-54.5, 11.5, 50], [-51, 8, 30], [-49, 2.5, 10], [-49, -2.5, -10], [-51, -8, -30], [-54.5, -11.5, -50]]",
-        std::nullopt, std::nullopt, {}, "transducer poses relative to the robot reference point"},
+       {"start_x_cm",
+        T::kNumber,
+        "cm",
+        "0",
+        std::nullopt,
+        std::nullopt,
+        {},
+        "start position along the path"},
+       {"odom_sigma_cm_per_m",
+        T::kNumber,
+        "cm/√m",
+        "0.5",
+        0.0,
+        100.0,
+        {},
+        "odometry random-walk error in x and y"},
+       {"odom_yaw_sigma_deg_per_m",
+        T::kNumber,
+        "deg/√m",
+        "0",
+        0.0,
+        45.0,
+        {},
+        "odometry random-walk heading error"},
+       {"sonar_s",
+        T::kNumber,
+        "s",
+        "0.35",
+        0.0,
+        60.0,
+        {},
+        "duration of a sonar acquisition (0 disables the sonar)"},
+       {"laser_s",
+        T::kNumber,
+        "s",
+        "0.35",
+        0.0,
+        60.0,
+        {},
+        "duration of a laser acquisition (0 disables the laser)"},
+       {"camera_pan_s",
+        T::kNumber,
+        "s",
+        "0.6",
+        0.0,
+        60.0,
+        {},
+        "duration of one pan step + image (0 disables the camera)"},
+       {"sonar_mounts",
+        T::kTable,
+        "[cm, cm, deg]",
+        "[[-54.5, 11.5, 50], [-51, 8, 30], [-49, 2.5, 10], [-49, -2.5, -10], [-51, -8, -30], "
+        "[-54.5, -11.5, -50]]",
+        std::nullopt,
+        std::nullopt,
+        {},
+        "transducer poses relative to the robot reference point"},
        {"sonar_lobe_deg", T::kNumber, "deg", "15", 0.0, 90.0, {}, "full width of the main lobe"},
        {"sonar_rays", T::kInt, "", "15", 1.0, 361.0, {}, "rays sampled across the lobe"},
        {"sonar_sigma_cm", T::kNumber, "cm", "1.0", 0.0, 100.0, {}, "Gaussian range noise"},
-       {"sonar_specular_prob", T::kNumber, "probability", "0.05", 0.0, 1.0, {}, "chance of a specular miss (max range)"},
+       {"sonar_specular_prob",
+        T::kNumber,
+        "probability",
+        "0.05",
+        0.0,
+        1.0,
+        {},
+        "chance of a specular miss (max range)"},
        {"sonar_max_range_cm", T::kNumber, "cm", "500", 1.0, std::nullopt, {}, "maximum range"},
        {"laser_beams", T::kInt, "", "181", 1.0, 10000.0, {}, "beams per scan"},
        {"laser_start_deg", T::kNumber, "deg", "-90", -360.0, 360.0, {}, "bearing of beam 0"},
        {"laser_increment_deg", T::kNumber, "deg", "1", -360.0, 360.0, {}, "angle between beams"},
        {"laser_sigma_cm", T::kNumber, "cm", "0.5", 0.0, 100.0, {}, "statistical range error"},
-       {"laser_systematic_cm", T::kNumber, "cm", "1.5", 0.0, 100.0, {}, "per-scan systematic error, uniform in ±value"},
-       {"laser_max_range_cm", T::kNumber, "cm", "800", 1.0, std::nullopt, {}, "maximum range (returned on a miss)"},
-       {"laser_mount", T::kNumberList, "[cm, cm, deg]", "[-60, 0, 0]", std::nullopt, std::nullopt, {}, "laser pose"},
-       {"camera_pans_deg", T::kNumberList, "deg", "[-50.1, -16.7, 16.7, 50.1]", -180.0, 180.0, {},
+       {"laser_systematic_cm",
+        T::kNumber,
+        "cm",
+        "1.5",
+        0.0,
+        100.0,
+        {},
+        "per-scan systematic error, uniform in ±value"},
+       {"laser_max_range_cm",
+        T::kNumber,
+        "cm",
+        "800",
+        1.0,
+        std::nullopt,
+        {},
+        "maximum range (returned on a miss)"},
+       {"laser_mount",
+        T::kNumberList,
+        "[cm, cm, deg]",
+        "[-60, 0, 0]",
+        std::nullopt,
+        std::nullopt,
+        {},
+        "laser pose"},
+       {"camera_pans_deg",
+        T::kNumberList,
+        "deg",
+        "[-50.1, -16.7, 16.7, 50.1]",
+        -180.0,
+        180.0,
+        {},
         "pan angles; even camera cycles use this order, odd cycles the reverse"},
-       {"camera_tilt_deg", T::kNumber, "deg", "-25", -90.0, 90.0, {}, "tilt recorded in the images"},
+       {"camera_tilt_deg",
+        T::kNumber,
+        "deg",
+        "-25",
+        -90.0,
+        90.0,
+        {},
+        "tilt recorded in the images"},
        {"camera_width_px", T::kInt, "px", "768", 16.0, 8192.0, {}, "image width"},
        {"camera_height_px", T::kInt, "px", "576", 16.0, 8192.0, {}, "image height"},
        {"camera_noise_sigma", T::kNumber, "grey levels", "3", 0.0, 100.0, {}, "sensor noise"},
-       {"camera_calibration", T::kTable, "", "{}", std::nullopt, std::nullopt, {},
+       {"camera_calibration",
+        T::kTable,
+        "",
+        "{}",
+        std::nullopt,
+        std::nullopt,
+        {},
         "pixel → floor calibration used for rendering (as camera_blobs' `calibration`)"},
-       {"camera_pivot_cm", T::kNumberList, "cm", "[0, 0]", std::nullopt, std::nullopt, {}, "camera pivot position"},
-       {"lights_off_from_cycle", T::kInt, "cycle", "-1", -1.0, std::nullopt, {},
+       {"camera_pivot_cm",
+        T::kNumberList,
+        "cm",
+        "[0, 0]",
+        std::nullopt,
+        std::nullopt,
+        {},
+        "camera pivot position"},
+       {"lights_off_from_cycle",
+        T::kInt,
+        "cycle",
+        "-1",
+        -1.0,
+        std::nullopt,
+        {},
         "images are dark from this reading (= fusion cycle) on; -1: the world file's setting"}}};
 }
 
-std::optional<double> rayCast(const std::vector<Cylinder>& cylinders, const Eigen::Vector2d& o, const Eigen::Vector2d& d) {
+std::optional<double> rayCast(const std::vector<Cylinder>& cylinders, const Eigen::Vector2d& o,
+                              const Eigen::Vector2d& d) {
   std::optional<double> best;
   for (const Cylinder& c : cylinders) {
     const Eigen::Vector2d f = o - Eigen::Vector2d(c.x_cm, c.y_cm);
@@ -91,8 +207,8 @@ struct Noise {  // xorshift64* with an Irwin–Hall (n = 4) approximation of N(0
 
 }  // namespace
 
-Image CameraRender::render(const World& world, const std::vector<Decoy>& decoys, const Pose2D& pose, double pan,
-                           bool lights_off, std::uint64_t noise_seed) const {
+Image CameraRender::render(const World& world, const std::vector<Decoy>& decoys, const Pose2D& pose,
+                           double pan, bool lights_off, std::uint64_t noise_seed) const {
   Image im;
   im.width = width;
   im.height = height;
@@ -129,7 +245,8 @@ Image CameraRender::render(const World& world, const std::vector<Decoy>& decoys,
     {
       const auto sx = slab(A.x(), B.x(), 0, world.length_cm);
       const auto sy = slab(A.y(), B.y(), -world.width_cm / 2, world.width_cm / 2);
-      paint({std::max(sx.first, sy.first), std::min(sx.second, sy.second)}, &world.floor_colour, true);
+      paint({std::max(sx.first, sy.first), std::min(sx.second, sy.second)}, &world.floor_colour,
+            true);
     }
     for (const Decoy& d : decoys) {
       const double cy = std::cos(d.yaw), sy = std::sin(d.yaw), h = d.size_cm / 2;
@@ -140,13 +257,15 @@ Image CameraRender::render(const World& world, const std::vector<Decoy>& decoys,
     }
     for (const Cylinder& c : world.cylinders) {
       const Eigen::Vector2d q = A - Eigen::Vector2d(c.x_cm, c.y_cm);
-      const double a2 = B.squaredNorm(), b1 = B.dot(q), c0 = q.squaredNorm() - c.diameter_cm * c.diameter_cm / 4;
+      const double a2 = B.squaredNorm(), b1 = B.dot(q),
+                   c0 = q.squaredNorm() - c.diameter_cm * c.diameter_cm / 4;
       const double disc = b1 * b1 - a2 * c0;
       if (disc < 0) continue;
       const double s = std::sqrt(disc);
       paint({(-b1 - s) / a2, (-b1 + s) / a2}, &c.colour, false);
     }
-    // Lighting: gain(c) = ambient + spot·exp(−|P(c) − robot|² / f²), by a multiplicative recurrence.
+    // Lighting: gain(c) = ambient + spot·exp(−|P(c) − robot|² / f²), by a multiplicative
+    // recurrence.
     const Eigen::Vector2d r0 = A - robot;
     const double qa = r0.squaredNorm(), qb = 2 * r0.dot(B), qc = B.squaredNorm();
     double e = std::exp(-qa / f2), ratio = std::exp(-(qb + qc) / f2);
@@ -158,10 +277,12 @@ Image CameraRender::render(const World& world, const std::vector<Decoy>& decoys,
       const double gain = gain_scale * (L.ambient + L.spot * e);
       e *= ratio;
       ratio *= ratio_step;
-      const double n = noise.gauss() * (on_floor[static_cast<std::size_t>(col)] ? sigma_floor : noise_sigma);
+      const double n =
+          noise.gauss() * (on_floor[static_cast<std::size_t>(col)] ? sigma_floor : noise_sigma);
       const Rgb& c = *colour[static_cast<std::size_t>(col)];
       for (int ch = 0; ch < 3; ++ch) {
-        out[col * 3 + ch] = static_cast<std::uint8_t>(std::clamp(std::lround(c[ch] * gain + n), 0L, 255L));
+        out[col * 3 + ch] =
+            static_cast<std::uint8_t>(std::clamp(std::lround(c[ch] * gain + n), 0L, 255L));
       }
     }
   }
@@ -182,7 +303,8 @@ std::uint64_t mix(std::uint64_t seed, std::uint64_t k) {
 void SimLab::onConfigure(const Params& p) {
   std::filesystem::path wf = p.text("world");
   if (wf.is_relative()) wf = context().session_dir / wf;
-  if (!std::filesystem::exists(wf)) p.fail("world", "world file " + wf.string() + " does not exist");
+  if (!std::filesystem::exists(wf))
+    p.fail("world", "world file " + wf.string() + " does not exist");
   world_ = loadWorld(wf);
   const std::uint64_t seed = context().seed;
   decoys_ = drawDecoys(world_, mix(seed, 1));
@@ -239,7 +361,8 @@ void SimLab::onConfigure(const Params& p) {
   loop_.clear();
   if (p.number("sonar_s") > 0) loop_.push_back({Phase::kSonar, p.number("sonar_s")});
   if (p.number("laser_s") > 0) loop_.push_back({Phase::kLaser, p.number("laser_s")});
-  if (camera_pan_s_ > 0) loop_.push_back({Phase::kCamera, camera_pan_s_ * static_cast<double>(pans_.size())});
+  if (camera_pan_s_ > 0)
+    loop_.push_back({Phase::kCamera, camera_pan_s_ * static_cast<double>(pans_.size())});
   if (loop_.empty()) p.fail("sonar_s", "every sensor is disabled (all durations are 0)");
 }
 
@@ -278,8 +401,10 @@ SonarRanges SimLab::sonar(const Pose2D& truth, const Pose2D& odom) {
     const Pose2D w = truth.compose(m);
     std::optional<double> best;
     for (int k = 0; k < sonar_rays_; ++k) {
-      const double off = sonar_rays_ == 1 ? 0.0 : -sonar_lobe_ / 2 + sonar_lobe_ * k / (sonar_rays_ - 1);
-      const auto hit = rayCast(world_.cylinders, {w.x, w.y}, {std::cos(w.yaw + off), std::sin(w.yaw + off)});
+      const double off =
+          sonar_rays_ == 1 ? 0.0 : -sonar_lobe_ / 2 + sonar_lobe_ * k / (sonar_rays_ - 1);
+      const auto hit =
+          rayCast(world_.cylinders, {w.x, w.y}, {std::cos(w.yaw + off), std::sin(w.yaw + off)});
       if (hit && (!best || *hit < *best)) best = hit;
     }
     const double noise = n(rng_sonar_);
@@ -307,8 +432,8 @@ RangeScan SimLab::laser(const Pose2D& truth, const Pose2D& odom) {
     const double a = w.yaw + laser_start_ + b * laser_inc_;
     const auto hit = rayCast(world_.cylinders, {w.x, w.y}, {std::cos(a), std::sin(a)});
     const double noise = n(rng_laser_);
-    s.ranges_cm[static_cast<std::size_t>(b)] =
-        static_cast<float>(hit && *hit < laser_max_ ? std::clamp(*hit + offset + noise, 0.0, laser_max_) : laser_max_);
+    s.ranges_cm[static_cast<std::size_t>(b)] = static_cast<float>(
+        hit && *hit < laser_max_ ? std::clamp(*hit + offset + noise, 0.0, laser_max_) : laser_max_);
   }
   return s;
 }
@@ -316,7 +441,8 @@ RangeScan SimLab::laser(const Pose2D& truth, const Pose2D& odom) {
 void SimLab::step(DriverOutput& out) {
   const Schedule& ph = loop_[phase_index_];
   const double t = phase_start_ + ph.duration;
-  const bool dark = lights_off_from_ >= 0 && published_ >= static_cast<std::uint64_t>(lights_off_from_);
+  const bool dark =
+      lights_off_from_ >= 0 && published_ >= static_cast<std::uint64_t>(lights_off_from_);
   switch (ph.phase) {
     case Phase::kSonar: {
       const Pose2D odom = odometry(t);

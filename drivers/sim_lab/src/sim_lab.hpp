@@ -8,8 +8,8 @@
 namespace gridfuse::drivers {
 
 /// Distance [cm] along the ray o + t·d (|d| = 1) to the first cylinder surface, if any.
-[[nodiscard]] std::optional<double> rayCast(const std::vector<Cylinder>& cylinders, const Eigen::Vector2d& o,
-                                            const Eigen::Vector2d& d);
+[[nodiscard]] std::optional<double> rayCast(const std::vector<Cylinder>& cylinders,
+                                            const Eigen::Vector2d& o, const Eigen::Vector2d& d);
 
 /// Renders what the camera sees of `world` (+ `decoys`) from robot pose `pose` at pan `pan`
 /// [rad]: for every pixel the calibration gives the floor point, which is shaded by what lies
@@ -19,8 +19,9 @@ struct CameraRender {
   CameraCalibration calibration;
   Eigen::Vector2d pivot{0, 0};
   double noise_sigma = 3;  ///< grey levels of sensor noise
-  [[nodiscard]] Image render(const World& world, const std::vector<Decoy>& decoys, const Pose2D& pose, double pan,
-                             bool lights_off, std::uint64_t noise_seed) const;
+  [[nodiscard]] Image render(const World& world, const std::vector<Decoy>& decoys,
+                             const Pose2D& pose, double pan, bool lights_off,
+                             std::uint64_t noise_seed) const;
 };
 
 /// The simulated thesis lab: a Pioneer 2-AT driving straight through the world with a sonar

@@ -18,20 +18,25 @@ const GridGeometry kLocal = GridGeometry::centred(140, 240, 5);
 
 struct Capture final : DriverOutput {
   std::vector<std::pair<std::string, ChannelValue>> got;
-  void publish(const std::string& ch, ChannelValue v) override { got.emplace_back(ch, std::move(v)); }
+  void publish(const std::string& ch, ChannelValue v) override {
+    got.emplace_back(ch, std::move(v));
+  }
 };
 
 std::filesystem::path writeWorld(const std::string& name, const std::string& body) {
-  const auto p = std::filesystem::temp_directory_path() / ("gridfuse_sim_" + std::to_string(::getpid()) + name);
+  const auto p = std::filesystem::temp_directory_path() /
+                 ("gridfuse_sim_" + std::to_string(::getpid()) + name);
   std::ofstream(p) << body;
   return p;
 }
 
-SimLab makeSim(const std::filesystem::path& world, const std::string& extra = "", std::uint64_t seed = 1) {
+SimLab makeSim(const std::filesystem::path& world, const std::string& extra = "",
+               std::uint64_t seed = 1) {
   SimLab s;
   PluginContext ctx = contextFor(kLocal);
   ctx.seed = seed;
-  s.configure(ctx, paramsFrom(simLabInfo().params, "{world: '" + world.string() + "'" + extra + "}"));
+  s.configure(ctx,
+              paramsFrom(simLabInfo().params, "{world: '" + world.string() + "'" + extra + "}"));
   return s;
 }
 
@@ -61,7 +66,8 @@ Eigen::Vector2d massCentre(const Grid& g) {
 TEST(RayCast, ExactCircleIntersection) {
   const std::vector<Cylinder> c{{100, 0, 20, 50, {}}};
   EXPECT_NEAR(*rayCast(c, {0, 0}, {1, 0}), 90, 1e-12);
-  EXPECT_NEAR(*rayCast(c, {0, 6}, {1, 0}), 100 - 8, 1e-12);  // chord at 6 cm off-axis: 10² − 6² = 8²
+  EXPECT_NEAR(*rayCast(c, {0, 6}, {1, 0}), 100 - 8,
+              1e-12);  // chord at 6 cm off-axis: 10² − 6² = 8²
   EXPECT_FALSE(rayCast(c, {0, 11}, {1, 0}));
   EXPECT_FALSE(rayCast(c, {0, 0}, {-1, 0}));
 }
@@ -84,14 +90,16 @@ TEST(SimCamera, RenderedObjectsAreDetectedWithin5cmForAllFourPans) {
     // A large light-brown decoy at the same place, seen by CAM3's settings.
     World d = base;
     d.cylinders.clear();
-    const std::vector<Decoy> decoys{{robot.x + rel.x(), rel.y(), 25, 0.3, {215, 175, 125}, "large"}};
+    const std::vector<Decoy> decoys{
+        {robot.x + rel.x(), rel.y(), 25, 0.3, {215, 175, 125}, "large"}};
     const Image im2 = cam.render(d, decoys, robot, pan, false, 8);
     plugins::CameraBlobs cam3;
     cam3.configure(contextFor(kLocal),
                    paramsFrom(plugins::cameraBlobsInfo().params,
                               "{threshold: 150, erode_iterations: 3, dilate_iterations: 4, "
                               "area_windows: [[20000, 33000], [8000, 20000]]}"));
-    EXPECT_LT((massCentre(cam3.update(ImageSet{{im2}})->grid) - rel).norm(), 5.0) << "decoy, pan " << pan_deg;
+    EXPECT_LT((massCentre(cam3.update(ImageSet{{im2}})->grid) - rel).norm(), 5.0)
+        << "decoy, pan " << pan_deg;
     // Lights off: nothing is bright enough any more.
     const Image dark = cam.render(w, {}, robot, pan, true, 9);
     EXPECT_EQ(cam1.update(ImageSet{{dark}})->grid.data().sum(), 0) << pan_deg;
@@ -113,7 +121,8 @@ TEST(SimLaser, EndpointsLieOnTheCylinderSurface) {
       if (s.ranges_cm[n] >= s.max_range_cm) continue;
       ++hits;
       const double a = s.start_angle + static_cast<double>(n) * s.increment;
-      const Eigen::Vector2d e = truth.compose(s.mount).apply({s.ranges_cm[n] * std::cos(a), s.ranges_cm[n] * std::sin(a)});
+      const Eigen::Vector2d e = truth.compose(s.mount).apply(
+          {s.ranges_cm[n] * std::cos(a), s.ranges_cm[n] * std::sin(a)});
       EXPECT_NEAR((e - Eigen::Vector2d(150, 10)).norm(), 12.5, 1.5 + 4 * 0.5) << n;
     }
     EXPECT_GT(hits, 5);
@@ -125,13 +134,17 @@ TEST(SimSonar, NearestSurfaceInTheLobeAndDecoysAreInvisible) {
   // Transducer 3 sits at (−49, 2.5) looking 10° left; a cylinder straight along its axis.
   const double d = 100, bearing = degToRad(10);
   const double cx = -49 + (d + 12.5) * std::cos(bearing), cy = 2.5 + (d + 12.5) * std::sin(bearing);
-  const auto wf = writeWorld("sonar.yaml", "floor: {length_cm: 574, width_cm: 240}\ncylinders: [{x_cm: " +
-                                               std::to_string(cx + 0.35 * 10) + ", y_from_right_cm: " +
-                                               std::to_string(cy + 120) + ", diameter_cm: 25}]\n"
-                                               "decoys: [{name: big, count: 30, size_cm: [20, 30], "
-                                               "region: {x_cm: [0, 574], y_from_right_cm: [0, 240]}}]\n");
-  SimLab sim = makeSim(wf, ", laser_s: 0, camera_pan_s: 0, sonar_specular_prob: 0, sonar_sigma_cm: 0");
-  const auto r = stepAll<SonarRanges>(sim, 1, "sonar");  // first reading at t = 0.35 s: robot at x = 3.5
+  const auto wf =
+      writeWorld("sonar.yaml", "floor: {length_cm: 574, width_cm: 240}\ncylinders: [{x_cm: " +
+                                   std::to_string(cx + 0.35 * 10) +
+                                   ", y_from_right_cm: " + std::to_string(cy + 120) +
+                                   ", diameter_cm: 25}]\n"
+                                   "decoys: [{name: big, count: 30, size_cm: [20, 30], "
+                                   "region: {x_cm: [0, 574], y_from_right_cm: [0, 240]}}]\n");
+  SimLab sim =
+      makeSim(wf, ", laser_s: 0, camera_pan_s: 0, sonar_specular_prob: 0, sonar_sigma_cm: 0");
+  const auto r =
+      stepAll<SonarRanges>(sim, 1, "sonar");  // first reading at t = 0.35 s: robot at x = 3.5
   ASSERT_EQ(r.size(), 1u);
   EXPECT_NEAR(r[0].transducers[2].range_cm, d, 0.5);
   // Transducer 6 looks 50° right: nothing there but decoys, which the sonar cannot see.
@@ -158,7 +171,8 @@ TEST(SimLab, ScheduleAndPanOrder) {
       }
     }
   }
-  EXPECT_EQ(order, (std::vector<std::string>{"sonar", "laser", "camera", "sonar", "laser", "camera"}));
+  EXPECT_EQ(order,
+            (std::vector<std::string>{"sonar", "laser", "camera", "sonar", "laser", "camera"}));
   EXPECT_NEAR(first_pans[0], -50.1, 1e-9);  // even camera cycle
   EXPECT_NEAR(first_pans[1], 50.1, 1e-9);   // odd: reversed
 }

@@ -9,17 +9,45 @@ PluginInfo adpwaInfo() {
           PluginKind::kFusion,
           "1.0.0",
           "adaptive weighted average (Kapach): per-sensor weights from online performance measures",
-          {{"initial_weights", ParamType::kTable, "", "", std::nullopt, std::nullopt, {},
+          {{"initial_weights",
+            ParamType::kTable,
+            "",
+            "",
+            std::nullopt,
+            std::nullopt,
+            {},
             "initial weight per logical sensor: {NAME: 0..1} (every sensor required)"},
-           {"performance_measure", ParamType::kChoice, "", "type1", std::nullopt, std::nullopt,
+           {"performance_measure",
+            ParamType::kChoice,
+            "",
+            "type1",
+            std::nullopt,
+            std::nullopt,
             {"type1", "type2", "agreement"},
             "weight source: Type I UM, normalised Type II, or GridFuse's agreement measure"},
-           {"enhancement", ParamType::kBool, "", "false", std::nullopt, std::nullopt, {},
+           {"enhancement",
+            ParamType::kBool,
+            "",
+            "false",
+            std::nullopt,
+            std::nullopt,
+            {},
             "apply the 8-neighbour map enhancement (SPEC 6.4) to every local grid first"},
-           {"keep", ParamType::kChoice, "", "weighted_at_least_average", std::nullopt, std::nullopt,
+           {"keep",
+            ParamType::kChoice,
+            "",
+            "weighted_at_least_average",
+            std::nullopt,
+            std::nullopt,
             {"weighted_at_least_average", "average_above_weighted"},
             "keep a cell's average when W >= Avg (appendix code) or when Avg > W (prose)"},
-           {"normalize", ParamType::kChoice, "", "none", std::nullopt, std::nullopt, {"none", "all_sensors"},
+           {"normalize",
+            ParamType::kChoice,
+            "",
+            "none",
+            std::nullopt,
+            std::nullopt,
+            {"none", "all_sensors"},
             "divide the weighted sum by 1 (none) or by the sum of all weights (all_sensors)"}}};
 }
 
@@ -48,9 +76,11 @@ Grid enhance(const Grid& grid) {
 
 void AdpWa::onConfigure(const Params& params) {
   const std::string pm = params.text("performance_measure");
-  measure_ = pm == "type1" ? Measure::kType1 : pm == "type2" ? Measure::kType2 : Measure::kAgreement;
+  measure_ = pm == "type1"   ? Measure::kType1
+             : pm == "type2" ? Measure::kType2
+                             : Measure::kAgreement;
   keep_ = params.text("keep") == "weighted_at_least_average" ? Keep::kWeightedAtLeastAverage
-                                                              : Keep::kAverageAboveWeighted;
+                                                             : Keep::kAverageAboveWeighted;
   normalize_ = params.text("normalize") == "none" ? Normalize::kNone : Normalize::kAllSensors;
   enhancement_ = params.boolean("enhancement");
   const ConfigNode init = params.node("initial_weights");
@@ -58,7 +88,8 @@ void AdpWa::onConfigure(const Params& params) {
   weights_.clear();
   for (const std::string& name : context().sensors) {
     const ConfigNode e = init[name];
-    if (!e.defined()) e.fail("no initial weight for logical sensor '" + name + "' (SPEC 5.3: required)");
+    if (!e.defined())
+      e.fail("no initial weight for logical sensor '" + name + "' (SPEC 5.3: required)");
     const double w = e.as<double>();
     if (w < 0 || w > 1) e.fail("must be within [0, 1]");
     weights_.emplace_back(w);
@@ -101,8 +132,9 @@ FusionOutput AdpWa::fuse(const FusionInput& input) {
   }
   const Grid::Array avg = sum / count.max(1);  // integer mean of the non-zero values
   const auto avg_d = avg.cast<double>();
-  const auto keep = keep_ == Keep::kWeightedAtLeastAverage ? ((avg > 0) && (weighted >= avg_d)).eval()
-                                                          : ((avg > 0) && (avg_d > weighted)).eval();
+  const auto keep = keep_ == Keep::kWeightedAtLeastAverage
+                        ? ((avg > 0) && (weighted >= avg_d)).eval()
+                        : ((avg > 0) && (avg_d > weighted)).eval();
   Grid fused(g, keep.select(avg, 0));
 
   // Feedback against this algorithm's own fused map (SPEC 3 step 3).

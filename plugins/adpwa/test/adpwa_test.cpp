@@ -17,9 +17,10 @@ AdpWa make(const GridGeometry& g, std::vector<std::string> names, const std::str
 }
 
 TEST(Enhancement, ThesisFigure6WithTheSpecCorrection) {
-  const Grid in = gridOf(5, 5, {10, 5, 0, 0, 0, 5, 0, 0, 10, 5, 12, 9, 0, 7, 6, 0, 0, 5, 0, 0, 0, 0, 12, 5, 0});
-  const Grid expected =
-      gridOf(5, 5, {15, 0, 0, 0, 0, 14, 0, 0, 0, 13, 0, 0, 0, 14, 14, 0, 0, 14, 0, 0, 0, 0, 0, 0, 0});
+  const Grid in =
+      gridOf(5, 5, {10, 5, 0, 0, 0, 5, 0, 0, 10, 5, 12, 9, 0, 7, 6, 0, 0, 5, 0, 0, 0, 0, 12, 5, 0});
+  const Grid expected = gridOf(
+      5, 5, {15, 0, 0, 0, 0, 14, 0, 0, 0, 13, 0, 0, 0, 14, 14, 0, 0, 14, 0, 0, 0, 0, 0, 0, 0});
   EXPECT_EQ(enhance(in), expected);  // row 2, column 1 is 5 + ⌈36/4⌉ = 14, not the figure's 13
 }
 
@@ -48,14 +49,17 @@ TEST(AdpWa, KeepRulesTimesNormalisations) {
                             KeepCase{"average_above_weighted", "none", {0, 10, 0, 0, 0}},
                             KeepCase{"average_above_weighted", "all_sensors", {10, 10, 0, 0, 0}}}) {
     AdpWa a = make(in[0].geometry(), {"A", "B"},
-                   std::string("{initial_weights: {A: 1.0, B: 0.5}, keep: ") + k.keep + ", normalize: " + k.normalize + "}");
-    EXPECT_EQ(a.fuse({0, &in, {}}).fused, gridOf(1, 5, k.expected)) << k.keep << " / " << k.normalize;
+                   std::string("{initial_weights: {A: 1.0, B: 0.5}, keep: ") + k.keep +
+                       ", normalize: " + k.normalize + "}");
+    EXPECT_EQ(a.fuse({0, &in, {}}).fused, gridOf(1, 5, k.expected))
+        << k.keep << " / " << k.normalize;
   }
 }
 
 TEST(AdpWa, AllZeroWeightsWithAllSensorsFallBackToEqualWeights) {
   const std::vector<Grid> in{gridOf(1, 2, {10, 10}), gridOf(1, 2, {0, 10})};
-  AdpWa a = make(in[0].geometry(), {"A", "B"}, "{initial_weights: {A: 0, B: 0}, normalize: all_sensors}");
+  AdpWa a =
+      make(in[0].geometry(), {"A", "B"}, "{initial_weights: {A: 0, B: 0}, normalize: all_sensors}");
   const FusionOutput out = a.fuse({0, &in, {}});
   EXPECT_EQ(out.fused, gridOf(1, 2, {0, 10}));  // W = mean: 5 < 10, 10 ≥ 10
   EXPECT_DOUBLE_EQ(out.sensors[0].weight, 0.5);
@@ -90,7 +94,8 @@ TEST(AdpWa, NegativeMeasureGivesWeightZero) {
 
 TEST(AdpWa, AgreementMeasureScoresAPerfectSensorOne) {
   const std::vector<Grid> in{gridOf(1, 3, {5, 0, 2}), gridOf(1, 3, {0, 9, 0})};
-  AdpWa a = make(in[0].geometry(), {"A", "B"}, "{initial_weights: {A: 1.0, B: 0.0}, performance_measure: agreement}");
+  AdpWa a = make(in[0].geometry(), {"A", "B"},
+                 "{initial_weights: {A: 1.0, B: 0.0}, performance_measure: agreement}");
   const FusionOutput out = a.fuse({0, &in, {}});
   EXPECT_EQ(out.fused, in[0]);
   EXPECT_DOUBLE_EQ(out.sensors[0].values[0].second, 1.0);
@@ -100,7 +105,10 @@ TEST(AdpWa, AgreementMeasureScoresAPerfectSensorOne) {
 TEST(AdpWa, Deterministic) {
   const std::vector<Grid> in{gridOf(2, 2, {5, 1, 0, 3}), gridOf(2, 2, {0, 2, 7, 3})};
   for (const char* pm : {"type1", "type2", "agreement"}) {
-    const std::string y = std::string("{initial_weights: {A: 0.7, B: 0.4}, enhancement: true, performance_measure: ") + pm + "}";
+    const std::string y =
+        std::string(
+            "{initial_weights: {A: 0.7, B: 0.4}, enhancement: true, performance_measure: ") +
+        pm + "}";
     AdpWa a = make(in[0].geometry(), {"A", "B"}, y), b = make(in[0].geometry(), {"A", "B"}, y);
     for (int c = 0; c < 4; ++c) {
       const FusionOutput x = a.fuse({c, &in, {}}), z = b.fuse({c, &in, {}});
@@ -113,7 +121,8 @@ TEST(AdpWa, Deterministic) {
 TEST(AdpWa, MissingInitialWeightIsAnError) {
   const auto ctx = contextFor(GridGeometry(1, 1, 5, {0, 0}), {"US1", "US2"});
   EXPECT_EQ(testing::configureError<AdpWa>(adpwaInfo, ctx, "{initial_weights: {US1: 0.3}}"),
-            "test.yaml:1:27: params.initial_weights.US2: no initial weight for logical sensor 'US2' (SPEC 5.3: required)");
+            "test.yaml:1:27: params.initial_weights.US2: no initial weight for logical sensor "
+            "'US2' (SPEC 5.3: required)");
 }
 
 }  // namespace

@@ -6,17 +6,35 @@
 namespace gridfuse::plugins {
 
 PluginInfo aflInfo() {
-  return {"afl",
-          PluginKind::kFusion,
-          "1.0.0",
-          "adaptive fuzzy logic (Cohen): Mamdani rules on each sensor's Type I rates",
-          {{"initial", ParamType::kTable, "", "", std::nullopt, std::nullopt, {},
-            "initial rates per logical sensor: {NAME: {tt: 0..1, ff: 0..1}} (every sensor required)"},
-           {"defuzzify", ParamType::kChoice, "", "centroid", std::nullopt, std::nullopt,
-            {"centroid", "area_weighted_sum"},
-            "Mamdani centroid (SPEC), or the thesis code's unnormalised sum of area × centroid"},
-           {"sets", ParamType::kTable, "", "{low: [0, 0, 0.3, 0.45], average: [0.4, 0.45, 0.55, 0.6], high: [0.55, 0.7, 1, 1]}",
-            std::nullopt, std::nullopt, {}, "trapezoids (a, b, c, d) shared by all inputs and outputs"}}};
+  return {
+      "afl",
+      PluginKind::kFusion,
+      "1.0.0",
+      "adaptive fuzzy logic (Cohen): Mamdani rules on each sensor's Type I rates",
+      {{"initial",
+        ParamType::kTable,
+        "",
+        "",
+        std::nullopt,
+        std::nullopt,
+        {},
+        "initial rates per logical sensor: {NAME: {tt: 0..1, ff: 0..1}} (every sensor required)"},
+       {"defuzzify",
+        ParamType::kChoice,
+        "",
+        "centroid",
+        std::nullopt,
+        std::nullopt,
+        {"centroid", "area_weighted_sum"},
+        "Mamdani centroid (SPEC), or the thesis code's unnormalised sum of area × centroid"},
+       {"sets",
+        ParamType::kTable,
+        "",
+        "{low: [0, 0, 0.3, 0.45], average: [0.4, 0.45, 0.55, 0.6], high: [0.55, 0.7, 1, 1]}",
+        std::nullopt,
+        std::nullopt,
+        {},
+        "trapezoids (a, b, c, d) shared by all inputs and outputs"}}};
 }
 
 AflCrisp aflInfer(const FuzzySets& s, const TypeIRates& r, Defuzzify how) {
@@ -55,7 +73,8 @@ Trapezoid parseSet(const ConfigNode& n) {
 }  // namespace
 
 void Afl::onConfigure(const Params& params) {
-  defuzzify_ = params.text("defuzzify") == "centroid" ? Defuzzify::kCentroid : Defuzzify::kAreaWeightedSum;
+  defuzzify_ =
+      params.text("defuzzify") == "centroid" ? Defuzzify::kCentroid : Defuzzify::kAreaWeightedSum;
   const ConfigNode sets = params.node("sets");
   sets.expectMap({"low", "average", "high"});
   if (sets["low"].defined()) sets_.low = parseSet(sets["low"]);
@@ -67,13 +86,15 @@ void Afl::onConfigure(const Params& params) {
   rates_.clear();
   for (const std::string& name : context().sensors) {
     const ConfigNode e = init[name];
-    if (!e.defined()) e.fail("no initial rates for logical sensor '" + name + "' (SPEC 5.3: required)");
+    if (!e.defined())
+      e.fail("no initial rates for logical sensor '" + name + "' (SPEC 5.3: required)");
     e.expectMap({"tt", "ff"});
     const double tt = e.require<double>("tt"), ff = e.require<double>("ff");
     if (tt < 0 || tt > 1) e["tt"].fail("must be within [0, 1]");
     if (ff < 0 || ff > 1) e["ff"].fail("must be within [0, 1]");
     // SPEC 11.8: TF = 1 − FF and FT = 1 − TT initially.
-    rates_.push_back({SmoothedMeasure(tt), SmoothedMeasure(ff), SmoothedMeasure(1 - ff), SmoothedMeasure(1 - tt)});
+    rates_.push_back({SmoothedMeasure(tt), SmoothedMeasure(ff), SmoothedMeasure(1 - ff),
+                      SmoothedMeasure(1 - tt)});
   }
 }
 

@@ -71,8 +71,12 @@ TEST(Centroid, AggregatesByHand) {
 
 TEST(Rules, FireAsTabled) {
   const double cLow = 0.07125 / 0.375, cHigh = 0.30375 / 0.375;  // centroids of Low, High
-  auto occ = [](double tt, double tf) { return aflInfer(kSets, {tt, 0.5, tf, 0.5}, Defuzzify::kCentroid).occupy; };
-  auto emp = [](double ff, double ft) { return aflInfer(kSets, {0.5, ff, 0.5, ft}, Defuzzify::kCentroid).empty; };
+  auto occ = [](double tt, double tf) {
+    return aflInfer(kSets, {tt, 0.5, tf, 0.5}, Defuzzify::kCentroid).occupy;
+  };
+  auto emp = [](double ff, double ft) {
+    return aflInfer(kSets, {0.5, ff, 0.5, ft}, Defuzzify::kCentroid).empty;
+  };
   EXPECT_NEAR(occ(0.9, 0.1), cHigh, 1e-12);  // TT High → High, TF Low → High
   EXPECT_NEAR(occ(0.2, 0.8), cLow, 1e-12);   // TT Low → Low, TF High → Low
   EXPECT_NEAR(occ(0.5, 0.5), 0.5, 1e-12);    // both Average → Average
@@ -90,14 +94,16 @@ TEST(Rules, AreaWeightedSumIsTheUnnormalisedSumOfMoments) {
   EXPECT_NEAR(c.empty, 2 * 0.30375, 1e-12);
 }
 
-const char* kInit3 = "{initial: {A: {tt: 0.9, ff: 0.9}, B: {tt: 0.2, ff: 0.2}, C: {tt: 0.2, ff: 0.2}}}";
+const char* kInit3 =
+    "{initial: {A: {tt: 0.9, ff: 0.9}, B: {tt: 0.2, ff: 0.2}, C: {tt: 0.2, ff: 0.2}}}";
 
 TEST(Afl, DecisionOnThreeByThreeWithThreeSensors) {
   // Crisp values: A → Occupy = Empty = 0.81; B, C → 0.19 each.
   Afl afl;
   const GridGeometry g(3, 3, 5, {0, 0});
   afl.configure(contextFor(g, {"A", "B", "C"}), paramsFrom(aflInfo().params, kInit3));
-  const std::vector<Grid> in{gridOf(3, 3, {1, 0, 1, 0, 0, 4, 0, 0, 0}), gridOf(3, 3, {0, 2, 1, 0, 3, 0, 5, 0, 0}),
+  const std::vector<Grid> in{gridOf(3, 3, {1, 0, 1, 0, 0, 4, 0, 0, 0}),
+                             gridOf(3, 3, {0, 2, 1, 0, 3, 0, 5, 0, 0}),
                              gridOf(3, 3, {0, 2, 1, 0, 0, 0, 0, 0, 0})};
   const FusionOutput out = afl.fuse({0, &in, {}});
   // (0,0) A alone: 0.81 > 0.38 → 1.  (0,1) B+C: 0.38 < 0.81 → 0.  (0,2) all: 1.19 > 0 → 1.
@@ -111,7 +117,9 @@ TEST(Afl, DecisionOnThreeByThreeWithThreeSensors) {
 TEST(Afl, TieIsEmpty) {
   Afl afl;
   const GridGeometry g(1, 2, 5, {0, 0});
-  afl.configure(contextFor(g, {"A", "B"}), paramsFrom(aflInfo().params, "{initial: {A: {tt: 0.5, ff: 0.5}, B: {tt: 0.5, ff: 0.5}}}"));
+  afl.configure(
+      contextFor(g, {"A", "B"}),
+      paramsFrom(aflInfo().params, "{initial: {A: {tt: 0.5, ff: 0.5}, B: {tt: 0.5, ff: 0.5}}}"));
   const std::vector<Grid> in{gridOf(1, 2, {1, 1}), gridOf(1, 2, {0, 1})};
   EXPECT_EQ(afl.fuse({0, &in, {}}).fused, gridOf(1, 2, {0, 1}));  // 0.5 vs 0.5 → empty
 }
@@ -120,7 +128,8 @@ TEST(Afl, FeedbackSmoothsWithTheInitialValues) {
   Afl afl;
   const GridGeometry g(3, 3, 5, {0, 0});
   afl.configure(contextFor(g, {"A", "B", "C"}), paramsFrom(aflInfo().params, kInit3));
-  const std::vector<Grid> in{gridOf(3, 3, {1, 0, 1, 0, 0, 4, 0, 0, 0}), gridOf(3, 3, {0, 2, 1, 0, 3, 0, 5, 0, 0}),
+  const std::vector<Grid> in{gridOf(3, 3, {1, 0, 1, 0, 0, 4, 0, 0, 0}),
+                             gridOf(3, 3, {0, 2, 1, 0, 3, 0, 5, 0, 0}),
                              gridOf(3, 3, {0, 2, 1, 0, 0, 0, 0, 0, 0})};
   const Grid fused = afl.fuse({0, &in, {}}).fused;
   const FusionOutput second = afl.fuse({1, &in, {}});
@@ -137,12 +146,15 @@ TEST(Afl, FeedbackSmoothsWithTheInitialValues) {
 TEST(Afl, MissingOrUnknownInitialEntriesAreErrors) {
   const auto ctx = contextFor(GridGeometry(1, 1, 5, {0, 0}), {"US1", "US2"});
   EXPECT_EQ(testing::configureError<Afl>(aflInfo, ctx, "{initial: {US1: {tt: 0.85, ff: 0.9}}}"),
-            "test.yaml:1:19: params.initial.US2: no initial rates for logical sensor 'US2' (SPEC 5.3: required)");
-  EXPECT_EQ(testing::configureError<Afl>(aflInfo, ctx, "{initial: {US1: {tt: 0.85, ff: 0.9}, US3: {tt: 1, ff: 1}}}"),
+            "test.yaml:1:19: params.initial.US2: no initial rates for logical sensor 'US2' (SPEC "
+            "5.3: required)");
+  EXPECT_EQ(testing::configureError<Afl>(
+                aflInfo, ctx, "{initial: {US1: {tt: 0.85, ff: 0.9}, US3: {tt: 1, ff: 1}}}"),
             "test.yaml:1:46: params.initial.US3: unknown key; allowed keys: 'US1', 'US2'");
-  EXPECT_EQ(testing::configureError<Afl>(aflInfo, ctx, "{}"),
-            "test.yaml:1:9: params.initial: required parameter is missing (initial rates per logical "
-            "sensor: {NAME: {tt: 0..1, ff: 0..1}} (every sensor required))");
+  EXPECT_EQ(
+      testing::configureError<Afl>(aflInfo, ctx, "{}"),
+      "test.yaml:1:9: params.initial: required parameter is missing (initial rates per logical "
+      "sensor: {NAME: {tt: 0..1, ff: 0..1}} (every sensor required))");
 }
 
 }  // namespace

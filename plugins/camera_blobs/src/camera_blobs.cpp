@@ -7,35 +7,96 @@
 namespace gridfuse::plugins {
 
 PluginInfo cameraBlobsInfo() {
-  return {"camera_blobs",
-          PluginKind::kLogicalSensor,
-          "1.0.0",
-          "camera blob detection (threshold, morphology, contour areas) mapped to the floor by calibration",
-          {{"threshold", ParamType::kInt, "grey level", "120", 0.0, 255.0, {}, "pixels brighter than this are foreground"},
-           {"erode_iterations", ParamType::kInt, "", "0", 0.0, 50.0, {}, "erosions with the kernel"},
-           {"dilate_iterations", ParamType::kInt, "", "0", 0.0, 50.0, {}, "dilations after eroding"},
-           {"kernel_px", ParamType::kInt, "px", "3", 1.0, 31.0, {}, "side of the square structuring element"},
-           {"area_windows", ParamType::kTable, "px²", "[[15000, 47000]]", std::nullopt, std::nullopt, {},
-            "accepted contour areas, a list of [min, max]"},
-           {"border_px", ParamType::kNumberList, "px", "[50, 566, 10, 758]", 0.0, std::nullopt, {},
-            "accepted centroid rows [min, max] and columns [min, max]"},
-           {"calibration", ParamType::kTable, "", "{}", std::nullopt, std::nullopt, {},
-            "{x_poly: [c0..c5] (X(ρ) = Σ cₖρᵏ cm), lateral_gain, lateral_col0, lateral_row0, lateral_offset}"},
-           {"pivot_cm", ParamType::kNumberList, "cm", "[0, 0]", std::nullopt, std::nullopt, {},
-            "camera pivot position relative to the local-grid origin"},
-           {"stamp_radii_cm", ParamType::kNumberList, "cm", "[0, 2, 4, 6, 8, 10, 12, 14]", 0.0, std::nullopt, {},
-            "radii of the disc stamped at each detection"},
-           {"stamp_angle_step_deg", ParamType::kNumber, "deg", "30", 1.0, 360.0, {}, "angle step around each radius"},
-           {"motion_compensation", ParamType::kBool, "", "true", std::nullopt, std::nullopt, {},
-            "re-express detections in the pose of the cycle's last image"}}};
+  return {
+      "camera_blobs",
+      PluginKind::kLogicalSensor,
+      "1.0.0",
+      "camera blob detection (threshold, morphology, contour areas) mapped to the floor by "
+      "calibration",
+      {{"threshold",
+        ParamType::kInt,
+        "grey level",
+        "120",
+        0.0,
+        255.0,
+        {},
+        "pixels brighter than this are foreground"},
+       {"erode_iterations", ParamType::kInt, "", "0", 0.0, 50.0, {}, "erosions with the kernel"},
+       {"dilate_iterations", ParamType::kInt, "", "0", 0.0, 50.0, {}, "dilations after eroding"},
+       {"kernel_px",
+        ParamType::kInt,
+        "px",
+        "3",
+        1.0,
+        31.0,
+        {},
+        "side of the square structuring element"},
+       {"area_windows",
+        ParamType::kTable,
+        "px²",
+        "[[15000, 47000]]",
+        std::nullopt,
+        std::nullopt,
+        {},
+        "accepted contour areas, a list of [min, max]"},
+       {"border_px",
+        ParamType::kNumberList,
+        "px",
+        "[50, 566, 10, 758]",
+        0.0,
+        std::nullopt,
+        {},
+        "accepted centroid rows [min, max] and columns [min, max]"},
+       {"calibration",
+        ParamType::kTable,
+        "",
+        "{}",
+        std::nullopt,
+        std::nullopt,
+        {},
+        "{x_poly: [c0..c5] (X(ρ) = Σ cₖρᵏ cm), lateral_gain, lateral_col0, lateral_row0, "
+        "lateral_offset}"},
+       {"pivot_cm",
+        ParamType::kNumberList,
+        "cm",
+        "[0, 0]",
+        std::nullopt,
+        std::nullopt,
+        {},
+        "camera pivot position relative to the local-grid origin"},
+       {"stamp_radii_cm",
+        ParamType::kNumberList,
+        "cm",
+        "[0, 2, 4, 6, 8, 10, 12, 14]",
+        0.0,
+        std::nullopt,
+        {},
+        "radii of the disc stamped at each detection"},
+       {"stamp_angle_step_deg",
+        ParamType::kNumber,
+        "deg",
+        "30",
+        1.0,
+        360.0,
+        {},
+        "angle step around each radius"},
+       {"motion_compensation",
+        ParamType::kBool,
+        "",
+        "true",
+        std::nullopt,
+        std::nullopt,
+        {},
+        "re-express detections in the pose of the cycle's last image"}}};
 }
 
 std::vector<Blob> BlobDetector::detect(const Image& image) const {
   if (image.width <= 0 || image.height <= 0 ||
       image.bytes.size() != static_cast<std::size_t>(image.width) * image.height * image.channels ||
       (image.channels != 1 && image.channels != 3)) {
-    throw DataError("camera image is not a valid grey or RGB buffer (" + std::to_string(image.width) + " x " +
-                    std::to_string(image.height) + " x " + std::to_string(image.channels) + ")");
+    throw DataError("camera image is not a valid grey or RGB buffer (" +
+                    std::to_string(image.width) + " x " + std::to_string(image.height) + " x " +
+                    std::to_string(image.channels) + ")");
   }
   // OpenCV only wraps the buffer: no copy of the input.
   const cv::Mat raw(image.height, image.width, image.channels == 3 ? CV_8UC3 : CV_8UC1,
@@ -77,7 +138,8 @@ void CameraBlobs::onConfigure(const Params& params) {
   detector_.dilate_iterations = static_cast<int>(params.integer("dilate_iterations"));
   detector_.kernel = static_cast<int>(params.integer("kernel_px"));
   const ConfigNode windows = params.node("area_windows");
-  if (!windows.isSequence() || windows.size() == 0) windows.fail("expected a list of [min, max] areas");
+  if (!windows.isSequence() || windows.size() == 0)
+    windows.fail("expected a list of [min, max] areas");
   detector_.area_windows.clear();
   for (std::size_t i = 0; i < windows.size(); ++i) {
     const ConfigNode w = windows[i];

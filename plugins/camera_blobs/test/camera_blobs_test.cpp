@@ -28,7 +28,8 @@ Image blank(double pan_deg = 0, Pose2D pose = {}) {
 void disc(Image& im, double row, double col, double radius, std::uint8_t v = 230) {
   for (int y = 0; y < im.height; ++y)
     for (int x = 0; x < im.width; ++x)
-      if (std::hypot(y - row, x - col) <= radius) im.bytes[static_cast<std::size_t>(y) * im.width + x] = v;
+      if (std::hypot(y - row, x - col) <= radius)
+        im.bytes[static_cast<std::size_t>(y) * im.width + x] = v;
 }
 
 void box(Image& im, int r0, int r1, int c0, int c1, std::uint8_t v) {
@@ -38,8 +39,8 @@ void box(Image& im, int r0, int r1, int c0, int c1, std::uint8_t v) {
 
 // Ground point of pixel (row, col) written out from SPEC 4.3, independently of the plugin.
 Eigen::Vector2d specGround(double row, double col, double pan_deg) {
-  const double x = -6.17e-12 * std::pow(row, 5) + 1.59e-8 * std::pow(row, 4) - 1.54e-5 * std::pow(row, 3) +
-                   0.007846 * row * row - 2.3348 * row + 406.14;
+  const double x = -6.17e-12 * std::pow(row, 5) + 1.59e-8 * std::pow(row, 4) -
+                   1.54e-5 * std::pow(row, 3) + 0.007846 * row * row - 2.3348 * row + 406.14;
   const double yr = 60.459 * (col - 385) / (row + 117) + 0.2418;
   const double p = pan_deg * M_PI / 180;
   return {std::cos(p) * x + std::sin(p) * yr, std::sin(p) * x - std::cos(p) * yr};
@@ -71,14 +72,15 @@ TEST(CameraBlobs, DiscCentroidMapsToTheCalibratedGroundPointForEveryPan) {
     ASSERT_TRUE(out);
     ASSERT_EQ(cam.counters()[1].second, 1u) << pan;
     const Eigen::Vector2d expected = specGround(300, 420, pan);
-    EXPECT_LT((massCentre(out->grid) - expected).norm(), 2.5) << pan << ": " << expected.transpose();
+    EXPECT_LT((massCentre(out->grid) - expected).norm(), 2.5)
+        << pan << ": " << expected.transpose();
     EXPECT_EQ(out->grid.data().sum(), 8 * 12);  // every stamp point inside the grid
   }
 }
 
 TEST(CameraBlobs, AreaWindowsAcceptAndReject) {
   Image im = blank();
-  disc(im, 300, 385, 40);  // area ≈ 5000 px²
+  disc(im, 300, 385, 40);                           // area ≈ 5000 px²
   EXPECT_EQ(BlobDetector{}.detect(im).size(), 0u);  // CAM1 window [15000, 47000]
   BlobDetector d;
   d.area_windows = {{20000, 33000}, {4000, 6000}};
@@ -109,9 +111,10 @@ TEST(CameraBlobs, ErodeRemovesASpeckAndDilateClosesAGap) {
 TEST(CameraBlobs, BorderRejection) {
   BlobDetector d;
   d.area_windows = {{1, 1e6}};
-  for (const auto& [row, col, kept] : {std::tuple{40.0, 385.0, false}, std::tuple{60.0, 385.0, true},
-                                       std::tuple{300.0, 8.0, false}, std::tuple{300.0, 762.0, false},
-                                       std::tuple{570.0, 385.0, false}}) {
+  for (const auto& [row, col, kept] :
+       {std::tuple{40.0, 385.0, false}, std::tuple{60.0, 385.0, true},
+        std::tuple{300.0, 8.0, false}, std::tuple{300.0, 762.0, false},
+        std::tuple{570.0, 385.0, false}}) {
     Image im = blank();
     disc(im, row, col, 5);
     EXPECT_EQ(d.detect(im).size(), kept ? 1u : 0u) << row << "," << col;
@@ -164,7 +167,8 @@ TEST(CameraBlobs, FourPanOrderingDefinesTheReferenceImage) {
 }
 
 TEST(CameraBlobs, BadAreaWindowIsAConfigError) {
-  EXPECT_EQ(testing::configureError<CameraBlobs>(cameraBlobsInfo, contextFor(kLocal), "{area_windows: [[5, 1]]}"),
+  EXPECT_EQ(testing::configureError<CameraBlobs>(cameraBlobsInfo, contextFor(kLocal),
+                                                 "{area_windows: [[5, 1]]}"),
             "test.yaml:1:25: params.area_windows[0]: expected 0 <= min <= max");
 }
 

@@ -17,7 +17,9 @@ class LaserEndpoints final : public LogicalSensor {
   ChannelType inputType() const override { return ChannelType::kRangeScan; }
   std::optional<LocalGrid> update(const ChannelValue& reading) override;
   std::vector<std::pair<std::string, std::uint64_t>> counters() const override {
-    return {{"readings", readings_}, {"beams_used", used_}, {"beams_max_range", max_range_},
+    return {{"readings", readings_},
+            {"beams_used", used_},
+            {"beams_max_range", max_range_},
             {"beams_invalid", invalid_}};
   }
 

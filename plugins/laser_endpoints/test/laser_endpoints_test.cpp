@@ -20,7 +20,8 @@ LaserEndpoints make(const std::string& yaml) {
   return l;
 }
 
-RangeScan scan(double start_deg, double inc_deg, std::vector<float> ranges, double max_range = 800) {
+RangeScan scan(double start_deg, double inc_deg, std::vector<float> ranges,
+               double max_range = 800) {
   RangeScan s;
   s.start_angle = degToRad(start_deg);
   s.increment = degToRad(inc_deg);
@@ -47,7 +48,8 @@ TEST(LaserEndpoints, ThesisScanGeometryAndStride) {
   // 181 beams at (n − 90)°: beam n = 90 points straight ahead, n = 0 to the right.
   std::vector<float> r(181, 800.0f);
   for (int n = 84; n <= 96; ++n) r[static_cast<std::size_t>(n)] = 150.0f;
-  LaserEndpoints l1 = make("{stride: 1, stamp_radii_cm: [0]}"), l2 = make("{stride: 3, stamp_radii_cm: [0]}");
+  LaserEndpoints l1 = make("{stride: 1, stamp_radii_cm: [0]}"),
+                 l2 = make("{stride: 3, stamp_radii_cm: [0]}");
   const Grid g1 = l1.update(scan(-90, 1, r))->grid, g2 = l2.update(scan(-90, 1, r))->grid;
   EXPECT_EQ(g1.data().sum(), 13 * 12);
   EXPECT_EQ(g2.data().sum(), 5 * 12);  // beams 84, 87, 90, 93, 96
@@ -83,7 +85,8 @@ TEST(LaserEndpoints, InvalidReadingsAreSkippedAndCounted) {
   EXPECT_EQ(make("{max_range_cm: 100}").update(scan(0, 1, {150.0f}))->grid.data().sum(), 0);
 }
 
-std::vector<Index> bruteForce(const GridGeometry& g, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+std::vector<Index> bruteForce(const GridGeometry& g, const Eigen::Vector2d& a,
+                              const Eigen::Vector2d& b) {
   std::vector<Index> out;
   const int n = 200000;
   for (int k = 0; k <= n; ++k) {

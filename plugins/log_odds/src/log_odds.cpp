@@ -6,22 +6,67 @@ namespace gridfuse::plugins {
 
 PluginInfo logOddsInfo() {
   constexpr double kEps = 1e-6;
-  return {"log_odds",
-          PluginKind::kFusion,
-          "1.0.0",
-          "Bayesian log-odds occupancy fusion with clamping (beyond the thesis)",
-          {{"p_hit", ParamType::kNumber, "probability", "0.7", 0.5 + kEps, 1 - kEps, {},
-            "P(occupied) when a sensor marks a cell (default for every sensor)"},
-           {"p_miss", ParamType::kNumber, "probability", "0.4", kEps, 0.5, {},
-            "P(occupied) when a sensor leaves a cell empty (default for every sensor)"},
-           {"clamp_min", ParamType::kNumber, "probability", "0.1192", kEps, 0.5, {}, "lower clamping bound"},
-           {"clamp_max", ParamType::kNumber, "probability", "0.971", 0.5, 1 - kEps, {}, "upper clamping bound"},
-           {"threshold", ParamType::kNumber, "probability", "0.5", kEps, 1 - kEps, {},
-            "a fused cell is occupied when its probability exceeds this"},
-           {"sensors", ParamType::kTable, "", "{}", std::nullopt, std::nullopt, {},
-            "per logical sensor overrides: {NAME: {p_hit, p_miss, weight}} (weight 0..1, default 1)"},
-           {"reliability", ParamType::kChoice, "", "fixed", std::nullopt, std::nullopt, {"fixed", "type1_um"},
-            "weights fixed, or learnt online from each sensor's Type I UM against the fused map"}}};
+  return {
+      "log_odds",
+      PluginKind::kFusion,
+      "1.0.0",
+      "Bayesian log-odds occupancy fusion with clamping (beyond the thesis)",
+      {{"p_hit",
+        ParamType::kNumber,
+        "probability",
+        "0.7",
+        0.5 + kEps,
+        1 - kEps,
+        {},
+        "P(occupied) when a sensor marks a cell (default for every sensor)"},
+       {"p_miss",
+        ParamType::kNumber,
+        "probability",
+        "0.4",
+        kEps,
+        0.5,
+        {},
+        "P(occupied) when a sensor leaves a cell empty (default for every sensor)"},
+       {"clamp_min",
+        ParamType::kNumber,
+        "probability",
+        "0.1192",
+        kEps,
+        0.5,
+        {},
+        "lower clamping bound"},
+       {"clamp_max",
+        ParamType::kNumber,
+        "probability",
+        "0.971",
+        0.5,
+        1 - kEps,
+        {},
+        "upper clamping bound"},
+       {"threshold",
+        ParamType::kNumber,
+        "probability",
+        "0.5",
+        kEps,
+        1 - kEps,
+        {},
+        "a fused cell is occupied when its probability exceeds this"},
+       {"sensors",
+        ParamType::kTable,
+        "",
+        "{}",
+        std::nullopt,
+        std::nullopt,
+        {},
+        "per logical sensor overrides: {NAME: {p_hit, p_miss, weight}} (weight 0..1, default 1)"},
+       {"reliability",
+        ParamType::kChoice,
+        "",
+        "fixed",
+        std::nullopt,
+        std::nullopt,
+        {"fixed", "type1_um"},
+        "weights fixed, or learnt online from each sensor's Type I UM against the fused map"}}};
 }
 
 void LogOdds::onConfigure(const Params& params) {
@@ -44,7 +89,8 @@ void LogOdds::onConfigure(const Params& params) {
       if (!(miss > 0 && miss <= 0.5)) e["p_miss"].fail("must be within (0, 0.5]");
       if (weight < 0 || weight > 1) e["weight"].fail("must be within [0, 1]");
     }
-    sensors_.push_back({static_cast<float>(logit(hit)), static_cast<float>(logit(miss)), SmoothedMeasure(weight)});
+    sensors_.push_back(
+        {static_cast<float>(logit(hit)), static_cast<float>(logit(miss)), SmoothedMeasure(weight)});
   }
 }
 
@@ -62,7 +108,8 @@ FusionOutput LogOdds::fuse(const FusionInput& input) {
   }
   Grid fused(g, (l > lthreshold_).cast<std::int32_t>());
   if (online_) {
-    for (std::size_t i = 0; i < grids.size(); ++i) sensors_[i].reliability.push(typeI(grids[i], fused).um());
+    for (std::size_t i = 0; i < grids.size(); ++i)
+      sensors_[i].reliability.push(typeI(grids[i], fused).um());
   }
   return {std::move(fused), std::move(reports)};
 }

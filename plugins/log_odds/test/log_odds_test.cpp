@@ -34,8 +34,10 @@ TEST(LogOdds, ClampingBoundsTheEvidence) {
   in.push_back(gridOf(1, 1, {1}));
   in.push_back(gridOf(1, 1, {1}));
   const GridGeometry g = in[0].geometry();
-  EXPECT_EQ(make(7, "{p_hit: 0.7, p_miss: 0.3, clamp_min: 0.3}", g).fuse({0, &in, {}}).fused, gridOf(1, 1, {1}));
-  EXPECT_EQ(make(7, "{p_hit: 0.7, p_miss: 0.3, clamp_min: 0.01}", g).fuse({0, &in, {}}).fused, gridOf(1, 1, {0}));
+  EXPECT_EQ(make(7, "{p_hit: 0.7, p_miss: 0.3, clamp_min: 0.3}", g).fuse({0, &in, {}}).fused,
+            gridOf(1, 1, {1}));
+  EXPECT_EQ(make(7, "{p_hit: 0.7, p_miss: 0.3, clamp_min: 0.01}", g).fuse({0, &in, {}}).fused,
+            gridOf(1, 1, {0}));
 }
 
 TEST(LogOdds, MonotoneInTheVotes) {
@@ -62,7 +64,8 @@ TEST(LogOdds, PerSensorWeightsAndOnlineReliability) {
   const std::vector<Grid> in{gridOf(1, 2, {1, 0}), gridOf(1, 2, {1, 1})};
   const GridGeometry g = in[0].geometry();
   // S1 weighted 0: only S0 counts → (1, 0).
-  EXPECT_EQ(make(2, "{sensors: {S1: {weight: 0}}}", g).fuse({0, &in, {}}).fused, gridOf(1, 2, {1, 0}));
+  EXPECT_EQ(make(2, "{sensors: {S1: {weight: 0}}}", g).fuse({0, &in, {}}).fused,
+            gridOf(1, 2, {1, 0}));
   // Online: S0 agrees with the fused map (UM = 1), S1 does not (UM = 0) → S1's weight drops.
   LogOdds lo = make(2, "{reliability: type1_um, sensors: {S1: {weight: 0.2}}}", g);
   (void)lo.fuse({0, &in, {}});

@@ -11,18 +11,72 @@ PluginInfo sonarGridInfo() {
   return {"sonar_grid",
           PluginKind::kLogicalSensor,
           "1.0.0",
-          "sonar cone model with three-valued per-transducer maps combined by OR or probabilistic table",
-          {{"combine", ParamType::kChoice, "", "or", std::nullopt, std::nullopt, {"or", "probabilistic"},
+          "sonar cone model with three-valued per-transducer maps combined by OR or probabilistic "
+          "table",
+          {{"combine",
+            ParamType::kChoice,
+            "",
+            "or",
+            std::nullopt,
+            std::nullopt,
+            {"or", "probabilistic"},
             "transducer combination table: 'or' (US1) or 'probabilistic' (US2, Ribo & Pinz)"},
-           {"logm_cell_cm", ParamType::kNumber, "cm", "10", 0.5, 100.0, {}, "cell size of the sonar's own map"},
-           {"cone_half_width_deg", ParamType::kNumber, "deg", "5", 0.0, 90.0, {}, "half-width of the cone"},
-           {"angle_step_deg", ParamType::kNumber, "deg", "1", 0.01, 90.0, {}, "bearing offset step inside the cone"},
-           {"distance_step_cm", ParamType::kNumber, "cm", "1", 0.01, 100.0, {}, "step along each bearing"},
-           {"arc_cm", ParamType::kNumber, "cm", "10", 0.0, 1000.0, {}, "depth of the occupied arc beyond the range"},
-           {"mounts", ParamType::kTable, "[x cm, y cm, bearing deg] per transducer",
-            "[[-54.5, 11.5, 50], [-51, 8, 30], [-49, 2.5, 10], [-49, -2.5, -10], [-51, -8, -30], [-54.5, -11.5, -50]]",
-            std::nullopt, std::nullopt, {}, "transducer poses relative to the local-grid origin, in reading order"},
-           {"max_range_arc", ParamType::kBool, "", "false", std::nullopt, std::nullopt, {},
+           {"logm_cell_cm",
+            ParamType::kNumber,
+            "cm",
+            "10",
+            0.5,
+            100.0,
+            {},
+            "cell size of the sonar's own map"},
+           {"cone_half_width_deg",
+            ParamType::kNumber,
+            "deg",
+            "5",
+            0.0,
+            90.0,
+            {},
+            "half-width of the cone"},
+           {"angle_step_deg",
+            ParamType::kNumber,
+            "deg",
+            "1",
+            0.01,
+            90.0,
+            {},
+            "bearing offset step inside the cone"},
+           {"distance_step_cm",
+            ParamType::kNumber,
+            "cm",
+            "1",
+            0.01,
+            100.0,
+            {},
+            "step along each bearing"},
+           {"arc_cm",
+            ParamType::kNumber,
+            "cm",
+            "10",
+            0.0,
+            1000.0,
+            {},
+            "depth of the occupied arc beyond the range"},
+           {"mounts",
+            ParamType::kTable,
+            "[x cm, y cm, bearing deg] per transducer",
+            "[[-54.5, 11.5, 50], [-51, 8, 30], [-49, 2.5, 10], [-49, -2.5, -10], [-51, -8, -30], "
+            "[-54.5, -11.5, -50]]",
+            std::nullopt,
+            std::nullopt,
+            {},
+            "transducer poses relative to the local-grid origin, in reading order"},
+           {"max_range_arc",
+            ParamType::kBool,
+            "",
+            "false",
+            std::nullopt,
+            std::nullopt,
+            {},
             "draw the occupied arc for readings at the maximum range (no echo) too"}}};
 }
 
@@ -41,7 +95,8 @@ std::int32_t combineCells(std::int32_t i, std::int32_t j, SonarCombine rule) {
   return std::max(io ? i : 0, jo ? j : 0);
 }
 
-Grid::Array sonarMap(const GridGeometry& logm, const Pose2D& mount, double range_cm, const SonarModel& m, bool arc) {
+Grid::Array sonarMap(const GridGeometry& logm, const Pose2D& mount, double range_cm,
+                     const SonarModel& m, bool arc) {
   Grid::Array map = Grid::Array::Constant(logm.rows(), logm.cols(), kUnknown);
   const int n_angles = static_cast<int>(std::floor(2 * m.half_width_deg / m.angle_step_deg + 1e-9));
   const double reach = range_cm + (arc ? m.arc_cm : 0.0);
@@ -66,17 +121,20 @@ Grid::Array sonarMap(const GridGeometry& logm, const Pose2D& mount, double range
 
 void SonarGrid::onConfigure(const Params& params) {
   combine_ = params.text("combine") == "or" ? SonarCombine::kOr : SonarCombine::kProbabilistic;
-  model_ = {params.number("cone_half_width_deg"), params.number("angle_step_deg"), params.number("distance_step_cm"),
-            params.number("arc_cm")};
+  model_ = {params.number("cone_half_width_deg"), params.number("angle_step_deg"),
+            params.number("distance_step_cm"), params.number("arc_cm")};
   max_range_arc_ = params.boolean("max_range_arc");
   const GridGeometry& lg = context().local_grid;
   try {
-    logm_ = GridGeometry::fromExtent(lg.sizeXCm(), lg.sizeYCm(), params.number("logm_cell_cm"), lg.origin());
+    logm_ = GridGeometry::fromExtent(lg.sizeXCm(), lg.sizeYCm(), params.number("logm_cell_cm"),
+                                     lg.origin());
   } catch (const ConfigError& e) {
-    params.fail("logm_cell_cm", std::string("the local grid must be a whole number of LOGM cells: ") + e.what());
+    params.fail("logm_cell_cm",
+                std::string("the local grid must be a whole number of LOGM cells: ") + e.what());
   }
   const ConfigNode mounts = params.node("mounts");
-  if (!mounts.isSequence() || mounts.size() == 0) mounts.fail("expected a list of [x, y, bearing] triples");
+  if (!mounts.isSequence() || mounts.size() == 0)
+    mounts.fail("expected a list of [x, y, bearing] triples");
   mounts_.clear();
   for (std::size_t i = 0; i < mounts.size(); ++i) {
     const ConfigNode m = mounts[i];
@@ -88,8 +146,9 @@ void SonarGrid::onConfigure(const Params& params) {
 std::optional<LocalGrid> SonarGrid::update(const ChannelValue& reading) {
   const auto& sonar = std::get<SonarRanges>(reading);
   if (sonar.transducers.size() != mounts_.size()) {
-    throw DataError("sonar reading has " + std::to_string(sonar.transducers.size()) + " transducers, " +
-                    "the 'mounts' parameter describes " + std::to_string(mounts_.size()));
+    throw DataError("sonar reading has " + std::to_string(sonar.transducers.size()) +
+                    " transducers, " + "the 'mounts' parameter describes " +
+                    std::to_string(mounts_.size()));
   }
   ++readings_;
   Grid::Array combined = Grid::Array::Constant(logm_->rows(), logm_->cols(), kUnknown);

@@ -31,7 +31,8 @@ class SonarGrid final : public LogicalSensor {
   ChannelType inputType() const override { return ChannelType::kSonarRanges; }
   std::optional<LocalGrid> update(const ChannelValue& reading) override;
   std::vector<std::pair<std::string, std::uint64_t>> counters() const override {
-    return {{"readings", readings_}, {"invalid_ranges", invalid_}, {"max_range_ranges", max_range_}};
+    return {
+        {"readings", readings_}, {"invalid_ranges", invalid_}, {"max_range_ranges", max_range_}};
   }
 
  protected:

@@ -59,13 +59,15 @@ TEST(SonarMap, ZeroRangeIsAnArcAtTheTransducer) {
 TEST(CombineCells, TablesExhaustively) {
   const std::int32_t E = 0, A = 3, B = 5, U = kUnknown;
   const std::vector<std::int32_t> states{E, A, B, U};
-  // Expected results, rows i = E, A, B, U; columns j = E, A, B, U (SPEC 4.1 tables, Max = larger count).
+  // Expected results, rows i = E, A, B, U; columns j = E, A, B, U (SPEC 4.1 tables, Max = larger
+  // count).
   const std::int32_t us1[4][4] = {{E, A, B, E}, {A, A, B, A}, {B, B, B, B}, {E, A, B, U}};
   const std::int32_t us2[4][4] = {{E, E, E, E}, {E, A, B, A}, {E, B, B, B}, {E, A, B, U}};
   for (int i = 0; i < 4; ++i) {
     for (int j = 0; j < 4; ++j) {
       EXPECT_EQ(combineCells(states[i], states[j], SonarCombine::kOr), us1[i][j]) << i << "," << j;
-      EXPECT_EQ(combineCells(states[i], states[j], SonarCombine::kProbabilistic), us2[i][j]) << i << "," << j;
+      EXPECT_EQ(combineCells(states[i], states[j], SonarCombine::kProbabilistic), us2[i][j])
+          << i << "," << j;
     }
   }
 }
@@ -79,7 +81,8 @@ SonarRanges ringReading(std::vector<double> ranges) {
 
 TEST(SonarGrid, ResamplesTenToFiveAndNeverLeaksUnknown) {
   SonarGrid us;
-  us.configure(contextFor(kLocal), paramsFrom(sonarGridInfo().params, "{mounts: [[0, 0, 0]], cone_half_width_deg: 0}"));
+  us.configure(contextFor(kLocal),
+               paramsFrom(sonarGridInfo().params, "{mounts: [[0, 0, 0]], cone_half_width_deg: 0}"));
   const auto out = us.update(ringReading({30}));
   ASSERT_TRUE(out);
   const Grid& g = out->grid;
@@ -96,9 +99,11 @@ TEST(SonarGrid, ThesisRingOrVersusProbabilistic) {
   // With the thesis's ±5° cones neighbouring transducers never overlap, so US1 = US2 there;
   // ±15° cones overlap around the X axis, where transducer 4's empty cone crosses 3's arc.
   SonarGrid us1, us2;
-  us1.configure(contextFor(kLocal), paramsFrom(sonarGridInfo().params, "{combine: or, cone_half_width_deg: 15}"));
-  us2.configure(contextFor(kLocal),
-                paramsFrom(sonarGridInfo().params, "{combine: probabilistic, cone_half_width_deg: 15}"));
+  us1.configure(contextFor(kLocal),
+                paramsFrom(sonarGridInfo().params, "{combine: or, cone_half_width_deg: 15}"));
+  us2.configure(
+      contextFor(kLocal),
+      paramsFrom(sonarGridInfo().params, "{combine: probabilistic, cone_half_width_deg: 15}"));
   const SonarRanges r = ringReading({400, 400, 110, 400, 400, 400});
   const Grid a = us1.update(r)->grid, b = us2.update(r)->grid;
   // The probabilistic table only ever removes occupied cells relative to OR.
@@ -125,9 +130,11 @@ TEST(SonarGrid, InvalidAndMaxRangeReadingsAreCounted) {
 }
 
 TEST(SonarGrid, LogmCellMustTileTheLocalGrid) {
-  EXPECT_EQ(testing::configureError<SonarGrid>(sonarGridInfo, contextFor(kLocal), "{logm_cell_cm: 9}"),
-            "test.yaml:1:24: params.logm_cell_cm: the local grid must be a whole number of LOGM cells: X extent "
-            "140 cm is not a positive whole number of 9 cm cells");
+  EXPECT_EQ(
+      testing::configureError<SonarGrid>(sonarGridInfo, contextFor(kLocal), "{logm_cell_cm: 9}"),
+      "test.yaml:1:24: params.logm_cell_cm: the local grid must be a whole number of LOGM cells: X "
+      "extent "
+      "140 cm is not a positive whole number of 9 cm cells");
 }
 
 }  // namespace

@@ -9,7 +9,13 @@ PluginInfo voteInfo() {
           PluginKind::kFusion,
           "1.0.0",
           "OR / MOST / AND: a cell is occupied when at least min_votes logical sensors mark it",
-          {{"min_votes", ParamType::kString, "", "majority", std::nullopt, std::nullopt, {},
+          {{"min_votes",
+            ParamType::kString,
+            "",
+            "majority",
+            std::nullopt,
+            std::nullopt,
+            {},
             "'1' (OR), 'majority' (MOST: more than half), 'all' (AND), or an integer 1..N"}}};
 }
 

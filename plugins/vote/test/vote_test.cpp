@@ -37,14 +37,17 @@ TEST(Vote, RulesGiveTheThesisThresholds) {
 
 TEST(Vote, BadRulesAreConfigErrors) {
   const auto ctx = contextFor(GridGeometry(1, 1, 5, {0, 0}), names(7));
-  EXPECT_EQ(testing::configureError<Vote>(voteInfo, ctx, "{min_votes: most}"),
-            "test.yaml:1:21: params.min_votes: expected 'majority', 'all' or an integer, got 'most'");
+  EXPECT_EQ(
+      testing::configureError<Vote>(voteInfo, ctx, "{min_votes: most}"),
+      "test.yaml:1:21: params.min_votes: expected 'majority', 'all' or an integer, got 'most'");
   EXPECT_EQ(testing::configureError<Vote>(voteInfo, ctx, "{min_votes: 8}"),
-            "test.yaml:1:21: params.min_votes: must be between 1 and the number of logical sensors (7), got 8");
+            "test.yaml:1:21: params.min_votes: must be between 1 and the number of logical sensors "
+            "(7), got 8");
 }
 
 TEST(Vote, FusesCellByCell) {
-  const std::vector<Grid> in{gridOf(1, 4, {3, 0, 1, 0}), gridOf(1, 4, {1, 2, 0, 0}), gridOf(1, 4, {9, 0, 0, 0})};
+  const std::vector<Grid> in{gridOf(1, 4, {3, 0, 1, 0}), gridOf(1, 4, {1, 2, 0, 0}),
+                             gridOf(1, 4, {9, 0, 0, 0})};
   const GridGeometry g = in[0].geometry();
   const FusionInput fi{0, &in, {}};
   EXPECT_EQ(make("{min_votes: '1'}", 3, g).fuse(fi).fused, gridOf(1, 4, {1, 1, 1, 0}));
@@ -60,7 +63,8 @@ TEST(Vote, OrContainsMostContainsAnd) {
     std::vector<Grid> in;
     for (int k = 0; k < 7; ++k) {
       Grid x(g);
-      for (long c = 0; c < g.cells(); ++c) x.data()(c) = static_cast<int>(rng() % 4 == 0) * static_cast<int>(rng() % 20);
+      for (long c = 0; c < g.cells(); ++c)
+        x.data()(c) = static_cast<int>(rng() % 4 == 0) * static_cast<int>(rng() % 20);
       in.push_back(x);
     }
     const FusionInput fi{trial, &in, {}};

@@ -12,11 +12,12 @@ namespace gridfuse {
 /// camera-pivot frame. Shared by the camera logical sensor and the simulator that renders for it,
 /// so that a rendered scene point is detected where it was placed.
 struct CameraCalibration {
-  std::vector<double> x_poly{406.14, -2.3348, 0.007846, -1.54e-5, 1.59e-8, -6.17e-12};  ///< X(ρ) = Σ cₖρᵏ [cm]
-  double lateral_gain = 60.459;    ///< [cm]
-  double lateral_col0 = 385;       ///< [px] column of the optical axis
-  double lateral_row0 = 117;       ///< [px]
-  double lateral_offset = 0.2418;  ///< [cm]
+  std::vector<double> x_poly{406.14,   -2.3348, 0.007846,
+                             -1.54e-5, 1.59e-8, -6.17e-12};  ///< X(ρ) = Σ cₖρᵏ [cm]
+  double lateral_gain = 60.459;                              ///< [cm]
+  double lateral_col0 = 385;                                 ///< [px] column of the optical axis
+  double lateral_row0 = 117;                                 ///< [px]
+  double lateral_offset = 0.2418;                            ///< [cm]
 
   /// Forward distance X(ρ) [cm] of image row ρ.
   [[nodiscard]] double forward(double row) const {

@@ -35,6 +35,9 @@ struct RunResult {
   double wall_s = 0.0;
   std::string end_reason;  ///< "distance", "cycles", "time" or "input exhausted"
   std::uint64_t skipped_lines = 0;
+  /// Wall time split [s]: drivers (simulation / replay), logical sensors, fusion (including the
+  /// shift, faults, pasting and measures), writing outputs.
+  double drivers_s = 0.0, sensors_s = 0.0, fusion_s = 0.0, output_s = 0.0;
 };
 
 /// One fusion cycle as seen by an observer (tests, `--save-cycles`).

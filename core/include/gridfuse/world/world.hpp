@@ -32,8 +32,8 @@ struct Decoy {
 struct DecoyPopulation {
   std::string name;
   int count = 0;
-  std::array<double, 2> size_cm{3, 6};    ///< side length range
-  std::array<double, 2> x_cm{0, 574};     ///< where centres may lie
+  std::array<double, 2> size_cm{3, 6};  ///< side length range
+  std::array<double, 2> x_cm{0, 574};   ///< where centres may lie
   std::array<double, 2> y_cm{-120, 120};
   Rgb colour{215, 175, 125};
 };
