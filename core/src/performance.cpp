@@ -5,16 +5,13 @@
 
 namespace gridfuse {
 
-TypeIRates typeI(const Grid& sensor, const Grid& fused) {
-  assert(sensor.rows() == fused.rows() && sensor.cols() == fused.cols());
-  const auto s = (sensor.data() > 0);
-  const auto f = (fused.data() > 0);
-  const double tt = static_cast<double>((s && f).count());
-  const double ft = static_cast<double>((!s && f).count());
-  const double ff = static_cast<double>((!s && !f).count());
-  const double tf = static_cast<double>((s && !f).count());
-  const bool has_occupied = tt + ft > 0;
-  const bool has_empty = ff + tf > 0;
+TypeIRates typeIFromCounts(const TypeICounts& c) {
+  const double tt = static_cast<double>(c.both);
+  const double ft = static_cast<double>(c.fused_occupied - c.both);
+  const double tf = static_cast<double>(c.ls_occupied - c.both);
+  const double ff = static_cast<double>(c.cells - c.ls_occupied - c.fused_occupied + c.both);
+  const bool has_occupied = c.fused_occupied > 0;
+  const bool has_empty = c.fused_occupied < c.cells;
   // Rates of the classes the fused map has; the other class borrows (SPEC 5.1).
   TypeIRates r;
   if (has_occupied) {
@@ -36,6 +33,21 @@ TypeIRates typeI(const Grid& sensor, const Grid& fused) {
   return r;
 }
 
+TypeIRates typeI(const Grid& sensor, const Grid& fused) {
+  assert(sensor.rows() == fused.rows() && sensor.cols() == fused.cols());
+  const std::int32_t* s = sensor.data().data();
+  const std::int32_t* f = fused.data().data();
+  const long n = sensor.data().size();
+  long both = 0, ls = 0, fo = 0;
+  for (long i = 0; i < n; ++i) {  // one pass, branch-free: vectorises
+    const long a = s[i] > 0, b = f[i] > 0;
+    both += a & b;
+    ls += a;
+    fo += b;
+  }
+  return typeIFromCounts({both, ls, fo, n});
+}
+
 double typeIIRaw(const Grid& sensor, const Grid& fused) {
   assert(sensor.rows() == fused.rows() && sensor.cols() == fused.cols());
   const auto s = sensor.data().cast<double>();
@@ -54,19 +66,25 @@ std::vector<double> typeIINormalized(const std::vector<double>& raw) {
   return out;
 }
 
+double agreementFromSums(const AgreementSums& a) {
+  const double a_occ =
+      a.union_occupied > 0 ? a.value_ratio_sum / static_cast<double>(a.union_occupied) : 1.0;
+  const double a_emp = a.fused_empty > 0
+                           ? static_cast<double>(a.both_empty) / static_cast<double>(a.fused_empty)
+                           : a_occ;
+  return 0.5 * (a_occ + a_emp);
+}
+
 double agreement(const Grid& sensor, const Grid& fused) {
   assert(sensor.rows() == fused.rows() && sensor.cols() == fused.cols());
   const auto l = sensor.data().max(0).cast<double>();
   const auto f = fused.data().max(0).cast<double>();
-  const auto union_mask = (l > 0) || (f > 0);
-  const double n_union = static_cast<double>(union_mask.count());
-  const double value_sum = ((l > 0) && (f > 0)).select(l.min(f) / l.max(f).max(1.0), 0.0).sum();
-  const double a_occ = n_union > 0 ? value_sum / n_union : 1.0;
-  const auto fused_empty = (f <= 0);
-  const double n_empty = static_cast<double>(fused_empty.count());
-  const double a_emp =
-      n_empty > 0 ? static_cast<double>((fused_empty && (l <= 0)).count()) / n_empty : a_occ;
-  return 0.5 * (a_occ + a_emp);
+  AgreementSums a;
+  a.union_occupied = ((l > 0) || (f > 0)).count();
+  a.value_ratio_sum = ((l > 0) && (f > 0)).select(l.min(f) / l.max(f).max(1.0), 0.0).sum();
+  a.fused_empty = (f <= 0).count();
+  a.both_empty = ((f <= 0) && (l <= 0)).count();
+  return agreementFromSums(a);
 }
 
 }  // namespace gridfuse

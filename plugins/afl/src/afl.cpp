@@ -1,5 +1,6 @@
 #include "afl.hpp"
 
+#include <gridfuse/grid/tiles.hpp>
 #include <gridfuse/plugin/api.hpp>
 #include <set>
 
@@ -100,25 +101,57 @@ void Afl::onConfigure(const Params& params) {
 
 FusionOutput Afl::fuse(const FusionInput& input) {
   const std::vector<Grid>& grids = *input.grids;
-  const GridGeometry& g = context().local_grid;
-  using Real = Eigen::Array<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  Real occupy = Real::Zero(g.rows(), g.cols());
-  Real empty = Real::Zero(g.rows(), g.cols());
-  std::vector<SensorReport> reports(grids.size());
-  for (std::size_t i = 0; i < grids.size(); ++i) {
+  const std::size_t n = grids.size();
+  std::vector<SensorReport> reports(n);
+  std::vector<double> occ(n), emp(n);
+  for (std::size_t i = 0; i < n; ++i) {
     const Rates& r = rates_[i];
     const TypeIRates used{r.tt.value(), r.ff.value(), r.tf.value(), r.ft.value()};
+    // The inference runs once per sensor and cycle: independent of the grid size.
     const AflCrisp crisp = aflInfer(sets_, used, defuzzify_);
-    // Per cell only a sum over sensors: the inference itself is independent of grid size.
-    const auto marked = (grids[i].data() > 0);
-    occupy += marked.cast<double>() * crisp.occupy;
-    empty += (!marked).cast<double>() * crisp.empty;
+    occ[i] = crisp.occupy;
+    emp[i] = crisp.empty;
     reports[i].values = {{"occupy", crisp.occupy}, {"empty", crisp.empty}, {"tt_used", used.tt},
                          {"ff_used", used.ff},     {"tf_used", used.tf},   {"ft_used", used.ft}};
   }
-  Grid fused(g, (occupy > empty).cast<std::int32_t>());  // tie → empty (SPEC 11.5)
-  for (std::size_t i = 0; i < grids.size(); ++i) {
-    const TypeIRates fb = typeI(grids[i], fused);
+  // Per cell only a sum over sensors, then the feedback counts, in one tiled pass.
+  Grid fused(context().local_grid);
+  std::int32_t* out = fused.data().data();
+  const long cells = fused.data().size();
+  std::vector<TypeICounts> counts(n);
+  long fused_occupied = 0;
+  alignas(64) double o[kTileCells], e[kTileCells];
+  forEachTile(cells, [&](long base, long m) {
+    std::fill_n(o, m, 0.0);
+    std::fill_n(e, m, 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::int32_t* p = grids[i].data().data() + base;
+      for (long c = 0; c < m; ++c) {
+        const bool marked = p[c] > 0;
+        o[c] += marked ? occ[i] : 0.0;
+        e[c] += marked ? 0.0 : emp[i];
+      }
+    }
+    for (long c = 0; c < m; ++c) {
+      out[base + c] = o[c] > e[c];  // tie → empty (SPEC 11.5)
+      fused_occupied += out[base + c];
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::int32_t* p = grids[i].data().data() + base;
+      int both = 0, ls = 0;
+      for (long c = 0; c < m; ++c) {
+        const int a = p[c] > 0;
+        both += a & out[base + c];
+        ls += a;
+      }
+      counts[i].both += both;
+      counts[i].ls_occupied += ls;
+    }
+  });
+  for (std::size_t i = 0; i < n; ++i) {
+    counts[i].fused_occupied = fused_occupied;
+    counts[i].cells = cells;
+    const TypeIRates fb = typeIFromCounts(counts[i]);
     rates_[i].tt.push(fb.tt);
     rates_[i].ff.push(fb.ff);
     rates_[i].tf.push(fb.tf);

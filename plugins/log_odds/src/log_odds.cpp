@@ -1,5 +1,6 @@
 #include "log_odds.hpp"
 
+#include <gridfuse/grid/tiles.hpp>
 #include <gridfuse/plugin/api.hpp>
 
 namespace gridfuse::plugins {
@@ -96,20 +97,51 @@ void LogOdds::onConfigure(const Params& params) {
 
 FusionOutput LogOdds::fuse(const FusionInput& input) {
   const std::vector<Grid>& grids = *input.grids;
-  const GridGeometry& g = context().local_grid;
-  WeightGrid::Array l = WeightGrid::Array::Zero(g.rows(), g.cols());
-  std::vector<SensorReport> reports(grids.size());
-  for (std::size_t i = 0; i < grids.size(); ++i) {
+  const std::size_t n = grids.size();
+  std::vector<SensorReport> reports(n);
+  std::vector<float> hit(n), miss(n);
+  for (std::size_t i = 0; i < n; ++i) {
     const float w = static_cast<float>(std::clamp(sensors_[i].reliability.value(), 0.0, 1.0));
-    const Sensor& s = sensors_[i];
-    const auto marked = (grids[i].data() > 0).cast<float>();
-    l = (l + w * s.miss + marked * (w * (s.hit - s.miss))).max(lmin_).min(lmax_);
+    hit[i] = w * sensors_[i].hit;
+    miss[i] = w * sensors_[i].miss;
     reports[i].weight = w;
   }
-  Grid fused(g, (l > lthreshold_).cast<std::int32_t>());
+  Grid fused(context().local_grid);
+  std::int32_t* out = fused.data().data();
+  const long cells = fused.data().size();
+  std::vector<TypeICounts> counts(n);
+  long fused_occupied = 0;
+  alignas(64) float l[kTileCells];
+  forEachTile(cells, [&](long base, long m) {
+    std::fill_n(l, m, 0.0f);  // prior 0.5
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::int32_t* p = grids[i].data().data() + base;
+      for (long c = 0; c < m; ++c)
+        l[c] = std::min(std::max(l[c] + (p[c] > 0 ? hit[i] : miss[i]), lmin_), lmax_);
+    }
+    for (long c = 0; c < m; ++c) {
+      out[base + c] = l[c] > lthreshold_;
+      fused_occupied += out[base + c];
+    }
+    if (!online_) return;
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::int32_t* p = grids[i].data().data() + base;
+      int both = 0, ls = 0;
+      for (long c = 0; c < m; ++c) {
+        const int a = p[c] > 0;
+        both += a & out[base + c];
+        ls += a;
+      }
+      counts[i].both += both;
+      counts[i].ls_occupied += ls;
+    }
+  });
   if (online_) {
-    for (std::size_t i = 0; i < grids.size(); ++i)
-      sensors_[i].reliability.push(typeI(grids[i], fused).um());
+    for (std::size_t i = 0; i < n; ++i) {
+      counts[i].fused_occupied = fused_occupied;
+      counts[i].cells = cells;
+      sensors_[i].reliability.push(typeIFromCounts(counts[i]).um());
+    }
   }
   return {std::move(fused), std::move(reports)};
 }

@@ -1,5 +1,6 @@
 #include "vote.hpp"
 
+#include <gridfuse/grid/tiles.hpp>
 #include <gridfuse/plugin/api.hpp>
 
 namespace gridfuse::plugins {
@@ -46,10 +47,35 @@ void Vote::onConfigure(const Params& params) {
   needed_ = std::max(needed_, 1);
 }
 
+namespace {
+
+// Tiled: the vote counters of a tile stay in L1 while every input streams through once.
+void voteKernel(const std::int32_t* const* inputs, int n_inputs, long cells, int needed,
+                std::int32_t* out) {
+  alignas(64) std::int32_t votes[kTileCells];
+  for (long base = 0; base < cells; base += kTileCells) {
+    const long count = std::min(kTileCells, cells - base);
+    std::fill_n(votes, count, 0);
+    for (int k = 0; k + 1 < n_inputs; ++k) {
+      const std::int32_t* u = inputs[k] + base;
+      for (long c = 0; c < count; ++c) votes[c] += u[c] > 0;
+    }
+    const std::int32_t* last = inputs[n_inputs - 1] + base;
+    for (long c = 0; c < count; ++c) out[base + c] = votes[c] + (last[c] > 0) >= needed;
+  }
+}
+
+}  // namespace
+
 FusionOutput Vote::fuse(const FusionInput& input) {
-  Grid::Array votes = Grid::Array::Zero(context().local_grid.rows(), context().local_grid.cols());
-  for (const Grid& g : *input.grids) votes += (g.data() > 0).cast<std::int32_t>();
-  return {Grid(context().local_grid, (votes >= needed_).cast<std::int32_t>()), {}};
+  Grid fused(context().local_grid);
+  std::vector<const std::int32_t*> in;
+  for (const Grid& g : *input.grids) in.push_back(g.data().data());
+  if (!in.empty()) {
+    voteKernel(in.data(), static_cast<int>(in.size()), fused.data().size(), needed_,
+               fused.data().data());
+  }
+  return {std::move(fused), {}};
 }
 
 }  // namespace gridfuse::plugins

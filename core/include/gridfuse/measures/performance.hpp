@@ -19,6 +19,28 @@ struct TypeIRates {
   [[nodiscard]] double um() const { return 0.5 * (tt + ff - tf - ft); }
 };
 
+/// Cell counts from which Type I rates follow; fusion kernels accumulate them while fusing.
+struct TypeICounts {
+  long both = 0;            ///< LS > 0 and fused > 0
+  long ls_occupied = 0;     ///< LS > 0
+  long fused_occupied = 0;  ///< fused > 0
+  long cells = 0;
+};
+
+/// Type I rates from counts (SPEC 5.1, with its degenerate cases).
+GRIDFUSE_API TypeIRates typeIFromCounts(const TypeICounts& counts);
+
+/// Sums from which the agreement measure follows; fusion kernels accumulate them while fusing.
+struct AgreementSums {
+  double value_ratio_sum = 0;  ///< Σ min/max over co-occupied cells
+  long union_occupied = 0;     ///< cells occupied in either map
+  long fused_empty = 0;        ///< cells empty in the fused map
+  long both_empty = 0;         ///< cells empty in both
+};
+
+/// Agreement from sums (see `agreement`).
+GRIDFUSE_API double agreementFromSums(const AgreementSums& sums);
+
 /// Type I rates of `sensor` against `fused` (both binarised: > 0 is occupied), with the SPEC 5.1
 /// degenerate cases: a fused map without occupied cells takes TT from the FF rate (FT = 1 − TT),
 /// one without empty cells takes FF from the TT rate (TF = 1 − FF).
