@@ -13,6 +13,7 @@ add_library(gridfuse_core SHARED
   src/map_quality.cpp
   src/world.cpp
   src/camera_calibration.cpp
+  src/stats.cpp
 )
 add_library(gridfuse::core ALIAS gridfuse_core)
 set_target_properties(gridfuse_core PROPERTIES
@@ -40,7 +41,7 @@ install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 if(GRIDFUSE_BUILD_TESTS)
   add_executable(gridfuse_core_tests
     test/blackboard_test.cpp test/config_test.cpp test/grid_test.cpp test/image_io_test.cpp
-    test/measures_test.cpp test/world_test.cpp)
+    test/measures_test.cpp test/world_test.cpp test/stats_test.cpp)
   target_link_libraries(gridfuse_core_tests PRIVATE gridfuse::core GTest::gtest_main)
   target_compile_definitions(gridfuse_core_tests PRIVATE GRIDFUSE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/configs")
   gtest_discover_tests(gridfuse_core_tests)
