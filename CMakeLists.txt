@@ -27,6 +27,7 @@ find_package(yaml-cpp 0.7 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
 
 # Plugins land in one folder of the build tree so the CLI finds them without flags.
 set(GRIDFUSE_PLUGIN_BUILD_DIR ${CMAKE_BINARY_DIR}/plugins)

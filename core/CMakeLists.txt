@@ -14,6 +14,8 @@ add_library(gridfuse_core SHARED
   src/world.cpp
   src/camera_calibration.cpp
   src/stats.cpp
+  src/design.cpp
+  src/evaluate.cpp
 )
 add_library(gridfuse::core ALIAS gridfuse_core)
 set_target_properties(gridfuse_core PROPERTIES
@@ -26,7 +28,7 @@ target_include_directories(gridfuse_core PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(gridfuse_core
   PUBLIC Eigen3::Eigen yaml-cpp Boost::headers
-  PRIVATE nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+  PRIVATE nlohmann_json::nlohmann_json Threads::Threads ${CMAKE_DL_LIBS})
 # boost::dll::fs = std::filesystem: the importing side needs no Boost library.
 target_compile_definitions(gridfuse_core PRIVATE
   BOOST_DLL_USE_STD_FS

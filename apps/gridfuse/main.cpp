@@ -4,10 +4,19 @@
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <sstream>
+
+#include <fstream>
 
 #include "gridfuse/error.hpp"
+#include "gridfuse/eval/evaluate.hpp"
+#include "gridfuse/eval/stats.hpp"
+#include "gridfuse/grid/ops.hpp"
+#include "gridfuse/io/image_io.hpp"
+#include "gridfuse/measures/map_quality.hpp"
 #include "gridfuse/registry/registry.hpp"
 #include "gridfuse/session/session.hpp"
+#include "gridfuse/world/world.hpp"
 
 namespace {
 
@@ -104,6 +113,68 @@ int listPlugins(const Common& common, bool json) {
   return kOk;
 }
 
+// Prints `fields` as JSON or as "name: value" lines.
+int emit(const nlohmann::ordered_json& fields, bool json) {
+  if (json) {
+    std::cout << fields.dump(2) << "\n";
+  } else {
+    for (const auto& [k, v] : fields.items())
+      std::cout << k << ": " << (v.is_string() ? v.get<std::string>() : v.dump()) << "\n";
+  }
+  return kOk;
+}
+
+std::vector<std::string> splitCsvLine(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  std::string f;
+  while (std::getline(ss, f, ',')) {
+    if (!f.empty() && f.back() == '\r') f.pop_back();
+    out.push_back(f);
+  }
+  return out;
+}
+
+// SCORES.csv: a header of treatment names, then one row of numbers per block.
+int friedmanCommand(const std::string& file, bool lower, bool json) {
+  std::ifstream in(file);
+  if (!in) throw gridfuse::DataError(file + ": cannot open file");
+  std::string line;
+  if (!std::getline(in, line))
+    throw gridfuse::DataError(file + ":1: empty file (expected a header of algorithm names)");
+  const std::vector<std::string> names = splitCsvLine(line);
+  std::vector<std::vector<double>> rows;
+  int n = 1;
+  while (std::getline(in, line)) {
+    ++n;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    std::vector<double> row;
+    for (const std::string& f : splitCsvLine(line)) {
+      try {
+        std::size_t used = 0;
+        row.push_back(std::stod(f, &used));
+        if (used != f.size()) throw std::invalid_argument(f);
+      } catch (const std::exception&) {
+        throw gridfuse::DataError(file + ":" + std::to_string(n) + ": '" + f + "' is not a number");
+      }
+    }
+    if (row.size() != names.size()) {
+      throw gridfuse::DataError(file + ":" + std::to_string(n) + ": expected " +
+                                std::to_string(names.size()) + " scores like the header, found " +
+                                std::to_string(row.size()));
+    }
+    rows.push_back(row);
+  }
+  const gridfuse::FriedmanResult r = gridfuse::friedman(rows, lower);
+  nlohmann::ordered_json sums = nlohmann::ordered_json::object();
+  for (std::size_t i = 0; i < names.size(); ++i) sums[names[i]] = r.rank_sums[i];
+  return emit({{"statistic", r.statistic},
+               {"p_value", r.p_value},
+               {"blocks", r.blocks},
+               {"rank_sums", sums}},
+              json);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -144,6 +215,66 @@ int main(int argc, char** argv) {
   plugins->add_option("--plugin-path", common.plugin_paths, "Extra plugin folder (repeatable)");
   plugins->add_flag("--json", json, "Machine-readable output");
 
+  std::string design_file, world_file, map_file, truth_file, scores_file, experiments;
+  int jobs = 0, reps = 0, k = 0, n = 0;
+  double alpha = 0.05, exp_min = 0, exp_max = 0, rep_min = 0, rep_max = 0;
+  long wins = 0, losses = 0;
+  bool lower = false, check = false;
+  auto* evaluate = app.add_subcommand(
+      "evaluate", "Run an experiment design and rank the fusion algorithms (SPEC 7-9)");
+  evaluate->add_option("design", design_file, "Design file (YAML)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  evaluate->add_option("--out", out_dir, "Output folder (default: out/<design name>)");
+  evaluate->add_option("--jobs", jobs,
+                       "Parallel sessions (default: all cores); results do not depend on it");
+  evaluate->add_option("--experiments", experiments,
+                       "Comma-separated experiment names to run (default: all)");
+  evaluate->add_option("--repetitions", reps, "Override the design's repetitions");
+  evaluate->add_option("--plugin-path", common.plugin_paths, "Extra plugin folder (repeatable)");
+  evaluate->add_flag("--check", check,
+                     "Load and validate the design and its base session, run nothing");
+
+  auto* truth = app.add_subcommand("truth", "Rasterise a world's truth map (SPEC 7)");
+  truth->add_option("world", world_file, "World file (YAML)")->required()->check(CLI::ExistingFile);
+  truth->add_option("--out", out_dir, "Write the truth map as CSV here");
+  truth->add_flag("--json", json, "Machine-readable output");
+
+  auto* score =
+      app.add_subcommand("score", "Score a map against a truth map (SPEC 8: OO, EE, OE, EO)");
+  score->add_option("map", map_file, "Map CSV (any integers; > 0 is occupied)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  score->add_option("--truth", truth_file, "Truth map CSV")->required()->check(CLI::ExistingFile);
+  score->add_flag("--json", json, "Machine-readable output");
+
+  auto* stats =
+      app.add_subcommand("stats", "Statistics of the evaluation method on your own data (SPEC 9)");
+  stats->require_subcommand(1);
+  auto* fr =
+      stats->add_subcommand("friedman", "Friedman test: rows = blocks, header = treatment names");
+  fr->add_option("scores", scores_file, "Scores CSV")->required()->check(CLI::ExistingFile);
+  fr->add_flag("--lower-is-better", lower, "Smaller scores rank higher");
+  fr->add_flag("--json", json, "Machine-readable output");
+  auto* cv = stats->add_subcommand("critical-value",
+                                   "Critical rank-sum difference for multiple comparisons");
+  cv->add_option("--k", k, "Treatments")->required()->check(CLI::Range(2, 1000));
+  cv->add_option("--n", n, "Blocks")->required()->check(CLI::Range(1, 100000));
+  cv->add_option("--alpha", alpha, "Significance level")->check(CLI::Range(1e-9, 0.999999));
+  cv->add_flag("--json", json, "Machine-readable output");
+  auto* st = stats->add_subcommand("sign-test", "Exact two-sided sign test");
+  st->add_option("--wins", wins, "Wins")->required()->check(CLI::NonNegativeNumber);
+  st->add_option("--losses", losses, "Losses")->required()->check(CLI::NonNegativeNumber);
+  st->add_flag("--json", json, "Machine-readable output");
+  auto* vo = stats->add_subcommand("volr", "Volume of overlap region (SPEC 9.2)");
+  vo->add_option("--exp-min", exp_min, "Smallest non-zero between-experiment difference")
+      ->required();
+  vo->add_option("--exp-max", exp_max, "Largest between-experiment difference")->required();
+  vo->add_option("--rep-min", rep_min, "Smallest non-zero within-experiment difference")
+      ->required();
+  vo->add_option("--rep-max", rep_max, "Largest within-experiment difference")->required();
+  vo->add_flag("--json", json, "Machine-readable output");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -153,6 +284,65 @@ int main(int argc, char** argv) {
 
   try {
     if (plugins->parsed()) return listPlugins(common, json);
+    if (truth->parsed()) {
+      const gridfuse::Grid t = gridfuse::truthMap(gridfuse::loadWorld(world_file));
+      if (!out_dir.empty()) {
+        std::ostringstream csv;
+        gridfuse::writeCsv(csv, t);
+        gridfuse::writeFileAtomic(out_dir, csv.str());
+      }
+      return emit({{"rows", t.rows()}, {"cols", t.cols()}, {"occupied", (t.data() > 0).count()}},
+                  json);
+    }
+    if (score->parsed()) {
+      const gridfuse::MapQuality q =
+          gridfuse::mapQuality(gridfuse::readCsvFile(map_file), gridfuse::readCsvFile(truth_file));
+      return emit({{"OO", q.oo}, {"EE", q.ee}, {"OE", q.oe}, {"EO", q.eo}}, json);
+    }
+    if (fr->parsed()) return friedmanCommand(scores_file, lower, json);
+    if (cv->parsed()) {
+      const gridfuse::CriticalValue c = gridfuse::criticalValue(k, n, alpha);
+      return emit({{"value", c.value}, {"achieved_alpha", c.achieved_alpha}, {"method", c.method}},
+                  json);
+    }
+    if (st->parsed())
+      return emit(
+          {{"wins", wins}, {"losses", losses}, {"p_value", gridfuse::signTestP(wins, losses)}},
+          json);
+    if (vo->parsed()) {
+      const double v = gridfuse::volr(exp_min, exp_max, rep_min, rep_max);
+      return emit({{"volr", v}, {"experiments_differ", v < 0}}, json);
+    }
+    if (evaluate->parsed()) {
+      const gridfuse::Design d = gridfuse::loadDesign(design_file);
+      gridfuse::EvaluateOptions eo;
+      eo.out_dir = out_dir.empty() ? fs::path("out") / d.name : fs::path(out_dir);
+      eo.jobs = jobs;
+      eo.repetitions = reps;
+      eo.progress = true;
+      for (const auto& p : common.plugin_paths) eo.plugin_paths.emplace_back(p);
+      std::stringstream ss(experiments);
+      std::string item;
+      while (std::getline(ss, item, ',')) {
+        if (!item.empty()) eo.experiments.push_back(item);
+      }
+      if (check) {
+        gridfuse::SearchPath sp{eo.plugin_paths, d.base.plugin_paths};
+        gridfuse::PluginRegistry registry(sp.resolve());
+        gridfuse::Session session(d.base, registry);
+        std::cout << design_file << ": ok (" << d.experiments.size() << " experiments x "
+                  << d.repetitions << " repetitions, " << d.algorithms.size() << " algorithms)\n";
+        return kOk;
+      }
+      const gridfuse::EvaluateResult r = gridfuse::evaluate(d, eo);
+      std::cout << "design " << d.name << ": " << r.sessions << " sessions in " << r.wall_s
+                << " s\n"
+                << r.verdict << "\n"
+                << "report:   " << (eo.out_dir / "report.md").string() << " and report.html\n"
+                << "stats:    " << (eo.out_dir / "stats.json").string() << "\n"
+                << "measures: " << (eo.out_dir / "measures.csv").string() << "\n";
+      return kOk;
+    }
 
     gridfuse::SessionConfig cfg = gridfuse::loadSession(session_file, overrides);
     if (seed) cfg.seed = *seed;

@@ -216,8 +216,9 @@ double signTestP(long wins, long losses) {
   // P(X ≤ m) for X ~ Bin(n, 1/2), summed in log space for large n.
   double p = 0;
   for (long i = 0; i <= m; ++i) {
-    p += std::exp(std::lgamma(n + 1.0) - std::lgamma(i + 1.0) - std::lgamma(n - i + 1.0) -
-                  n * std::log(2.0));
+    const auto N = static_cast<double>(n), I = static_cast<double>(i);
+    p += std::exp(std::lgamma(N + 1.0) - std::lgamma(I + 1.0) - std::lgamma(N - I + 1.0) -
+                  N * std::log(2.0));
   }
   return std::min(1.0, 2 * p);
 }
