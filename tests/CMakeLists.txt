@@ -12,7 +12,7 @@ target_compile_definitions(gridfuse_integration_tests PRIVATE
 gtest_discover_tests(gridfuse_integration_tests)
 
 # End-to-end tests through the real CLI and the shipped plugins and configs.
-add_executable(gridfuse_cli_tests cli_test.cpp)
+add_executable(gridfuse_cli_tests cli_test.cpp evaluate_test.cpp)
 target_link_libraries(gridfuse_cli_tests PRIVATE gridfuse::core GTest::gtest_main nlohmann_json::nlohmann_json)
 add_dependencies(gridfuse_cli_tests gridfuse gridfuse_vote gridfuse_afl gridfuse_adpwa gridfuse_log_odds
                  gridfuse_sonar_grid gridfuse_laser_endpoints gridfuse_camera_blobs gridfuse_sim_lab)
@@ -25,4 +25,10 @@ file(GLOB _sessions ${PROJECT_SOURCE_DIR}/configs/*.yaml)
 foreach(s ${_sessions})
   get_filename_component(_n ${s} NAME_WE)
   add_test(NAME config_validates.${_n} COMMAND gridfuse validate ${s})
+endforeach()
+
+file(GLOB _designs ${PROJECT_SOURCE_DIR}/configs/experiments/*.yaml)
+foreach(d ${_designs})
+  get_filename_component(_n ${d} NAME_WE)
+  add_test(NAME design_validates.${_n} COMMAND gridfuse evaluate ${d} --check)
 endforeach()
