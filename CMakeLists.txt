@@ -55,3 +55,14 @@ if(GRIDFUSE_BUILD_BENCH)
 endif()
 
 install(DIRECTORY configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/gridfuse/configs)
+
+# CMake package: find_package(GridFuse CONFIG) gives GridFuse::core and gridfuse_add_plugin().
+include(CMakePackageConfigHelpers)
+set(GRIDFUSE_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/GridFuse)
+install(EXPORT GridFuseTargets NAMESPACE GridFuse:: DESTINATION ${GRIDFUSE_CMAKE_DIR})
+configure_package_config_file(cmake/GridFuseConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/GridFuseConfig.cmake
+                              INSTALL_DESTINATION ${GRIDFUSE_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/GridFuseConfigVersion.cmake
+                                 VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/GridFuseConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/GridFuseConfigVersion.cmake
+              cmake/GridFusePlugin.cmake DESTINATION ${GRIDFUSE_CMAKE_DIR})

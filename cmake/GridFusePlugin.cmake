@@ -35,7 +35,9 @@ function(gridfuse_add_plugin name)
   else()
     set(_out ${CMAKE_CURRENT_BINARY_DIR})
   endif()
-  set_target_properties(${name} PROPERTIES PREFIX "lib" LIBRARY_OUTPUT_DIRECTORY ${_out})
+  # Installed next to the shipped plugins, the module finds libgridfuse_core two folders up.
+  set_target_properties(${name} PROPERTIES PREFIX "lib" LIBRARY_OUTPUT_DIRECTORY ${_out}
+                                           INSTALL_RPATH "$ORIGIN/../..")
   if(NOT ARG_NO_INSTALL AND DEFINED GRIDFUSE_PLUGIN_INSTALL_DIR)
     install(TARGETS ${name} LIBRARY DESTINATION ${GRIDFUSE_PLUGIN_INSTALL_DIR})
   endif()

@@ -33,7 +33,8 @@ target_link_libraries(gridfuse_core
 target_compile_definitions(gridfuse_core PRIVATE
   BOOST_DLL_USE_STD_FS
   GRIDFUSE_VERSION="${PROJECT_VERSION}"
-  GRIDFUSE_BUILD_PLUGIN_DIR="${GRIDFUSE_PLUGIN_BUILD_DIR}")
+  GRIDFUSE_BUILD_PLUGIN_DIR="${GRIDFUSE_PLUGIN_BUILD_DIR}"
+  GRIDFUSE_INSTALLED_PLUGIN_DIR="${GRIDFUSE_PLUGIN_INSTALL_DIR}")
 gridfuse_set_warnings(gridfuse_core)
 
 install(TARGETS gridfuse_core EXPORT GridFuseTargets

@@ -1,5 +1,5 @@
-add_executable(gridfuse main.cpp)
+add_executable(gridfuse main.cpp new_plugin.cpp)
 target_link_libraries(gridfuse PRIVATE gridfuse::core CLI11::CLI11 nlohmann_json::nlohmann_json)
 gridfuse_set_warnings(gridfuse)
 set_target_properties(gridfuse PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
-install(TARGETS gridfuse RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS gridfuse EXPORT GridFuseTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -17,6 +17,7 @@
 #include "gridfuse/registry/registry.hpp"
 #include "gridfuse/session/session.hpp"
 #include "gridfuse/world/world.hpp"
+#include "new_plugin.hpp"
 
 namespace {
 
@@ -275,6 +276,13 @@ int main(int argc, char** argv) {
   vo->add_option("--rep-max", rep_max, "Largest within-experiment difference")->required();
   vo->add_flag("--json", json, "Machine-readable output");
 
+  std::string kind, plugin_name, plugin_dir = ".";
+  auto* newp = app.add_subcommand(
+      "new-plugin", "Write a buildable plugin skeleton (interface, options, test, README, CMake)");
+  newp->add_option("--kind", kind, "fusion, logical-sensor or driver")->required();
+  newp->add_option("name", plugin_name, "Plugin name: a lower-case C identifier")->required();
+  newp->add_option("--dir", plugin_dir, "Parent folder of the new plugin folder (default: .)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -284,6 +292,14 @@ int main(int argc, char** argv) {
 
   try {
     if (plugins->parsed()) return listPlugins(common, json);
+    if (newp->parsed()) {
+      const fs::path root = gridfuse::app::writePluginSkeleton(kind, plugin_name, plugin_dir);
+      std::cout << "wrote " << root.string() << "/ (CMakeLists.txt, src/, test/, README.md)\n"
+                << "build: cmake -S " << root.string() << " -B " << (root / "build").string()
+                << " -DCMAKE_PREFIX_PATH=<GridFuse install prefix> && cmake --build "
+                << (root / "build").string() << "\n";
+      return kOk;
+    }
     if (truth->parsed()) {
       const gridfuse::Grid t = gridfuse::truthMap(gridfuse::loadWorld(world_file));
       if (!out_dir.empty()) {

@@ -32,7 +32,8 @@ std::vector<fs::path> defaultPluginDirs() {
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) {
-    const fs::path installed = exe.parent_path().parent_path() / "lib" / "gridfuse" / "plugins";
+    // Installed layout: <prefix>/bin/gridfuse and <prefix>/<libdir>/gridfuse/plugins.
+    const fs::path installed = exe.parent_path().parent_path() / GRIDFUSE_INSTALLED_PLUGIN_DIR;
     if (fs::is_directory(installed, ec)) {
       dirs.push_back(installed);
       return dirs;

@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# The plugin SDK as an outside author sees it: install GridFuse to a temporary prefix, build the
+# example plugin and the three `new-plugin` skeletons against the installed package only, run
+# their tests and the example's session with the installed CLI, and check that nothing of the
+# installed core was rebuilt or changed.  Usage: scripts/sdk-test.sh [build-dir]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${1:-${BUILD_DIR:-build}}
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+prefix="$work/prefix"
+cmake --install "$build" --prefix "$prefix" > "$work/install.log"
+core_hashes() { find "$prefix/bin" "$prefix/lib" "$prefix/include" -type f -print0 | sort -z | xargs -0 sha256sum; }
+core_hashes > "$work/before.txt"
+
+gf="$prefix/bin/gridfuse"
+"$gf" plugins > "$work/plugins.txt"
+grep -q "sim_lab" "$work/plugins.txt" || { echo "sdk-test: the installed CLI does not find the installed plugins"; exit 1; }
+
+cmake -S examples/plugin_template -B "$work/build-ext" -G Ninja -DCMAKE_PREFIX_PATH="$prefix" > "$work/ext.log"
+cmake --build "$work/build-ext" >> "$work/ext.log"
+ctest --test-dir "$work/build-ext" --output-on-failure
+"$gf" run examples/plugin_template/session.yaml --plugin-path "$work/build-ext" --out "$work/out" > "$work/run.log"
+grep -q '"plugin": "adpwa_median"' "$work/out/manifest.json" || { echo "sdk-test: example plugin not in the manifest"; exit 1; }
+test -f "$work/out/global/AdpWA-median.png"
+
+for kind in fusion logical-sensor driver; do
+  name="my_${kind//-/_}"
+  "$gf" new-plugin --kind "$kind" "$name" --dir "$work/skeletons" > /dev/null
+  cmake -S "$work/skeletons/$name" -B "$work/skeletons/$name/build" -G Ninja -DCMAKE_PREFIX_PATH="$prefix" > "$work/sk.log"
+  cmake --build "$work/skeletons/$name/build" >> "$work/sk.log"
+  ctest --test-dir "$work/skeletons/$name/build" --output-on-failure
+  "$gf" plugins --plugin-path "$work/skeletons/$name/build" > "$work/plugins.txt"
+  grep -q "  $name " "$work/plugins.txt" || { echo "sdk-test: $name not found"; exit 1; }
+done
+
+core_hashes > "$work/after.txt"
+if ! cmp -s "$work/before.txt" "$work/after.txt"; then
+  echo "sdk-test: installed core files changed:"; diff "$work/before.txt" "$work/after.txt" || true; exit 1
+fi
+echo "sdk-test: ok (installed package, example plugin and session, 3 new-plugin skeletons, installed core unchanged)"
