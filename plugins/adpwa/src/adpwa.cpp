@@ -1,6 +1,9 @@
 #include "adpwa.hpp"
 
+#include <array>
+#include <gridfuse/grid/tiles.hpp>
 #include <gridfuse/plugin/api.hpp>
+#include <utility>
 
 namespace gridfuse::plugins {
 
@@ -96,6 +99,139 @@ void AdpWa::onConfigure(const Params& params) {
   }
 }
 
+namespace {
+
+// Tile kernels on raw, non-aliasing pointers in 32-bit lanes (int32 counts, float weights),
+// written with plain conditionals so that GCC vectorises them at baseline x86-64 (std::max on
+// references and short-circuit && defeat the vectoriser). The float reductions may be
+// reassociated: the result is still deterministic for a given binary.
+// Kept out of line: inlined into the tile loop, GCC loses the restrict guarantees and stays scalar.
+#define GRIDFUSE_KERNEL __attribute__((noinline))
+#define GRIDFUSE_REASSOCIATE \
+  GRIDFUSE_KERNEL            \
+  __attribute__((optimize("associative-math", "no-signed-zeros", "no-trapping-math")))
+
+// W and Avg equal up to float rounding count as equal (relative tolerance).
+constexpr float kTieEps = 1e-5f;
+
+GRIDFUSE_KERNEL void accumulate(const std::int32_t* __restrict__ p, long m, float wi,
+                                std::int32_t* __restrict__ sum, std::int32_t* __restrict__ count,
+                                float* __restrict__ weighted) {
+  for (long c = 0; c < m; ++c) {
+    const std::int32_t x = p[c];
+    const std::int32_t v = x > 0 ? x : 0;
+    sum[c] += v;
+    count[c] += x > 0 ? 1 : 0;
+    weighted[c] += wi * static_cast<float>(v);
+  }
+}
+
+GRIDFUSE_KERNEL long decide(const std::int32_t* __restrict__ sum,
+                            const std::int32_t* __restrict__ count,
+                            const float* __restrict__ weighted, long m, bool at_least,
+                            std::int32_t* __restrict__ out) {
+  int occupied = 0;
+  for (long c = 0; c < m; ++c) {
+    // Integer mean of the non-zero values. The float quotient truncates exactly for sums below
+    // 2^21 (the next integer is at least 1/count away) and, unlike integer division, vectorises.
+    const std::int32_t k = count[c] > 0 ? count[c] : 1;
+    const auto avg = static_cast<std::int32_t>(static_cast<float>(sum[c]) / static_cast<float>(k));
+    const float a = static_cast<float>(avg), tol = kTieEps * a;
+    const bool ge = weighted[c] >= a - tol, gt = a > weighted[c] + tol;
+    const bool keep = (avg > 0) & (at_least ? ge : gt);
+    out[c] = keep ? avg : 0;
+    occupied += keep ? 1 : 0;
+  }
+  return occupied;
+}
+
+// Fused kernel for up to 8 sensors: the per-cell sums stay in registers while the inputs of the
+// tile stream through once (the sensor loop is unrolled, the cell loop vectorised).
+template <int N, bool AtLeast>
+GRIDFUSE_KERNEL long fuseCells(const std::int32_t* const* __restrict__ in, long m,
+                               const float* __restrict__ w, std::int32_t* __restrict__ out) {
+  int occupied = 0;
+#pragma GCC ivdep
+  for (long c = 0; c < m; ++c) {
+    std::int32_t sum = 0, count = 0;
+    float weighted = 0;
+#pragma GCC unroll 8
+    for (int k = 0; k < N; ++k) {
+      const std::int32_t x = in[k][c];
+      const std::int32_t v = x > 0 ? x : 0;
+      sum += v;
+      count += x > 0 ? 1 : 0;
+      weighted += w[k] * static_cast<float>(v);
+    }
+    const std::int32_t kk = count > 0 ? count : 1;
+    const auto avg = static_cast<std::int32_t>(static_cast<float>(sum) / static_cast<float>(kk));
+    const float a = static_cast<float>(avg), tol = kTieEps * a;
+    const bool keep = (avg > 0) & (AtLeast ? weighted >= a - tol : a > weighted + tol);
+    out[c] = keep ? avg : 0;
+    occupied += keep ? 1 : 0;
+  }
+  return occupied;
+}
+
+using FuseCellsFn = long (*)(const std::int32_t* const*, long, const float*, std::int32_t*);
+template <bool AtLeast, int... Ns>
+constexpr std::array<FuseCellsFn, sizeof...(Ns)> fuseCellsTable(std::integer_sequence<int, Ns...>) {
+  return {&fuseCells<Ns + 1, AtLeast>...};
+}
+constexpr auto kFuseAtLeast = fuseCellsTable<true>(std::make_integer_sequence<int, 8>{});
+constexpr auto kFuseAbove = fuseCellsTable<false>(std::make_integer_sequence<int, 8>{});
+
+GRIDFUSE_KERNEL void inverse(const std::int32_t* __restrict__ f, long m, float* __restrict__ inv) {
+  for (long c = 0; c < m; ++c) inv[c] = 1.0f / static_cast<float>(f[c] > 1 ? f[c] : 1);
+}
+
+GRIDFUSE_KERNEL void type1Counts(const std::int32_t* __restrict__ p,
+                                 const std::int32_t* __restrict__ f, long m, TypeICounts& t) {
+  int both = 0, ls = 0;  // per tile: fits, and vectorises with 32-bit lanes
+  for (long c = 0; c < m; ++c) {
+    const int a = p[c] > 0 ? 1 : 0, b = f[c] > 0 ? 1 : 0;
+    both += a & b;
+    ls += a;
+  }
+  t.both += both;
+  t.ls_occupied += ls;
+}
+
+GRIDFUSE_REASSOCIATE double type2Sum(const std::int32_t* __restrict__ p,
+                                     const std::int32_t* __restrict__ f,
+                                     const float* __restrict__ inv_f, long m) {
+  float raw = 0;
+  for (long c = 0; c < m; ++c) {
+    const float d = static_cast<float>(p[c] - f[c]) * inv_f[c];  // (LS − F) / F
+    const float both = ((p[c] > 0) & (f[c] > 0)) ? 1.0f : 0.0f;
+    raw += both * d * d;
+  }
+  return raw;
+}
+
+GRIDFUSE_REASSOCIATE void agreementSums(const std::int32_t* __restrict__ p,
+                                        const std::int32_t* __restrict__ f, long m,
+                                        AgreementSums& a) {
+  int union_occupied = 0, fused_empty = 0, both_empty = 0;
+  float ratio = 0;
+  for (long c = 0; c < m; ++c) {
+    const std::int32_t l = p[c] > 0 ? p[c] : 0, v = f[c];
+    const bool lo = l > 0, vo = v > 0;
+    union_occupied += (lo | vo) ? 1 : 0;
+    const float lf = static_cast<float>(l), vf = static_cast<float>(v);
+    const float mn = lf < vf ? lf : vf, mx = lf > vf ? lf : vf;
+    ratio += (lo & vo) ? mn / (mx > 1.0f ? mx : 1.0f) : 0.0f;
+    fused_empty += vo ? 0 : 1;
+    both_empty += (!vo & !lo) ? 1 : 0;
+  }
+  a.union_occupied += union_occupied;
+  a.value_ratio_sum += ratio;
+  a.fused_empty += fused_empty;
+  a.both_empty += both_empty;
+}
+
+}  // namespace
+
 FusionOutput AdpWa::fuse(const FusionInput& input) {
   const std::size_t n = input.grids->size();
   std::vector<Grid> enhanced;
@@ -119,32 +255,58 @@ FusionOutput AdpWa::fuse(const FusionInput& input) {
     }
   }
 
-  const GridGeometry& g = context().local_grid;
-  using Real = Eigen::Array<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  Grid::Array sum = Grid::Array::Zero(g.rows(), g.cols());
-  Grid::Array count = Grid::Array::Zero(g.rows(), g.cols());
-  Real weighted = Real::Zero(g.rows(), g.cols());
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto v = u[i].data().max(0);
-    sum += v;
-    count += (v > 0).cast<int>();
-    weighted += v.cast<double>() * (w[i] / divisor);
-  }
-  const Grid::Array avg = sum / count.max(1);  // integer mean of the non-zero values
-  const auto avg_d = avg.cast<double>();
-  const auto keep = keep_ == Keep::kWeightedAtLeastAverage
-                        ? ((avg > 0) && (weighted >= avg_d)).eval()
-                        : ((avg > 0) && (avg_d > weighted)).eval();
-  Grid fused(g, keep.select(avg, 0));
+  std::vector<float> scaled(n);
+  for (std::size_t i = 0; i < n; ++i) scaled[i] = static_cast<float>(w[i] / divisor);
+
+  // One tiled pass: per tile, accumulate sum / count / weighted sum over the sensors (SPEC 6.3),
+  // decide the tile's cells, then accumulate each sensor's feedback against them. Every input is
+  // read once from memory; the tile's accumulators stay in L1.
+  Grid fused(context().local_grid);
+  std::int32_t* out = fused.data().data();
+  const long cells = fused.data().size();
+  std::vector<TypeICounts> t1(n);
+  std::vector<double> t2(n, 0.0);
+  std::vector<AgreementSums> ag(n);
+  long fused_occupied = 0;
+  const bool at_least = keep_ == Keep::kWeightedAtLeastAverage;
+  const Measure measure = measure_;
+  forEachTile(cells, [&](long base, long m) {
+    alignas(64) float inv_f[kTileCells];
+    if (n >= 1 && n <= 8) {
+      const std::int32_t* in[8];
+      for (std::size_t i = 0; i < n; ++i) in[i] = u[i].data().data() + base;
+      fused_occupied +=
+          (at_least ? kFuseAtLeast : kFuseAbove)[n - 1](in, m, scaled.data(), out + base);
+    } else {
+      alignas(64) std::int32_t sum[kTileCells] = {}, count[kTileCells] = {};
+      alignas(64) float weighted[kTileCells] = {};
+      for (std::size_t i = 0; i < n; ++i)
+        accumulate(u[i].data().data() + base, m, scaled[i], sum, count, weighted);
+      fused_occupied += decide(sum, count, weighted, m, at_least, out + base);
+    }
+    if (measure == Measure::kType2) inverse(out + base, m, inv_f);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::int32_t* p = u[i].data().data() + base;
+      if (measure == Measure::kType1) {
+        type1Counts(p, out + base, m, t1[i]);
+      } else if (measure == Measure::kType2) {
+        t2[i] += type2Sum(p, out + base, inv_f, m);
+      } else {
+        agreementSums(p, out + base, m, ag[i]);
+      }
+    }
+  });
 
   // Feedback against this algorithm's own fused map (SPEC 3 step 3).
   std::vector<double> p(n);
-  if (measure_ == Measure::kType2) {
-    for (std::size_t i = 0; i < n; ++i) p[i] = typeIIRaw(u[i], fused);
-    p = typeIINormalized(p);
-  } else {
-    for (std::size_t i = 0; i < n; ++i) {
-      p[i] = measure_ == Measure::kType1 ? typeI(u[i], fused).um() : agreement(u[i], fused);
+  if (measure == Measure::kType2) p = typeIINormalized(t2);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (measure == Measure::kType1) {
+      t1[i].fused_occupied = fused_occupied;
+      t1[i].cells = cells;
+      p[i] = typeIFromCounts(t1[i]).um();
+    } else if (measure == Measure::kAgreement) {
+      p[i] = agreementFromSums(ag[i]);
     }
   }
   std::vector<SensorReport> reports(n);
