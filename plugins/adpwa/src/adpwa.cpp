@@ -1,6 +1,7 @@
 #include "adpwa.hpp"
 
 #include <array>
+#include <cstring>
 #include <gridfuse/grid/tiles.hpp>
 #include <gridfuse/plugin/api.hpp>
 #include <utility>
@@ -145,41 +146,92 @@ GRIDFUSE_KERNEL long decide(const std::int32_t* __restrict__ sum,
   return occupied;
 }
 
-// Fused kernel for up to 8 sensors: the per-cell sums stay in registers while the inputs of the
-// tile stream through once (the sensor loop is unrolled, the cell loop vectorised).
-template <int N, bool AtLeast>
+// Fused kernel for up to 8 sensors, hand-vectorised with GCC vector extensions (4 cells per
+// step): the per-cell sums stay in registers while the tile's inputs stream through once, and with
+// Type1 each sensor's Type I counts against the decided cells are accumulated in the same pass.
+typedef std::int32_t V4i __attribute__((vector_size(16)));
+typedef float V4f __attribute__((vector_size(16)));
+
+template <int N, bool AtLeast, bool Type1>
 GRIDFUSE_KERNEL long fuseCells(const std::int32_t* const* __restrict__ in, long m,
-                               const float* __restrict__ w, std::int32_t* __restrict__ out) {
-  int occupied = 0;
-#pragma GCC ivdep
-  for (long c = 0; c < m; ++c) {
+                               const float* __restrict__ w, std::int32_t* __restrict__ out,
+                               long* __restrict__ both, long* __restrict__ marked) {
+  const V4i zero = {0, 0, 0, 0}, one = {1, 1, 1, 1};
+  V4i occ = zero, b[N], l[N];
+  for (int k = 0; k < N; ++k) b[k] = l[k] = zero;
+  long c = 0;
+  for (; c + 4 <= m; c += 4) {
+    V4i sum = zero, count = zero, x[N];
+    V4f weighted = {0, 0, 0, 0};
+    for (int k = 0; k < N; ++k) {
+      std::memcpy(&x[k], in[k] + c, sizeof(V4i));
+      const V4i pos = x[k] > zero;  // all ones where marked
+      const V4i v = x[k] & pos;
+      sum += v;
+      count -= pos;
+      weighted += w[k] * __builtin_convertvector(v, V4f);
+    }
+    const V4i k1 = count > zero ? count : one;
+    const V4i avg = __builtin_convertvector(
+        __builtin_convertvector(sum, V4f) / __builtin_convertvector(k1, V4f), V4i);
+    const V4f a = __builtin_convertvector(avg, V4f), tol = kTieEps * a;
+    const V4i keep = (avg > zero) & (AtLeast ? (weighted >= a - tol) : (a > weighted + tol));
+    const V4i o = avg & keep;
+    std::memcpy(out + c, &o, sizeof(V4i));
+    occ -= keep;
+    if constexpr (Type1) {
+      for (int k = 0; k < N; ++k) {
+        const V4i pos = x[k] > zero;
+        b[k] -= pos & keep;
+        l[k] -= pos;
+      }
+    }
+  }
+  long occupied = occ[0] + occ[1] + occ[2] + occ[3];
+  if constexpr (Type1) {
+    for (int k = 0; k < N; ++k) {
+      both[k] += b[k][0] + b[k][1] + b[k][2] + b[k][3];
+      marked[k] += l[k][0] + l[k][1] + l[k][2] + l[k][3];
+    }
+  }
+  for (; c < m; ++c) {  // tail
     std::int32_t sum = 0, count = 0;
     float weighted = 0;
-#pragma GCC unroll 8
     for (int k = 0; k < N; ++k) {
-      const std::int32_t x = in[k][c];
-      const std::int32_t v = x > 0 ? x : 0;
+      const std::int32_t v = in[k][c] > 0 ? in[k][c] : 0;
       sum += v;
-      count += x > 0 ? 1 : 0;
+      count += v > 0 ? 1 : 0;
       weighted += w[k] * static_cast<float>(v);
     }
-    const std::int32_t kk = count > 0 ? count : 1;
-    const auto avg = static_cast<std::int32_t>(static_cast<float>(sum) / static_cast<float>(kk));
+    const auto avg = static_cast<std::int32_t>(static_cast<float>(sum) /
+                                               static_cast<float>(count > 0 ? count : 1));
     const float a = static_cast<float>(avg), tol = kTieEps * a;
     const bool keep = (avg > 0) & (AtLeast ? weighted >= a - tol : a > weighted + tol);
     out[c] = keep ? avg : 0;
     occupied += keep ? 1 : 0;
+    if constexpr (Type1) {
+      for (int k = 0; k < N; ++k) {
+        const int x = in[k][c] > 0 ? 1 : 0;
+        both[k] += keep ? x : 0;
+        marked[k] += x;
+      }
+    }
   }
   return occupied;
 }
 
-using FuseCellsFn = long (*)(const std::int32_t* const*, long, const float*, std::int32_t*);
-template <bool AtLeast, int... Ns>
+using FuseCellsFn = long (*)(const std::int32_t* const*, long, const float*, std::int32_t*, long*,
+                             long*);
+template <bool AtLeast, bool Type1, int... Ns>
 constexpr std::array<FuseCellsFn, sizeof...(Ns)> fuseCellsTable(std::integer_sequence<int, Ns...>) {
-  return {&fuseCells<Ns + 1, AtLeast>...};
+  return {&fuseCells<Ns + 1, AtLeast, Type1>...};
 }
-constexpr auto kFuseAtLeast = fuseCellsTable<true>(std::make_integer_sequence<int, 8>{});
-constexpr auto kFuseAbove = fuseCellsTable<false>(std::make_integer_sequence<int, 8>{});
+// Indexed [at_least][type1][n − 1].
+constexpr std::array<std::array<std::array<FuseCellsFn, 8>, 2>, 2> kFuseCells{
+    {{{fuseCellsTable<false, false>(std::make_integer_sequence<int, 8>{}),
+       fuseCellsTable<false, true>(std::make_integer_sequence<int, 8>{})}},
+     {{fuseCellsTable<true, false>(std::make_integer_sequence<int, 8>{}),
+       fuseCellsTable<true, true>(std::make_integer_sequence<int, 8>{})}}}};
 
 GRIDFUSE_KERNEL void inverse(const std::int32_t* __restrict__ f, long m, float* __restrict__ inv) {
   for (long c = 0; c < m; ++c) inv[c] = 1.0f / static_cast<float>(f[c] > 1 ? f[c] : 1);
@@ -272,11 +324,17 @@ FusionOutput AdpWa::fuse(const FusionInput& input) {
   const Measure measure = measure_;
   forEachTile(cells, [&](long base, long m) {
     alignas(64) float inv_f[kTileCells];
+    const bool fused_type1 = measure == Measure::kType1 && n >= 1 && n <= 8;
     if (n >= 1 && n <= 8) {
       const std::int32_t* in[8];
+      long both[8] = {}, marked[8] = {};
       for (std::size_t i = 0; i < n; ++i) in[i] = u[i].data().data() + base;
       fused_occupied +=
-          (at_least ? kFuseAtLeast : kFuseAbove)[n - 1](in, m, scaled.data(), out + base);
+          kFuseCells[at_least][fused_type1][n - 1](in, m, scaled.data(), out + base, both, marked);
+      for (std::size_t i = 0; fused_type1 && i < n; ++i) {
+        t1[i].both += both[i];
+        t1[i].ls_occupied += marked[i];
+      }
     } else {
       alignas(64) std::int32_t sum[kTileCells] = {}, count[kTileCells] = {};
       alignas(64) float weighted[kTileCells] = {};
@@ -288,7 +346,7 @@ FusionOutput AdpWa::fuse(const FusionInput& input) {
     for (std::size_t i = 0; i < n; ++i) {
       const std::int32_t* p = u[i].data().data() + base;
       if (measure == Measure::kType1) {
-        type1Counts(p, out + base, m, t1[i]);
+        if (!fused_type1) type1Counts(p, out + base, m, t1[i]);
       } else if (measure == Measure::kType2) {
         t2[i] += type2Sum(p, out + base, inv_f, m);
       } else {
