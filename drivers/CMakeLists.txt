@@ -1,1 +1,2 @@
 add_subdirectory(sim_lab)
+add_subdirectory(carmen_log)

@@ -156,6 +156,36 @@ void paste(Grid& global, const Grid& local, const Pose2D& pose, PasteRule rule) 
   }
 }
 
+Grid growToInclude(const Grid& grid, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {
+  const GridGeometry& g = grid.geometry();
+  const double c = g.cellCm();
+  const Eigen::Vector2d o = g.origin();
+  const Eigen::Vector2d end = o + Eigen::Vector2d(g.sizeXCm(), g.sizeYCm());
+  if (lo.x() >= o.x() && lo.y() >= o.y() && hi.x() <= end.x() && hi.y() <= end.y()) return grid;
+  // Whole cells of the old lattice on each side.
+  const int grow_lo_r = std::max(0, static_cast<int>(std::ceil((o.x() - lo.x()) / c)));
+  const int grow_lo_c = std::max(0, static_cast<int>(std::ceil((o.y() - lo.y()) / c)));
+  const int grow_hi_r = std::max(0, static_cast<int>(std::ceil((hi.x() - end.x()) / c)));
+  const int grow_hi_c = std::max(0, static_cast<int>(std::ceil((hi.y() - end.y()) / c)));
+  const GridGeometry ng(g.rows() + grow_lo_r + grow_hi_r, g.cols() + grow_lo_c + grow_hi_c, c,
+                        o - c * Eigen::Vector2d(grow_lo_r, grow_lo_c));
+  Grid out(ng);
+  out.data().block(grow_lo_r, grow_lo_c, g.rows(), g.cols()) = grid.data();
+  return out;
+}
+
+std::pair<Eigen::Vector2d, Eigen::Vector2d> footprint(const GridGeometry& local, const Pose2D& pose) {
+  const Eigen::Vector2d o = local.origin();
+  Eigen::Vector2d lo = pose.apply(o), hi = lo;
+  for (const Eigen::Vector2d& d : {Eigen::Vector2d(local.sizeXCm(), 0), Eigen::Vector2d(0, local.sizeYCm()),
+                                   Eigen::Vector2d(local.sizeXCm(), local.sizeYCm())}) {
+    const Eigen::Vector2d p = pose.apply(o + d);
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  return {lo, hi};
+}
+
 void writeCsv(std::ostream& out, const Grid& grid) {
   std::string line;
   char buf[16];

@@ -450,6 +450,26 @@ RunResult Session::run(const RunOptions& options) {
         if (sensor_names_[k] == f.sensor) inputs[k] = applyFault(inputs[k], f);
       }
     }
+    if (config_.global_auto) {
+      // Grow every global map to cover this cycle's footprint, in steps of at least 5 m so that
+      // a building-sized map is reallocated only a few times.
+      auto [lo, hi] = footprint(lg, pose);
+      const GridGeometry& cur = im.sensors.front().global.geometry();
+      const Eigen::Vector2d end = cur.origin() + Eigen::Vector2d(cur.sizeXCm(), cur.sizeYCm());
+      const bool first = cycle == 0;
+      if (first || lo.x() < cur.origin().x() || lo.y() < cur.origin().y() || hi.x() > end.x() || hi.y() > end.y()) {
+        const Eigen::Vector2d margin(500, 500);
+        if (first) {
+          const double c = cur.cellCm();
+          lo = (lo / c).array().floor().matrix() * c;
+          const GridGeometry g0(1, 1, c, lo);
+          for (auto& s : im.sensors) s.global = Grid(g0);
+          for (auto& f : im.fusions) f.global = Grid(g0);
+        }
+        for (auto& s : im.sensors) s.global = growToInclude(s.global, lo - margin, hi + margin);
+        for (auto& f : im.fusions) f.global = growToInclude(f.global, lo - margin, hi + margin);
+      }
+    }
     for (std::size_t k = 0; k < im.sensors.size(); ++k) {
       paste(im.sensors[k].global, inputs[k], pose, config_.global_update);
     }

@@ -100,7 +100,19 @@ SessionConfig parseSession(const ConfigNode& root) {
 
   cfg.local_grid = parseGrid(root.requireChild("local_grid"), false, 0.0);
   const ConfigNode gg = root.requireChild("global_grid");
-  cfg.global_grid = parseGrid(gg, true, cfg.local_grid.cellCm());
+  if (gg.isMap() && gg["size"].defined()) {
+    gg.expectMap({"size", "cell_cm", "update"});
+    if (gg["size"].as<std::string>() != "auto") gg["size"].fail("expected 'auto' (or give size_x_cm and size_y_cm)");
+    cfg.global_auto = true;
+    const double cell = gg.get<double>("cell_cm", cfg.local_grid.cellCm());
+    try {
+      cfg.global_grid = GridGeometry(1, 1, cell, {0.0, 0.0});  // grows with the first paste
+    } catch (const ConfigError& e) {
+      gg["cell_cm"].fail(e.what());
+    }
+  } else {
+    cfg.global_grid = parseGrid(gg, true, cfg.local_grid.cellCm());
+  }
   if (gg["update"].defined()) {
     const auto rule = parsePasteRule(gg["update"].as<std::string>());
     if (!rule) gg["update"].fail("expected 'overwrite_nonzero', 'max' or 'overwrite'");

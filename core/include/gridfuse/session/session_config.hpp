@@ -53,6 +53,7 @@ struct SessionConfig {
   std::string pose_channel;  ///< `<driver>/<channel>` with the robot pose; empty = auto
   GridGeometry local_grid{1, 1, 1.0, {0.0, 0.0}};
   GridGeometry global_grid{1, 1, 1.0, {0.0, 0.0}};
+  bool global_auto = false;  ///< `size: auto`: the global grid grows to the data's bounding box
   PasteRule global_update = PasteRule::kOverwriteNonzero;
   std::vector<std::filesystem::path> plugin_paths;  ///< resolved against the file's folder
   std::vector<InstanceConfig> drivers;

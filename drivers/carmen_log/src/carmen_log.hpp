@@ -1,0 +1,74 @@
+#pragma once
+
+#include <gridfuse/plugin/driver.hpp>
+#include <string>
+#include <vector>
+
+namespace gridfuse::drivers {
+
+/// One laser message of a CARMEN log, in GridFuse units.
+struct CarmenScan {
+  double t = 0;                ///< ipc timestamp [s]
+  Pose2D laser_pose;           ///< x y theta of the message [cm, rad]
+  Pose2D odom_pose;            ///< odom_x odom_y odom_theta fields (FLASER/RLASER) [cm, rad]
+  double start_angle = 0;      ///< [rad], relative to the laser heading
+  double increment = 0;        ///< [rad]
+  double max_range_cm = 0;     ///< 0 = not given by the message
+  std::vector<float> ranges_cm;
+  long line = 0;
+};
+
+/// A timestamped pose message (ODOM or TRUEPOS).
+struct CarmenPose {
+  double t = 0;
+  Pose2D pose;
+};
+
+/// Parse result of a CARMEN log: laser messages, pose messages, parameters and line counters.
+struct CarmenLog {
+  std::vector<CarmenScan> scans;
+  std::vector<CarmenPose> odom, truepos;
+  std::vector<std::pair<std::string, std::string>> params;
+  std::uint64_t skipped = 0;  ///< malformed lines
+  std::uint64_t ignored = 0;  ///< well-formed lines of other message types (NEFF, SYNC, comments)
+  std::uint64_t crlf = 0;     ///< lines that ended in CRLF (accepted)
+  std::vector<std::string> warnings;  ///< `file:line: why`, first 20
+};
+
+/// Parses a CARMEN log. Laser types: FLASER, RLASER (180° fov, beams at −90° + i·180°/n),
+/// ROBOTLASER1 and RAWLASER1..4 (geometry from the message). `types` selects which laser
+/// messages become scans. Malformed lines — wrong field count, non-numeric fields, a truncated
+/// last line, NaN or negative ranges — are skipped and counted; with `strict` the first one
+/// throws DataError naming `file:line`. @throws DriverError if the file cannot be read.
+CarmenLog parseCarmenLog(const std::string& path, const std::vector<std::string>& types, bool strict,
+                         double fov_deg);
+
+/// Pose at time t interpolated linearly (yaw on the circle) between the two messages around t;
+/// clamped to the first / last message outside their span. @pre `poses` sorted by time, non-empty.
+Pose2D interpolatePose(const std::vector<CarmenPose>& poses, double t);
+
+/// Replays a CARMEN log as a driver: one RangeScan (and the robot pose) per laser message.
+class CarmenLogDriver final : public Driver {
+ public:
+  std::vector<ChannelSpec> channels() const override {
+    return {{"pose", ChannelType::kPose}, {"laser", ChannelType::kRangeScan}};
+  }
+  std::optional<double> nextTime() const override;
+  void step(DriverOutput& out) override;
+  DriverStats stats() const override { return {published_, log_.skipped, log_.ignored}; }
+
+ protected:
+  void onConfigure(const Params& params) override;
+
+ private:
+  enum class PoseSource { kLaser, kOdomFields, kOdom, kTruePos };
+  CarmenLog log_;
+  PoseSource source_ = PoseSource::kLaser;
+  double max_range_cm_ = 0, laser_offset_cm_ = 0, t0_ = 0;
+  std::size_t next_ = 0;
+  std::uint64_t published_ = 0;
+};
+
+PluginInfo carmenLogInfo();
+
+}  // namespace gridfuse::drivers
