@@ -1,2 +1,3 @@
 add_subdirectory(sim_lab)
 add_subdirectory(carmen_log)
+add_subdirectory(rosbag1)

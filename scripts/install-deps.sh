@@ -7,6 +7,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libmrpt-maps-dev libmrpt-obs-dev
+  librosbag-storage-dev pluginlib-dev libclass-loader-dev librcpputils-dev libament-index-cpp-dev
   clang-format
 )
 missing=()

@@ -174,11 +174,13 @@ Grid growToInclude(const Grid& grid, const Eigen::Vector2d& lo, const Eigen::Vec
   return out;
 }
 
-std::pair<Eigen::Vector2d, Eigen::Vector2d> footprint(const GridGeometry& local, const Pose2D& pose) {
+std::pair<Eigen::Vector2d, Eigen::Vector2d> footprint(const GridGeometry& local,
+                                                      const Pose2D& pose) {
   const Eigen::Vector2d o = local.origin();
   Eigen::Vector2d lo = pose.apply(o), hi = lo;
-  for (const Eigen::Vector2d& d : {Eigen::Vector2d(local.sizeXCm(), 0), Eigen::Vector2d(0, local.sizeYCm()),
-                                   Eigen::Vector2d(local.sizeXCm(), local.sizeYCm())}) {
+  for (const Eigen::Vector2d& d :
+       {Eigen::Vector2d(local.sizeXCm(), 0), Eigen::Vector2d(0, local.sizeYCm()),
+        Eigen::Vector2d(local.sizeXCm(), local.sizeYCm())}) {
     const Eigen::Vector2d p = pose.apply(o + d);
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);

@@ -457,7 +457,8 @@ RunResult Session::run(const RunOptions& options) {
       const GridGeometry& cur = im.sensors.front().global.geometry();
       const Eigen::Vector2d end = cur.origin() + Eigen::Vector2d(cur.sizeXCm(), cur.sizeYCm());
       const bool first = cycle == 0;
-      if (first || lo.x() < cur.origin().x() || lo.y() < cur.origin().y() || hi.x() > end.x() || hi.y() > end.y()) {
+      if (first || lo.x() < cur.origin().x() || lo.y() < cur.origin().y() || hi.x() > end.x() ||
+          hi.y() > end.y()) {
         const Eigen::Vector2d margin(500, 500);
         if (first) {
           const double c = cur.cellCm();

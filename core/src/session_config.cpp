@@ -53,12 +53,12 @@ GridGeometry parseGrid(const ConfigNode& n, bool global, double local_cell) {
   if (global) {
     n.expectMap({"size_x_cm", "size_y_cm", "cell_cm", "origin_x_cm", "origin_y_cm", "update"});
   } else {
-    n.expectMap({"size_x_cm", "size_y_cm", "cell_cm"});
+    n.expectMap({"size_x_cm", "size_y_cm", "cell_cm", "origin_x_cm"});
   }
   const double sx = n.require<double>("size_x_cm");
   const double sy = n.require<double>("size_y_cm");
   const double cell = global ? n.get<double>("cell_cm", local_cell) : n.require<double>("cell_cm");
-  const double ox = global ? n.get<double>("origin_x_cm", 0.0) : 0.0;
+  const double ox = n.get<double>("origin_x_cm", 0.0);  // local: < 0 reaches behind the robot
   const double oy = global ? n.get<double>("origin_y_cm", -sy / 2.0) : -sy / 2.0;
   try {
     return GridGeometry::fromExtent(sx, sy, cell, {ox, oy});
@@ -102,7 +102,8 @@ SessionConfig parseSession(const ConfigNode& root) {
   const ConfigNode gg = root.requireChild("global_grid");
   if (gg.isMap() && gg["size"].defined()) {
     gg.expectMap({"size", "cell_cm", "update"});
-    if (gg["size"].as<std::string>() != "auto") gg["size"].fail("expected 'auto' (or give size_x_cm and size_y_cm)");
+    if (gg["size"].as<std::string>() != "auto")
+      gg["size"].fail("expected 'auto' (or give size_x_cm and size_y_cm)");
     cfg.global_auto = true;
     const double cell = gg.get<double>("cell_cm", cfg.local_grid.cellCm());
     try {

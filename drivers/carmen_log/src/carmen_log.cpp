@@ -13,20 +13,60 @@ namespace gridfuse::drivers {
 
 PluginInfo carmenLogInfo() {
   using T = ParamType;
-  return {"carmen_log",
-          PluginKind::kDriver,
-          "1.0.0",
-          "replays CARMEN logs (FLASER, RLASER, ROBOTLASER1, RAWLASER1..4, ODOM, TRUEPOS, PARAM)",
-          {{"file", T::kString, "path", "", std::nullopt, std::nullopt, {}, "log file (relative to the session file)"},
-           {"pose", T::kChoice, "", "laser", std::nullopt, std::nullopt, {"laser", "odom_fields", "odom", "truepos"},
-            "robot pose: the laser message's x y theta, its odom fields, ODOM or TRUEPOS messages interpolated in time"},
-           {"laser_types", T::kTable, "", "[FLASER]", std::nullopt, std::nullopt, {},
-            "laser message types replayed as scans (FLASER, RLASER, ROBOTLASER1, RAWLASER1..4)"},
-           {"fov_deg", T::kNumber, "deg", "180", 1.0, 360.0, {}, "field of view of FLASER/RLASER messages"},
-           {"max_range_cm", T::kNumber, "cm", "8000", 1.0, std::nullopt, {},
-            "readings at or beyond this are no return (when the message does not say)"},
-           {"laser_offset_cm", T::kNumber, "cm", "-1", std::nullopt, std::nullopt, {},
-            "laser offset along the heading; -1: the log's PARAM robot_frontlaser_offset (else 0)"}}};
+  return {
+      "carmen_log",
+      PluginKind::kDriver,
+      "1.0.0",
+      "replays CARMEN logs (FLASER, RLASER, ROBOTLASER1, RAWLASER1..4, ODOM, TRUEPOS, PARAM)",
+      {{"file",
+        T::kString,
+        "path",
+        "",
+        std::nullopt,
+        std::nullopt,
+        {},
+        "log file (relative to the session file)"},
+       {"pose",
+        T::kChoice,
+        "",
+        "laser",
+        std::nullopt,
+        std::nullopt,
+        {"laser", "odom_fields", "odom", "truepos"},
+        "robot pose: the laser message's x y theta, its odom fields, ODOM or TRUEPOS messages "
+        "interpolated in time"},
+       {"laser_types",
+        T::kTable,
+        "",
+        "[FLASER]",
+        std::nullopt,
+        std::nullopt,
+        {},
+        "laser message types replayed as scans (FLASER, RLASER, ROBOTLASER1, RAWLASER1..4)"},
+       {"fov_deg",
+        T::kNumber,
+        "deg",
+        "180",
+        1.0,
+        360.0,
+        {},
+        "field of view of FLASER/RLASER messages"},
+       {"max_range_cm",
+        T::kNumber,
+        "cm",
+        "8000",
+        1.0,
+        std::nullopt,
+        {},
+        "readings at or beyond this are no return (when the message does not say)"},
+       {"laser_offset_cm",
+        T::kNumber,
+        "cm",
+        "-1",
+        std::nullopt,
+        std::nullopt,
+        {},
+        "laser offset along the heading; -1: the log's PARAM robot_frontlaser_offset (else 0)"}}};
 }
 
 namespace {
@@ -60,7 +100,8 @@ double num(const std::vector<std::string_view>& f, std::size_t i, const char* wh
   double v = 0;
   if (i >= f.size()) throw LineError{std::string("missing field '") + what + "'"};
   if (!number(f[i], v) || !std::isfinite(v)) {
-    throw LineError{"field " + std::to_string(i + 1) + " ('" + what + "') is not a number: '" + std::string(f[i]) + "'"};
+    throw LineError{"field " + std::to_string(i + 1) + " ('" + what + "') is not a number: '" +
+                    std::string(f[i]) + "'"};
   }
   return v;
 }
@@ -68,7 +109,8 @@ double num(const std::vector<std::string_view>& f, std::size_t i, const char* wh
 int count(const std::vector<std::string_view>& f, std::size_t i, const char* what) {
   const double v = num(f, i, what);
   if (v < 0 || v != std::floor(v) || v > 100000) {
-    throw LineError{std::string("field '") + what + "' is not a valid count: '" + std::string(f[i]) + "'"};
+    throw LineError{std::string("field '") + what + "' is not a valid count: '" +
+                    std::string(f[i]) + "'"};
   }
   return static_cast<int>(v);
 }
@@ -79,8 +121,11 @@ void ranges(const std::vector<std::string_view>& f, std::size_t first, int n, Ca
     double r = 0;
     const std::size_t k = first + static_cast<std::size_t>(i);
     if (k >= f.size()) throw LineError{"expected " + std::to_string(n) + " ranges"};
-    if (!number(f[k], r)) throw LineError{"range " + std::to_string(i) + " is not a number: '" + std::string(f[k]) + "'"};
-    if (std::isnan(r) || r < 0) throw LineError{"range " + std::to_string(i) + " is NaN or negative"};
+    if (!number(f[k], r))
+      throw LineError{"range " + std::to_string(i) + " is not a number: '" + std::string(f[k]) +
+                      "'"};
+    if (std::isnan(r) || r < 0)
+      throw LineError{"range " + std::to_string(i) + " is NaN or negative"};
     s.ranges_cm[static_cast<std::size_t>(i)] = static_cast<float>(r * 100.0);
   }
 }
@@ -92,19 +137,23 @@ Pose2D pose(const std::vector<std::string_view>& f, std::size_t i) {
 // Fields after the payload: ipc_timestamp host logger_timestamp.
 double timestamp(const std::vector<std::string_view>& f, std::size_t i) {
   if (f.size() != i + 3) {
-    throw LineError{"expected " + std::to_string(i + 3) + " fields, found " + std::to_string(f.size())};
+    throw LineError{"expected " + std::to_string(i + 3) + " fields, found " +
+                    std::to_string(f.size())};
   }
   return num(f, i, "ipc_timestamp");
 }
 
 }  // namespace
 
-CarmenLog parseCarmenLog(const std::string& path, const std::vector<std::string>& types, bool strict, double fov_deg) {
+CarmenLog parseCarmenLog(const std::string& path, const std::vector<std::string>& types,
+                         bool strict, double fov_deg) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw DriverError(path + ": cannot open log file");
   std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   CarmenLog log;
-  auto wanted = [&](std::string_view t) { return std::find(types.begin(), types.end(), t) != types.end(); };
+  auto wanted = [&](std::string_view t) {
+    return std::find(types.begin(), types.end(), t) != types.end();
+  };
   const double fov = fov_deg * M_PI / 180.0;
   std::size_t pos = 0;
   long line_no = 0;
@@ -129,7 +178,8 @@ CarmenLog parseCarmenLog(const std::string& path, const std::vector<std::string>
         if (f.size() < 3) throw LineError{"PARAM needs a name and a value"};
         log.params.emplace_back(std::string(f[1]), std::string(f[2]));
       } else if (type == "ODOM" || type == "TRUEPOS") {
-        // ODOM x y theta tv rv accel t host t;  TRUEPOS true_x true_y true_theta odom_x odom_y odom_theta t host t
+        // ODOM x y theta tv rv accel t host t;  TRUEPOS true_x true_y true_theta odom_x odom_y
+        // odom_theta t host t
         const std::size_t payload = 6;
         CarmenPose p{timestamp(f, 1 + payload), pose(f, 1)};
         p.pose.stamp = p.t;
@@ -163,8 +213,10 @@ CarmenLog parseCarmenLog(const std::string& path, const std::vector<std::string>
         s.odom_pose = pose(f, k + 3);
         s.t = timestamp(f, k + 11);
         if (wanted(type)) log.scans.push_back(std::move(s));
-      } else if (type.substr(0, 8) == "RAWLASER" && type.size() == 9 && type[8] >= '1' && type[8] <= '4') {
-        // type start_angle fov resolution max_range accuracy remission_mode n r... nr rem... t host t
+      } else if (type.substr(0, 8) == "RAWLASER" && type.size() == 9 && type[8] >= '1' &&
+                 type[8] <= '4') {
+        // type start_angle fov resolution max_range accuracy remission_mode n r... nr rem... t host
+        // t
         CarmenScan s;
         s.line = line_no;
         s.start_angle = num(f, 2, "start_angle");
@@ -181,8 +233,8 @@ CarmenLog parseCarmenLog(const std::string& path, const std::vector<std::string>
         ++log.ignored;
       }
     } catch (const LineError& e) {
-      const std::string why = path + ":" + std::to_string(line_no) + ": " + std::string(type) + ": " + e.why +
-                              (truncated ? " (truncated last line)" : "");
+      const std::string why = path + ":" + std::to_string(line_no) + ": " + std::string(type) +
+                              ": " + e.why + (truncated ? " (truncated last line)" : "");
       if (strict) throw DataError(why);
       ++log.skipped;
       if (log.warnings.size() < 20) log.warnings.push_back(why);
@@ -192,7 +244,8 @@ CarmenLog parseCarmenLog(const std::string& path, const std::vector<std::string>
 }
 
 Pose2D interpolatePose(const std::vector<CarmenPose>& poses, double t) {
-  auto it = std::lower_bound(poses.begin(), poses.end(), t, [](const CarmenPose& p, double v) { return p.t < v; });
+  auto it = std::lower_bound(poses.begin(), poses.end(), t,
+                             [](const CarmenPose& p, double v) { return p.t < v; });
   if (it == poses.begin()) return poses.front().pose;
   if (it == poses.end()) return poses.back().pose;
   const CarmenPose& b = *it;
@@ -206,12 +259,13 @@ Pose2D interpolatePose(const std::vector<CarmenPose>& poses, double t) {
 void CarmenLogDriver::onConfigure(const Params& p) {
   std::filesystem::path file = p.text("file");
   if (file.is_relative()) file = context().session_dir / file;
-  if (!std::filesystem::exists(file)) p.fail("file", "log file " + file.string() + " does not exist");
+  if (!std::filesystem::exists(file))
+    p.fail("file", "log file " + file.string() + " does not exist");
   const std::string src = p.text("pose");
-  source_ = src == "laser" ? PoseSource::kLaser
+  source_ = src == "laser"         ? PoseSource::kLaser
             : src == "odom_fields" ? PoseSource::kOdomFields
-            : src == "odom" ? PoseSource::kOdom
-                            : PoseSource::kTruePos;
+            : src == "odom"        ? PoseSource::kOdom
+                                   : PoseSource::kTruePos;
   std::vector<std::string> types;
   const ConfigNode tn = p.node("laser_types");
   if (!tn.isSequence() || tn.size() == 0) tn.fail("expected a list of laser message types");
@@ -223,19 +277,25 @@ void CarmenLogDriver::onConfigure(const Params& p) {
     types.push_back(t);
   }
   log_ = parseCarmenLog(file.string(), types, context().strict, p.number("fov_deg"));
-  for (const std::string& w : log_.warnings) std::fprintf(stderr, "warning: %s (line skipped)\n", w.c_str());
+  for (const std::string& w : log_.warnings)
+    std::fprintf(stderr, "warning: %s (line skipped)\n", w.c_str());
   if (log_.skipped > log_.warnings.size()) {
     std::fprintf(stderr, "warning: %s: %llu more malformed lines skipped\n", file.c_str(),
                  static_cast<unsigned long long>(log_.skipped - log_.warnings.size()));
   }
-  if (log_.crlf > 0) std::fprintf(stderr, "warning: %s: %llu lines end in CRLF (accepted)\n", file.c_str(),
-                                  static_cast<unsigned long long>(log_.crlf));
-  if (log_.scans.empty()) p.fail("file", "the log has no usable laser messages of the selected types");
-  if (source_ == PoseSource::kOdom && log_.odom.empty()) p.fail("pose", "the log has no ODOM messages");
-  if (source_ == PoseSource::kTruePos && log_.truepos.empty()) p.fail("pose", "the log has no TRUEPOS messages");
+  if (log_.crlf > 0)
+    std::fprintf(stderr, "warning: %s: %llu lines end in CRLF (accepted)\n", file.c_str(),
+                 static_cast<unsigned long long>(log_.crlf));
+  if (log_.scans.empty())
+    p.fail("file", "the log has no usable laser messages of the selected types");
+  if (source_ == PoseSource::kOdom && log_.odom.empty())
+    p.fail("pose", "the log has no ODOM messages");
+  if (source_ == PoseSource::kTruePos && log_.truepos.empty())
+    p.fail("pose", "the log has no TRUEPOS messages");
   if (source_ != PoseSource::kOdom && source_ != PoseSource::kTruePos) {
     for (const std::string& t : types) {
-      if (t.rfind("RAWLASER", 0) == 0) p.fail("pose", t + " messages carry no pose: use pose: odom or truepos");
+      if (t.rfind("RAWLASER", 0) == 0)
+        p.fail("pose", t + " messages carry no pose: use pose: odom or truepos");
     }
   }
   max_range_cm_ = p.number("max_range_cm");
@@ -246,9 +306,12 @@ void CarmenLogDriver::onConfigure(const Params& p) {
       if (name == "robot_frontlaser_offset") laser_offset_cm_ = std::atof(value.c_str()) * 100.0;
     }
   }
-  std::stable_sort(log_.scans.begin(), log_.scans.end(), [](const CarmenScan& a, const CarmenScan& b) { return a.t < b.t; });
-  std::stable_sort(log_.odom.begin(), log_.odom.end(), [](const CarmenPose& a, const CarmenPose& b) { return a.t < b.t; });
-  std::stable_sort(log_.truepos.begin(), log_.truepos.end(), [](const CarmenPose& a, const CarmenPose& b) { return a.t < b.t; });
+  std::stable_sort(log_.scans.begin(), log_.scans.end(),
+                   [](const CarmenScan& a, const CarmenScan& b) { return a.t < b.t; });
+  std::stable_sort(log_.odom.begin(), log_.odom.end(),
+                   [](const CarmenPose& a, const CarmenPose& b) { return a.t < b.t; });
+  std::stable_sort(log_.truepos.begin(), log_.truepos.end(),
+                   [](const CarmenPose& a, const CarmenPose& b) { return a.t < b.t; });
   t0_ = log_.scans.front().t;
 }
 

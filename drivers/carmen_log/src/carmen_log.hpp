@@ -8,12 +8,12 @@ namespace gridfuse::drivers {
 
 /// One laser message of a CARMEN log, in GridFuse units.
 struct CarmenScan {
-  double t = 0;                ///< ipc timestamp [s]
-  Pose2D laser_pose;           ///< x y theta of the message [cm, rad]
-  Pose2D odom_pose;            ///< odom_x odom_y odom_theta fields (FLASER/RLASER) [cm, rad]
-  double start_angle = 0;      ///< [rad], relative to the laser heading
-  double increment = 0;        ///< [rad]
-  double max_range_cm = 0;     ///< 0 = not given by the message
+  double t = 0;             ///< ipc timestamp [s]
+  Pose2D laser_pose;        ///< x y theta of the message [cm, rad]
+  Pose2D odom_pose;         ///< odom_x odom_y odom_theta fields (FLASER/RLASER) [cm, rad]
+  double start_angle = 0;   ///< [rad], relative to the laser heading
+  double increment = 0;     ///< [rad]
+  double max_range_cm = 0;  ///< 0 = not given by the message
   std::vector<float> ranges_cm;
   long line = 0;
 };
@@ -40,8 +40,8 @@ struct CarmenLog {
 /// messages become scans. Malformed lines — wrong field count, non-numeric fields, a truncated
 /// last line, NaN or negative ranges — are skipped and counted; with `strict` the first one
 /// throws DataError naming `file:line`. @throws DriverError if the file cannot be read.
-CarmenLog parseCarmenLog(const std::string& path, const std::vector<std::string>& types, bool strict,
-                         double fov_deg);
+CarmenLog parseCarmenLog(const std::string& path, const std::vector<std::string>& types,
+                         bool strict, double fov_deg);
 
 /// Pose at time t interpolated linearly (yaw on the circle) between the two messages around t;
 /// clamped to the first / last message outside their span. @pre `poses` sorted by time, non-empty.

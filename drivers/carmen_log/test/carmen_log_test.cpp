@@ -12,25 +12,28 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path writeLog(const std::string& name, const std::string& text) {
-  const fs::path p = fs::temp_directory_path() / ("gridfuse_carmen_" + std::to_string(::getpid()) + "_" + name);
+  const fs::path p =
+      fs::temp_directory_path() / ("gridfuse_carmen_" + std::to_string(::getpid()) + "_" + name);
   std::ofstream(p, std::ios::binary) << text;
   return p;
 }
 
-const std::vector<std::string> kAll{"FLASER", "RLASER", "ROBOTLASER1", "RAWLASER1", "RAWLASER2", "RAWLASER3", "RAWLASER4"};
+const std::vector<std::string> kAll{"FLASER",    "RLASER",    "ROBOTLASER1", "RAWLASER1",
+                                    "RAWLASER2", "RAWLASER3", "RAWLASER4"};
 
 TEST(CarmenParse, GoldenSnippetOfEverySupportedType) {
-  const fs::path p = writeLog("golden.log",
-                              "# message formats defined: PARAM ODOM FLASER\n"
-                              "PARAM robot_frontlaser_offset 0.25 nohost 0\n"
-                              "ODOM 1.5 -2 0.1 0.3 0 0 10.5 host 10.5\n"
-                              "TRUEPOS 1 2 0.5 1.1 2.1 0.6 11 host 11\n"
-                              "FLASER 3 1.0 2.0 3.0 1 2 0.5 1.1 2.1 0.6 12 host 12\n"
-                              "RLASER 2 0.5 0.5 -1 -2 3.1 -1 -2 3.1 13 host 13\n"
-                              "ROBOTLASER1 0 -1.5708 3.14159 0.0174533 81.9 0.01 0 2 4.0 5.0 1 7 "
-                              "0.1 0.2 0.3 0.4 0.5 0.6 0 0 0 0 0 14 host 14\n"
-                              "RAWLASER1 0 -1.5708 3.14159 0.0174533 81.9 0.01 0 2 6.0 7.0 0 15 host 15\n"
-                              "NEFF 12.3 pippo 12\n");
+  const fs::path p =
+      writeLog("golden.log",
+               "# message formats defined: PARAM ODOM FLASER\n"
+               "PARAM robot_frontlaser_offset 0.25 nohost 0\n"
+               "ODOM 1.5 -2 0.1 0.3 0 0 10.5 host 10.5\n"
+               "TRUEPOS 1 2 0.5 1.1 2.1 0.6 11 host 11\n"
+               "FLASER 3 1.0 2.0 3.0 1 2 0.5 1.1 2.1 0.6 12 host 12\n"
+               "RLASER 2 0.5 0.5 -1 -2 3.1 -1 -2 3.1 13 host 13\n"
+               "ROBOTLASER1 0 -1.5708 3.14159 0.0174533 81.9 0.01 0 2 4.0 5.0 1 7 "
+               "0.1 0.2 0.3 0.4 0.5 0.6 0 0 0 0 0 14 host 14\n"
+               "RAWLASER1 0 -1.5708 3.14159 0.0174533 81.9 0.01 0 2 6.0 7.0 0 15 host 15\n"
+               "NEFF 12.3 pippo 12\n");
   const CarmenLog log = parseCarmenLog(p.string(), kAll, false, 180);
   EXPECT_EQ(log.skipped, 0u);
   EXPECT_EQ(log.ignored, 2u);  // the comment and NEFF
@@ -67,13 +70,13 @@ TEST(CarmenParse, GoldenSnippetOfEverySupportedType) {
 
 TEST(CarmenParse, EveryBadLineVariantIsSkippedWithItsLineNumber) {
   const fs::path p = writeLog("bad.log",
-                              "FLASER 3 1 2 3 0 0 0 0 0 0 1 h 1\n"      // 1 good
-                              "FLASER 3 1 2 0 0 0 0 0 0 2 h 2\n"        // 2 wrong field count
-                              "FLASER 3 1 x 3 0 0 0 0 0 0 3 h 3\n"      // 3 non-numeric
-                              "FLASER 3 1 nan 3 0 0 0 0 0 0 4 h 4\n"    // 4 NaN range
-                              "FLASER 3 1 -2 3 0 0 0 0 0 0 5 h 5\r\n"   // 5 negative range (CRLF)
-                              "ODOM 1 2 3 0 0 0 6 h 6\r\n"              // 6 good, CRLF accepted
-                              "FLASER 3 1 2 3 0 0 0 0 0 0 7 h");        // 7 truncated last line
+                              "FLASER 3 1 2 3 0 0 0 0 0 0 1 h 1\n"     // 1 good
+                              "FLASER 3 1 2 0 0 0 0 0 0 2 h 2\n"       // 2 wrong field count
+                              "FLASER 3 1 x 3 0 0 0 0 0 0 3 h 3\n"     // 3 non-numeric
+                              "FLASER 3 1 nan 3 0 0 0 0 0 0 4 h 4\n"   // 4 NaN range
+                              "FLASER 3 1 -2 3 0 0 0 0 0 0 5 h 5\r\n"  // 5 negative range (CRLF)
+                              "ODOM 1 2 3 0 0 0 6 h 6\r\n"             // 6 good, CRLF accepted
+                              "FLASER 3 1 2 3 0 0 0 0 0 0 7 h");       // 7 truncated last line
   const CarmenLog log = parseCarmenLog(p.string(), kAll, false, 180);
   EXPECT_EQ(log.scans.size(), 1u);
   EXPECT_EQ(log.odom.size(), 1u);
@@ -84,7 +87,8 @@ TEST(CarmenParse, EveryBadLineVariantIsSkippedWithItsLineNumber) {
   EXPECT_EQ(log.warnings[1], p.string() + ":3: FLASER: range 1 is not a number: 'x'");
   EXPECT_EQ(log.warnings[2], p.string() + ":4: FLASER: range 1 is NaN or negative");
   EXPECT_EQ(log.warnings[3], p.string() + ":5: FLASER: range 1 is NaN or negative");
-  EXPECT_EQ(log.warnings[4], p.string() + ":7: FLASER: expected 14 fields, found 13 (truncated last line)");
+  EXPECT_EQ(log.warnings[4],
+            p.string() + ":7: FLASER: expected 14 fields, found 13 (truncated last line)");
   try {
     (void)parseCarmenLog(p.string(), kAll, true, 180);
     ADD_FAILURE();
@@ -122,10 +126,12 @@ TEST(CarmenDriver, PoseSourcesAndGeometry) {
                               "ODOM 0 0 0 0 0 0 100 h 100\n"
                               "FLASER 2 1 9000 5 6 1.0 7 8 0.5 101 h 101\n"
                               "ODOM 2 0 0 0 0 0 102 h 102\n");
-  for (const auto& [source, x] : {std::pair{"laser", 500.0}, std::pair{"odom_fields", 700.0}, std::pair{"odom", 100.0}}) {
+  for (const auto& [source, x] :
+       {std::pair{"laser", 500.0}, std::pair{"odom_fields", 700.0}, std::pair{"odom", 100.0}}) {
     CarmenLogDriver d;
     PluginContext ctx = testing::contextFor(GridGeometry::centred(140, 240, 5));
-    d.configure(ctx, testing::paramsFrom(carmenLogInfo().params, "{file: '" + p.string() + "', pose: " + source + "}"));
+    d.configure(ctx, testing::paramsFrom(carmenLogInfo().params,
+                                         "{file: '" + p.string() + "', pose: " + source + "}"));
     ASSERT_EQ(*d.nextTime(), 0.0);
     Capture c;
     d.step(c);
@@ -144,7 +150,8 @@ TEST(CarmenDriver, PoseSourcesAndGeometry) {
 TEST(CarmenDriver, RealExcerpt) {
   CarmenLogDriver d;
   d.configure(testing::contextFor(GridGeometry::centred(140, 240, 5)),
-              testing::paramsFrom(carmenLogInfo().params, "{file: '" GRIDFUSE_TEST_DATA "/intel_excerpt.log'}"));
+              testing::paramsFrom(carmenLogInfo().params,
+                                  "{file: '" GRIDFUSE_TEST_DATA "/intel_excerpt.log'}"));
   Capture c;
   while (d.nextTime()) d.step(c);
   EXPECT_EQ(c.laser.size(), 28u);  // grep -c "^FLASER"

@@ -50,10 +50,12 @@ GRIDFUSE_API void paste(Grid& global, const Grid& local, const Pose2D& pose, Pas
 
 /// A copy of `grid` enlarged (never shrunk) so that it covers the box [lo, hi] [cm]; the new
 /// origin stays on the old cell lattice and existing cells keep their values.
-GRIDFUSE_API Grid growToInclude(const Grid& grid, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi);
+GRIDFUSE_API Grid growToInclude(const Grid& grid, const Eigen::Vector2d& lo,
+                                const Eigen::Vector2d& hi);
 
 /// Axis-aligned box [cm] covered by a robot-frame grid placed at `pose`.
-GRIDFUSE_API std::pair<Eigen::Vector2d, Eigen::Vector2d> footprint(const GridGeometry& local, const Pose2D& pose);
+GRIDFUSE_API std::pair<Eigen::Vector2d, Eigen::Vector2d> footprint(const GridGeometry& local,
+                                                                   const Pose2D& pose);
 
 /// Writes one line per row (X cell), comma-separated integers per column (Y cell).
 GRIDFUSE_API void writeCsv(std::ostream& out, const Grid& grid);

@@ -1,0 +1,24 @@
+# Real data: the Intel Research Lab (Seattle) CARMEN log with SLAM-corrected poses, replayed
+# through two laser logical sensors and fused by OR and log-odds into a building-sized map.
+#   gridfuse run configs/intel_lab.yaml --out out/intel-lab
+session: {name: intel-lab, seed: 1}                    # runs to the end of the log
+local_grid: {size_x_cm: 2000, size_y_cm: 2000, cell_cm: 5}
+global_grid: {size: auto, cell_cm: 5, update: overwrite_nonzero}   # grows to the building
+drivers:
+  - name: log
+    plugin: carmen_log
+    params: {file: ../../shared/datasets/carmen_gmapping_corrected/intel-corrected.log, pose: laser,
+             laser_types: [FLASER], max_range_cm: 8000}
+logical_sensors:
+  - name: LASER1
+    plugin: laser_endpoints
+    input: log/laser
+    params: {stride: 1, mount_from_reading: true, free_space: ray}
+  - name: LASER2
+    plugin: laser_endpoints
+    input: log/laser
+    params: {stride: 3, mount_from_reading: true, free_space: ray}
+fusion:
+  - {name: OR, plugin: vote, params: {min_votes: 1}}
+  - {name: LogOdds, plugin: log_odds, params: {p_hit: 0.7, p_miss: 0.4}}
+outputs: {formats: [csv, pgm, png]}

@@ -1,0 +1,249 @@
+#include "rosbag1.hpp"
+
+#include <ros/serialization.h>
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+
+#include <algorithm>
+#include <cmath>
+#include <gridfuse/error.hpp>
+#include <gridfuse/plugin/api.hpp>
+
+namespace gridfuse::drivers {
+
+PluginInfo rosBag1Info() {
+  using T = ParamType;
+  return {
+      "rosbag1",
+      PluginKind::kDriver,
+      "1.0.0",
+      "replays ROS 1 bags: sensor_msgs/LaserScan, nav_msgs/Odometry and tf (no ROS master needed)",
+      {{"file",
+        T::kString,
+        "path",
+        "",
+        std::nullopt,
+        std::nullopt,
+        {},
+        "bag file (relative to the session file)"},
+       {"scan_topic",
+        T::kString,
+        "",
+        "/base_scan",
+        std::nullopt,
+        std::nullopt,
+        {},
+        "sensor_msgs/LaserScan topic"},
+       {"odom_topic",
+        T::kString,
+        "",
+        "''",
+        std::nullopt,
+        std::nullopt,
+        {},
+        "nav_msgs/Odometry topic; empty: odometry from tf odom→base_link"},
+       {"tf_topic",
+        T::kString,
+        "",
+        "/tf",
+        std::nullopt,
+        std::nullopt,
+        {},
+        "tf topic (tf/tfMessage or tf2_msgs/TFMessage)"},
+       {"odom_frame", T::kString, "", "odom", std::nullopt, std::nullopt, {}, "odometry frame"},
+       {"base_frame", T::kString, "", "base_link", std::nullopt, std::nullopt, {}, "robot frame"},
+       {"laser_frame",
+        T::kString,
+        "",
+        "laser",
+        std::nullopt,
+        std::nullopt,
+        {},
+        "laser frame (mount from tf base→laser)"},
+       {"pose",
+        T::kChoice,
+        "",
+        "odom",
+        std::nullopt,
+        std::nullopt,
+        {"odom", "map"},
+        "robot pose: wheel odometry, or map→odom (a localizer's tf) composed with it"}}};
+}
+
+void RosReader::need(std::size_t n) const {
+  if (static_cast<std::size_t>(end_ - p_) < n) throw DataError("truncated ROS message");
+}
+
+namespace {
+
+std::string strip(std::string s) { return !s.empty() && s.front() == '/' ? s.substr(1) : s; }
+
+Pose2D planar(double x, double y, double qx, double qy, double qz, double qw) {
+  return {x * 100.0, y * 100.0, std::atan2(2 * (qw * qz + qx * qy), 1 - 2 * (qy * qy + qz * qz))};
+}
+
+}  // namespace
+
+BagScan decodeLaserScan(const std::uint8_t* data, std::size_t size) {
+  RosReader r(data, size);
+  std::string frame;
+  BagScan s;
+  s.t = r.header(frame);
+  s.start_angle = r.get<float>();
+  (void)r.get<float>();  // angle_max
+  s.increment = r.get<float>();
+  (void)r.get<float>();  // time_increment
+  (void)r.get<float>();  // scan_time
+  const float range_min = r.get<float>(), range_max = r.get<float>();
+  s.max_range_cm = range_max * 100.0;
+  const auto n = r.get<std::uint32_t>();
+  s.ranges_cm.resize(n);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const float v = r.get<float>();
+    // Non-finite readings are "no return"; readings below range_min are error codes.
+    if (std::isinf(v)) {
+      s.ranges_cm[i] = static_cast<float>(s.max_range_cm);
+    } else if (!std::isfinite(v) || v < range_min) {
+      s.ranges_cm[i] = std::nanf("");
+    } else if (v == 0) {
+      s.ranges_cm[i] = static_cast<float>(s.max_range_cm);  // some drivers use 0 for no return
+    } else {
+      s.ranges_cm[i] = v * 100.0f;
+    }
+  }
+  return s;
+}
+
+std::vector<PlanarTransform> decodeTf(const std::uint8_t* data, std::size_t size) {
+  RosReader r(data, size);
+  const auto n = r.get<std::uint32_t>();
+  std::vector<PlanarTransform> out;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    PlanarTransform t;
+    t.t = r.header(t.parent);
+    t.parent = strip(t.parent);
+    t.child = strip(r.string());
+    const double x = r.get<double>(), y = r.get<double>();
+    (void)r.get<double>();
+    const double qx = r.get<double>(), qy = r.get<double>(), qz = r.get<double>(),
+                 qw = r.get<double>();
+    t.pose = planar(x, y, qx, qy, qz, qw);
+    out.push_back(t);
+  }
+  return out;
+}
+
+PlanarTransform decodeOdometry(const std::uint8_t* data, std::size_t size) {
+  RosReader r(data, size);
+  PlanarTransform t;
+  t.t = r.header(t.parent);
+  t.parent = strip(t.parent);
+  t.child = strip(r.string());
+  const double x = r.get<double>(), y = r.get<double>();
+  (void)r.get<double>();
+  const double qx = r.get<double>(), qy = r.get<double>(), qz = r.get<double>(),
+               qw = r.get<double>();
+  t.pose = planar(x, y, qx, qy, qz, qw);
+  return t;
+}
+
+void RosBag1Driver::onConfigure(const Params& p) {
+  std::filesystem::path file = p.text("file");
+  if (file.is_relative()) file = context().session_dir / file;
+  if (!std::filesystem::exists(file))
+    p.fail("file", "bag file " + file.string() + " does not exist");
+  const std::string scan_topic = p.text("scan_topic"), odom_topic = p.text("odom_topic"),
+                    tf_topic = p.text("tf_topic");
+  const std::string odom_frame = p.text("odom_frame"), base = p.text("base_frame"),
+                    laser = p.text("laser_frame");
+  use_map_ = p.text("pose") == "map";
+  bool have_mount = false;
+  try {
+    rosbag::Bag bag(file.string(), rosbag::bagmode::Read);
+    rosbag::View view(bag);
+    std::vector<std::uint8_t> buf;
+    for (const rosbag::MessageInstance& m : view) {
+      buf.resize(m.size());
+      ros::serialization::OStream os(buf.data(), static_cast<std::uint32_t>(buf.size()));
+      m.write(os);
+      const std::string& topic = m.getTopic();
+      try {
+        if (topic == scan_topic) {
+          scans_.push_back(decodeLaserScan(buf.data(), buf.size()));
+        } else if (!odom_topic.empty() && topic == odom_topic) {
+          const PlanarTransform o = decodeOdometry(buf.data(), buf.size());
+          odom_.push_back({o.t, o.pose});
+        } else if (topic == tf_topic) {
+          for (const PlanarTransform& t : decodeTf(buf.data(), buf.size())) {
+            if (odom_topic.empty() && t.parent == odom_frame && t.child == base)
+              odom_.push_back({t.t, t.pose});
+            if (t.parent == "map" && t.child == odom_frame) map_odom_.push_back({t.t, t.pose});
+            if (!have_mount && t.parent == base && t.child == laser) {
+              mount_ = t.pose;
+              have_mount = true;
+            }
+          }
+        } else {
+          ++ignored_;
+        }
+      } catch (const DataError& e) {
+        if (context().strict)
+          throw DataError(file.string() + ": message on " + topic + ": " + e.what());
+        ++skipped_;
+      }
+    }
+  } catch (const rosbag::BagException& e) {
+    throw DriverError(file.string() + ": cannot read bag: " + e.what());
+  }
+  if (scans_.empty())
+    p.fail("scan_topic", "no messages on '" + scan_topic + "' in " + file.string());
+  if (odom_.empty())
+    p.fail(odom_topic.empty() ? "odom_frame" : "odom_topic",
+           "no odometry found in " + file.string());
+  if (use_map_ && map_odom_.empty())
+    p.fail("pose", "pose: map needs map→" + odom_frame + " transforms; the bag has none");
+  auto by_t = [](const auto& a, const auto& b) { return a.t < b.t; };
+  std::stable_sort(scans_.begin(), scans_.end(), by_t);
+  std::stable_sort(odom_.begin(), odom_.end(), by_t);
+  std::stable_sort(map_odom_.begin(), map_odom_.end(), by_t);
+  t0_ = scans_.front().t;
+}
+
+Pose2D RosBag1Driver::at(const std::vector<Stamped>& v, double t, bool interpolate) {
+  auto it =
+      std::lower_bound(v.begin(), v.end(), t, [](const Stamped& s, double x) { return s.t < x; });
+  if (it == v.begin()) return v.front().pose;
+  if (it == v.end()) return v.back().pose;
+  const Stamped& b = *it;
+  const Stamped& a = *(it - 1);
+  if (!interpolate) return a.pose;  // latest before t
+  const double u = b.t > a.t ? (t - a.t) / (b.t - a.t) : 0.0;
+  return {a.pose.x + u * (b.pose.x - a.pose.x), a.pose.y + u * (b.pose.y - a.pose.y),
+          Pose2D::normalizeAngle(a.pose.yaw + u * Pose2D::normalizeAngle(b.pose.yaw - a.pose.yaw))};
+}
+
+std::optional<double> RosBag1Driver::nextTime() const {
+  if (next_ >= scans_.size()) return std::nullopt;
+  return scans_[next_].t - t0_;
+}
+
+void RosBag1Driver::step(DriverOutput& out) {
+  const BagScan& s = scans_[next_++];
+  Pose2D robot = at(odom_, s.t, true);
+  if (use_map_) robot = at(map_odom_, s.t, false).compose(robot);
+  robot.stamp = s.t - t0_;
+  RangeScan scan;
+  scan.pose = robot;
+  scan.mount = mount_;
+  scan.start_angle = s.start_angle;
+  scan.increment = s.increment;
+  scan.max_range_cm = s.max_range_cm;
+  scan.ranges_cm = s.ranges_cm;
+  out.publish("pose", robot);
+  out.publish("laser", std::move(scan));
+  ++published_;
+}
+
+}  // namespace gridfuse::drivers
+
+GRIDFUSE_PLUGIN(Driver, gridfuse::drivers::RosBag1Driver, gridfuse::drivers::rosBag1Info)

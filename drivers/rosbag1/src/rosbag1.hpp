@@ -1,0 +1,93 @@
+#pragma once
+
+#include <cstdint>
+#include <cstring>
+#include <gridfuse/plugin/driver.hpp>
+#include <string>
+#include <vector>
+
+namespace gridfuse::drivers {
+
+/// Little-endian reader of ROS 1 serialised messages (the bag's message payloads).
+class RosReader {
+ public:
+  RosReader(const std::uint8_t* data, std::size_t size) : p_(data), end_(data + size) {}
+  template <typename T>
+  T get() {
+    T v;
+    need(sizeof(T));
+    std::memcpy(&v, p_, sizeof(T));
+    p_ += sizeof(T);
+    return v;
+  }
+  std::string string() {
+    const auto n = get<std::uint32_t>();
+    need(n);
+    std::string s(reinterpret_cast<const char*>(p_), n);
+    p_ += n;
+    return s;
+  }
+  /// std_msgs/Header: seq, stamp, frame_id. Returns the stamp [s] and sets `frame`.
+  double header(std::string& frame) {
+    (void)get<std::uint32_t>();
+    const double sec = get<std::uint32_t>(), nsec = get<std::uint32_t>();
+    frame = string();
+    return sec + nsec * 1e-9;
+  }
+
+ private:
+  void need(std::size_t n) const;
+  const std::uint8_t* p_;
+  const std::uint8_t* end_;
+};
+
+/// One transform of a tf message, planar part only (frames without a leading '/').
+struct PlanarTransform {
+  double t = 0;
+  std::string parent, child;
+  Pose2D pose;  ///< [cm, rad]
+};
+
+/// sensor_msgs/LaserScan → RangeScan fields (ranges [cm]; NaN for non-finite or below range_min).
+struct BagScan {
+  double t = 0;
+  double start_angle = 0, increment = 0, max_range_cm = 0;
+  std::vector<float> ranges_cm;
+};
+
+BagScan decodeLaserScan(const std::uint8_t* data, std::size_t size);
+std::vector<PlanarTransform> decodeTf(const std::uint8_t* data, std::size_t size);
+PlanarTransform decodeOdometry(const std::uint8_t* data, std::size_t size);
+
+/// Replays a ROS 1 bag (read with Debian's librosbag-storage, no ROS master): LaserScan, Odometry
+/// and tf (odom→base_link, base_link→laser, map→odom).
+class RosBag1Driver final : public Driver {
+ public:
+  std::vector<ChannelSpec> channels() const override {
+    return {{"pose", ChannelType::kPose}, {"laser", ChannelType::kRangeScan}};
+  }
+  std::optional<double> nextTime() const override;
+  void step(DriverOutput& out) override;
+  DriverStats stats() const override { return {published_, skipped_, ignored_}; }
+
+ protected:
+  void onConfigure(const Params& params) override;
+
+ private:
+  struct Stamped {
+    double t;
+    Pose2D pose;
+  };
+  [[nodiscard]] static Pose2D at(const std::vector<Stamped>& v, double t, bool interpolate);
+  std::vector<BagScan> scans_;
+  std::vector<Stamped> odom_, map_odom_;
+  Pose2D mount_;
+  bool use_map_ = false;
+  double t0_ = 0;
+  std::size_t next_ = 0;
+  std::uint64_t published_ = 0, skipped_ = 0, ignored_ = 0;
+};
+
+PluginInfo rosBag1Info();
+
+}  // namespace gridfuse::drivers

@@ -1,0 +1,95 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "plugin_test_support.hpp"
+#include "rosbag1.hpp"
+
+namespace gridfuse::drivers {
+namespace {
+
+struct Writer {
+  std::vector<std::uint8_t> b;
+  template <typename T>
+  void put(T v) {
+    const auto* p = reinterpret_cast<const std::uint8_t*>(&v);
+    b.insert(b.end(), p, p + sizeof(T));
+  }
+  void str(const std::string& s) {
+    put<std::uint32_t>(static_cast<std::uint32_t>(s.size()));
+    b.insert(b.end(), s.begin(), s.end());
+  }
+  void header(std::uint32_t sec, std::uint32_t nsec, const std::string& frame) {
+    put<std::uint32_t>(7);
+    put(sec);
+    put(nsec);
+    str(frame);
+  }
+};
+
+TEST(RosDecode, LaserScanGolden) {
+  Writer w;
+  w.header(100, 500000000, "laser");
+  for (const float f : {-1.5f, 1.5f, 0.5f, 0.0f, 0.1f, 0.02f, 5.6f}) w.put(f);
+  w.put<std::uint32_t>(4);
+  for (const float f : {1.25f, std::nanf(""), 0.01f, INFINITY}) w.put(f);
+  w.put<std::uint32_t>(0);
+  const BagScan s = decodeLaserScan(w.b.data(), w.b.size());
+  EXPECT_DOUBLE_EQ(s.t, 100.5);
+  EXPECT_FLOAT_EQ(static_cast<float>(s.start_angle), -1.5f);
+  EXPECT_FLOAT_EQ(static_cast<float>(s.increment), 0.5f);
+  EXPECT_NEAR(s.max_range_cm, 560, 1e-4);
+  ASSERT_EQ(s.ranges_cm.size(), 4u);
+  EXPECT_FLOAT_EQ(s.ranges_cm[0], 125);
+  EXPECT_TRUE(std::isnan(s.ranges_cm[1]));  // NaN: invalid
+  EXPECT_TRUE(std::isnan(s.ranges_cm[2]));  // below range_min: an error code
+  EXPECT_NEAR(s.ranges_cm[3], 560, 1e-3);   // inf: no return
+  EXPECT_THROW(decodeLaserScan(w.b.data(), 10), DataError);
+}
+
+TEST(RosDecode, TfAndOdometryGolden) {
+  Writer w;
+  w.put<std::uint32_t>(1);
+  w.header(5, 0, "/odom");
+  w.str("/base_link");
+  for (const double d : {1.0, -2.0, 0.0}) w.put(d);
+  const double half = M_PI / 4;  // 90° about z
+  for (const double d : {0.0, 0.0, std::sin(half), std::cos(half)}) w.put(d);
+  const auto tf = decodeTf(w.b.data(), w.b.size());
+  ASSERT_EQ(tf.size(), 1u);
+  EXPECT_EQ(tf[0].parent, "odom");
+  EXPECT_EQ(tf[0].child, "base_link");
+  EXPECT_DOUBLE_EQ(tf[0].pose.x, 100);
+  EXPECT_DOUBLE_EQ(tf[0].pose.y, -200);
+  EXPECT_NEAR(tf[0].pose.yaw, M_PI / 2, 1e-12);
+}
+
+const std::string kBag = GRIDFUSE_DATASETS "/uob_pioneer3dx_lgfloor/trace0.bag";
+
+struct Capture final : DriverOutput {
+  std::vector<RangeScan> scans;
+  void publish(const std::string& ch, ChannelValue v) override {
+    if (ch == "laser") scans.push_back(std::get<RangeScan>(v));
+  }
+};
+
+TEST(RosBag1Driver, ReadsTheUobTrace) {
+  if (!std::filesystem::exists(kBag)) GTEST_SKIP() << kBag << " not present";
+  for (const char* pose : {"odom", "map"}) {
+    RosBag1Driver d;
+    d.configure(
+        testing::contextFor(GridGeometry::centred(140, 240, 5)),
+        testing::paramsFrom(rosBag1Info().params,
+                            "{file: '" + kBag + "', odom_topic: /odom, pose: " + pose + "}"));
+    Capture c;
+    while (d.nextTime()) d.step(c);
+    ASSERT_EQ(c.scans.size(), 958u) << pose;  // the README's count
+    EXPECT_EQ(c.scans[0].ranges_cm.size(), 726u);
+    EXPECT_NEAR(c.scans[0].mount.x, 13.5, 1e-6);  // base_link → laser
+    EXPECT_NEAR(c.scans[0].start_angle, -2.35619, 1e-5);
+  }
+}
+
+}  // namespace
+}  // namespace gridfuse::drivers
