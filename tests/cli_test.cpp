@@ -233,8 +233,11 @@ TEST(Cli, PluginsListsEveryShippedPlugin) {
   std::vector<std::string> names;
   for (const auto& p : j["plugins"]) names.push_back(p["name"]);
   std::sort(names.begin(), names.end());
-  EXPECT_EQ(names, (std::vector<std::string>{"adpwa", "afl", "camera_blobs", "laser_endpoints",
-                                             "log_odds", "sim_lab", "sonar_grid", "vote"}));
+  for (const char* n : {"adpwa", "afl", "camera_blobs", "carmen_log", "laser_endpoints", "log_odds",
+                        "sim_lab", "sonar_grid", "vote"}) {
+    EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
+  }
+  EXPECT_EQ(j["rejected"].size(), 0u);
   for (const auto& p : j["plugins"]) {
     for (const auto& q : p["params"])
       EXPECT_FALSE(q["description"].get<std::string>().empty()) << p["name"];

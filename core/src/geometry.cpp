@@ -53,11 +53,4 @@ Index GridGeometry::unboundedIndexOf(const Eigen::Vector2d& p) const {
   return {static_cast<int>(std::floor(q.x())), static_cast<int>(std::floor(q.y()))};
 }
 
-std::optional<Index> GridGeometry::indexOf(const Eigen::Vector2d& p) const {
-  const Eigen::Vector2d q = (p - origin_) / cell_cm_;
-  // Compare in floating point first so huge coordinates cannot overflow the int conversion.
-  if (!(q.x() >= 0.0 && q.y() >= 0.0 && q.x() < rows_ && q.y() < cols_)) return std::nullopt;
-  return Index{static_cast<int>(q.x()), static_cast<int>(q.y())};
-}
-
 }  // namespace gridfuse

@@ -85,9 +85,12 @@ Grid rigidShift(const Grid& grid, const Pose2D& from, const Pose2D& to) {
   delta.y = dc * c;
   const GridGeometry& g = grid.geometry();
   Grid out(g);
+  const double cd = std::cos(delta.yaw), sd = std::sin(delta.yaw);
+  const Eigen::Vector2d step_c(-sd * c, cd * c);  // one column further, in the old frame
   for (int i = 0; i < g.rows(); ++i) {
-    for (int j = 0; j < g.cols(); ++j) {
-      if (const auto idx = g.indexOf(delta.apply(g.cellCenter({i, j})))) out(i, j) = grid.at(*idx);
+    Eigen::Vector2d p = delta.apply(g.cellCenter({i, 0}));
+    for (int j = 0; j < g.cols(); ++j, p += step_c) {
+      if (const auto idx = g.indexOf(p)) out(i, j) = grid.at(*idx);
     }
   }
   return out;
@@ -146,12 +149,15 @@ void paste(Grid& global, const Grid& local, const Pose2D& pose, PasteRule rule) 
   const Index a = gg.unboundedIndexOf(lo), b = gg.unboundedIndexOf(hi);
   const int r0 = std::max(0, a.row), r1 = std::min(gg.rows() - 1, b.row);
   const int c0 = std::max(0, a.col), c1 = std::min(gg.cols() - 1, b.col);
+  // Pull: every global cell centre in the box, mapped back into the local frame. The inverse
+  // transform is affine, so it is stepped incrementally (no trigonometry per cell).
   const Pose2D inv = q.inverse();
+  const double ci = std::cos(inv.yaw), si = std::sin(inv.yaw);
+  const Eigen::Vector2d step_c(-si * c, ci * c);  // one global column further, in the local frame
   for (int i = r0; i <= r1; ++i) {
-    for (int j = c0; j <= c1; ++j) {
-      if (const auto idx = lg.indexOf(inv.apply(gg.cellCenter({i, j})))) {
-        applyRule(global(i, j), local.at(*idx), rule);
-      }
+    Eigen::Vector2d p = inv.apply(gg.cellCenter({i, c0}));
+    for (int j = c0; j <= c1; ++j, p += step_c) {
+      if (const auto idx = lg.indexOf(p)) applyRule(global(i, j), local.at(*idx), rule);
     }
   }
 }

@@ -1,5 +1,6 @@
 #include "gridfuse/session/session.hpp"
 
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <charconv>
@@ -644,6 +645,9 @@ RunResult Session::run(const RunOptions& options) {
   result.output_s = std::chrono::duration<double>(Clock::now() - outputs0).count();
   result.wall_s += result.output_s;
   m["wall_time_s"] = result.wall_s;
+  rusage usage{};
+  ::getrusage(RUSAGE_SELF, &usage);
+  m["peak_rss_mb"] = static_cast<double>(usage.ru_maxrss) / 1024.0;
   m["timing_s"] = {{"drivers", result.drivers_s},
                    {"logical_sensors", result.sensors_s},
                    {"fusion", result.fusion_s},

@@ -44,7 +44,12 @@ class GRIDFUSE_API GridGeometry {
     return idx.row >= 0 && idx.row < rows_ && idx.col >= 0 && idx.col < cols_;
   }
   /// Index of the cell containing `p` [cm]; `std::nullopt` outside the grid.
-  [[nodiscard]] std::optional<Index> indexOf(const Eigen::Vector2d& p) const;
+  [[nodiscard]] std::optional<Index> indexOf(const Eigen::Vector2d& p) const {
+    const double qx = (p.x() - origin_.x()) / cell_cm_, qy = (p.y() - origin_.y()) / cell_cm_;
+    // Compare in floating point first so huge coordinates cannot overflow the int conversion.
+    if (!(qx >= 0.0 && qy >= 0.0 && qx < rows_ && qy < cols_)) return std::nullopt;
+    return Index{static_cast<int>(qx), static_cast<int>(qy)};
+  }
   /// Index of the cell containing `p` even when outside (may be negative or past the end).
   [[nodiscard]] Index unboundedIndexOf(const Eigen::Vector2d& p) const;
   /// Centre of cell `idx` [cm].

@@ -1,0 +1,133 @@
+// Real-data replay end to end through the CLI: the CARMEN excerpt, bad lines, SE(2) pasting.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "gridfuse/grid/ops.hpp"
+
+namespace gridfuse {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int code = -1;
+  std::string out;
+};
+
+Result gridfuse(const std::string& args) {
+  const std::string cmd = std::string(GRIDFUSE_CLI) + " " + args + " 2>&1";
+  Result r;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf{};
+  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) r.out.append(buf.data(), n);
+  const int status = ::pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+class Replay : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("gridfuse_replay_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path session(const fs::path& log,
+                   const std::string& local = "{size_x_cm: 2000, size_y_cm: 2000, cell_cm: 5}") {
+    std::ofstream(dir_ / "s.yaml")
+        << "session: {name: replay}\nlocal_grid: " << local
+        << "\nglobal_grid: {size: auto, cell_cm: 5}\n"
+           "drivers: [{name: log, plugin: carmen_log, params: {file: '"
+        << log.string()
+        << "'}}]\n"
+           "logical_sensors: [{name: L, plugin: laser_endpoints, input: log/laser, "
+           "params: {mount_from_reading: true, stamp_radii_cm: [0], free_space: ray}}]\n"
+           "fusion: [{name: OR, plugin: vote, params: {min_votes: 1}}]\n";
+    return dir_ / "s.yaml";
+  }
+  fs::path dir_;
+};
+
+TEST_F(Replay, RealCarmenExcerptEndToEnd) {
+  const Result r =
+      gridfuse("run " + session(GRIDFUSE_SOURCE_DIR "/tests/data/intel_excerpt.log").string() +
+               " --out " + (dir_ / "o").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto m = nlohmann::json::parse(slurp(dir_ / "o" / "manifest.json"));
+  EXPECT_EQ(m["cycles"], 28);
+  EXPECT_EQ(m["skipped_lines"], 0);
+  EXPECT_EQ(m["drivers"][0]["ignored_lines"], 30);
+  for (const char* f :
+       {"global/OR.csv", "global/OR.pgm", "global/OR.yaml", "global/OR.png", "ls/L.png"}) {
+    EXPECT_TRUE(fs::exists(dir_ / "o" / f)) << f;
+  }
+  const Grid::Array g = readCsvFile((dir_ / "o" / "global" / "OR.csv").string());
+  EXPECT_GT((g > 0).count(), 2000);  // walls of the lab
+}
+
+TEST_F(Replay, BadLinesAreSkippedOrFatalWithStrict) {
+  std::string log = slurp(GRIDFUSE_SOURCE_DIR "/tests/data/intel_excerpt.log");
+  const auto at = log.find("FLASER 180 ");
+  log.replace(at + 11, 4, "x.yz");  // a non-numeric range in the first scan
+  const fs::path bad = dir_ / "bad.log";
+  std::ofstream(bad) << log;
+  const long line = std::count(log.begin(), log.begin() + static_cast<long>(at), '\n') + 1;
+  Result r = gridfuse("run " + session(bad).string() + " --out " + (dir_ / "o").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("warning: " + bad.string() + ":" + std::to_string(line) +
+                       ": FLASER: range 0 is not a number"),
+            std::string::npos)
+      << r.out;
+  const auto m = nlohmann::json::parse(slurp(dir_ / "o" / "manifest.json"));
+  EXPECT_EQ(m["skipped_lines"], 1);
+  EXPECT_EQ(m["cycles"], 27);
+  r = gridfuse("run " + session(bad).string() + " --strict --out " + (dir_ / "s").string());
+  EXPECT_EQ(r.code, 4) << r.out;
+  EXPECT_NE(
+      r.out.find(bad.string() + ":" + std::to_string(line) + ": FLASER: range 0 is not a number"),
+      std::string::npos);
+  EXPECT_FALSE(fs::exists(dir_ / "s" / "manifest.json"));
+}
+
+TEST_F(Replay, RotatedScanIsPastedAtItsWorldPosition) {
+  // Robot at (2.01 m, 1.01 m) facing +Y (90°); beam 1 points straight ahead, 3 m: the wall cell is
+  // at world (2.01, 4.01) m. Beam 0 (to the robot's right) is a no-return reading.
+  const fs::path log = dir_ / "rot.log";
+  std::ofstream(log)
+      << "FLASER 2 90.0 3.0 2.01 1.01 1.5707963267948966 2.01 1.01 1.5707963267948966 1 h 1\n";
+  const Result r = gridfuse("run " + session(log).string() + " --out " + (dir_ / "o").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const Grid::Array g = readCsvFile((dir_ / "o" / "global" / "OR.csv").string());
+  const std::string yaml = slurp(dir_ / "o" / "global" / "OR.yaml");
+  double ox = 0, oy = 0;
+  ASSERT_EQ(std::sscanf(yaml.substr(yaml.find("origin: [")).c_str(), "origin: [%lf, %lf", &ox, &oy),
+            2)
+      << yaml;
+  // Exactly one occupied cell, within one cell of (201, 401) cm: the robot position is floored
+  // to the 5 cm lattice and the rotated local grid is resampled nearest-cell (SPEC 2.2, 2.3).
+  ASSERT_EQ((g > 0).count(), 1);
+  Eigen::Index row = 0, col = 0;
+  (void)g.maxCoeff(&row, &col);
+  const double cx = ox * 100 + 5.0 * static_cast<double>(row) + 2.5,
+               cy = oy * 100 + 5.0 * static_cast<double>(col) + 2.5;
+  EXPECT_LT(std::hypot(cx - 201, cy - 401), 5 * std::sqrt(2.0)) << cx << ", " << cy;
+}
+
+}  // namespace
+}  // namespace gridfuse
