@@ -25,9 +25,15 @@ target_compile_definitions(gridfuse_cli_tests PRIVATE GRIDFUSE_CLI="$<TARGET_FIL
 gtest_discover_tests(gridfuse_cli_tests)
 
 # Every example session and design in configs/ must validate, so examples cannot go stale.
+# Sessions on real data need ../shared/datasets beside the repository (as on CI).
 file(GLOB _sessions ${PROJECT_SOURCE_DIR}/configs/*.yaml)
 foreach(s ${_sessions})
   get_filename_component(_n ${s} NAME_WE)
+  file(READ ${s} _text)
+  if(_text MATCHES "shared/datasets" AND NOT EXISTS ${PROJECT_SOURCE_DIR}/../shared/datasets)
+    message(STATUS "../shared/datasets not found: not validating configs/${_n}.yaml")
+    continue()
+  endif()
   add_test(NAME config_validates.${_n} COMMAND gridfuse validate ${s})
 endforeach()
 
