@@ -50,7 +50,8 @@ PluginInfo carmenLogInfo() {
         1.0,
         360.0,
         {},
-        "field of view of FLASER/RLASER messages"},
+        "field of view of FLASER/RLASER messages (unset: the log's PARAM laser_front_laser_fov / "
+        "laser_rear_laser_fov if present)"},
        {"max_range_cm",
         T::kNumber,
         "cm",
@@ -188,6 +189,7 @@ CarmenLog parseCarmenLog(const std::string& path, const std::vector<std::string>
         const int n = count(f, 1, "num_readings");
         CarmenScan s;
         s.line = line_no;
+        s.type = std::string(type);
         ranges(f, 2, n, s);
         const std::size_t k = 2 + static_cast<std::size_t>(n);
         s.laser_pose = pose(f, k);
@@ -201,6 +203,7 @@ CarmenLog parseCarmenLog(const std::string& path, const std::vector<std::string>
         // laser_x laser_y laser_theta robot_x robot_y robot_theta tv rv fwd side turn t host t
         CarmenScan s;
         s.line = line_no;
+        s.type = std::string(type);
         s.start_angle = num(f, 2, "start_angle");
         s.increment = num(f, 4, "angular_resolution");
         s.max_range_cm = num(f, 5, "maximum_range") * 100.0;
@@ -296,6 +299,22 @@ void CarmenLogDriver::onConfigure(const Params& p) {
     for (const std::string& t : types) {
       if (t.rfind("RAWLASER", 0) == 0)
         p.fail("pose", t + " messages carry no pose: use pose: odom or truepos");
+    }
+  }
+  // FLASER/RLASER carry no angles: unless fov_deg is set, take the field of view from the log's
+  // PARAM laser_front_laser_fov / laser_rear_laser_fov (degrees) when present.
+  if (!p.isSet("fov_deg")) {
+    for (const auto& [name, value] : log_.params) {
+      const bool front = name == "laser_front_laser_fov", rear = name == "laser_rear_laser_fov";
+      if (!front && !rear) continue;
+      const double fov = std::atof(value.c_str()) * M_PI / 180.0;
+      if (!(fov > 0)) continue;
+      for (CarmenScan& s : log_.scans) {
+        if ((front && s.type == "FLASER") || (rear && s.type == "RLASER")) {
+          s.start_angle = -fov / 2;
+          s.increment = s.ranges_cm.empty() ? 0 : fov / static_cast<double>(s.ranges_cm.size());
+        }
+      }
     }
   }
   max_range_cm_ = p.number("max_range_cm");

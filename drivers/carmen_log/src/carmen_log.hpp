@@ -16,6 +16,7 @@ struct CarmenScan {
   double max_range_cm = 0;  ///< 0 = not given by the message
   std::vector<float> ranges_cm;
   long line = 0;
+  std::string type;  ///< FLASER, RLASER, ROBOTLASER1, RAWLASERn
 };
 
 /// A timestamped pose message (ODOM or TRUEPOS).

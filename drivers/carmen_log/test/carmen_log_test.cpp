@@ -147,6 +147,28 @@ TEST(CarmenDriver, PoseSourcesAndGeometry) {
   fs::remove(p);
 }
 
+TEST(CarmenDriver, FieldOfViewFromParamLines) {
+  const fs::path p = writeLog("fov.log",
+                              "PARAM laser_front_laser_fov 100 nohost 0\n"
+                              "FLASER 2 1 1 0 0 0 0 0 0 1 h 1\n");
+  CarmenLogDriver d;
+  d.configure(testing::contextFor(GridGeometry::centred(140, 240, 5)),
+              testing::paramsFrom(carmenLogInfo().params, "{file: '" + p.string() + "'}"));
+  Capture c;
+  d.step(c);
+  const auto& scan = std::get<RangeScan>(c.laser[0]);
+  EXPECT_NEAR(scan.start_angle, -50 * M_PI / 180, 1e-12);
+  EXPECT_NEAR(scan.increment, 50 * M_PI / 180, 1e-12);
+  CarmenLogDriver e;  // an explicit fov_deg wins
+  e.configure(
+      testing::contextFor(GridGeometry::centred(140, 240, 5)),
+      testing::paramsFrom(carmenLogInfo().params, "{file: '" + p.string() + "', fov_deg: 180}"));
+  Capture c2;
+  e.step(c2);
+  EXPECT_NEAR(std::get<RangeScan>(c2.laser[0]).start_angle, -M_PI / 2, 1e-12);
+  fs::remove(p);
+}
+
 TEST(CarmenDriver, RealExcerpt) {
   CarmenLogDriver d;
   d.configure(testing::contextFor(GridGeometry::centred(140, 240, 5)),
