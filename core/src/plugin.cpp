@@ -84,10 +84,6 @@ Params::Params(ConfigNode node, std::vector<ParamSpec> specs)
   }
 }
 
-Params Params::defaults(std::vector<ParamSpec> specs, const std::string& /*path*/) {
-  return Params(ConfigNode(), std::move(specs));
-}
-
 void Params::check(const ParamSpec& spec, const ConfigNode& v) const {
   switch (spec.type) {
     case ParamType::kBool:

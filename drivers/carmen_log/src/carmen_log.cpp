@@ -254,9 +254,9 @@ Pose2D interpolatePose(const std::vector<CarmenPose>& poses, double t) {
   const CarmenPose& b = *it;
   const CarmenPose& a = *(it - 1);
   const double u = b.t > a.t ? (t - a.t) / (b.t - a.t) : 0.0;
-  const double dyaw = Pose2D::normalizeAngle(b.pose.yaw - a.pose.yaw);
-  return {a.pose.x + u * (b.pose.x - a.pose.x), a.pose.y + u * (b.pose.y - a.pose.y),
-          Pose2D::normalizeAngle(a.pose.yaw + u * dyaw), t};
+  Pose2D p = Pose2D::interpolate(a.pose, b.pose, u);
+  p.stamp = t;
+  return p;
 }
 
 void CarmenLogDriver::onConfigure(const Params& p) {

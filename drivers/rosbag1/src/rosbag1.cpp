@@ -217,9 +217,7 @@ Pose2D RosBag1Driver::at(const std::vector<Stamped>& v, double t, bool interpola
   const Stamped& b = *it;
   const Stamped& a = *(it - 1);
   if (!interpolate) return a.pose;  // latest before t
-  const double u = b.t > a.t ? (t - a.t) / (b.t - a.t) : 0.0;
-  return {a.pose.x + u * (b.pose.x - a.pose.x), a.pose.y + u * (b.pose.y - a.pose.y),
-          Pose2D::normalizeAngle(a.pose.yaw + u * Pose2D::normalizeAngle(b.pose.yaw - a.pose.yaw))};
+  return Pose2D::interpolate(a.pose, b.pose, b.t > a.t ? (t - a.t) / (b.t - a.t) : 0.0);
 }
 
 std::optional<double> RosBag1Driver::nextTime() const {

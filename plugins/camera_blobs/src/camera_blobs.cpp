@@ -2,6 +2,7 @@
 
 #include <gridfuse/error.hpp>
 #include <gridfuse/plugin/api.hpp>
+#include <gridfuse/sensors/stamp.hpp>
 #include <opencv2/imgproc.hpp>
 
 namespace gridfuse::plugins {
@@ -157,13 +158,7 @@ void CameraBlobs::onConfigure(const Params& params) {
   const std::vector<double> pivot = params.numbers("pivot_cm");
   if (pivot.size() != 2) params.fail("pivot_cm", "expected [x cm, y cm]");
   pivot_ = {pivot[0], pivot[1]};
-  const double step = params.number("stamp_angle_step_deg");
-  stamp_.clear();
-  for (const double rho : params.numbers("stamp_radii_cm")) {
-    for (double psi = 0; psi < 360.0 - 1e-9; psi += step) {
-      stamp_.emplace_back(rho * std::cos(degToRad(psi)), rho * std::sin(degToRad(psi)));
-    }
-  }
+  stamp_ = discStamp(params.numbers("stamp_radii_cm"), params.number("stamp_angle_step_deg"));
   motion_compensation_ = params.boolean("motion_compensation");
 }
 

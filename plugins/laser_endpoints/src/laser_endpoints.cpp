@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <gridfuse/plugin/api.hpp>
+#include <gridfuse/sensors/stamp.hpp>
 
 namespace gridfuse::plugins {
 
@@ -79,13 +80,7 @@ PluginInfo laserEndpointsInfo() {
 
 void LaserEndpoints::onConfigure(const Params& params) {
   stride_ = static_cast<int>(params.integer("stride"));
-  const double step = params.number("stamp_angle_step_deg");
-  stamp_.clear();
-  for (const double rho : params.numbers("stamp_radii_cm")) {
-    for (double psi = 0; psi < 360.0 - 1e-9; psi += step) {
-      stamp_.emplace_back(rho * std::cos(degToRad(psi)), rho * std::sin(degToRad(psi)));
-    }
-  }
+  stamp_ = discStamp(params.numbers("stamp_radii_cm"), params.number("stamp_angle_step_deg"));
   const std::vector<double> m = params.numbers("mount");
   if (m.size() != 3) params.fail("mount", "expected [x cm, y cm, yaw deg]");
   mount_ = {m[0], m[1], degToRad(m[2])};

@@ -34,6 +34,13 @@ struct Pose2D {
   /// Pose of `other` relative to this pose: `this⁻¹ ∘ other`.
   [[nodiscard]] Pose2D between(const Pose2D& other) const { return inverse().compose(other); }
 
+  /// Linear interpolation from `a` (u = 0) to `b` (u = 1), heading the short way round.
+  [[nodiscard]] static Pose2D interpolate(const Pose2D& a, const Pose2D& b, double u) {
+    return {a.x + u * (b.x - a.x), a.y + u * (b.y - a.y),
+            normalizeAngle(a.yaw + u * normalizeAngle(b.yaw - a.yaw)),
+            a.stamp + u * (b.stamp - a.stamp)};
+  }
+
   [[nodiscard]] static double normalizeAngle(double a) {
     return std::atan2(std::sin(a), std::cos(a));
   }

@@ -56,8 +56,6 @@ class GRIDFUSE_API Params {
  public:
   /// @throws ConfigError with `file:line:col: key.path: ...` for any violation of `specs`.
   Params(ConfigNode node, std::vector<ParamSpec> specs);
-  /// Parameters of a plugin with no `params:` map in the session (defaults only).
-  static Params defaults(std::vector<ParamSpec> specs, const std::string& path);
 
   [[nodiscard]] bool boolean(const std::string& name) const;
   [[nodiscard]] long integer(const std::string& name) const;
