@@ -237,18 +237,6 @@ GRIDFUSE_KERNEL void inverse(const std::int32_t* __restrict__ f, long m, float* 
   for (long c = 0; c < m; ++c) inv[c] = 1.0f / static_cast<float>(f[c] > 1 ? f[c] : 1);
 }
 
-GRIDFUSE_KERNEL void type1Counts(const std::int32_t* __restrict__ p,
-                                 const std::int32_t* __restrict__ f, long m, TypeICounts& t) {
-  int both = 0, ls = 0;  // per tile: fits, and vectorises with 32-bit lanes
-  for (long c = 0; c < m; ++c) {
-    const int a = p[c] > 0 ? 1 : 0, b = f[c] > 0 ? 1 : 0;
-    both += a & b;
-    ls += a;
-  }
-  t.both += both;
-  t.ls_occupied += ls;
-}
-
 GRIDFUSE_REASSOCIATE double type2Sum(const std::int32_t* __restrict__ p,
                                      const std::int32_t* __restrict__ f,
                                      const float* __restrict__ inv_f, long m) {
@@ -346,7 +334,7 @@ FusionOutput AdpWa::fuse(const FusionInput& input) {
     for (std::size_t i = 0; i < n; ++i) {
       const std::int32_t* p = u[i].data().data() + base;
       if (measure == Measure::kType1) {
-        if (!fused_type1) type1Counts(p, out + base, m, t1[i]);
+        if (!fused_type1) accumulateTypeI(p, out + base, m, t1[i]);
       } else if (measure == Measure::kType2) {
         t2[i] += type2Sum(p, out + base, inv_f, m);
       } else {

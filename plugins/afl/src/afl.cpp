@@ -136,17 +136,8 @@ FusionOutput Afl::fuse(const FusionInput& input) {
       out[base + c] = o[c] > e[c];  // tie → empty (SPEC 11.5)
       fused_occupied += out[base + c];
     }
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::int32_t* p = grids[i].data().data() + base;
-      int both = 0, ls = 0;
-      for (long c = 0; c < m; ++c) {
-        const int a = p[c] > 0;
-        both += a & out[base + c];
-        ls += a;
-      }
-      counts[i].both += both;
-      counts[i].ls_occupied += ls;
-    }
+    for (std::size_t i = 0; i < n; ++i)
+      accumulateTypeI(grids[i].data().data() + base, out + base, m, counts[i]);
   });
   for (std::size_t i = 0; i < n; ++i) {
     counts[i].fused_occupied = fused_occupied;

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "gridfuse/export.hpp"
@@ -26,6 +27,21 @@ struct TypeICounts {
   long fused_occupied = 0;  ///< fused > 0
   long cells = 0;
 };
+
+/// Adds the Type I counts of `m` cells of a sensor grid `ls` against fused cells `fused` (both
+/// raw pointers into tiles): the kernel fusion plugins run while fusing. `fused_occupied` and
+/// `cells` are left to the caller (they are the same for every sensor).
+inline void accumulateTypeI(const std::int32_t* __restrict__ ls,
+                            const std::int32_t* __restrict__ fused, long m, TypeICounts& counts) {
+  int both = 0, marked = 0;  // per tile: fits in 32 bits and vectorises
+  for (long c = 0; c < m; ++c) {
+    const int a = ls[c] > 0 ? 1 : 0, b = fused[c] > 0 ? 1 : 0;
+    both += a & b;
+    marked += a;
+  }
+  counts.both += both;
+  counts.ls_occupied += marked;
+}
 
 /// Type I rates from counts (SPEC 5.1, with its degenerate cases).
 GRIDFUSE_API TypeIRates typeIFromCounts(const TypeICounts& counts);
