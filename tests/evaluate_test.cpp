@@ -20,23 +20,14 @@ using testing::gridfuse;
 using testing::slurp;
 using Result = testing::CliResult;
 
-class Evaluate : public ::testing::Test {
+class Evaluate : public testing::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("gridfuse_eval_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   fs::path design(const std::string& body) {
     std::ofstream(dir_ / "d.yaml") << "design:\n  name: small\n  base_session: " GRIDFUSE_SOURCE_DIR
                                       "/configs/thesis_lab.yaml\n"
                                    << body;
     return dir_ / "d.yaml";
   }
-  fs::path dir_;
 };
 
 const char* kSmall =

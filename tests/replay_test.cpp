@@ -20,16 +20,8 @@ using testing::gridfuse;
 using testing::slurp;
 using Result = testing::CliResult;
 
-class Replay : public ::testing::Test {
+class Replay : public testing::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("gridfuse_replay_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   fs::path session(const fs::path& log,
                    const std::string& local = "{size_x_cm: 2000, size_y_cm: 2000, cell_cm: 5}") {
     std::ofstream(dir_ / "s.yaml")
@@ -43,7 +35,6 @@ class Replay : public ::testing::Test {
            "fusion: [{name: OR, plugin: vote, params: {min_votes: 1}}]\n";
     return dir_ / "s.yaml";
   }
-  fs::path dir_;
 };
 
 TEST_F(Replay, RealCarmenExcerptEndToEnd) {

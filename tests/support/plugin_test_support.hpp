@@ -63,4 +63,17 @@ inline Grid gridOf(int rows, int cols, std::initializer_list<int> values) {
   return g;
 }
 
+/// Count-weighted centre [cm] of a grid's cells (far away if the grid is empty), e.g. where a
+/// stamped disc lies.
+inline Eigen::Vector2d massCentre(const Grid& g) {
+  Eigen::Vector2d s(0, 0);
+  double m = 0;
+  for (int i = 0; i < g.rows(); ++i)
+    for (int j = 0; j < g.cols(); ++j) {
+      s += g(i, j) * g.geometry().cellCenter({i, j});
+      m += g(i, j);
+    }
+  return m > 0 ? Eigen::Vector2d(s / m) : Eigen::Vector2d(1e9, 1e9);
+}
+
 }  // namespace gridfuse::testing

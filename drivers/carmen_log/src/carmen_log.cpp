@@ -135,6 +135,25 @@ Pose2D pose(const std::vector<std::string_view>& f, std::size_t i) {
   return {num(f, i, "x") * 100.0, num(f, i + 1, "y") * 100.0, num(f, i + 2, "theta")};
 }
 
+// The part ROBOTLASER1 and RAWLASERn share: type start_angle fov resolution max_range accuracy
+// remission_mode n r_1 … r_n (angles in the message, radians; ranges in metres).
+CarmenScan rawLaser(const std::vector<std::string_view>& f, std::string_view type, long line) {
+  CarmenScan s;
+  s.line = line;
+  s.type = std::string(type);
+  s.start_angle = num(f, 2, "start_angle");
+  s.increment = num(f, 4, "angular_resolution");
+  s.max_range_cm = num(f, 5, "maximum_range") * 100.0;
+  ranges(f, 9, count(f, 8, "num_readings"), s);
+  return s;
+}
+
+// Index of the first field after `nr rem_1 … rem_nr`, which follows the ranges.
+std::size_t afterRemissions(const std::vector<std::string_view>& f, const CarmenScan& s) {
+  const std::size_t k = 9 + s.ranges_cm.size();
+  return k + 1 + static_cast<std::size_t>(count(f, k, "num_remissions"));
+}
+
 // Fields after the payload: ipc_timestamp host logger_timestamp.
 double timestamp(const std::vector<std::string_view>& f, std::size_t i) {
   if (f.size() != i + 3) {
@@ -199,39 +218,19 @@ CarmenLog parseCarmenLog(const std::string& path, const std::vector<std::string>
         s.increment = n > 0 ? fov / n : 0;
         if (wanted(type)) log.scans.push_back(std::move(s));
       } else if (type == "ROBOTLASER1") {
-        // type start_angle fov resolution max_range accuracy remission_mode n r... nr rem...
-        // laser_x laser_y laser_theta robot_x robot_y robot_theta tv rv fwd side turn t host t
-        CarmenScan s;
-        s.line = line_no;
-        s.type = std::string(type);
-        s.start_angle = num(f, 2, "start_angle");
-        s.increment = num(f, 4, "angular_resolution");
-        s.max_range_cm = num(f, 5, "maximum_range") * 100.0;
-        const int n = count(f, 8, "num_readings");
-        ranges(f, 9, n, s);
-        std::size_t k = 9 + static_cast<std::size_t>(n);
-        const int nr = count(f, k, "num_remissions");
-        k += 1 + static_cast<std::size_t>(nr);
+        // ... laser_x laser_y laser_theta robot_x robot_y robot_theta tv rv fwd side turn t host t
+        CarmenScan s = rawLaser(f, type, line_no);
+        const std::size_t k = afterRemissions(f, s);
         s.laser_pose = pose(f, k);
         s.odom_pose = pose(f, k + 3);
         s.t = timestamp(f, k + 11);
         if (wanted(type)) log.scans.push_back(std::move(s));
       } else if (type.substr(0, 8) == "RAWLASER" && type.size() == 9 && type[8] >= '1' &&
                  type[8] <= '4') {
-        // type start_angle fov resolution max_range accuracy remission_mode n r... nr rem... t host
-        // t
-        CarmenScan s;
-        s.line = line_no;
-        s.start_angle = num(f, 2, "start_angle");
-        s.increment = num(f, 4, "angular_resolution");
-        s.max_range_cm = num(f, 5, "maximum_range") * 100.0;
-        const int n = count(f, 8, "num_readings");
-        ranges(f, 9, n, s);
-        std::size_t k = 9 + static_cast<std::size_t>(n);
-        const int nr = count(f, k, "num_remissions");
-        k += 1 + static_cast<std::size_t>(nr);
-        s.t = timestamp(f, k);
-        if (wanted(type)) log.scans.push_back(std::move(s));  // poses from ODOM / TRUEPOS only
+        // ... t host t (no pose: poses come from ODOM / TRUEPOS)
+        CarmenScan s = rawLaser(f, type, line_no);
+        s.t = timestamp(f, afterRemissions(f, s));
+        if (wanted(type)) log.scans.push_back(std::move(s));
       } else {
         ++log.ignored;
       }

@@ -114,37 +114,36 @@ BagScan decodeLaserScan(const std::uint8_t* data, std::size_t size) {
   return s;
 }
 
-std::vector<PlanarTransform> decodeTf(const std::uint8_t* data, std::size_t size) {
-  RosReader r(data, size);
-  const auto n = r.get<std::uint32_t>();
-  std::vector<PlanarTransform> out;
-  for (std::uint32_t i = 0; i < n; ++i) {
-    PlanarTransform t;
-    t.t = r.header(t.parent);
-    t.parent = strip(t.parent);
-    t.child = strip(r.string());
-    const double x = r.get<double>(), y = r.get<double>();
-    (void)r.get<double>();
-    const double qx = r.get<double>(), qy = r.get<double>(), qz = r.get<double>(),
-                 qw = r.get<double>();
-    t.pose = planar(x, y, qx, qy, qz, qw);
-    out.push_back(t);
-  }
-  return out;
-}
+namespace {
 
-PlanarTransform decodeOdometry(const std::uint8_t* data, std::size_t size) {
-  RosReader r(data, size);
+// Header, child frame, then a position/translation and an orientation/rotation quaternion: the
+// common prefix of geometry_msgs/TransformStamped and nav_msgs/Odometry.
+PlanarTransform readStampedPose(RosReader& r) {
   PlanarTransform t;
   t.t = r.header(t.parent);
   t.parent = strip(t.parent);
   t.child = strip(r.string());
   const double x = r.get<double>(), y = r.get<double>();
-  (void)r.get<double>();
+  (void)r.get<double>();  // z
   const double qx = r.get<double>(), qy = r.get<double>(), qz = r.get<double>(),
                qw = r.get<double>();
   t.pose = planar(x, y, qx, qy, qz, qw);
   return t;
+}
+
+}  // namespace
+
+std::vector<PlanarTransform> decodeTf(const std::uint8_t* data, std::size_t size) {
+  RosReader r(data, size);
+  const auto n = r.get<std::uint32_t>();
+  std::vector<PlanarTransform> out;
+  for (std::uint32_t i = 0; i < n; ++i) out.push_back(readStampedPose(r));
+  return out;
+}
+
+PlanarTransform decodeOdometry(const std::uint8_t* data, std::size_t size) {
+  RosReader r(data, size);
+  return readStampedPose(r);  // the covariance and twist that follow are not needed
 }
 
 void RosBag1Driver::onConfigure(const Params& p) {

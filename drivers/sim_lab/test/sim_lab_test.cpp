@@ -12,6 +12,7 @@ namespace gridfuse::drivers {
 namespace {
 
 using testing::contextFor;
+using testing::massCentre;
 using testing::paramsFrom;
 
 const GridGeometry kLocal = GridGeometry::centred(140, 240, 5);
@@ -50,17 +51,6 @@ std::vector<T> stepAll(SimLab& sim, int steps, const std::string& channel) {
       if (ch == channel) out.push_back(std::get<T>(v));
   }
   return out;
-}
-
-Eigen::Vector2d massCentre(const Grid& g) {
-  Eigen::Vector2d s(0, 0);
-  double m = 0;
-  for (int i = 0; i < g.rows(); ++i)
-    for (int j = 0; j < g.cols(); ++j) {
-      s += g(i, j) * g.geometry().cellCenter({i, j});
-      m += g(i, j);
-    }
-  return m > 0 ? Eigen::Vector2d(s / m) : Eigen::Vector2d(1e9, 1e9);
 }
 
 TEST(RayCast, ExactCircleIntersection) {

@@ -9,6 +9,7 @@ namespace gridfuse::plugins {
 namespace {
 
 using testing::contextFor;
+using testing::massCentre;
 using testing::paramsFrom;
 
 const GridGeometry kLocal = GridGeometry::centred(140, 240, 5);
@@ -44,17 +45,6 @@ Eigen::Vector2d specGround(double row, double col, double pan_deg) {
   const double yr = 60.459 * (col - 385) / (row + 117) + 0.2418;
   const double p = pan_deg * M_PI / 180;
   return {std::cos(p) * x + std::sin(p) * yr, std::sin(p) * x - std::cos(p) * yr};
-}
-
-Eigen::Vector2d massCentre(const Grid& g) {
-  Eigen::Vector2d s(0, 0);
-  double m = 0;
-  for (int i = 0; i < g.rows(); ++i)
-    for (int j = 0; j < g.cols(); ++j) {
-      s += g(i, j) * g.geometry().cellCenter({i, j});
-      m += g(i, j);
-    }
-  return s / m;
 }
 
 CameraBlobs make(const std::string& yaml) {
