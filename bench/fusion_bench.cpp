@@ -102,7 +102,6 @@ BENCHMARK(LogOdds)->Arg(28)->Arg(1000)->Unit(benchmark::kMicrosecond);
 }  // namespace gridfuse::bench
 
 int main(int argc, char** argv) {
-  benchmark::Initialize(&argc, argv);
   using P = gridfuse::bench::RatioReporter::Pair;
   std::vector<P> pairs;
   for (const char* name : {"Or", "Most", "Afl", "AdpWA1", "AdpWA2", "AdpWA3", "LogOdds"}) {
@@ -113,6 +112,5 @@ int main(int argc, char** argv) {
     pairs.push_back({std::string(name) + "/28", "Copy/28", 0.0, "fusion time / copy time"});
   }
   gridfuse::bench::RatioReporter reporter(pairs);
-  benchmark::RunSpecifiedBenchmarks(&reporter);
-  benchmark::Shutdown();
+  return gridfuse::bench::runWithRatios(argc, argv, reporter);
 }

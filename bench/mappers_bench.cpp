@@ -1,7 +1,7 @@
 // Logical sensors: time per reading on the thesis geometry (28 x 48 local grid) and on a
 // 20 m x 20 m local grid; the laser mapper with `free_space: ray` next to MRPT 2.5's
 // COccupancyGridMap2D inserting the same scan, in the same run.
-//   build/bench/gridfuse_mappers_bench [--benchmark_repetitions=5]
+//   taskset -c 1 build/bench/gridfuse_mappers_bench   (9 interleaved repetitions by default)
 #include <mrpt/maps/COccupancyGridMap2D.h>
 #include <mrpt/obs/CObservation2DRangeScan.h>
 #include <mrpt/poses/CPose3D.h>
@@ -79,6 +79,9 @@ void laser(benchmark::State& state, const GridGeometry& g, const RangeScan& scan
 void LaserThesis(benchmark::State& s) { laser(s, kThesis, thesisScan(), "{}"); }
 void LaserThesisRay(benchmark::State& s) { laser(s, kThesis, thesisScan(), "{free_space: ray}"); }
 void Laser20m(benchmark::State& s) { laser(s, kLarge, largeScan(), "{mount: [0, 0, 0]}"); }
+void Laser20mEmpty(benchmark::State& s) {
+  laser(s, kLarge, largeScan(), "{mount: [0, 0, 0], max_range_cm: 1}");
+}
 void Laser20mRay(benchmark::State& s) {
   laser(s, kLarge, largeScan(), "{mount: [0, 0, 0], free_space: ray}");
 }
@@ -143,6 +146,7 @@ void CameraThesis(benchmark::State& state) {
 BENCHMARK(LaserThesis)->Unit(benchmark::kMicrosecond);
 BENCHMARK(LaserThesisRay)->Unit(benchmark::kMicrosecond);
 BENCHMARK(Laser20m)->Unit(benchmark::kMicrosecond);
+BENCHMARK(Laser20mEmpty)->Unit(benchmark::kMicrosecond);
 BENCHMARK(Laser20mRay)->Unit(benchmark::kMicrosecond);
 BENCHMARK(Mrpt20mRay)->Unit(benchmark::kMicrosecond);
 BENCHMARK(SonarThesis)->Unit(benchmark::kMicrosecond);
@@ -153,9 +157,7 @@ BENCHMARK(CameraThesis)->Unit(benchmark::kMicrosecond);
 }  // namespace gridfuse::bench
 
 int main(int argc, char** argv) {
-  benchmark::Initialize(&argc, argv);
   gridfuse::bench::RatioReporter reporter(
       {{"Laser20mRay", "Mrpt20mRay", 1.0, "GridFuse time per scan / MRPT time per scan"}});
-  benchmark::RunSpecifiedBenchmarks(&reporter);
-  benchmark::Shutdown();
+  return gridfuse::bench::runWithRatios(argc, argv, reporter);
 }

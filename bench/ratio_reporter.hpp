@@ -56,4 +56,22 @@ class RatioReporter : public benchmark::ConsoleReporter {
   std::map<std::string, double> times_;
 };
 
+/// Runs the registered benchmarks with `reporter`. Unless the command line says otherwise, each
+/// benchmark is repeated 9 times with the repetitions of all benchmarks randomly interleaved, so a
+/// ratio's two medians are sampled across the same stretch of a noisy machine.
+inline int runWithRatios(int argc, char** argv, RatioReporter& reporter) {
+  std::vector<char*> args{argv[0]};
+  std::string defaults[] = {"--benchmark_repetitions=9",
+                            "--benchmark_enable_random_interleaving=true",
+                            "--benchmark_report_aggregates_only=true"};
+  for (std::string& d : defaults) args.push_back(d.data());
+  args.insert(args.end(), argv + 1, argv + argc);  // later flags win
+  int n = static_cast<int>(args.size());
+  benchmark::Initialize(&n, args.data());
+  if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 2;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+  return 0;
+}
+
 }  // namespace gridfuse::bench

@@ -1,2 +1,2 @@
-gridfuse_add_plugin(gridfuse_laser_endpoints SOURCES src/laser_endpoints.cpp)
+gridfuse_add_plugin(gridfuse_laser_endpoints SOURCES src/laser_endpoints.cpp src/free_space.cpp)
 gridfuse_add_plugin_test(gridfuse_laser_endpoints SOURCES test/laser_endpoints_test.cpp)

@@ -1,5 +1,8 @@
 #include "laser_endpoints.hpp"
 
+#include "free_space.hpp"
+
+#include <algorithm>
 #include <cmath>
 #include <gridfuse/plugin/api.hpp>
 #include <gridfuse/sensors/stamp.hpp>
@@ -80,7 +83,22 @@ PluginInfo laserEndpointsInfo() {
 
 void LaserEndpoints::onConfigure(const Params& params) {
   stride_ = static_cast<int>(params.integer("stride"));
-  stamp_ = discStamp(params.numbers("stamp_radii_cm"), params.number("stamp_angle_step_deg"));
+  stamp_.clear();
+  stamp_reach_ = 0;
+  table_ = {};
+  const double cell_cm = context().local_grid.cellCm();
+  for (const Eigen::Vector2d& point :
+       discStamp(params.numbers("stamp_radii_cm"), params.number("stamp_angle_step_deg"))) {
+    const Eigen::Vector2d off = point / cell_cm;
+    const auto same = std::find_if(stamp_.begin(), stamp_.end(),
+                                   [&](const StampPoint& sp) { return sp.offset == off; });
+    if (same != stamp_.end()) {
+      ++same->weight;
+    } else {
+      stamp_.push_back({off, 1});
+    }
+    stamp_reach_ = std::max(stamp_reach_, off.lpNorm<Eigen::Infinity>() + 1e-9);
+  }
   const std::vector<double> m = params.numbers("mount");
   if (m.size() != 3) params.fail("mount", "expected [x cm, y cm, yaw deg]");
   mount_ = {m[0], m[1], degToRad(m[2])};
@@ -90,45 +108,66 @@ void LaserEndpoints::onConfigure(const Params& params) {
   ray_ = params.text("free_space") == "ray";
 }
 
+const std::vector<Eigen::Vector2d>& LaserEndpoints::directions(const RangeScan& scan, double yaw) {
+  BeamTable& t = table_;
+  if (t.start != scan.start_angle || t.increment != scan.increment || t.yaw != yaw ||
+      t.beams != scan.ranges_cm.size() || t.dirs.empty()) {
+    t = {scan.start_angle, scan.increment, yaw, scan.ranges_cm.size(), {}};
+    for (std::size_t n = 0; n < t.beams; n += static_cast<std::size_t>(stride_)) {
+      const double bearing = yaw + scan.start_angle + static_cast<double>(n) * scan.increment;
+      t.dirs.emplace_back(std::cos(bearing), std::sin(bearing));
+    }
+  }
+  return t.dirs;
+}
+
 std::optional<LocalGrid> LaserEndpoints::update(const ChannelValue& reading) {
   const auto& scan = std::get<RangeScan>(reading);
   ++readings_;
   const GridGeometry& g = context().local_grid;
-  Grid out(g);
   const Pose2D mount = mount_from_reading_ ? scan.mount : mount_;
+  const Eigen::Vector2d origin(mount.x, mount.y);
   const double max_range = max_range_cm_ > 0 ? max_range_cm_ : scan.max_range_cm;
-  struct Beam {
-    Eigen::Vector2d end;
-  };
-  std::vector<Beam> free_beams;
-  for (std::size_t n = 0; n < scan.ranges_cm.size(); n += static_cast<std::size_t>(stride_)) {
-    const double r = scan.ranges_cm[n];
-    const double bearing = scan.start_angle + static_cast<double>(n) * scan.increment;
+  const std::vector<Eigen::Vector2d>& dirs = directions(scan, mount.yaw);
+  hits_.clear();
+  ray_ends_.clear();
+  for (std::size_t k = 0; k < dirs.size(); ++k) {
+    const double r = scan.ranges_cm[k * static_cast<std::size_t>(stride_)];
     if (!std::isfinite(r) || r < 0 || r < min_range_cm_) {
       ++invalid_;
       continue;
     }
-    const Eigen::Vector2d dir(std::cos(bearing), std::sin(bearing));
     if (max_range > 0 && r >= max_range) {
       ++max_range_;  // no obstacle (SPEC 4.2); with rays the beam still saw free space
-      if (ray_) free_beams.push_back({mount.apply(max_range * dir)});
+      if (ray_) ray_ends_.push_back(origin + max_range * dirs[k]);
       continue;
     }
     ++used_;
-    const Eigen::Vector2d e = mount.apply(r * dir);
-    for (const Eigen::Vector2d& off : stamp_) {
-      if (const auto idx = g.indexOf(e + off)) ++out.at(*idx);
-    }
-    if (ray_) free_beams.push_back({e});
+    hits_.push_back(origin + r * dirs[k]);
+    if (ray_) ray_ends_.push_back(hits_.back());
   }
-  if (ray_) {
-    // After stamping, so free evidence never erases a mark; the endpoint cell itself is not free.
-    const Eigen::Vector2d origin(mount.x, mount.y);
-    for (const Beam& b : free_beams) {
-      const auto end_cell = g.unboundedIndexOf(b.end);
-      traverse(g, origin, b.end, [&](Index idx) {
-        if (!(idx == end_cell) && out.at(idx) == 0) out.at(idx) = -1;
-      });
+  Grid out(g);
+  // Free space first, stamps after: a stamp lifts a free cell (−1) to its count as if it had been
+  // 0, so free evidence never erases a mark, exactly as if rays only cleared unmarked cells.
+  if (ray_) markFreeFan(out, origin, ray_ends_);
+  const double inv_cell = 1.0 / g.cellCm(), rows = g.rows(), cols = g.cols();
+  const long row_stride = g.cols();
+  std::int32_t* const cells = out.data().data();
+  const auto stamp = [&](double x, double y, int weight) {
+    std::int32_t& cell = cells[static_cast<long>(x) * row_stride + static_cast<long>(y)];
+    cell = std::max(cell, 0) + weight;
+  };
+  for (const Eigen::Vector2d& hit : hits_) {
+    const Eigen::Vector2d at = (hit - g.origin()) * inv_cell;  // [cells]
+    const double r = stamp_reach_;
+    if (at.x() - r >= 0 && at.y() - r >= 0 && at.x() + r < rows && at.y() + r < cols) {
+      for (const StampPoint& sp : stamp_)
+        stamp(at.x() + sp.offset.x(), at.y() + sp.offset.y(), sp.weight);
+      continue;
+    }
+    for (const StampPoint& sp : stamp_) {
+      const double x = at.x() + sp.offset.x(), y = at.y() + sp.offset.y();
+      if (x >= 0 && y >= 0 && x < rows && y < cols) stamp(x, y, sp.weight);
     }
   }
   return LocalGrid{std::move(out), scan.pose};

@@ -3,6 +3,7 @@
 #include <random>
 #include <set>
 
+#include "free_space.hpp"
 #include "laser_endpoints.hpp"
 #include "plugin_test_support.hpp"
 
@@ -97,24 +98,58 @@ std::vector<Index> bruteForce(const GridGeometry& g, const Eigen::Vector2d& a,
   return out;
 }
 
-TEST(Traverse, MatchesDenseSamplingOnRandomSegments) {
+// The cells markFree sets, against dense sampling of the segment minus the end point's cell.
+void expectMarksMatchSampling(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                              const std::string& what) {
+  Grid grid(kLocal);
+  markFree(grid, a, b);
+  std::set<std::pair<int, int>> marked;
+  for (int r = 0; r < grid.rows(); ++r) {
+    for (int c = 0; c < grid.cols(); ++c) {
+      if (grid(r, c) == -1) marked.insert({r, c});
+      ASSERT_TRUE(grid(r, c) == 0 || grid(r, c) == -1) << what;
+    }
+  }
+  const auto end = kLocal.indexOf(b);
+  std::set<std::pair<int, int>> ref;
+  for (const Index& i : bruteForce(kLocal, a, b)) {
+    if (!end || !(i == *end)) ref.insert({i.row, i.col});
+  }
+  if (end) ASSERT_EQ(marked.count({end->row, end->col}), 0u) << what << ": end cell marked";
+  for (const auto& cell : ref) {
+    ASSERT_EQ(marked.count(cell), 1u)
+        << what << ": missed (" << cell.first << ", " << cell.second << ")";
+  }
+  // Dense sampling may miss a cell the segment only clips by less than its step; never more.
+  ASSERT_LE(marked.size(), ref.size() + 2) << what;
+}
+
+TEST(MarkFree, MatchesDenseSamplingOnRandomSegments) {
   const unsigned seed = 4242;  // fixed, printed on failure
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> x(-30, 170), y(-150, 150);
   for (int trial = 0; trial < 300; ++trial) {
     const Eigen::Vector2d a(x(rng), y(rng)), b(x(rng), y(rng));
-    std::vector<Index> cells;
-    traverse(kLocal, a, b, [&](Index i) { cells.push_back(i); });
-    const std::vector<Index> ref = bruteForce(kLocal, a, b);
-    // Dense sampling may miss a cell the segment only clips by less than its step; never more.
-    ASSERT_GE(cells.size(), ref.size()) << "seed " << seed << " trial " << trial;
-    std::size_t k = 0;
-    for (const Index& c : cells) {
-      if (k < ref.size() && c == ref[k]) ++k;
-    }
-    ASSERT_EQ(k, ref.size()) << "seed " << seed << " trial " << trial;
-    ASSERT_LE(cells.size(), ref.size() + 2) << "seed " << seed << " trial " << trial;
+    expectMarksMatchSampling(a, b,
+                             "seed " + std::to_string(seed) + " trial " + std::to_string(trial));
   }
+}
+
+TEST(MarkFree, EdgesCornersAndDegenerateSegments) {
+  // kLocal: X ∈ [0, 140), Y ∈ [-120, 120), 5 cm cells.
+  expectMarksMatchSampling({0, 0}, {0, 0}, "zero length");
+  expectMarksMatchSampling({-50, 0}, {-10, 0}, "wholly outside");
+  expectMarksMatchSampling({2.5, -130}, {2.5, 130}, "across the grid along Y");
+  expectMarksMatchSampling({-20, 2.5}, {200, 2.5}, "across the grid along X");
+  expectMarksMatchSampling({0.5, -119.5}, {139.5, 119.5}, "corner to corner");
+  expectMarksMatchSampling({139.9, -100}, {139.9, 100}, "along the last row");
+  expectMarksMatchSampling({10, 119.99}, {130, 119.99}, "along the last column");
+  expectMarksMatchSampling({70, 0}, {70.5, 0.3}, "inside one cell");
+  expectMarksMatchSampling({70, 0}, {-500, -1000}, "leaving through a corner region");
+  Grid grid(kLocal);
+  markFree(grid, {12.5, 2.5}, {32.5, 2.5});  // cells (2, 24) … (6, 24); the last is the end
+  EXPECT_EQ((grid.data() == -1).count(), 4);
+  for (int row = 2; row < 6; ++row) EXPECT_EQ(grid(row, 24), -1) << row;
 }
 
 TEST(LaserEndpoints, RayFreeSpaceMarksTheBeamPath) {
