@@ -8,6 +8,7 @@ endif()
 option(GRIDFUSE_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(GRIDFUSE_BUILD_TESTS "Build the test suite" ON)
 option(GRIDFUSE_BUILD_BENCH "Build the benchmarks" ON)
+option(GRIDFUSE_SIMD_CLONES "Also compile cell-wise kernels for AVX2, chosen at load time" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -30,6 +30,12 @@ target_link_libraries(gridfuse_core
   PUBLIC Eigen3::Eigen yaml-cpp Boost::headers
   PRIVATE nlohmann_json::nlohmann_json Threads::Threads ${CMAKE_DL_LIBS})
 # boost::dll::fs = std::filesystem: the importing side needs no Boost library.
+# Floating-point results must not depend on the CPU a kernel clone runs on (gridfuse/grid/simd.hpp)
+# or on -march flags: no multiply-add contraction, for the core and everything built against it.
+target_compile_options(gridfuse_core PUBLIC -ffp-contract=off)
+if(NOT GRIDFUSE_SIMD_CLONES)
+  target_compile_definitions(gridfuse_core PUBLIC GRIDFUSE_NO_SIMD_CLONES)
+endif()
 target_compile_definitions(gridfuse_core PRIVATE
   BOOST_DLL_USE_STD_FS
   GRIDFUSE_VERSION="${PROJECT_VERSION}"

@@ -1,7 +1,9 @@
 #include "adpwa.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cstring>
+#include <gridfuse/grid/simd.hpp>
 #include <gridfuse/grid/tiles.hpp>
 #include <gridfuse/plugin/api.hpp>
 #include <utility>
@@ -103,17 +105,33 @@ void AdpWa::onConfigure(const Params& params) {
 namespace {
 
 // Tile kernels on raw, non-aliasing pointers in 32-bit lanes (int32 counts, float weights),
-// written with plain conditionals so that GCC vectorises them at baseline x86-64 (std::max on
-// references and short-circuit && defeat the vectoriser). The float reductions may be
-// reassociated: the result is still deterministic for a given binary.
-// Kept out of line: inlined into the tile loop, GCC loses the restrict guarantees and stays scalar.
-#define GRIDFUSE_KERNEL __attribute__((noinline))
-#define GRIDFUSE_REASSOCIATE \
-  GRIDFUSE_KERNEL            \
-  __attribute__((optimize("associative-math", "no-signed-zeros", "no-trapping-math")))
+// cloned for AVX2 (gridfuse/grid/simd.hpp). The element-wise loops are written with plain
+// conditionals so that GCC vectorises them (std::max on references and short-circuit && defeat
+// the vectoriser); float sums run in 8 explicit lanes, reduced in a fixed order, so results are
+// the same on every CPU. Kept out of line: inlined into the tile loop, GCC loses the restrict
+// guarantees and stays scalar.
+#define GRIDFUSE_KERNEL __attribute__((noinline)) GRIDFUSE_SIMD_CLONES
+
+using simd::F8;
+using simd::I8;
+constexpr int kLanes = simd::kLanes;
 
 // W and Avg equal up to float rounding count as equal (relative tolerance).
 constexpr float kTieEps = 1e-5f;
+
+// Unaligned loads into an out-parameter: returning a 32-byte vector would tie the helper to the
+// AVX calling convention.
+template <typename V, typename T>
+void load(V& v, const T* p) {
+  std::memcpy(&v, p, sizeof v);
+}
+
+template <typename T, typename V>
+T laneSum(const V& v) {
+  T s = 0;
+  for (int i = 0; i < kLanes; ++i) s += v[i];
+  return s;
+}
 
 GRIDFUSE_KERNEL void accumulate(const std::int32_t* __restrict__ p, long m, float wi,
                                 std::int32_t* __restrict__ sum, std::int32_t* __restrict__ count,
@@ -146,52 +164,52 @@ GRIDFUSE_KERNEL long decide(const std::int32_t* __restrict__ sum,
   return occupied;
 }
 
-// Fused kernel for up to 8 sensors, hand-vectorised with GCC vector extensions (4 cells per
-// step): the per-cell sums stay in registers while the tile's inputs stream through once, and with
-// Type1 each sensor's Type I counts against the decided cells are accumulated in the same pass.
-typedef std::int32_t V4i __attribute__((vector_size(16)));
-typedef float V4f __attribute__((vector_size(16)));
-
+// Fused kernel for up to 8 sensors, 8 cells per step: the per-cell sums stay in registers while
+// the tile's inputs stream through once, and with Type1 each sensor's Type I counts against the
+// decided cells are accumulated in the same pass.
 template <int N, bool AtLeast, bool Type1>
 GRIDFUSE_KERNEL long fuseCells(const std::int32_t* const* __restrict__ in, long m,
                                const float* __restrict__ w, std::int32_t* __restrict__ out,
                                long* __restrict__ both, long* __restrict__ marked) {
-  const V4i zero = {0, 0, 0, 0}, one = {1, 1, 1, 1};
-  V4i occ = zero, b[N], l[N];
+  const I8 zero = {}, one = zero + 1;
+  I8 occ = zero, b[N], l[N];  // per sensor: marked and kept, marked
   for (int k = 0; k < N; ++k) b[k] = l[k] = zero;
   long c = 0;
-  for (; c + 4 <= m; c += 4) {
-    V4i sum = zero, count = zero, x[N];
-    V4f weighted = {0, 0, 0, 0};
+  for (; c + kLanes <= m; c += kLanes) {
+    I8 sum = zero, count = zero;
+    F8 weighted = {};
     for (int k = 0; k < N; ++k) {
-      std::memcpy(&x[k], in[k] + c, sizeof(V4i));
-      const V4i pos = x[k] > zero;  // all ones where marked
-      const V4i v = x[k] & pos;
+      I8 x;
+      load(x, in[k] + c);
+      const I8 pos = x > zero;  // all ones where marked
+      const I8 v = x & pos;
       sum += v;
       count -= pos;
-      weighted += w[k] * __builtin_convertvector(v, V4f);
+      weighted += w[k] * __builtin_convertvector(v, F8);
     }
-    const V4i k1 = count > zero ? count : one;
-    const V4i avg = __builtin_convertvector(
-        __builtin_convertvector(sum, V4f) / __builtin_convertvector(k1, V4f), V4i);
-    const V4f a = __builtin_convertvector(avg, V4f), tol = kTieEps * a;
-    const V4i keep = (avg > zero) & (AtLeast ? (weighted >= a - tol) : (a > weighted + tol));
-    const V4i o = avg & keep;
-    std::memcpy(out + c, &o, sizeof(V4i));
+    const I8 k1 = count > zero ? count : one;
+    const I8 avg = __builtin_convertvector(
+        __builtin_convertvector(sum, F8) / __builtin_convertvector(k1, F8), I8);
+    const F8 a = __builtin_convertvector(avg, F8), tol = kTieEps * a;
+    const I8 keep = (avg > zero) & (AtLeast ? (weighted >= a - tol) : (a > weighted + tol));
+    const I8 o = avg & keep;
+    std::memcpy(out + c, &o, sizeof o);
     occ -= keep;
     if constexpr (Type1) {
-      for (int k = 0; k < N; ++k) {
-        const V4i pos = x[k] > zero;
+      for (int k = 0; k < N; ++k) {  // reloaded from L1: keeping N vectors live spills them
+        I8 x;
+        load(x, in[k] + c);
+        const I8 pos = x > zero;
         b[k] -= pos & keep;
         l[k] -= pos;
       }
     }
   }
-  long occupied = occ[0] + occ[1] + occ[2] + occ[3];
+  long occupied = laneSum<long>(occ);
   if constexpr (Type1) {
     for (int k = 0; k < N; ++k) {
-      both[k] += b[k][0] + b[k][1] + b[k][2] + b[k][3];
-      marked[k] += l[k][0] + l[k][1] + l[k][2] + l[k][3];
+      both[k] += laneSum<long>(b[k]);
+      marked[k] += laneSum<long>(l[k]);
     }
   }
   for (; c < m; ++c) {  // tail
@@ -237,37 +255,69 @@ GRIDFUSE_KERNEL void inverse(const std::int32_t* __restrict__ f, long m, float* 
   for (long c = 0; c < m; ++c) inv[c] = 1.0f / static_cast<float>(f[c] > 1 ? f[c] : 1);
 }
 
-GRIDFUSE_REASSOCIATE double type2Sum(const std::int32_t* __restrict__ p,
-                                     const std::int32_t* __restrict__ f,
-                                     const float* __restrict__ inv_f, long m) {
-  float raw = 0;
-  for (long c = 0; c < m; ++c) {
-    const float d = static_cast<float>(p[c] - f[c]) * inv_f[c];  // (LS − F) / F
-    const float both = ((p[c] > 0) & (f[c] > 0)) ? 1.0f : 0.0f;
-    raw += both * d * d;
+// Σ over cells occupied in both maps of ((LS − F) / F)², in 8 lanes.
+GRIDFUSE_KERNEL double type2Sum(const std::int32_t* __restrict__ p,
+                                const std::int32_t* __restrict__ f, const float* __restrict__ inv_f,
+                                long m) {
+  const I8 zero = {};
+  F8 raw = {};
+  long c = 0;
+  for (; c + kLanes <= m; c += kLanes) {
+    I8 pc, fc;
+    F8 inv;
+    load(pc, p + c);
+    load(fc, f + c);
+    load(inv, inv_f + c);
+    const F8 d = __builtin_convertvector(pc - fc, F8) * inv;
+    const I8 both = (pc > zero) & (fc > zero);
+    raw += __builtin_bit_cast(F8, __builtin_bit_cast(I8, d * d) & both);
   }
-  return raw;
+  float sum = laneSum<float>(raw);
+  for (; c < m; ++c) {
+    const float d = static_cast<float>(p[c] - f[c]) * inv_f[c];
+    if (p[c] > 0 && f[c] > 0) sum += d * d;
+  }
+  return sum;
 }
 
-GRIDFUSE_REASSOCIATE void agreementSums(const std::int32_t* __restrict__ p,
-                                        const std::int32_t* __restrict__ f, long m,
-                                        AgreementSums& a) {
-  int union_occupied = 0, fused_empty = 0, both_empty = 0;
-  float ratio = 0;
-  for (long c = 0; c < m; ++c) {
+// The agreement measure's sums (SPEC 6.5, ours), in 8 lanes.
+GRIDFUSE_KERNEL void agreementSums(const std::int32_t* __restrict__ p,
+                                   const std::int32_t* __restrict__ f, long m, AgreementSums& a) {
+  const I8 zero = {};
+  const F8 fone = {1, 1, 1, 1, 1, 1, 1, 1};
+  I8 union_occupied = zero, fused_empty = zero, both_empty = zero;
+  F8 ratio = {};
+  long c = 0;
+  for (; c + kLanes <= m; c += kLanes) {
+    I8 pc, v;
+    load(pc, p + c);
+    load(v, f + c);
+    const I8 lo = pc > zero, vo = v > zero;
+    const I8 l = pc & lo;
+    union_occupied -= lo | vo;
+    const F8 lf = __builtin_convertvector(l, F8), vf = __builtin_convertvector(v, F8);
+    const F8 mn = lf < vf ? lf : vf, mx = lf > vf ? lf : vf;
+    const F8 q = mn / (mx > fone ? mx : fone);
+    ratio += __builtin_bit_cast(F8, __builtin_bit_cast(I8, q) & (lo & vo));
+    fused_empty -= ~vo;
+    both_empty -= ~vo & ~lo;
+  }
+  long u = laneSum<long>(union_occupied), fe = laneSum<long>(fused_empty);
+  long be = laneSum<long>(both_empty);
+  float r = laneSum<float>(ratio);
+  for (; c < m; ++c) {
     const std::int32_t l = p[c] > 0 ? p[c] : 0, v = f[c];
     const bool lo = l > 0, vo = v > 0;
-    union_occupied += (lo | vo) ? 1 : 0;
+    u += (lo || vo) ? 1 : 0;
     const float lf = static_cast<float>(l), vf = static_cast<float>(v);
-    const float mn = lf < vf ? lf : vf, mx = lf > vf ? lf : vf;
-    ratio += (lo & vo) ? mn / (mx > 1.0f ? mx : 1.0f) : 0.0f;
-    fused_empty += vo ? 0 : 1;
-    both_empty += (!vo & !lo) ? 1 : 0;
+    if (lo && vo) r += std::min(lf, vf) / std::max(std::max(lf, vf), 1.0f);
+    fe += vo ? 0 : 1;
+    be += (!vo && !lo) ? 1 : 0;
   }
-  a.union_occupied += union_occupied;
-  a.value_ratio_sum += ratio;
-  a.fused_empty += fused_empty;
-  a.both_empty += both_empty;
+  a.union_occupied += u;
+  a.value_ratio_sum += r;
+  a.fused_empty += fe;
+  a.both_empty += be;
 }
 
 }  // namespace

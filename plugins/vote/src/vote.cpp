@@ -1,6 +1,7 @@
 #include "vote.hpp"
 
-#include <gridfuse/grid/tiles.hpp>
+#include <cstring>
+#include <gridfuse/grid/simd.hpp>
 #include <gridfuse/plugin/api.hpp>
 
 namespace gridfuse::plugins {
@@ -49,19 +50,26 @@ void Vote::onConfigure(const Params& params) {
 
 namespace {
 
-// Tiled: the vote counters of a tile stay in L1 while every input streams through once.
-void voteKernel(const std::int32_t* const* inputs, int n_inputs, long cells, int needed,
-                std::int32_t* out) {
-  alignas(64) std::int32_t votes[kTileCells];
-  for (long base = 0; base < cells; base += kTileCells) {
-    const long count = std::min(kTileCells, cells - base);
-    std::fill_n(votes, count, 0);
-    for (int k = 0; k + 1 < n_inputs; ++k) {
-      const std::int32_t* u = inputs[k] + base;
-      for (long c = 0; c < count; ++c) votes[c] += u[c] > 0;
+// One pass over the cells, 8 at a time: every input is read once and the votes stay in a register.
+GRIDFUSE_SIMD_CLONES void voteKernel(const std::int32_t* const* __restrict__ inputs, int n_inputs,
+                                     long cells, int needed, std::int32_t* __restrict__ out) {
+  using simd::I8;
+  const I8 zero = {}, threshold = zero + needed;
+  long c = 0;
+  for (; c + simd::kLanes <= cells; c += simd::kLanes) {
+    I8 votes = zero;
+    for (int k = 0; k < n_inputs; ++k) {
+      I8 x;
+      std::memcpy(&x, inputs[k] + c, sizeof x);
+      votes -= x > zero;  // comparisons give −1 where true
     }
-    const std::int32_t* last = inputs[n_inputs - 1] + base;
-    for (long c = 0; c < count; ++c) out[base + c] = votes[c] + (last[c] > 0) >= needed;
+    const I8 o = -(votes >= threshold);
+    std::memcpy(out + c, &o, sizeof o);
+  }
+  for (; c < cells; ++c) {
+    int votes = 0;
+    for (int k = 0; k < n_inputs; ++k) votes += inputs[k][c] > 0 ? 1 : 0;
+    out[c] = votes >= needed ? 1 : 0;
   }
 }
 
