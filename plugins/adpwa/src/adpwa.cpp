@@ -251,31 +251,47 @@ constexpr std::array<std::array<std::array<FuseCellsFn, 8>, 2>, 2> kFuseCells{
      {{fuseCellsTable<true, false>(std::make_integer_sequence<int, 8>{}),
        fuseCellsTable<true, true>(std::make_integer_sequence<int, 8>{})}}}};
 
-GRIDFUSE_KERNEL void inverse(const std::int32_t* __restrict__ f, long m, float* __restrict__ inv) {
-  for (long c = 0; c < m; ++c) inv[c] = 1.0f / static_cast<float>(f[c] > 1 ? f[c] : 1);
+// The fused tile as floats, and 1 / F where F > 0 (0 elsewhere, which drops those cells from the
+// Type II sums): shared by every sensor's pass over the tile.
+GRIDFUSE_KERNEL void fusedAndInverse(const std::int32_t* __restrict__ f, long m,
+                                     float* __restrict__ f_f, float* __restrict__ inv) {
+  const I8 zero = {}, one = zero + 1;
+  long c = 0;
+  for (; c + kLanes <= m; c += kLanes) {
+    I8 fc;
+    load(fc, f + c);
+    const F8 ff = __builtin_convertvector(fc, F8);
+    const F8 r = 1.0f / __builtin_convertvector(fc > one ? fc : one, F8);
+    const F8 i = __builtin_bit_cast(F8, __builtin_bit_cast(I8, r) & (fc > zero));
+    std::memcpy(f_f + c, &ff, sizeof ff);
+    std::memcpy(inv + c, &i, sizeof i);
+  }
+  for (; c < m; ++c) {
+    f_f[c] = static_cast<float>(f[c]);
+    inv[c] = f[c] > 0 ? 1.0f / static_cast<float>(f[c]) : 0.0f;
+  }
 }
 
-// Σ over cells occupied in both maps of ((LS − F) / F)², in 8 lanes.
-GRIDFUSE_KERNEL double type2Sum(const std::int32_t* __restrict__ p,
-                                const std::int32_t* __restrict__ f, const float* __restrict__ inv_f,
-                                long m) {
+// Σ over cells occupied in both maps of ((LS − F) / F)², in 8 lanes. LS − F is exact in float
+// (counts are far below 2^24), so subtracting converted values equals converting the difference.
+GRIDFUSE_KERNEL double type2Sum(const std::int32_t* __restrict__ p, const float* __restrict__ f_f,
+                                const float* __restrict__ inv_f, long m) {
   const I8 zero = {};
   F8 raw = {};
   long c = 0;
   for (; c + kLanes <= m; c += kLanes) {
-    I8 pc, fc;
-    F8 inv;
+    I8 pc;
+    F8 fc, inv;
     load(pc, p + c);
-    load(fc, f + c);
+    load(fc, f_f + c);
     load(inv, inv_f + c);
-    const F8 d = __builtin_convertvector(pc - fc, F8) * inv;
-    const I8 both = (pc > zero) & (fc > zero);
-    raw += __builtin_bit_cast(F8, __builtin_bit_cast(I8, d * d) & both);
+    const F8 d = (__builtin_convertvector(pc, F8) - fc) * inv;
+    raw += __builtin_bit_cast(F8, __builtin_bit_cast(I8, d * d) & (pc > zero));
   }
   float sum = laneSum<float>(raw);
   for (; c < m; ++c) {
-    const float d = static_cast<float>(p[c] - f[c]) * inv_f[c];
-    if (p[c] > 0 && f[c] > 0) sum += d * d;
+    const float d = (static_cast<float>(p[c]) - f_f[c]) * inv_f[c];
+    if (p[c] > 0) sum += d * d;
   }
   return sum;
 }
@@ -361,7 +377,7 @@ FusionOutput AdpWa::fuse(const FusionInput& input) {
   const bool at_least = keep_ == Keep::kWeightedAtLeastAverage;
   const Measure measure = measure_;
   forEachTile(cells, [&](long base, long m) {
-    alignas(64) float inv_f[kTileCells];
+    alignas(64) float fused_f[kTileCells], inv_f[kTileCells];
     const bool fused_type1 = measure == Measure::kType1 && n >= 1 && n <= 8;
     if (n >= 1 && n <= 8) {
       const std::int32_t* in[8];
@@ -380,13 +396,13 @@ FusionOutput AdpWa::fuse(const FusionInput& input) {
         accumulate(u[i].data().data() + base, m, scaled[i], sum, count, weighted);
       fused_occupied += decide(sum, count, weighted, m, at_least, out + base);
     }
-    if (measure == Measure::kType2) inverse(out + base, m, inv_f);
+    if (measure == Measure::kType2) fusedAndInverse(out + base, m, fused_f, inv_f);
     for (std::size_t i = 0; i < n; ++i) {
       const std::int32_t* p = u[i].data().data() + base;
       if (measure == Measure::kType1) {
         if (!fused_type1) accumulateTypeI(p, out + base, m, t1[i]);
       } else if (measure == Measure::kType2) {
-        t2[i] += type2Sum(p, out + base, inv_f, m);
+        t2[i] += type2Sum(p, fused_f, inv_f, m);
       } else {
         agreementSums(p, out + base, m, ag[i]);
       }
