@@ -1,6 +1,6 @@
 // Fusion algorithms per cycle for 7 logical sensors, on the thesis grid (28 x 48) and on
 // 1000 x 1000 cells, next to a STREAM-style copy of the same input bytes in the same run.
-//   build/bench/gridfuse_fusion_bench [--benchmark_repetitions=5]
+//   taskset -c 1 build/bench/gridfuse_fusion_bench   (9 interleaved repetitions by default)
 #include <cstring>
 #include <random>
 

@@ -79,6 +79,7 @@ void laser(benchmark::State& state, const GridGeometry& g, const RangeScan& scan
 void LaserThesis(benchmark::State& s) { laser(s, kThesis, thesisScan(), "{}"); }
 void LaserThesisRay(benchmark::State& s) { laser(s, kThesis, thesisScan(), "{free_space: ray}"); }
 void Laser20m(benchmark::State& s) { laser(s, kLarge, largeScan(), "{mount: [0, 0, 0]}"); }
+// Every beam beyond max_range_cm: what a reading costs before any mapping (the fresh local grid).
 void Laser20mEmpty(benchmark::State& s) {
   laser(s, kLarge, largeScan(), "{mount: [0, 0, 0], max_range_cm: 1}");
 }

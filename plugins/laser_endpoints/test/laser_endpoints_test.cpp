@@ -74,6 +74,25 @@ TEST(LaserEndpoints, AngleConventionsDoNotMatter) {
   EXPECT_EQ(ga.data().sum(), 36);
 }
 
+TEST(LaserEndpoints, OneInstanceFollowsChangingLayoutsAndMounts) {
+  // Beam directions are cached per layout and mount yaw; a change must be picked up.
+  std::vector<float> a(181, 800.0f), b(361, 800.0f);
+  a[110] = 100.0f;
+  b[300] = 150.0f;
+  RangeScan turned = scan(-90, 1, a);
+  turned.mount = {-60, 0, degToRad(30)};
+  LaserEndpoints l = make("{free_space: ray}");
+  LaserEndpoints from_reading = make("{free_space: ray, mount_from_reading: true}");
+  for (int round = 0; round < 2; ++round) {
+    EXPECT_EQ(l.update(scan(-90, 1, a))->grid,
+              make("{free_space: ray}").update(scan(-90, 1, a))->grid);
+    EXPECT_EQ(l.update(scan(-90, 0.5, b))->grid,
+              make("{free_space: ray}").update(scan(-90, 0.5, b))->grid);
+    EXPECT_EQ(from_reading.update(turned)->grid,
+              make("{free_space: ray, mount: [-60, 0, 30]}").update(scan(-90, 1, a))->grid);
+  }
+}
+
 TEST(LaserEndpoints, InvalidReadingsAreSkippedAndCounted) {
   LaserEndpoints l = make("{}");
   const Grid g = l.update(scan(-1, 1, {std::nanf(""), -5.0f, 800.0f, 900.0f}))->grid;
