@@ -8,6 +8,7 @@
 #include <limits>
 #include <ostream>
 #include <sstream>
+#include <type_traits>
 #include <vector>
 
 #include "gridfuse/error.hpp"
@@ -98,17 +99,52 @@ Grid rigidShift(const Grid& grid, const Pose2D& from, const Pose2D& to) {
 
 namespace {
 
-inline void applyRule(std::int32_t& dst, std::int32_t v, PasteRule rule) {
+template <PasteRule kRule>
+void apply(std::int32_t& dst, std::int32_t v) {
+  if constexpr (kRule == PasteRule::kOverwriteNonzero) {
+    dst = v != 0 ? v : dst;
+  } else if constexpr (kRule == PasteRule::kMax) {
+    dst = std::max(dst, v);
+  } else {
+    dst = v;
+  }
+}
+
+// For global rows r0..r1 and columns c0..c1: each cell takes the local cell containing its centre
+// mapped back by `inv` (robot ← global), if that is inside the local grid. The inverse transform
+// is affine, so the local position is stepped along a row in local cell units: no trigonometry or
+// division per cell.
+template <PasteRule kRule>
+void pull(Grid& global, const Grid& local, const Pose2D& inv, int r0, int r1, int c0, int c1) {
+  const GridGeometry& gg = global.geometry();
+  const GridGeometry& lg = local.geometry();
+  const double lc = lg.cellCm(), rows = lg.rows(), cols = lg.cols();
+  const double ci = std::cos(inv.yaw), si = std::sin(inv.yaw);
+  // One global column further, in local cells.
+  const Eigen::Vector2d step = Eigen::Vector2d(-si, ci) * (gg.cellCm() / lc);
+  const std::int32_t* const src = local.data().data();
+  const long src_cols = lg.cols();
+  for (int i = r0; i <= r1; ++i) {
+    Eigen::Vector2d p = (inv.apply(gg.cellCenter({i, c0})) - lg.origin()) / lc;
+    std::int32_t* const dst = global.data().data() + static_cast<long>(i) * gg.cols();
+    for (int j = c0; j <= c1; ++j, p += step) {
+      if (p.x() >= 0 && p.y() >= 0 && p.x() < rows && p.y() < cols) {
+        apply<kRule>(dst[j], src[static_cast<long>(p.x()) * src_cols + static_cast<long>(p.y())]);
+      }
+    }
+  }
+}
+
+// Calls f(std::integral_constant<PasteRule, rule>{}), so each rule gets its own loops.
+template <typename F>
+void withRule(PasteRule rule, F&& f) {
   switch (rule) {
     case PasteRule::kOverwriteNonzero:
-      if (v != 0) dst = v;
-      break;
+      return f(std::integral_constant<PasteRule, PasteRule::kOverwriteNonzero>{});
     case PasteRule::kMax:
-      dst = std::max(dst, v);
-      break;
+      return f(std::integral_constant<PasteRule, PasteRule::kMax>{});
     case PasteRule::kOverwrite:
-      dst = v;
-      break;
+      return f(std::integral_constant<PasteRule, PasteRule::kOverwrite>{});
   }
 }
 
@@ -130,9 +166,12 @@ void paste(Grid& global, const Grid& local, const Pose2D& pose, PasteRule rule) 
     const int c_off = static_cast<int>(std::lround(corner.y() / c));
     const int r0 = std::max(0, r_off), r1 = std::min(gg.rows(), r_off + lg.rows());
     const int c0 = std::max(0, c_off), c1 = std::min(gg.cols(), c_off + lg.cols());
-    for (int i = r0; i < r1; ++i) {
-      for (int j = c0; j < c1; ++j) applyRule(global(i, j), local(i - r_off, j - c_off), rule);
-    }
+    withRule(rule, [&](auto r) {
+      for (int i = r0; i < r1; ++i) {
+        for (int j = c0; j < c1; ++j)
+          apply<decltype(r)::value>(global(i, j), local(i - r_off, j - c_off));
+      }
+    });
     return;
   }
 
@@ -149,17 +188,9 @@ void paste(Grid& global, const Grid& local, const Pose2D& pose, PasteRule rule) 
   const Index a = gg.unboundedIndexOf(lo), b = gg.unboundedIndexOf(hi);
   const int r0 = std::max(0, a.row), r1 = std::min(gg.rows() - 1, b.row);
   const int c0 = std::max(0, a.col), c1 = std::min(gg.cols() - 1, b.col);
-  // Pull: every global cell centre in the box, mapped back into the local frame. The inverse
-  // transform is affine, so it is stepped incrementally (no trigonometry per cell).
-  const Pose2D inv = q.inverse();
-  const double ci = std::cos(inv.yaw), si = std::sin(inv.yaw);
-  const Eigen::Vector2d step_c(-si * c, ci * c);  // one global column further, in the local frame
-  for (int i = r0; i <= r1; ++i) {
-    Eigen::Vector2d p = inv.apply(gg.cellCenter({i, c0}));
-    for (int j = c0; j <= c1; ++j, p += step_c) {
-      if (const auto idx = lg.indexOf(p)) applyRule(global(i, j), local.at(*idx), rule);
-    }
-  }
+  // Pull: every global cell centre in the box, mapped back into the local frame.
+  withRule(rule,
+           [&](auto r) { pull<decltype(r)::value>(global, local, q.inverse(), r0, r1, c0, c1); });
 }
 
 Grid growToInclude(const Grid& grid, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {
