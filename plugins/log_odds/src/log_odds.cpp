@@ -1,5 +1,7 @@
 #include "log_odds.hpp"
 
+#include <cstring>
+#include <gridfuse/grid/simd.hpp>
 #include <gridfuse/grid/tiles.hpp>
 #include <gridfuse/plugin/api.hpp>
 
@@ -95,6 +97,49 @@ void LogOdds::onConfigure(const Params& params) {
   }
 }
 
+namespace {
+
+// One tile: per cell, the sensors' log-odds added in order with clamping after each (prior 0.5),
+// then the threshold; 8 cells at a time with the sum in a register. Per cell the same float
+// operations in the same order as one sensor after another, so the result does not depend on the
+// lane count or the clone. Returns the number of occupied cells.
+GRIDFUSE_SIMD_CLONES __attribute__((noinline)) long logOddsTile(
+    const std::int32_t* const* __restrict__ grids, int n, long base, long m,
+    const float* __restrict__ hit, const float* __restrict__ miss, float lmin, float lmax,
+    float threshold, std::int32_t* __restrict__ out) {
+  using simd::F8;
+  using simd::I8;
+  const I8 zero = {};
+  const F8 lo = F8{} + lmin, hi = F8{} + lmax, thr = F8{} + threshold;
+  I8 occupied = zero;
+  long c = 0;
+  for (; c + simd::kLanes <= m; c += simd::kLanes) {
+    F8 l = {};
+    for (int k = 0; k < n; ++k) {
+      I8 x;
+      std::memcpy(&x, grids[k] + base + c, sizeof x);
+      const F8 v = l + (x > zero ? F8{} + hit[k] : F8{} + miss[k]);
+      const F8 clamped_low = v < lo ? lo : v;   // std::max(v, lmin)
+      l = hi < clamped_low ? hi : clamped_low;  // std::min(…, lmax)
+    }
+    const I8 o = -(l > thr);
+    std::memcpy(out + c, &o, sizeof o);
+    occupied += o;
+  }
+  long total = 0;
+  for (int i = 0; i < simd::kLanes; ++i) total += occupied[i];
+  for (; c < m; ++c) {
+    float l = 0;
+    for (int k = 0; k < n; ++k)
+      l = std::min(std::max(l + (grids[k][base + c] > 0 ? hit[k] : miss[k]), lmin), lmax);
+    out[c] = l > threshold ? 1 : 0;
+    total += out[c];
+  }
+  return total;
+}
+
+}  // namespace
+
 FusionOutput LogOdds::fuse(const FusionInput& input) {
   const std::vector<Grid>& grids = *input.grids;
   const std::size_t n = grids.size();
@@ -111,18 +156,11 @@ FusionOutput LogOdds::fuse(const FusionInput& input) {
   const long cells = fused.data().size();
   std::vector<TypeICounts> counts(n);
   long fused_occupied = 0;
-  alignas(64) float l[kTileCells];
+  std::vector<const std::int32_t*> in(n);
+  for (std::size_t i = 0; i < n; ++i) in[i] = grids[i].data().data();
   forEachTile(cells, [&](long base, long m) {
-    std::fill_n(l, m, 0.0f);  // prior 0.5
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::int32_t* p = grids[i].data().data() + base;
-      for (long c = 0; c < m; ++c)
-        l[c] = std::min(std::max(l[c] + (p[c] > 0 ? hit[i] : miss[i]), lmin_), lmax_);
-    }
-    for (long c = 0; c < m; ++c) {
-      out[base + c] = l[c] > lthreshold_;
-      fused_occupied += out[base + c];
-    }
+    fused_occupied += logOddsTile(in.data(), static_cast<int>(n), base, m, hit.data(), miss.data(),
+                                  lmin_, lmax_, lthreshold_, out + base);
     if (!online_) return;
     for (std::size_t i = 0; i < n; ++i)
       accumulateTypeI(grids[i].data().data() + base, out + base, m, counts[i]);
