@@ -1,5 +1,7 @@
 #include "afl.hpp"
 
+#include <cstring>
+#include <gridfuse/grid/simd.hpp>
 #include <gridfuse/grid/tiles.hpp>
 #include <gridfuse/plugin/api.hpp>
 #include <set>
@@ -99,6 +101,54 @@ void Afl::onConfigure(const Params& params) {
   }
 }
 
+namespace {
+
+typedef std::int32_t I4 __attribute__((vector_size(16)));
+typedef std::int64_t L4 __attribute__((vector_size(32)));
+typedef double D4 __attribute__((vector_size(32)));
+
+// One tile of the decision: per cell, the Occupy values of the sensors that mark it against the
+// Empty values of those that do not, summed in sensor order in double precision (per cell the same
+// additions as one sensor after another, so no clone or lane count changes a result). Four cells
+// at a time with the sums in registers. Returns the number of occupied cells.
+GRIDFUSE_SIMD_CLONES __attribute__((noinline)) long aflTile(
+    const std::int32_t* const* __restrict__ grids, int n, long base, long m,
+    const double* __restrict__ occ, const double* __restrict__ emp,
+    std::int32_t* __restrict__ out) {
+  const I4 zero = {};
+  const D4 none = {};
+  L4 occupied = {};
+  long c = 0;
+  for (; c + 4 <= m; c += 4) {
+    D4 o = none, e = none;
+    for (int k = 0; k < n; ++k) {
+      I4 x;
+      std::memcpy(&x, grids[k] + base + c, sizeof x);
+      const L4 marked = __builtin_convertvector(x > zero, L4);
+      o += marked ? none + occ[k] : none;
+      e += marked ? none : none + emp[k];
+    }
+    const L4 decided = o > e;  // tie → empty (SPEC 11.5)
+    const I4 d = -__builtin_convertvector(decided, I4);
+    std::memcpy(out + c, &d, sizeof d);
+    occupied -= decided;
+  }
+  long total = occupied[0] + occupied[1] + occupied[2] + occupied[3];
+  for (; c < m; ++c) {
+    double o = 0, e = 0;
+    for (int k = 0; k < n; ++k) {
+      const bool marked = grids[k][base + c] > 0;
+      o += marked ? occ[k] : 0.0;
+      e += marked ? 0.0 : emp[k];
+    }
+    out[c] = o > e ? 1 : 0;
+    total += out[c];
+  }
+  return total;
+}
+
+}  // namespace
+
 FusionOutput Afl::fuse(const FusionInput& input) {
   const std::vector<Grid>& grids = *input.grids;
   const std::size_t n = grids.size();
@@ -120,22 +170,11 @@ FusionOutput Afl::fuse(const FusionInput& input) {
   const long cells = fused.data().size();
   std::vector<TypeICounts> counts(n);
   long fused_occupied = 0;
-  alignas(64) double o[kTileCells], e[kTileCells];
+  std::vector<const std::int32_t*> in(n);
+  for (std::size_t i = 0; i < n; ++i) in[i] = grids[i].data().data();
   forEachTile(cells, [&](long base, long m) {
-    std::fill_n(o, m, 0.0);
-    std::fill_n(e, m, 0.0);
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::int32_t* p = grids[i].data().data() + base;
-      for (long c = 0; c < m; ++c) {
-        const bool marked = p[c] > 0;
-        o[c] += marked ? occ[i] : 0.0;
-        e[c] += marked ? 0.0 : emp[i];
-      }
-    }
-    for (long c = 0; c < m; ++c) {
-      out[base + c] = o[c] > e[c];  // tie → empty (SPEC 11.5)
-      fused_occupied += out[base + c];
-    }
+    fused_occupied +=
+        aflTile(in.data(), static_cast<int>(n), base, m, occ.data(), emp.data(), out + base);
     for (std::size_t i = 0; i < n; ++i)
       accumulateTypeI(grids[i].data().data() + base, out + base, m, counts[i]);
   });
