@@ -59,25 +59,34 @@ PluginInfo adpwaInfo() {
 
 Grid enhance(const Grid& grid) {
   const int r = grid.rows(), c = grid.cols();
-  using A = Grid::Array;
-  // Zero-padded copies let every neighbour be a shifted block: no per-cell branches.
-  A v = A::Zero(r + 2, c + 2), occ = A::Zero(r + 2, c + 2), in = A::Zero(r + 2, c + 2);
-  v.block(1, 1, r, c) = grid.data().max(0);
-  occ.block(1, 1, r, c) = (grid.data() > 0).cast<int>();
-  in.block(1, 1, r, c).setOnes();
-  A n = A::Zero(r, c), m = A::Zero(r, c), sum = A::Zero(r, c);
-  for (int di = 0; di < 3; ++di) {
-    for (int dj = 0; dj < 3; ++dj) {
-      if (di == 1 && dj == 1) continue;
-      n += in.block(di, dj, r, c);
-      m += occ.block(di, dj, r, c);
-      sum += v.block(di, dj, r, c);
+  const std::int32_t* const in = grid.data().data();
+  Grid out(grid.geometry());
+  std::int32_t* const o = out.data().data();
+  // Only occupied cells can stay occupied, and local grids are mostly empty: visit just those,
+  // and pay for the integer division only where the 2m ≥ n rule keeps a cell.
+  for (int i = 0; i < r; ++i) {
+    for (int j = 0; j < c; ++j) {
+      const std::int32_t self = in[static_cast<long>(i) * c + j];
+      if (self <= 0) continue;
+      int n = 0, m = 0;
+      std::int64_t sum = 0;
+      for (int ii = std::max(i - 1, 0); ii <= std::min(i + 1, r - 1); ++ii) {
+        for (int jj = std::max(j - 1, 0); jj <= std::min(j + 1, c - 1); ++jj) {
+          if (ii == i && jj == j) continue;
+          const std::int32_t v = in[static_cast<long>(ii) * c + jj];
+          ++n;
+          if (v > 0) {
+            ++m;
+            sum += v;
+          }
+        }
+      }
+      if (m > 0 && 2 * m >= n) {
+        o[static_cast<long>(i) * c + j] = self + static_cast<std::int32_t>((sum + m - 1) / m);
+      }
     }
   }
-  const A self = grid.data().max(0);
-  const A ceil_mean = (sum + m - 1) / m.max(1);
-  const A out = ((self > 0) && (2 * m >= n) && (m > 0)).select(self + ceil_mean, 0);
-  return Grid(grid.geometry(), out);
+  return out;
 }
 
 void AdpWa::onConfigure(const Params& params) {
