@@ -166,21 +166,11 @@ FusionOutput Afl::fuse(const FusionInput& input) {
   }
   // Per cell only a sum over sensors, then the feedback counts, in one tiled pass.
   Grid fused(context().local_grid);
-  std::int32_t* out = fused.data().data();
-  const long cells = fused.data().size();
-  std::vector<TypeICounts> counts(n);
-  long fused_occupied = 0;
-  std::vector<const std::int32_t*> in(n);
-  for (std::size_t i = 0; i < n; ++i) in[i] = grids[i].data().data();
-  forEachTile(cells, [&](long base, long m) {
-    fused_occupied +=
-        aflTile(in.data(), static_cast<int>(n), base, m, occ.data(), emp.data(), out + base);
-    for (std::size_t i = 0; i < n; ++i)
-      accumulateTypeI(grids[i].data().data() + base, out + base, m, counts[i]);
-  });
+  const std::vector<TypeICounts> counts = fuseTiles(
+      grids, fused, true, [&](const std::int32_t* const* in, long base, long m, std::int32_t* out) {
+        return aflTile(in, static_cast<int>(n), base, m, occ.data(), emp.data(), out);
+      });
   for (std::size_t i = 0; i < n; ++i) {
-    counts[i].fused_occupied = fused_occupied;
-    counts[i].cells = cells;
     const TypeIRates fb = typeIFromCounts(counts[i]);
     rates_[i].tt.push(fb.tt);
     rates_[i].ff.push(fb.ff);

@@ -152,26 +152,14 @@ FusionOutput LogOdds::fuse(const FusionInput& input) {
     reports[i].weight = w;
   }
   Grid fused(context().local_grid);
-  std::int32_t* out = fused.data().data();
-  const long cells = fused.data().size();
-  std::vector<TypeICounts> counts(n);
-  long fused_occupied = 0;
-  std::vector<const std::int32_t*> in(n);
-  for (std::size_t i = 0; i < n; ++i) in[i] = grids[i].data().data();
-  forEachTile(cells, [&](long base, long m) {
-    fused_occupied += logOddsTile(in.data(), static_cast<int>(n), base, m, hit.data(), miss.data(),
-                                  lmin_, lmax_, lthreshold_, out + base);
-    if (!online_) return;
-    for (std::size_t i = 0; i < n; ++i)
-      accumulateTypeI(grids[i].data().data() + base, out + base, m, counts[i]);
-  });
-  if (online_) {
-    for (std::size_t i = 0; i < n; ++i) {
-      counts[i].fused_occupied = fused_occupied;
-      counts[i].cells = cells;
-      sensors_[i].reliability.push(typeIFromCounts(counts[i]).um());
-    }
-  }
+  const std::vector<TypeICounts> counts =
+      fuseTiles(grids, fused, online_,
+                [&](const std::int32_t* const* in, long base, long m, std::int32_t* out) {
+                  return logOddsTile(in, static_cast<int>(n), base, m, hit.data(), miss.data(),
+                                     lmin_, lmax_, lthreshold_, out);
+                });
+  for (std::size_t i = 0; i < counts.size(); ++i)
+    sensors_[i].reliability.push(typeIFromCounts(counts[i]).um());
   return {std::move(fused), std::move(reports)};
 }
 

@@ -5,6 +5,7 @@
 
 #include "gridfuse/export.hpp"
 #include "gridfuse/grid/grid.hpp"
+#include "gridfuse/grid/tiles.hpp"
 
 namespace gridfuse {
 
@@ -41,6 +42,32 @@ inline void accumulateTypeI(const std::int32_t* __restrict__ ls,
   }
   counts.both += both;
   counts.ls_occupied += marked;
+}
+
+/// One tiled fusion pass with Type I feedback: for each tile of `kTileCells` cells,
+/// `decide(inputs, base, m, out)` writes the fused cells [base, base + m) to `out` (reading the
+/// sensor grids through `inputs`, one base pointer per sensor) and returns how many it made
+/// occupied; then, with `feedback`, every sensor's counts against the tile are accumulated while
+/// it is still in L1. Returns the complete counts, one per sensor (empty without `feedback`).
+template <typename Decide>
+std::vector<TypeICounts> fuseTiles(const std::vector<Grid>& grids, Grid& fused, bool feedback,
+                                   Decide&& decide) {
+  std::vector<const std::int32_t*> inputs;
+  for (const Grid& g : grids) inputs.push_back(g.data().data());
+  std::int32_t* const out = fused.data().data();
+  const long cells = fused.data().size();
+  std::vector<TypeICounts> counts(feedback ? grids.size() : 0);
+  long occupied = 0;
+  forEachTile(cells, [&](long base, long m) {
+    occupied += decide(inputs.data(), base, m, out + base);
+    for (std::size_t i = 0; i < counts.size(); ++i)
+      accumulateTypeI(inputs[i] + base, out + base, m, counts[i]);
+  });
+  for (TypeICounts& c : counts) {
+    c.fused_occupied = occupied;
+    c.cells = cells;
+  }
+  return counts;
 }
 
 /// Type I rates from counts (SPEC 5.1, with its degenerate cases).
