@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "adpwa.hpp"
+#include "fusion_test_support.hpp"
 #include "plugin_test_support.hpp"
 
 namespace gridfuse::plugins {
@@ -123,6 +124,23 @@ TEST(AdpWa, MissingInitialWeightIsAnError) {
   EXPECT_EQ(testing::configureError<AdpWa>(adpwaInfo, ctx, "{initial_weights: {US1: 0.3}}"),
             "test.yaml:1:27: params.initial_weights.US2: no initial weight for logical sensor "
             "'US2' (SPEC 5.3: required)");
+}
+
+TEST(AdpWa, VectorLanesAndTailDecideAlike) {
+  // Three sensors take the fused 8-lane kernel, nine the general per-sensor path.
+  for (const char* keep : {"weighted_at_least_average", "average_above_weighted"}) {
+    testing::expectFusionIndependentOfCellPosition<AdpWa>(
+        adpwaInfo, {"A", "B", "C"},
+        std::string("{keep: ") + keep + ", initial_weights: {A: 1, B: 0.4, C: 0.7}}");
+  }
+  std::vector<std::string> nine;
+  std::string weights;
+  for (int k = 0; k < 9; ++k) {
+    nine.push_back("S" + std::to_string(k));
+    weights += (k ? ", S" : "S") + std::to_string(k) + ": " + std::to_string(0.1 * (k + 1));
+  }
+  testing::expectFusionIndependentOfCellPosition<AdpWa>(adpwaInfo, nine,
+                                                        "{initial_weights: {" + weights + "}}");
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "afl.hpp"
+#include "fusion_test_support.hpp"
 #include "plugin_test_support.hpp"
 
 namespace gridfuse::plugins {
@@ -155,6 +156,10 @@ TEST(Afl, MissingOrUnknownInitialEntriesAreErrors) {
       testing::configureError<Afl>(aflInfo, ctx, "{}"),
       "test.yaml:1:9: params.initial: required parameter is missing (initial rates per logical "
       "sensor: {NAME: {tt: 0..1, ff: 0..1}} (every sensor required))");
+}
+
+TEST(Afl, VectorLanesAndTailDecideAlike) {
+  testing::expectFusionIndependentOfCellPosition<Afl>(aflInfo, {"A", "B", "C"}, kInit3);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <random>
 
+#include "fusion_test_support.hpp"
 #include "log_odds.hpp"
 #include "plugin_test_support.hpp"
 
@@ -78,6 +79,11 @@ TEST(LogOdds, UnknownSensorIsAnError) {
   const auto ctx = contextFor(GridGeometry(1, 1, 5, {0, 0}), {"US1"});
   EXPECT_EQ(testing::configureError<LogOdds>(logOddsInfo, ctx, "{sensors: {US9: {weight: 1}}}"),
             "test.yaml:1:20: params.sensors.US9: unknown key; allowed keys: 'US1'");
+}
+
+TEST(LogOdds, VectorLanesAndTailDecideAlike) {
+  testing::expectFusionIndependentOfCellPosition<LogOdds>(logOddsInfo, {"S0", "S1", "S2", "S3"},
+                                                          "{p_miss: 0.45}");
 }
 
 }  // namespace

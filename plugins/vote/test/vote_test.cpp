@@ -2,6 +2,7 @@
 
 #include <random>
 
+#include "fusion_test_support.hpp"
 #include "plugin_test_support.hpp"
 #include "vote.hpp"
 
@@ -75,6 +76,11 @@ TEST(Vote, OrContainsMostContainsAnd) {
     ASSERT_TRUE((m.data() >= a.data()).all()) << "seed " << seed << " trial " << trial;
     ASSERT_TRUE(((o.data() == 0) || (o.data() == 1)).all());
   }
+}
+
+TEST(Vote, VectorLanesAndTailDecideAlike) {
+  testing::expectFusionIndependentOfCellPosition<Vote>(voteInfo, names(7), "{min_votes: 2}");
+  testing::expectFusionIndependentOfCellPosition<Vote>(voteInfo, names(3), "{min_votes: 1}");
 }
 
 }  // namespace
