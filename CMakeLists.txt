@@ -5,13 +5,14 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(GRIDFUSE_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
-option(GRIDFUSE_BUILD_TESTS "Build the test suite" ON)
-option(GRIDFUSE_BUILD_BENCH "Build the benchmarks" ON)
+# Tests and benchmarks default to on only when GridFuse is the project being built (not when it
+# is pulled into another one with add_subdirectory / FetchContent).
+option(GRIDFUSE_SANITIZE "Build with address, undefined-behaviour and float-cast sanitizers" OFF)
+option(GRIDFUSE_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
+option(GRIDFUSE_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
 option(GRIDFUSE_SIMD_CLONES "Also compile cell-wise kernels for AVX2, chosen at load time" ON)
 
-set(CMAKE_CXX_STANDARD 20)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
+# The language standard comes from gridfuse::core (cxx_std_20) to everything that links it.
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_CXX_VISIBILITY_PRESET hidden)
 set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
@@ -34,6 +35,7 @@ find_package(Threads REQUIRED)
 set(GRIDFUSE_PLUGIN_BUILD_DIR ${CMAKE_BINARY_DIR}/plugins)
 set(GRIDFUSE_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/gridfuse/plugins)
 include(GridFusePlugin)
+include(GridFuseTesting)
 
 if(GRIDFUSE_BUILD_TESTS)
   enable_testing()
@@ -42,6 +44,7 @@ if(GRIDFUSE_BUILD_TESTS)
 endif()
 
 add_subdirectory(core)
+add_subdirectory(apps/report)
 add_subdirectory(plugins)
 add_subdirectory(drivers)
 add_subdirectory(apps/gridfuse)

@@ -40,7 +40,7 @@ void fuseBench(benchmark::State& state, InfoFn info, const std::string& params) 
   p.configure(testing::contextFor(g, kSensors), testing::paramsFrom(info().params, params));
   int cycle = 0;
   for (auto _ : state) {
-    FusionOutput out = p.fuse({cycle++, &in, {}});
+    FusionOutput out = p.fuse({cycle++, in, {}});
     benchmark::DoNotOptimize(out.fused.data().data());
   }
   state.SetBytesProcessed(state.iterations() * static_cast<std::int64_t>(kSensors.size()) *

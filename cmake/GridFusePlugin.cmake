@@ -6,7 +6,8 @@
 # The module links gridfuse::core, hides every symbol except the exported factory aliases, and
 # refuses to link with undefined symbols, so a missing symbol fails at build time, not at dlopen.
 # The plugin API version and build fingerprint are stamped by the GRIDFUSE_PLUGIN macro
-# (gridfuse/plugin/api.hpp) from the headers the plugin is compiled against.
+# (gridfuse/plugin/api.hpp) from the headers the plugin is compiled against (and the yaml-cpp
+# version that find_package found for this build).
 function(gridfuse_add_plugin name)
   cmake_parse_arguments(ARG "NO_INSTALL" "OUTPUT_DIR" "SOURCES;LIBRARIES" ${ARGN})
   if(NOT ARG_SOURCES)
@@ -19,6 +20,8 @@ function(gridfuse_add_plugin name)
   endif()
   add_library(${name}_obj OBJECT ${ARG_SOURCES})
   target_link_libraries(${name}_obj PUBLIC ${_core} ${ARG_LIBRARIES})
+  # Part of the build fingerprint (gridfuse/plugin/api.hpp): yaml-cpp 0.7 has no version macro.
+  target_compile_definitions(${name}_obj PUBLIC GRIDFUSE_YAML_CPP_VERSION="${yaml-cpp_VERSION}")
   set_target_properties(${name}_obj PROPERTIES CXX_VISIBILITY_PRESET hidden
                                                VISIBILITY_INLINES_HIDDEN ON
                                                POSITION_INDEPENDENT_CODE ON)

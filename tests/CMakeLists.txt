@@ -2,7 +2,8 @@ add_subdirectory(plugins)
 
 # Integration tests: the real registry (Boost.DLL) and session runtime on contract plugins.
 add_executable(gridfuse_integration_tests registry_test.cpp session_test.cpp)
-target_link_libraries(gridfuse_integration_tests PRIVATE gridfuse::core GTest::gtest_main ${CMAKE_DL_LIBS})
+target_link_libraries(gridfuse_integration_tests PRIVATE gridfuse::core gridfuse::report GTest::gtest_main
+                                                         ${CMAKE_DL_LIBS})
 add_dependencies(gridfuse_integration_tests ${GRIDFUSE_TEST_PLUGIN_TARGETS})
 target_compile_definitions(gridfuse_integration_tests PRIVATE
   GRIDFUSE_TEST_PLUGIN_DIR="${GRIDFUSE_TEST_PLUGIN_DIR}"

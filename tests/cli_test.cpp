@@ -11,6 +11,7 @@
 
 #include "cli_support.hpp"
 #include "gridfuse/grid/ops.hpp"
+#include "gridfuse/io/grid_csv.hpp"
 #include "gridfuse/world/world.hpp"
 
 namespace gridfuse {

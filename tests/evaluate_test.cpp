@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "cli_support.hpp"
-#include "gridfuse/eval/stats.hpp"
+#include "gridfuse/stats/stats.hpp"
 
 namespace gridfuse {
 namespace {

@@ -48,7 +48,9 @@ TEST(Registry, WrongApiVersionIsRefusedNamingFileAndVersions) {
       reg.rejected().begin(), reg.rejected().end(),
       [](const RejectedPlugin& r) { return contains(r.file.string(), "bad_version"); });
   ASSERT_NE(it, reg.rejected().end());
-  EXPECT_EQ(it->reason, "was built for plugin API version 999, this host uses version 1");
+  EXPECT_EQ(it->reason, RejectReason::kApiVersion);
+  EXPECT_TRUE(it->isAbiMismatch());
+  EXPECT_EQ(it->detail, "was built for plugin API version 999, this host uses version 2");
   PluginRegistry r2 = testRegistry();
   try {
     r2.find(PluginKind::kFusion, GRIDFUSE_BAD_VERSION_PLUGIN);
@@ -56,7 +58,7 @@ TEST(Registry, WrongApiVersionIsRefusedNamingFileAndVersions) {
   } catch (const ApiVersionMismatch& e) {
     EXPECT_EQ(std::string(e.what()),
               std::string("plugin file ") + GRIDFUSE_BAD_VERSION_PLUGIN +
-                  " was built for plugin API version 999, this host uses version 1");
+                  " was built for plugin API version 999, this host uses version 2");
   }
 }
 
@@ -66,7 +68,9 @@ TEST(Registry, MissingFactoryIsRefused) {
       std::find_if(reg.rejected().begin(), reg.rejected().end(),
                    [](const RejectedPlugin& r) { return contains(r.file.string(), "no_factory"); });
   ASSERT_NE(it, reg.rejected().end());
-  EXPECT_EQ(it->reason, "does not export 'gridfuse_info'");
+  EXPECT_EQ(it->reason, RejectReason::kMissingExport);
+  EXPECT_FALSE(it->isAbiMismatch());
+  EXPECT_EQ(it->detail, "does not export 'gridfuse_info'");
 }
 
 TEST(Registry, LibraryExportingNothingIsRefusedWhenNamed) {
@@ -120,7 +124,7 @@ TEST(Registry, LibraryUnloadsOnlyAfterTheLastObject) {
   std::shared_ptr<FusionAlgorithm> obj;
   {
     PluginRegistry reg({});
-    obj = reg.createFusion(GRIDFUSE_LIFETIME_PLUGIN);
+    obj = reg.create<FusionAlgorithm>(GRIDFUSE_LIFETIME_PLUGIN);
     const ConfigNode n = ConfigNode::loadString("p: {log_file: '" + log.string() + "'}", "t");
     PluginContext ctx;
     const Params params(n["p"],

@@ -10,6 +10,7 @@
 
 #include "cli_support.hpp"
 #include "gridfuse/grid/ops.hpp"
+#include "gridfuse/io/grid_csv.hpp"
 
 namespace gridfuse {
 namespace {

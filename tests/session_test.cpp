@@ -5,6 +5,9 @@
 #include <sstream>
 
 #include "gridfuse/error.hpp"
+#include "gridfuse/io/grid_csv.hpp"
+#include "gridfuse/report/session_report.hpp"
+#include "gridfuse/session/outputs.hpp"
 #include "gridfuse/session/session.hpp"
 
 namespace gridfuse {
@@ -81,7 +84,7 @@ class SessionTest : public ::testing::Test {
 TEST_F(SessionTest, OneCycleForEveryNewLocalGridInTimeOrder) {
   auto s = open(kBase);
   std::vector<double> xs;
-  s->setObserver([&](const CycleView& v) { xs.push_back(v.pose.x); });
+  s->addObserver([&](const CycleView& v) { xs.push_back(v.pose.x); });
   const RunResult r = s->run({});
   // a: t = 0..9 (10 readings); b: t = 0.5, 3, 5.5, 8 (4 readings); ties go to the earlier driver.
   EXPECT_EQ(r.cycles, 14);
@@ -95,8 +98,8 @@ TEST_F(SessionTest, OneCycleForEveryNewLocalGridInTimeOrder) {
 TEST_F(SessionTest, StaleGridsAreShiftedByTheMotionSinceTheyWereMade) {
   auto s = open(kBase);
   std::vector<int> lb_row;  // row of LB's mark in each cycle's input (−1: none)
-  s->setObserver([&](const CycleView& v) {
-    const Grid& g = (*v.inputs)[1];
+  s->addObserver([&](const CycleView& v) {
+    const Grid& g = v.inputs[1];
     int row = -1;
     for (int i = 0; i < g.rows(); ++i)
       if (g(i, 30)) row = i;
@@ -123,10 +126,10 @@ TEST_F(SessionTest, FaultsReplaceTheLocalGridInTheirCycles) {
   auto s = open(yaml);
   std::vector<long> la_sum, lb_sum;
   std::vector<std::pair<int, int>> la_mark;
-  s->setObserver([&](const CycleView& v) {
-    la_sum.push_back((*v.inputs)[0].data().sum());
-    lb_sum.push_back((*v.inputs)[1].data().sum());
-    const Grid& g = (*v.inputs)[0];
+  s->addObserver([&](const CycleView& v) {
+    la_sum.push_back(v.inputs[0].data().sum());
+    lb_sum.push_back(v.inputs[1].data().sum());
+    const Grid& g = v.inputs[0];
     std::pair<int, int> at{-1, -1};
     for (int i = 0; i < g.rows(); ++i)
       for (int j = 0; j < g.cols(); ++j)
@@ -146,9 +149,10 @@ TEST_F(SessionTest, FaultsReplaceTheLocalGridInTheirCycles) {
 TEST_F(SessionTest, OutputsAreCompleteAndDeterministic) {
   auto run = [&](const std::string& out) {
     auto s = open(kBase);
-    RunOptions o;
-    o.out_dir = dir_ / out;
-    return s->run(o);
+    prepareOutputDir(dir_ / out);
+    RunResult r = s->run({});
+    report::writeSessionOutputs(*s, r, dir_ / out);
+    return r;
   };
   run("o1");
   run("o2");
@@ -189,19 +193,20 @@ TEST_F(SessionTest, PluginThrowingInConfigureNamesTheInstance) {
 TEST_F(SessionTest, PluginThrowingMidSessionLeavesNoManifest) {
   auto s = open(replace(kBase, "plugin: test_fake_fusion}",
                         "plugin: test_fake_fusion, params: {throw_at_cycle: 3}}"));
-  RunOptions o;
-  o.out_dir = dir_ / "out";
-  fs::create_directories(o.out_dir);
-  std::ofstream(o.out_dir / "manifest.json") << "{\"status\": \"ok\"}";  // from an earlier run
+  const fs::path out = dir_ / "out";
+  fs::create_directories(out);
+  std::ofstream(out / "manifest.json") << "{\"status\": \"ok\"}";  // from an earlier run
   try {
-    s->run(o);
+    prepareOutputDir(out);
+    RunResult r = s->run({});
+    report::writeSessionOutputs(*s, r, out);
     ADD_FAILURE();
   } catch (const PluginError& e) {
     EXPECT_STREQ(
         e.what(),
         "instance 'F' (plugin 'test_fake_fusion') failed in fuse: deliberate failure at cycle 3");
   }
-  EXPECT_FALSE(fs::exists(o.out_dir / "manifest.json"));
+  EXPECT_FALSE(fs::exists(out / "manifest.json"));
 }
 
 TEST_F(SessionTest, WiringErrorsAreConfigurationErrors) {

@@ -180,34 +180,5 @@ TEST(Paste, ObliquePoseCoversTheFootprintArea) {
       if (g(i, j)) ASSERT_TRUE(lab().indexOf(q.inverse().apply(g.geometry().cellCenter({i, j}))));
 }
 
-TEST(Csv, RoundTripAndLayout) {
-  Grid g(GridGeometry(2, 3, 5, {0, 0}));
-  g.data() << 0, 12, -3, 4, 5, 600;
-  std::ostringstream out;
-  writeCsv(out, g);
-  EXPECT_EQ(out.str(), "0,12,-3\n4,5,600\n");
-  std::istringstream in(out.str());
-  EXPECT_TRUE((readCsvArray(in, "x.csv") == g.data()).all());
-}
-
-TEST(Csv, MalformedInputNamesTheLine) {
-  std::istringstream ragged("1,2,3\n4,5\n");
-  try {
-    (void)readCsvArray(ragged, "m.csv");
-    ADD_FAILURE() << "no error";
-  } catch (const DataError& e) {
-    EXPECT_STREQ(e.what(), "m.csv:2: expected 3 fields like line 1, found 2");
-  }
-  std::istringstream text("1,2\n3,x\n");
-  try {
-    (void)readCsvArray(text, "m.csv");
-    ADD_FAILURE() << "no error";
-  } catch (const DataError& e) {
-    EXPECT_STREQ(e.what(), "m.csv:2: field 2 is not an integer");
-  }
-  std::istringstream crlf("1,2\r\n3,4\r\n");
-  EXPECT_EQ(readCsvArray(crlf, "m.csv").sum(), 10);
-}
-
 }  // namespace
 }  // namespace gridfuse

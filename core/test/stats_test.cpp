@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numeric>
 
-#include "gridfuse/eval/stats.hpp"
+#include "gridfuse/stats/stats.hpp"
 
 namespace gridfuse {
 namespace {

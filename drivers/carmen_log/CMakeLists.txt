@@ -1,8 +1,3 @@
 gridfuse_add_plugin(gridfuse_carmen_log SOURCES src/carmen_log.cpp)
-if(GRIDFUSE_BUILD_TESTS)
-  add_executable(gridfuse_carmen_log_tests test/carmen_log_test.cpp)
-  target_link_libraries(gridfuse_carmen_log_tests PRIVATE gridfuse_carmen_log_obj GTest::gtest_main)
-  target_include_directories(gridfuse_carmen_log_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support src)
-  target_compile_definitions(gridfuse_carmen_log_tests PRIVATE GRIDFUSE_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
-  gtest_discover_tests(gridfuse_carmen_log_tests)
-endif()
+gridfuse_add_plugin_test(gridfuse_carmen_log SOURCES test/carmen_log_test.cpp
+                         DEFINITIONS GRIDFUSE_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")

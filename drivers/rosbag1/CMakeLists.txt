@@ -14,14 +14,8 @@ if(GRIDFUSE_ROSBAG_INCLUDE AND GRIDFUSE_PLUGINLIB_INCLUDE AND GRIDFUSE_CLASS_LOA
   target_include_directories(gridfuse_rosbag1_obj SYSTEM PRIVATE ${GRIDFUSE_PLUGINLIB_INCLUDE}
     ${GRIDFUSE_CLASS_LOADER_INCLUDE} ${GRIDFUSE_RCPPUTILS_INCLUDE} ${GRIDFUSE_RCUTILS_INCLUDE} ${GRIDFUSE_AMENT_INCLUDE})
   target_compile_options(gridfuse_rosbag1_obj PRIVATE -Wno-shadow -Wno-conversion -Wno-pedantic)
-  if(GRIDFUSE_BUILD_TESTS)
-    add_executable(gridfuse_rosbag1_tests test/rosbag1_test.cpp)
-    target_link_libraries(gridfuse_rosbag1_tests PRIVATE gridfuse_rosbag1_obj GTest::gtest_main)
-    target_include_directories(gridfuse_rosbag1_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support src)
-    target_compile_definitions(gridfuse_rosbag1_tests PRIVATE
-      GRIDFUSE_DATASETS="${PROJECT_SOURCE_DIR}/../shared/datasets")
-    gtest_discover_tests(gridfuse_rosbag1_tests)
-  endif()
+  gridfuse_add_plugin_test(gridfuse_rosbag1 SOURCES test/rosbag1_test.cpp
+                           DEFINITIONS GRIDFUSE_DATASETS="${PROJECT_SOURCE_DIR}/../shared/datasets")
 else()
   message(STATUS "librosbag-storage-dev (and its ROS 2 header dependencies) not found: rosbag1 driver not built")
 endif()

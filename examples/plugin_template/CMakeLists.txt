@@ -4,8 +4,6 @@
 #   <prefix>/bin/gridfuse run examples/plugin_template/session.yaml --plugin-path build-ext --out out/median
 cmake_minimum_required(VERSION 3.25)
 project(adpwa_median LANGUAGES CXX)
-set(CMAKE_CXX_STANDARD 20)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)  # the host checks NDEBUG in the build fingerprint
 endif()

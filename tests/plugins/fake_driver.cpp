@@ -7,7 +7,8 @@ namespace {
 class FakeDriver final : public gridfuse::Driver {
  public:
   std::vector<gridfuse::ChannelSpec> channels() const override {
-    return {{"pose", gridfuse::ChannelType::kPose}, {"scan", gridfuse::ChannelType::kRangeScan}};
+    return {{"pose", gridfuse::readingType<gridfuse::Pose2D>()},
+            {"scan", gridfuse::readingType<gridfuse::RangeScan>()}};
   }
   std::optional<double> nextTime() const override {
     if (n_ >= count_) return std::nullopt;
@@ -43,53 +44,44 @@ class FakeDriver final : public gridfuse::Driver {
 
 gridfuse::PluginInfo info() {
   using gridfuse::ParamType;
-  return {"test_fake_driver",
-          gridfuse::PluginKind::kDriver,
-          "1.0.0",
-          "straight-line test robot",
-          {{"period_s",
-            ParamType::kNumber,
-            "s",
-            "1.0",
-            1e-6,
-            std::nullopt,
-            {},
-            "time between readings"},
-           {"offset_s",
-            ParamType::kNumber,
-            "s",
-            "0.0",
-            0.0,
-            std::nullopt,
-            {},
-            "time of the first reading"},
-           {"speed_cm_s",
-            ParamType::kNumber,
-            "cm/s",
-            "10",
-            std::nullopt,
-            std::nullopt,
-            {},
-            "forward speed"},
-           {"count", ParamType::kInt, "", "10", 0.0, std::nullopt, {}, "number of readings"},
-           {"range_cm",
-            ParamType::kNumber,
-            "cm",
-            "50",
-            0.0,
-            std::nullopt,
-            {},
-            "range of the single beam"},
-           {"yaw_deg",
-            ParamType::kNumber,
-            "deg",
-            "0",
-            std::nullopt,
-            std::nullopt,
-            {},
-            "constant heading"}}};
+  return {.name = "test_fake_driver",
+          .version = "1.0.0",
+          .summary = "straight-line test robot",
+          .params = {{.name = "period_s",
+                      .type = ParamType::kNumber,
+                      .unit = "s",
+                      .default_value = "1.0",
+                      .min = 1e-6,
+                      .description = "time between readings"},
+                     {.name = "offset_s",
+                      .type = ParamType::kNumber,
+                      .unit = "s",
+                      .default_value = "0.0",
+                      .min = 0,
+                      .description = "time of the first reading"},
+                     {.name = "speed_cm_s",
+                      .type = ParamType::kNumber,
+                      .unit = "cm/s",
+                      .default_value = "10",
+                      .description = "forward speed"},
+                     {.name = "count",
+                      .type = ParamType::kInt,
+                      .default_value = "10",
+                      .min = 0,
+                      .description = "number of readings"},
+                     {.name = "range_cm",
+                      .type = ParamType::kNumber,
+                      .unit = "cm",
+                      .default_value = "50",
+                      .min = 0,
+                      .description = "range of the single beam"},
+                     {.name = "yaw_deg",
+                      .type = ParamType::kNumber,
+                      .unit = "deg",
+                      .default_value = "0",
+                      .description = "constant heading"}}};
 }
 
 }  // namespace
 
-GRIDFUSE_PLUGIN(Driver, FakeDriver, info)
+GRIDFUSE_PLUGIN(FakeDriver, info)

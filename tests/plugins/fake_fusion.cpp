@@ -12,7 +12,7 @@ class FakeFusion final : public gridfuse::FusionAlgorithm {
       throw std::runtime_error("deliberate failure at cycle " + std::to_string(in.cycle));
     gridfuse::Grid out(context().local_grid);
     std::vector<gridfuse::SensorReport> reports;
-    for (const auto& g : *in.grids) {
+    for (const auto& g : in.grids) {
       out.data() = out.data().max(g.data());
       gridfuse::SensorReport r;
       r.weight = 0.5;
@@ -35,30 +35,25 @@ class FakeFusion final : public gridfuse::FusionAlgorithm {
 
 gridfuse::PluginInfo info() {
   using gridfuse::ParamType;
-  return {
-      "test_fake_fusion",
-      gridfuse::PluginKind::kFusion,
-      "1.0.0",
-      "cell-wise max",
-      {{"throw_in_configure",
-        ParamType::kBool,
-        "",
-        "false",
-        std::nullopt,
-        std::nullopt,
-        {},
-        "fail in configure"},
-       {"throw_at_cycle", ParamType::kInt, "", "-1", -1.0, std::nullopt, {}, "fail in this cycle"},
-       {"mode",
-        ParamType::kChoice,
-        "",
-        "max",
-        std::nullopt,
-        std::nullopt,
-        {"max", "min"},
-        "unused choice"}}};
+  return {.name = "test_fake_fusion",
+          .version = "1.0.0",
+          .summary = "cell-wise max",
+          .params = {{.name = "throw_in_configure",
+                      .type = ParamType::kBool,
+                      .default_value = "false",
+                      .description = "fail in configure"},
+                     {.name = "throw_at_cycle",
+                      .type = ParamType::kInt,
+                      .default_value = "-1",
+                      .min = -1,
+                      .description = "fail in this cycle"},
+                     {.name = "mode",
+                      .type = ParamType::kChoice,
+                      .default_value = "max",
+                      .choices = {"max", "min"},
+                      .description = "unused choice"}}};
 }
 
 }  // namespace
 
-GRIDFUSE_PLUGIN(Fusion, FakeFusion, info)
+GRIDFUSE_PLUGIN(FakeFusion, info)

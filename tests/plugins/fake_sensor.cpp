@@ -6,9 +6,11 @@ namespace {
 
 class FakeSensor final : public gridfuse::LogicalSensor {
  public:
-  gridfuse::ChannelType inputType() const override { return gridfuse::ChannelType::kRangeScan; }
-  std::optional<gridfuse::LocalGrid> update(const gridfuse::ChannelValue& reading) override {
-    const auto& scan = std::get<gridfuse::RangeScan>(reading);
+  gridfuse::ReadingType inputType() const override {
+    return gridfuse::readingType<gridfuse::RangeScan>();
+  }
+  std::optional<gridfuse::LocalGrid> update(const gridfuse::Reading& reading) override {
+    const auto& scan = reading.as<gridfuse::RangeScan>();
     ++n_;
     if (skip_ > 0 && n_ % skip_ == 0) return std::nullopt;
     gridfuse::Grid g(context().local_grid);
@@ -33,17 +35,31 @@ class FakeSensor final : public gridfuse::LogicalSensor {
 
 gridfuse::PluginInfo info() {
   using gridfuse::ParamType;
-  return {
-      "test_fake_sensor",
-      gridfuse::PluginKind::kLogicalSensor,
-      "1.0.0",
-      "marks one cell",
-      {{"row", ParamType::kInt, "", "0", 0.0, std::nullopt, {}, "row to mark"},
-       {"col", ParamType::kInt, "", "0", 0.0, std::nullopt, {}, "column to mark"},
-       {"value", ParamType::kInt, "", "1", 1.0, std::nullopt, {}, "count written"},
-       {"skip_every", ParamType::kInt, "", "0", 0.0, std::nullopt, {}, "drop every n-th reading"}}};
+  return {.name = "test_fake_sensor",
+          .version = "1.0.0",
+          .summary = "marks one cell",
+          .params = {{.name = "row",
+                      .type = ParamType::kInt,
+                      .default_value = "0",
+                      .min = 0,
+                      .description = "row to mark"},
+                     {.name = "col",
+                      .type = ParamType::kInt,
+                      .default_value = "0",
+                      .min = 0,
+                      .description = "column to mark"},
+                     {.name = "value",
+                      .type = ParamType::kInt,
+                      .default_value = "1",
+                      .min = 1,
+                      .description = "count written"},
+                     {.name = "skip_every",
+                      .type = ParamType::kInt,
+                      .default_value = "0",
+                      .min = 0,
+                      .description = "drop every n-th reading"}}};
 }
 
 }  // namespace
 
-GRIDFUSE_PLUGIN(LogicalSensor, FakeSensor, info)
+GRIDFUSE_PLUGIN(FakeSensor, info)

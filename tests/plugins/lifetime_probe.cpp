@@ -30,20 +30,15 @@ class LifetimeProbe final : public gridfuse::FusionAlgorithm {
 };
 
 gridfuse::PluginInfo info() {
-  return {"test_lifetime_probe",
-          gridfuse::PluginKind::kFusion,
-          "1.0.0",
-          "records its destructor",
-          {{"log_file",
-            gridfuse::ParamType::kString,
-            "",
-            "''",
-            std::nullopt,
-            std::nullopt,
-            {},
-            "where to record"}}};
+  return {.name = "test_lifetime_probe",
+          .version = "1.0.0",
+          .summary = "records its destructor",
+          .params = {{.name = "log_file",
+                      .type = gridfuse::ParamType::kString,
+                      .default_value = "''",
+                      .description = "where to record"}}};
 }
 
 }  // namespace
 
-GRIDFUSE_PLUGIN(Fusion, LifetimeProbe, info)
+GRIDFUSE_PLUGIN(LifetimeProbe, info)

@@ -33,7 +33,7 @@ void expectFusionIndependentOfCellPosition(InfoFn info, const std::vector<std::s
   const auto fuse = [&](const std::vector<Grid>& grids) {
     Plugin p;
     p.configure(contextFor(g, sensors), paramsFrom(info().params, yaml));
-    return p.fuse({0, &grids, {}}).fused;
+    return p.fuse({0, grids, {}}).fused;
   };
   const Grid a = fuse(in), b = fuse(rotated);
   ASSERT_GT(a.data().sum(), 0) << "the inputs should fuse to something";

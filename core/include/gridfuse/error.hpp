@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "gridfuse/export.hpp"
 
@@ -19,6 +20,21 @@ class GRIDFUSE_API ConfigError : public Error {
  public:
   using Error::Error;
   ~ConfigError() override;
+};
+
+/// A plugin's parameters do not fit what it found while configuring (a log without the selected
+/// messages, a calibration that does not fit the grid): thrown from a plugin's set-up code, which
+/// has no configuration node at hand; the host reports it as a ConfigError located at
+/// `params.<param>` of the instance.
+class GRIDFUSE_API ParamError : public Error {
+ public:
+  ParamError(std::string param, const std::string& message)
+      : Error(message), param_(std::move(param)) {}
+  ~ParamError() override;
+  [[nodiscard]] const std::string& param() const { return param_; }
+
+ private:
+  std::string param_;
 };
 
 /// A plugin library could not be found, loaded, or does not fit this host.

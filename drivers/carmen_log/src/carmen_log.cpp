@@ -12,62 +12,49 @@
 namespace gridfuse::drivers {
 
 PluginInfo carmenLogInfo() {
-  using T = ParamType;
   return {
-      "carmen_log",
-      PluginKind::kDriver,
-      "1.0.0",
-      "replays CARMEN logs (FLASER, RLASER, ROBOTLASER1, RAWLASER1..4, ODOM, TRUEPOS, PARAM)",
-      {{"file",
-        T::kString,
-        "path",
-        "",
-        std::nullopt,
-        std::nullopt,
-        {},
-        "log file (relative to the session file)"},
-       {"pose",
-        T::kChoice,
-        "",
-        "laser",
-        std::nullopt,
-        std::nullopt,
-        {"laser", "odom_fields", "odom", "truepos"},
-        "robot pose: the laser message's x y theta, its odom fields, ODOM or TRUEPOS messages "
-        "interpolated in time"},
-       {"laser_types",
-        T::kTable,
-        "",
-        "[FLASER]",
-        std::nullopt,
-        std::nullopt,
-        {},
-        "laser message types replayed as scans (FLASER, RLASER, ROBOTLASER1, RAWLASER1..4)"},
-       {"fov_deg",
-        T::kNumber,
-        "deg",
-        "180",
-        1.0,
-        360.0,
-        {},
-        "field of view of FLASER/RLASER messages (unset: the log's PARAM laser_front_laser_fov / "
-        "laser_rear_laser_fov if present)"},
-       {"max_range_cm",
-        T::kNumber,
-        "cm",
-        "8000",
-        1.0,
-        std::nullopt,
-        {},
-        "readings at or beyond this are no return (when the message does not say)"},
-       {"laser_offset_cm",
-        T::kNumber,
-        "cm",
-        "-1",
-        std::nullopt,
-        std::nullopt,
-        {},
-        "laser offset along the heading; -1: the log's PARAM robot_frontlaser_offset (else 0)"}}};
+      .name = "carmen_log",
+      .version = "1.0.0",
+      .summary =
+          "replays CARMEN logs (FLASER, RLASER, ROBOTLASER1, RAWLASER1..4, ODOM, TRUEPOS, PARAM)",
+      .params = {
+          {.name = "file",
+           .type = ParamType::kPath,
+           .description = "log file (relative to the session file)"},
+          {.name = "pose",
+           .type = ParamType::kChoice,
+           .default_value = "laser",
+           .choices = {"laser", "odom_fields", "odom", "truepos"},
+           .description = "robot pose: the laser message's x y theta, its odom fields, ODOM or "
+                          "TRUEPOS messages "
+                          "interpolated in time"},
+          {.name = "laser_types",
+           .type = ParamType::kTable,
+           .default_value = "[FLASER]",
+           .description =
+               "laser message types replayed as scans (FLASER, RLASER, ROBOTLASER1, RAWLASER1..4)"},
+          {.name = "fov_deg",
+           .type = ParamType::kNumber,
+           .unit = "deg",
+           .default_value = "180",
+           .min = 1,
+           .max = 360,
+           .description = "field of view of FLASER/RLASER messages (unset: the log's PARAM "
+                          "laser_front_laser_fov / "
+                          "laser_rear_laser_fov if present)"},
+          {.name = "max_range_cm",
+           .type = ParamType::kNumber,
+           .unit = "cm",
+           .default_value = "8000",
+           .min = 1,
+           .description =
+               "readings at or beyond this are no return (when the message does not say)"},
+          {.name = "laser_offset_cm",
+           .type = ParamType::kNumber,
+           .unit = "cm",
+           .default_value = "-1",
+           .description = "laser offset along the heading; -1: the log's PARAM "
+                          "robot_frontlaser_offset (else 0)"}}};
 }
 
 namespace {
@@ -258,17 +245,16 @@ Pose2D interpolatePose(const std::vector<CarmenPose>& poses, double t) {
   return p;
 }
 
-void CarmenLogDriver::onConfigure(const Params& p) {
-  std::filesystem::path file = p.text("file");
-  if (file.is_relative()) file = context().session_dir / file;
-  if (!std::filesystem::exists(file))
-    p.fail("file", "log file " + file.string() + " does not exist");
+CarmenLogOptions parseCarmenLogOptions(const Params& p) {
+  CarmenLogOptions o;
+  o.file = p.path("file");
+  if (!std::filesystem::exists(o.file))
+    p.fail("file", "log file " + o.file.string() + " does not exist");
   const std::string src = p.text("pose");
-  source_ = src == "laser"         ? PoseSource::kLaser
-            : src == "odom_fields" ? PoseSource::kOdomFields
-            : src == "odom"        ? PoseSource::kOdom
-                                   : PoseSource::kTruePos;
-  std::vector<std::string> types;
+  o.pose = src == "laser"         ? CarmenPoseSource::kLaser
+           : src == "odom_fields" ? CarmenPoseSource::kOdomFields
+           : src == "odom"        ? CarmenPoseSource::kOdom
+                                  : CarmenPoseSource::kTruePos;
   const ConfigNode tn = p.node("laser_types");
   if (!tn.isSequence() || tn.size() == 0) tn.fail("expected a list of laser message types");
   for (std::size_t i = 0; i < tn.size(); ++i) {
@@ -276,9 +262,25 @@ void CarmenLogDriver::onConfigure(const Params& p) {
     const bool ok = t == "FLASER" || t == "RLASER" || t == "ROBOTLASER1" ||
                     (t.size() == 9 && t.rfind("RAWLASER", 0) == 0 && t[8] >= '1' && t[8] <= '4');
     if (!ok) tn[i].fail("expected FLASER, RLASER, ROBOTLASER1 or RAWLASER1..4");
-    types.push_back(t);
+    o.laser_types.push_back(t);
   }
-  log_ = parseCarmenLog(file.string(), types, context().strict, p.number("fov_deg"));
+  if (o.pose != CarmenPoseSource::kOdom && o.pose != CarmenPoseSource::kTruePos) {
+    for (const std::string& t : o.laser_types) {
+      if (t.rfind("RAWLASER", 0) == 0)
+        p.fail("pose", t + " messages carry no pose: use pose: odom or truepos");
+    }
+  }
+  o.fov_deg = p.number("fov_deg");
+  o.fov_from_log = !p.isSet("fov_deg");
+  o.max_range_cm = p.number("max_range_cm");
+  if (p.number("laser_offset_cm") != -1) o.laser_offset_cm = p.number("laser_offset_cm");
+  return o;
+}
+
+void CarmenLogDriver::load(CarmenLogOptions options) {
+  options_ = std::move(options);
+  const std::filesystem::path& file = options_.file;
+  log_ = parseCarmenLog(file.string(), options_.laser_types, context().strict, options_.fov_deg);
   for (const std::string& w : log_.warnings)
     std::fprintf(stderr, "warning: %s (line skipped)\n", w.c_str());
   if (log_.skipped > log_.warnings.size()) {
@@ -289,20 +291,14 @@ void CarmenLogDriver::onConfigure(const Params& p) {
     std::fprintf(stderr, "warning: %s: %llu lines end in CRLF (accepted)\n", file.c_str(),
                  static_cast<unsigned long long>(log_.crlf));
   if (log_.scans.empty())
-    p.fail("file", "the log has no usable laser messages of the selected types");
-  if (source_ == PoseSource::kOdom && log_.odom.empty())
-    p.fail("pose", "the log has no ODOM messages");
-  if (source_ == PoseSource::kTruePos && log_.truepos.empty())
-    p.fail("pose", "the log has no TRUEPOS messages");
-  if (source_ != PoseSource::kOdom && source_ != PoseSource::kTruePos) {
-    for (const std::string& t : types) {
-      if (t.rfind("RAWLASER", 0) == 0)
-        p.fail("pose", t + " messages carry no pose: use pose: odom or truepos");
-    }
-  }
+    throw ParamError("file", "the log has no usable laser messages of the selected types");
+  if (options_.pose == CarmenPoseSource::kOdom && log_.odom.empty())
+    throw ParamError("pose", "the log has no ODOM messages");
+  if (options_.pose == CarmenPoseSource::kTruePos && log_.truepos.empty())
+    throw ParamError("pose", "the log has no TRUEPOS messages");
   // FLASER/RLASER carry no angles: unless fov_deg is set, take the field of view from the log's
   // PARAM laser_front_laser_fov / laser_rear_laser_fov (degrees) when present.
-  if (!p.isSet("fov_deg")) {
+  if (options_.fov_from_log) {
     for (const auto& [name, value] : log_.params) {
       const bool front = name == "laser_front_laser_fov", rear = name == "laser_rear_laser_fov";
       if (!front && !rear) continue;
@@ -316,10 +312,10 @@ void CarmenLogDriver::onConfigure(const Params& p) {
       }
     }
   }
-  max_range_cm_ = p.number("max_range_cm");
-  laser_offset_cm_ = p.number("laser_offset_cm");
-  if (laser_offset_cm_ == -1) {
-    laser_offset_cm_ = 0;
+  laser_offset_cm_ = 0;
+  if (options_.laser_offset_cm) {
+    laser_offset_cm_ = *options_.laser_offset_cm;
+  } else {
     for (const auto& [name, value] : log_.params) {
       if (name == "robot_frontlaser_offset") laser_offset_cm_ = std::atof(value.c_str()) * 100.0;
     }
@@ -341,17 +337,17 @@ std::optional<double> CarmenLogDriver::nextTime() const {
 void CarmenLogDriver::step(DriverOutput& out) {
   const CarmenScan& s = log_.scans[next_++];
   Pose2D robot;
-  switch (source_) {
-    case PoseSource::kLaser:
+  switch (options_.pose) {
+    case CarmenPoseSource::kLaser:
       robot = s.laser_pose;
       break;
-    case PoseSource::kOdomFields:
+    case CarmenPoseSource::kOdomFields:
       robot = s.odom_pose;
       break;
-    case PoseSource::kOdom:
+    case CarmenPoseSource::kOdom:
       robot = interpolatePose(log_.odom, s.t);
       break;
-    case PoseSource::kTruePos:
+    case CarmenPoseSource::kTruePos:
       robot = interpolatePose(log_.truepos, s.t);
       break;
   }
@@ -361,7 +357,8 @@ void CarmenLogDriver::step(DriverOutput& out) {
   scan.mount = {laser_offset_cm_, 0, 0};
   scan.start_angle = s.start_angle;
   scan.increment = s.increment;
-  scan.max_range_cm = s.max_range_cm > 0 ? std::min(s.max_range_cm, max_range_cm_) : max_range_cm_;
+  const double max_range = options_.max_range_cm;
+  scan.max_range_cm = s.max_range_cm > 0 ? std::min(s.max_range_cm, max_range) : max_range;
   scan.ranges_cm = s.ranges_cm;
   out.publish("pose", robot);
   out.publish("laser", std::move(scan));
@@ -370,4 +367,4 @@ void CarmenLogDriver::step(DriverOutput& out) {
 
 }  // namespace gridfuse::drivers
 
-GRIDFUSE_PLUGIN(Driver, gridfuse::drivers::CarmenLogDriver, gridfuse::drivers::carmenLogInfo)
+GRIDFUSE_PLUGIN(gridfuse::drivers::CarmenLogDriver, gridfuse::drivers::carmenLogInfo)

@@ -1,6 +1,8 @@
 #pragma once
 
+#include <filesystem>
 #include <gridfuse/plugin/driver.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -48,24 +50,48 @@ CarmenLog parseCarmenLog(const std::string& path, const std::vector<std::string>
 /// clamped to the first / last message outside their span. @pre `poses` sorted by time, non-empty.
 Pose2D interpolatePose(const std::vector<CarmenPose>& poses, double t);
 
+/// Where the robot pose of each scan comes from.
+enum class CarmenPoseSource { kLaser, kOdomFields, kOdom, kTruePos };
+
+/// What the replay needs, in the session file's units.
+struct CarmenLogOptions {
+  std::filesystem::path file;  ///< the log (absolute)
+  CarmenPoseSource pose = CarmenPoseSource::kLaser;
+  std::vector<std::string> laser_types{"FLASER"};
+  double fov_deg = 180;                   ///< [deg] of FLASER / RLASER messages
+  bool fov_from_log = true;               ///< prefer the log's PARAM laser_*_fov
+  double max_range_cm = 8000;             ///< [cm] when a message does not say
+  std::optional<double> laser_offset_cm;  ///< [cm]; unset: PARAM robot_frontlaser_offset
+};
+
+/// @throws ConfigError located at the offending parameter (the file must exist).
+[[nodiscard]] CarmenLogOptions parseCarmenLogOptions(const Params& params);
+
 /// Replays a CARMEN log as a driver: one RangeScan (and the robot pose) per laser message.
 class CarmenLogDriver final : public Driver {
  public:
+  CarmenLogDriver() = default;
+  /// Loads the log. @throws DriverError, DataError or ParamError if it cannot be used.
+  CarmenLogDriver(PluginContext context, CarmenLogOptions options) : Driver(std::move(context)) {
+    load(std::move(options));
+  }
+
   std::vector<ChannelSpec> channels() const override {
-    return {{"pose", ChannelType::kPose}, {"laser", ChannelType::kRangeScan}};
+    return {{"pose", readingType<Pose2D>()}, {"laser", readingType<RangeScan>()}};
   }
   std::optional<double> nextTime() const override;
   void step(DriverOutput& out) override;
   DriverStats stats() const override { return {published_, log_.skipped, log_.ignored}; }
 
  protected:
-  void onConfigure(const Params& params) override;
+  void onConfigure(const Params& params) override { load(parseCarmenLogOptions(params)); }
 
  private:
-  enum class PoseSource { kLaser, kOdomFields, kOdom, kTruePos };
+  void load(CarmenLogOptions options);
+
+  CarmenLogOptions options_;
   CarmenLog log_;
-  PoseSource source_ = PoseSource::kLaser;
-  double max_range_cm_ = 0, laser_offset_cm_ = 0, t0_ = 0;
+  double laser_offset_cm_ = 0, t0_ = 0;
   std::size_t next_ = 0;
   std::uint64_t published_ = 0;
 };

@@ -112,10 +112,10 @@ TEST(CarmenPoses, InterpolatedInTime) {
 }
 
 struct Capture final : DriverOutput {
-  std::vector<ChannelValue> laser;
+  std::vector<Reading> laser;
   std::vector<Pose2D> poses;
-  void publish(const std::string& ch, ChannelValue v) override {
-    if (ch == "pose") poses.push_back(std::get<Pose2D>(v));
+  void publishReading(const std::string& ch, Reading v) override {
+    if (ch == "pose") poses.push_back(v.as<Pose2D>());
     if (ch == "laser") laser.push_back(std::move(v));
   }
 };
@@ -138,7 +138,7 @@ TEST(CarmenDriver, PoseSourcesAndGeometry) {
     EXPECT_FALSE(d.nextTime());
     ASSERT_EQ(c.poses.size(), 1u);
     EXPECT_NEAR(c.poses[0].x, x, 1e-9) << source;
-    const auto& scan = std::get<RangeScan>(c.laser[0]);
+    const auto& scan = c.laser[0].as<RangeScan>();
     EXPECT_DOUBLE_EQ(scan.mount.x, 20);  // PARAM robot_frontlaser_offset 0.2 m
     EXPECT_DOUBLE_EQ(scan.max_range_cm, 8000);
     EXPECT_EQ(scan.ranges_cm, (std::vector<float>{100, 900000}));
@@ -156,7 +156,7 @@ TEST(CarmenDriver, FieldOfViewFromParamLines) {
               testing::paramsFrom(carmenLogInfo().params, "{file: '" + p.string() + "'}"));
   Capture c;
   d.step(c);
-  const auto& scan = std::get<RangeScan>(c.laser[0]);
+  const auto& scan = c.laser[0].as<RangeScan>();
   EXPECT_NEAR(scan.start_angle, -50 * M_PI / 180, 1e-12);
   EXPECT_NEAR(scan.increment, 50 * M_PI / 180, 1e-12);
   CarmenLogDriver e;  // an explicit fov_deg wins
@@ -165,7 +165,7 @@ TEST(CarmenDriver, FieldOfViewFromParamLines) {
       testing::paramsFrom(carmenLogInfo().params, "{file: '" + p.string() + "', fov_deg: 180}"));
   Capture c2;
   e.step(c2);
-  EXPECT_NEAR(std::get<RangeScan>(c2.laser[0]).start_angle, -M_PI / 2, 1e-12);
+  EXPECT_NEAR(c2.laser[0].as<RangeScan>().start_angle, -M_PI / 2, 1e-12);
   fs::remove(p);
 }
 
@@ -179,7 +179,7 @@ TEST(CarmenDriver, RealExcerpt) {
   EXPECT_EQ(c.laser.size(), 28u);  // grep -c "^FLASER"
   EXPECT_EQ(d.stats().skipped_lines, 0u);
   EXPECT_EQ(d.stats().ignored_lines, 30u);  // 28 NEFF lines and 2 comments
-  for (const auto& v : c.laser) EXPECT_EQ(std::get<RangeScan>(v).ranges_cm.size(), 180u);
+  for (const auto& v : c.laser) EXPECT_EQ(v.as<RangeScan>().ranges_cm.size(), 180u);
 }
 
 }  // namespace

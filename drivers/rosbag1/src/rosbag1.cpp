@@ -12,62 +12,45 @@
 namespace gridfuse::drivers {
 
 PluginInfo rosBag1Info() {
-  using T = ParamType;
-  return {
-      "rosbag1",
-      PluginKind::kDriver,
-      "1.0.0",
-      "replays ROS 1 bags: sensor_msgs/LaserScan, nav_msgs/Odometry and tf (no ROS master needed)",
-      {{"file",
-        T::kString,
-        "path",
-        "",
-        std::nullopt,
-        std::nullopt,
-        {},
-        "bag file (relative to the session file)"},
-       {"scan_topic",
-        T::kString,
-        "",
-        "/base_scan",
-        std::nullopt,
-        std::nullopt,
-        {},
-        "sensor_msgs/LaserScan topic"},
-       {"odom_topic",
-        T::kString,
-        "",
-        "''",
-        std::nullopt,
-        std::nullopt,
-        {},
-        "nav_msgs/Odometry topic; empty: odometry from tf odom→base_link"},
-       {"tf_topic",
-        T::kString,
-        "",
-        "/tf",
-        std::nullopt,
-        std::nullopt,
-        {},
-        "tf topic (tf/tfMessage or tf2_msgs/TFMessage)"},
-       {"odom_frame", T::kString, "", "odom", std::nullopt, std::nullopt, {}, "odometry frame"},
-       {"base_frame", T::kString, "", "base_link", std::nullopt, std::nullopt, {}, "robot frame"},
-       {"laser_frame",
-        T::kString,
-        "",
-        "laser",
-        std::nullopt,
-        std::nullopt,
-        {},
-        "laser frame (mount from tf base→laser)"},
-       {"pose",
-        T::kChoice,
-        "",
-        "odom",
-        std::nullopt,
-        std::nullopt,
-        {"odom", "map"},
-        "robot pose: wheel odometry, or map→odom (a localizer's tf) composed with it"}}};
+  return {.name = "rosbag1",
+          .version = "1.0.0",
+          .summary =
+              "replays ROS 1 bags: sensor_msgs/LaserScan, nav_msgs/Odometry and tf (no ROS master "
+              "needed)",
+          .params = {
+              {.name = "file",
+               .type = ParamType::kPath,
+               .description = "bag file (relative to the session file)"},
+              {.name = "scan_topic",
+               .type = ParamType::kString,
+               .default_value = "/base_scan",
+               .description = "sensor_msgs/LaserScan topic"},
+              {.name = "odom_topic",
+               .type = ParamType::kString,
+               .default_value = "''",
+               .description = "nav_msgs/Odometry topic; empty: odometry from tf odom→base_link"},
+              {.name = "tf_topic",
+               .type = ParamType::kString,
+               .default_value = "/tf",
+               .description = "tf topic (tf/tfMessage or tf2_msgs/TFMessage)"},
+              {.name = "odom_frame",
+               .type = ParamType::kString,
+               .default_value = "odom",
+               .description = "odometry frame"},
+              {.name = "base_frame",
+               .type = ParamType::kString,
+               .default_value = "base_link",
+               .description = "robot frame"},
+              {.name = "laser_frame",
+               .type = ParamType::kString,
+               .default_value = "laser",
+               .description = "laser frame (mount from tf base→laser)"},
+              {.name = "pose",
+               .type = ParamType::kChoice,
+               .default_value = "odom",
+               .choices = {"odom", "map"},
+               .description =
+                   "robot pose: wheel odometry, or map→odom (a localizer's tf) composed with it"}}};
 }
 
 void RosReader::need(std::size_t n) const {
@@ -146,16 +129,28 @@ PlanarTransform decodeOdometry(const std::uint8_t* data, std::size_t size) {
   return readStampedPose(r);  // the covariance and twist that follow are not needed
 }
 
-void RosBag1Driver::onConfigure(const Params& p) {
-  std::filesystem::path file = p.text("file");
-  if (file.is_relative()) file = context().session_dir / file;
-  if (!std::filesystem::exists(file))
-    p.fail("file", "bag file " + file.string() + " does not exist");
-  const std::string scan_topic = p.text("scan_topic"), odom_topic = p.text("odom_topic"),
-                    tf_topic = p.text("tf_topic");
-  const std::string odom_frame = p.text("odom_frame"), base = p.text("base_frame"),
-                    laser = p.text("laser_frame");
-  use_map_ = p.text("pose") == "map";
+RosBag1Options parseRosBag1Options(const Params& p) {
+  RosBag1Options o;
+  o.file = p.path("file");
+  if (!std::filesystem::exists(o.file))
+    p.fail("file", "bag file " + o.file.string() + " does not exist");
+  o.scan_topic = p.text("scan_topic");
+  o.odom_topic = p.text("odom_topic");
+  o.tf_topic = p.text("tf_topic");
+  o.odom_frame = p.text("odom_frame");
+  o.base_frame = p.text("base_frame");
+  o.laser_frame = p.text("laser_frame");
+  o.use_map = p.text("pose") == "map";
+  return o;
+}
+
+void RosBag1Driver::load(RosBag1Options options) {
+  options_ = std::move(options);
+  const std::filesystem::path& file = options_.file;
+  const std::string &scan_topic = options_.scan_topic, &odom_topic = options_.odom_topic,
+                    &tf_topic = options_.tf_topic;
+  const std::string &odom_frame = options_.odom_frame, &base = options_.base_frame,
+                    &laser = options_.laser_frame;
   bool have_mount = false;
   try {
     rosbag::Bag bag(file.string(), rosbag::bagmode::Read);
@@ -195,12 +190,13 @@ void RosBag1Driver::onConfigure(const Params& p) {
     throw DriverError(file.string() + ": cannot read bag: " + e.what());
   }
   if (scans_.empty())
-    p.fail("scan_topic", "no messages on '" + scan_topic + "' in " + file.string());
-  if (odom_.empty())
-    p.fail(odom_topic.empty() ? "odom_frame" : "odom_topic",
-           "no odometry found in " + file.string());
-  if (use_map_ && map_odom_.empty())
-    p.fail("pose", "pose: map needs map→" + odom_frame + " transforms; the bag has none");
+    throw ParamError("scan_topic", "no messages on '" + scan_topic + "' in " + file.string());
+  if (odom_.empty()) {
+    throw ParamError(odom_topic.empty() ? "odom_frame" : "odom_topic",
+                     "no odometry found in " + file.string());
+  }
+  if (options_.use_map && map_odom_.empty())
+    throw ParamError("pose", "pose: map needs map→" + odom_frame + " transforms; the bag has none");
   auto by_t = [](const auto& a, const auto& b) { return a.t < b.t; };
   std::stable_sort(scans_.begin(), scans_.end(), by_t);
   std::stable_sort(odom_.begin(), odom_.end(), by_t);
@@ -227,7 +223,7 @@ std::optional<double> RosBag1Driver::nextTime() const {
 void RosBag1Driver::step(DriverOutput& out) {
   const BagScan& s = scans_[next_++];
   Pose2D robot = at(odom_, s.t, true);
-  if (use_map_) robot = at(map_odom_, s.t, false).compose(robot);
+  if (options_.use_map) robot = at(map_odom_, s.t, false).compose(robot);
   robot.stamp = s.t - t0_;
   RangeScan scan;
   scan.pose = robot;
@@ -243,4 +239,4 @@ void RosBag1Driver::step(DriverOutput& out) {
 
 }  // namespace gridfuse::drivers
 
-GRIDFUSE_PLUGIN(Driver, gridfuse::drivers::RosBag1Driver, gridfuse::drivers::rosBag1Info)
+GRIDFUSE_PLUGIN(gridfuse::drivers::RosBag1Driver, gridfuse::drivers::rosBag1Info)

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
 #include <gridfuse/plugin/driver.hpp>
 #include <string>
 #include <vector>
@@ -59,21 +60,40 @@ BagScan decodeLaserScan(const std::uint8_t* data, std::size_t size);
 std::vector<PlanarTransform> decodeTf(const std::uint8_t* data, std::size_t size);
 PlanarTransform decodeOdometry(const std::uint8_t* data, std::size_t size);
 
+/// What the replay needs: the bag, its topics and frames.
+struct RosBag1Options {
+  std::filesystem::path file;  ///< the bag (absolute)
+  std::string scan_topic = "/base_scan", odom_topic, tf_topic = "/tf";
+  std::string odom_frame = "odom", base_frame = "base_link", laser_frame = "laser";
+  bool use_map = false;  ///< pose in the map frame (map→odom transforms) instead of odom
+};
+
+/// @throws ConfigError located at the offending parameter (the file must exist).
+[[nodiscard]] RosBag1Options parseRosBag1Options(const Params& params);
+
 /// Replays a ROS 1 bag (read with Debian's librosbag-storage, no ROS master): LaserScan, Odometry
 /// and tf (odom→base_link, base_link→laser, map→odom).
 class RosBag1Driver final : public Driver {
  public:
+  RosBag1Driver() = default;
+  /// Reads the bag. @throws DriverError, DataError or ParamError if it cannot be used.
+  RosBag1Driver(PluginContext context, RosBag1Options options) : Driver(std::move(context)) {
+    load(std::move(options));
+  }
+
   std::vector<ChannelSpec> channels() const override {
-    return {{"pose", ChannelType::kPose}, {"laser", ChannelType::kRangeScan}};
+    return {{"pose", readingType<Pose2D>()}, {"laser", readingType<RangeScan>()}};
   }
   std::optional<double> nextTime() const override;
   void step(DriverOutput& out) override;
   DriverStats stats() const override { return {published_, skipped_, ignored_}; }
 
  protected:
-  void onConfigure(const Params& params) override;
+  void onConfigure(const Params& params) override { load(parseRosBag1Options(params)); }
 
  private:
+  void load(RosBag1Options options);
+
   struct Stamped {
     double t;
     Pose2D pose;
@@ -81,8 +101,8 @@ class RosBag1Driver final : public Driver {
   [[nodiscard]] static Pose2D at(const std::vector<Stamped>& v, double t, bool interpolate);
   std::vector<BagScan> scans_;
   std::vector<Stamped> odom_, map_odom_;
+  RosBag1Options options_;
   Pose2D mount_;
-  bool use_map_ = false;
   double t0_ = 0;
   std::size_t next_ = 0;
   std::uint64_t published_ = 0, skipped_ = 0, ignored_ = 0;

@@ -69,8 +69,8 @@ const std::string kBag = GRIDFUSE_DATASETS "/uob_pioneer3dx_lgfloor/trace0.bag";
 
 struct Capture final : DriverOutput {
   std::vector<RangeScan> scans;
-  void publish(const std::string& ch, ChannelValue v) override {
-    if (ch == "laser") scans.push_back(std::get<RangeScan>(v));
+  void publishReading(const std::string& ch, Reading v) override {
+    if (ch == "laser") scans.push_back(v.as<RangeScan>());
   }
 };
 

@@ -7,161 +7,200 @@
 namespace gridfuse::drivers {
 
 PluginInfo simLabInfo() {
-  using T = ParamType;
   return {
-      "sim_lab",
-      PluginKind::kDriver,
-      "1.0.0",
-      "simulated thesis lab: Pioneer 2-AT with sonar ring, SICK-class laser and pan-tilt camera",
-      {{"world",
-        T::kString,
-        "path",
-        "",
-        std::nullopt,
-        std::nullopt,
-        {},
-        "world file (relative to the session file)"},
-       {"speed_cm_s", T::kNumber, "cm/s", "10", 0.1, 200.0, {}, "forward speed along the path"},
-       {"start_x_cm",
-        T::kNumber,
-        "cm",
-        "0",
-        std::nullopt,
-        std::nullopt,
-        {},
-        "start position along the path"},
-       {"odom_sigma_cm_per_m",
-        T::kNumber,
-        "cm/√m",
-        "0.5",
-        0.0,
-        100.0,
-        {},
-        "odometry random-walk error in x and y"},
-       {"odom_yaw_sigma_deg_per_m",
-        T::kNumber,
-        "deg/√m",
-        "0",
-        0.0,
-        45.0,
-        {},
-        "odometry random-walk heading error"},
-       {"sonar_s",
-        T::kNumber,
-        "s",
-        "0.35",
-        0.0,
-        60.0,
-        {},
-        "duration of a sonar acquisition (0 disables the sonar)"},
-       {"laser_s",
-        T::kNumber,
-        "s",
-        "0.35",
-        0.0,
-        60.0,
-        {},
-        "duration of a laser acquisition (0 disables the laser)"},
-       {"camera_pan_s",
-        T::kNumber,
-        "s",
-        "0.6",
-        0.0,
-        60.0,
-        {},
-        "duration of one pan step + image (0 disables the camera)"},
-       {"sonar_mounts",
-        T::kTable,
-        "[cm, cm, deg]",
-        "[[-54.5, 11.5, 50], [-51, 8, 30], [-49, 2.5, 10], [-49, -2.5, -10], [-51, -8, -30], "
-        "[-54.5, -11.5, -50]]",
-        std::nullopt,
-        std::nullopt,
-        {},
-        "transducer poses relative to the robot reference point"},
-       {"sonar_lobe_deg", T::kNumber, "deg", "15", 0.0, 90.0, {}, "full width of the main lobe"},
-       {"sonar_rays", T::kInt, "", "15", 1.0, 361.0, {}, "rays sampled across the lobe"},
-       {"sonar_sigma_cm", T::kNumber, "cm", "1.0", 0.0, 100.0, {}, "Gaussian range noise"},
-       {"sonar_specular_prob",
-        T::kNumber,
-        "probability",
-        "0.05",
-        0.0,
-        1.0,
-        {},
-        "chance of a specular miss (max range)"},
-       {"sonar_max_range_cm", T::kNumber, "cm", "500", 1.0, std::nullopt, {}, "maximum range"},
-       {"laser_beams", T::kInt, "", "181", 1.0, 10000.0, {}, "beams per scan"},
-       {"laser_start_deg", T::kNumber, "deg", "-90", -360.0, 360.0, {}, "bearing of beam 0"},
-       {"laser_increment_deg", T::kNumber, "deg", "1", -360.0, 360.0, {}, "angle between beams"},
-       {"laser_sigma_cm", T::kNumber, "cm", "0.5", 0.0, 100.0, {}, "statistical range error"},
-       {"laser_systematic_cm",
-        T::kNumber,
-        "cm",
-        "1.5",
-        0.0,
-        100.0,
-        {},
-        "per-scan systematic error, uniform in ±value"},
-       {"laser_max_range_cm",
-        T::kNumber,
-        "cm",
-        "800",
-        1.0,
-        std::nullopt,
-        {},
-        "maximum range (returned on a miss)"},
-       {"laser_mount",
-        T::kNumberList,
-        "[cm, cm, deg]",
-        "[-60, 0, 0]",
-        std::nullopt,
-        std::nullopt,
-        {},
-        "laser pose"},
-       {"camera_pans_deg",
-        T::kNumberList,
-        "deg",
-        "[-50.1, -16.7, 16.7, 50.1]",
-        -180.0,
-        180.0,
-        {},
-        "pan angles; even camera cycles use this order, odd cycles the reverse"},
-       {"camera_tilt_deg",
-        T::kNumber,
-        "deg",
-        "-25",
-        -90.0,
-        90.0,
-        {},
-        "tilt recorded in the images"},
-       {"camera_width_px", T::kInt, "px", "768", 16.0, 8192.0, {}, "image width"},
-       {"camera_height_px", T::kInt, "px", "576", 16.0, 8192.0, {}, "image height"},
-       {"camera_noise_sigma", T::kNumber, "grey levels", "3", 0.0, 100.0, {}, "sensor noise"},
-       {"camera_calibration",
-        T::kTable,
-        "",
-        "{}",
-        std::nullopt,
-        std::nullopt,
-        {},
-        "pixel → floor calibration used for rendering (as camera_blobs' `calibration`)"},
-       {"camera_pivot_cm",
-        T::kNumberList,
-        "cm",
-        "[0, 0]",
-        std::nullopt,
-        std::nullopt,
-        {},
-        "camera pivot position"},
-       {"lights_off_from_cycle",
-        T::kInt,
-        "cycle",
-        "-1",
-        -1.0,
-        std::nullopt,
-        {},
-        "images are dark from this reading (= fusion cycle) on; -1: the world file's setting"}}};
+      .name = "sim_lab",
+      .version = "1.0.0",
+      .summary =
+          "simulated thesis lab: Pioneer 2-AT with sonar ring, SICK-class laser and pan-tilt "
+          "camera",
+      .params = {
+          {.name = "world",
+           .type = ParamType::kPath,
+           .description = "world file (relative to the session file)"},
+          {.name = "speed_cm_s",
+           .type = ParamType::kNumber,
+           .unit = "cm/s",
+           .default_value = "10",
+           .min = 0.1,
+           .max = 200,
+           .description = "forward speed along the path"},
+          {.name = "start_x_cm",
+           .type = ParamType::kNumber,
+           .unit = "cm",
+           .default_value = "0",
+           .description = "start position along the path"},
+          {.name = "odom_sigma_cm_per_m",
+           .type = ParamType::kNumber,
+           .unit = "cm/√m",
+           .default_value = "0.5",
+           .min = 0,
+           .max = 100,
+           .description = "odometry random-walk error in x and y"},
+          {.name = "odom_yaw_sigma_deg_per_m",
+           .type = ParamType::kNumber,
+           .unit = "deg/√m",
+           .default_value = "0",
+           .min = 0,
+           .max = 45,
+           .description = "odometry random-walk heading error"},
+          {.name = "sonar_s",
+           .type = ParamType::kNumber,
+           .unit = "s",
+           .default_value = "0.35",
+           .min = 0,
+           .max = 60,
+           .description = "duration of a sonar acquisition (0 disables the sonar)"},
+          {.name = "laser_s",
+           .type = ParamType::kNumber,
+           .unit = "s",
+           .default_value = "0.35",
+           .min = 0,
+           .max = 60,
+           .description = "duration of a laser acquisition (0 disables the laser)"},
+          {.name = "camera_pan_s",
+           .type = ParamType::kNumber,
+           .unit = "s",
+           .default_value = "0.6",
+           .min = 0,
+           .max = 60,
+           .description = "duration of one pan step + image (0 disables the camera)"},
+          {.name = "sonar_mounts",
+           .type = ParamType::kTable,
+           .unit = "[cm, cm, deg]",
+           .default_value = "[[-54.5, 11.5, 50], [-51, 8, 30], [-49, 2.5, 10], [-49, -2.5, -10], "
+                            "[-51, -8, -30], "
+                            "[-54.5, -11.5, -50]]",
+           .description = "transducer poses relative to the robot reference point"},
+          {.name = "sonar_lobe_deg",
+           .type = ParamType::kNumber,
+           .unit = "deg",
+           .default_value = "15",
+           .min = 0,
+           .max = 90,
+           .description = "full width of the main lobe"},
+          {.name = "sonar_rays",
+           .type = ParamType::kInt,
+           .default_value = "15",
+           .min = 1,
+           .max = 361,
+           .description = "rays sampled across the lobe"},
+          {.name = "sonar_sigma_cm",
+           .type = ParamType::kNumber,
+           .unit = "cm",
+           .default_value = "1.0",
+           .min = 0,
+           .max = 100,
+           .description = "Gaussian range noise"},
+          {.name = "sonar_specular_prob",
+           .type = ParamType::kNumber,
+           .unit = "probability",
+           .default_value = "0.05",
+           .min = 0,
+           .max = 1,
+           .description = "chance of a specular miss (max range)"},
+          {.name = "sonar_max_range_cm",
+           .type = ParamType::kNumber,
+           .unit = "cm",
+           .default_value = "500",
+           .min = 1,
+           .description = "maximum range"},
+          {.name = "laser_beams",
+           .type = ParamType::kInt,
+           .default_value = "181",
+           .min = 1,
+           .max = 10000,
+           .description = "beams per scan"},
+          {.name = "laser_start_deg",
+           .type = ParamType::kNumber,
+           .unit = "deg",
+           .default_value = "-90",
+           .min = -360,
+           .max = 360,
+           .description = "bearing of beam 0"},
+          {.name = "laser_increment_deg",
+           .type = ParamType::kNumber,
+           .unit = "deg",
+           .default_value = "1",
+           .min = -360,
+           .max = 360,
+           .description = "angle between beams"},
+          {.name = "laser_sigma_cm",
+           .type = ParamType::kNumber,
+           .unit = "cm",
+           .default_value = "0.5",
+           .min = 0,
+           .max = 100,
+           .description = "statistical range error"},
+          {.name = "laser_systematic_cm",
+           .type = ParamType::kNumber,
+           .unit = "cm",
+           .default_value = "1.5",
+           .min = 0,
+           .max = 100,
+           .description = "per-scan systematic error, uniform in ±value"},
+          {.name = "laser_max_range_cm",
+           .type = ParamType::kNumber,
+           .unit = "cm",
+           .default_value = "800",
+           .min = 1,
+           .description = "maximum range (returned on a miss)"},
+          {.name = "laser_mount",
+           .type = ParamType::kNumberList,
+           .unit = "[cm, cm, deg]",
+           .default_value = "[-60, 0, 0]",
+           .description = "laser pose"},
+          {.name = "camera_pans_deg",
+           .type = ParamType::kNumberList,
+           .unit = "deg",
+           .default_value = "[-50.1, -16.7, 16.7, 50.1]",
+           .min = -180,
+           .max = 180,
+           .description = "pan angles; even camera cycles use this order, odd cycles the reverse"},
+          {.name = "camera_tilt_deg",
+           .type = ParamType::kNumber,
+           .unit = "deg",
+           .default_value = "-25",
+           .min = -90,
+           .max = 90,
+           .description = "tilt recorded in the images"},
+          {.name = "camera_width_px",
+           .type = ParamType::kInt,
+           .unit = "px",
+           .default_value = "768",
+           .min = 16,
+           .max = 8192,
+           .description = "image width"},
+          {.name = "camera_height_px",
+           .type = ParamType::kInt,
+           .unit = "px",
+           .default_value = "576",
+           .min = 16,
+           .max = 8192,
+           .description = "image height"},
+          {.name = "camera_noise_sigma",
+           .type = ParamType::kNumber,
+           .unit = "grey levels",
+           .default_value = "3",
+           .min = 0,
+           .max = 100,
+           .description = "sensor noise"},
+          {.name = "camera_calibration",
+           .type = ParamType::kTable,
+           .default_value = "{}",
+           .description =
+               "pixel → floor calibration used for rendering (as camera_blobs' `calibration`)"},
+          {.name = "camera_pivot_cm",
+           .type = ParamType::kNumberList,
+           .unit = "cm",
+           .default_value = "[0, 0]",
+           .description = "camera pivot position"},
+          {.name = "lights_off_from_cycle",
+           .type = ParamType::kInt,
+           .unit = "cycle",
+           .default_value = "-1",
+           .min = -1,
+           .description = "images are dark from this reading (= fusion cycle) on; -1: the world "
+                          "file's setting"}}};
 }
 
 std::optional<double> rayCast(const std::vector<Cylinder>& cylinders, const Eigen::Vector2d& o,
@@ -300,93 +339,99 @@ std::uint64_t mix(std::uint64_t seed, std::uint64_t k) {
 
 }  // namespace
 
-void SimLab::onConfigure(const Params& p) {
-  std::filesystem::path wf = p.text("world");
-  if (wf.is_relative()) wf = context().session_dir / wf;
-  if (!std::filesystem::exists(wf))
-    p.fail("world", "world file " + wf.string() + " does not exist");
-  world_ = loadWorld(wf);
+SimLabOptions parseSimLabOptions(const Params& p) {
+  SimLabOptions o;
+  o.world = p.path("world");
+  if (!std::filesystem::exists(o.world))
+    p.fail("world", "world file " + o.world.string() + " does not exist");
+  o.speed_cm_s = p.number("speed_cm_s");
+  o.start_x_cm = p.number("start_x_cm");
+  o.odom_sigma_cm_per_m = p.number("odom_sigma_cm_per_m");
+  o.odom_yaw_sigma_per_m = degToRad(p.number("odom_yaw_sigma_deg_per_m"));
+  o.sonar_s = p.number("sonar_s");
+  o.laser_s = p.number("laser_s");
+  o.camera_pan_s = p.number("camera_pan_s");
+  if (o.sonar_s <= 0 && o.laser_s <= 0 && o.camera_pan_s <= 0)
+    p.fail("sonar_s", "every sensor is disabled (all durations are 0)");
+
+  const ConfigNode mounts = p.node("sonar_mounts");
+  if (!mounts.isSequence()) mounts.fail("expected a list of [x, y, bearing] triples");
+  for (std::size_t i = 0; i < mounts.size(); ++i) {
+    const ConfigNode m = mounts[i];
+    if (!m.isSequence() || m.size() != 3) m.fail("expected [x cm, y cm, bearing deg]");
+    o.sonar_mounts.push_back({m[0].as<double>(), m[1].as<double>(), degToRad(m[2].as<double>())});
+  }
+  o.sonar_lobe = degToRad(p.number("sonar_lobe_deg"));
+  o.sonar_rays = static_cast<int>(p.integer("sonar_rays"));
+  o.sonar_sigma_cm = p.number("sonar_sigma_cm");
+  o.sonar_specular_prob = p.number("sonar_specular_prob");
+  o.sonar_max_range_cm = p.number("sonar_max_range_cm");
+
+  o.laser_beams = static_cast<int>(p.integer("laser_beams"));
+  o.laser_start = degToRad(p.number("laser_start_deg"));
+  o.laser_increment = degToRad(p.number("laser_increment_deg"));
+  o.laser_sigma_cm = p.number("laser_sigma_cm");
+  o.laser_systematic_cm = p.number("laser_systematic_cm");
+  o.laser_max_range_cm = p.number("laser_max_range_cm");
+  const auto lm = p.numbers("laser_mount");
+  if (lm.size() != 3) p.fail("laser_mount", "expected [x cm, y cm, yaw deg]");
+  o.laser_mount = {lm[0], lm[1], degToRad(lm[2])};
+
+  for (const double a : p.numbers("camera_pans_deg")) o.camera_pans.push_back(degToRad(a));
+  if (o.camera_pans.empty()) p.fail("camera_pans_deg", "at least one pan angle is needed");
+  o.camera_tilt = degToRad(p.number("camera_tilt_deg"));
+  o.camera.width = static_cast<int>(p.integer("camera_width_px"));
+  o.camera.height = static_cast<int>(p.integer("camera_height_px"));
+  o.camera.noise_sigma = p.number("camera_noise_sigma");
+  o.camera.calibration = parseCameraCalibration(p.node("camera_calibration"));
+  const auto pv = p.numbers("camera_pivot_cm");
+  if (pv.size() != 2) p.fail("camera_pivot_cm", "expected [x cm, y cm]");
+  o.camera.pivot = {pv[0], pv[1]};
+  o.lights_off_from_cycle = static_cast<int>(p.integer("lights_off_from_cycle"));
+  return o;
+}
+
+void SimLab::setOptions(SimLabOptions options) {
+  o_ = std::move(options);
+  world_ = loadWorld(o_.world);
   const std::uint64_t seed = context().seed;
   decoys_ = drawDecoys(world_, mix(seed, 1));
   rng_sonar_.seed(mix(seed, 2));
   rng_laser_.seed(mix(seed, 3));
   rng_odom_.seed(mix(seed, 4));
   rng_camera_.seed(mix(seed, 5));
-
-  speed_ = p.number("speed_cm_s");
-  start_x_ = p.number("start_x_cm");
-  odom_sigma_ = p.number("odom_sigma_cm_per_m");
-  odom_yaw_sigma_ = degToRad(p.number("odom_yaw_sigma_deg_per_m"));
-
-  const ConfigNode mounts = p.node("sonar_mounts");
-  if (!mounts.isSequence()) mounts.fail("expected a list of [x, y, bearing] triples");
-  sonar_mounts_.clear();
-  for (std::size_t i = 0; i < mounts.size(); ++i) {
-    const ConfigNode m = mounts[i];
-    if (!m.isSequence() || m.size() != 3) m.fail("expected [x cm, y cm, bearing deg]");
-    sonar_mounts_.push_back({m[0].as<double>(), m[1].as<double>(), degToRad(m[2].as<double>())});
-  }
-  sonar_lobe_ = degToRad(p.number("sonar_lobe_deg"));
-  sonar_rays_ = static_cast<int>(p.integer("sonar_rays"));
-  sonar_sigma_ = p.number("sonar_sigma_cm");
-  sonar_specular_ = p.number("sonar_specular_prob");
-  sonar_max_ = p.number("sonar_max_range_cm");
-
-  laser_beams_ = static_cast<int>(p.integer("laser_beams"));
-  laser_start_ = degToRad(p.number("laser_start_deg"));
-  laser_inc_ = degToRad(p.number("laser_increment_deg"));
-  laser_sigma_ = p.number("laser_sigma_cm");
-  laser_sys_ = p.number("laser_systematic_cm");
-  laser_max_ = p.number("laser_max_range_cm");
-  const auto lm = p.numbers("laser_mount");
-  if (lm.size() != 3) p.fail("laser_mount", "expected [x cm, y cm, yaw deg]");
-  laser_mount_ = {lm[0], lm[1], degToRad(lm[2])};
-
-  pans_.clear();
-  for (const double a : p.numbers("camera_pans_deg")) pans_.push_back(degToRad(a));
-  if (pans_.empty()) p.fail("camera_pans_deg", "at least one pan angle is needed");
-  tilt_ = degToRad(p.number("camera_tilt_deg"));
-  camera_.width = static_cast<int>(p.integer("camera_width_px"));
-  camera_.height = static_cast<int>(p.integer("camera_height_px"));
-  camera_.noise_sigma = p.number("camera_noise_sigma");
-  camera_.calibration = parseCameraCalibration(p.node("camera_calibration"));
-  const auto pv = p.numbers("camera_pivot_cm");
-  if (pv.size() != 2) p.fail("camera_pivot_cm", "expected [x cm, y cm]");
-  camera_.pivot = {pv[0], pv[1]};
-  camera_pan_s_ = p.number("camera_pan_s");
-  const long off = p.integer("lights_off_from_cycle");
-  lights_off_from_ = off >= 0 ? static_cast<int>(off) : world_.lighting.lights_off_from_cycle;
-
-  // SPEC 3: sonar → fuse → laser → fuse → camera (all pans) → fuse.
+  lights_off_from_ = o_.lights_off_from_cycle >= 0 ? o_.lights_off_from_cycle
+                                                   : world_.lighting.lights_off_from_cycle;
+  // The thesis's loop: sonar → fuse → laser → fuse → camera (all pans) → fuse.
   loop_.clear();
-  if (p.number("sonar_s") > 0) loop_.push_back({Phase::kSonar, p.number("sonar_s")});
-  if (p.number("laser_s") > 0) loop_.push_back({Phase::kLaser, p.number("laser_s")});
-  if (camera_pan_s_ > 0)
-    loop_.push_back({Phase::kCamera, camera_pan_s_ * static_cast<double>(pans_.size())});
-  if (loop_.empty()) p.fail("sonar_s", "every sensor is disabled (all durations are 0)");
+  if (o_.sonar_s > 0) loop_.push_back({Phase::kSonar, o_.sonar_s});
+  if (o_.laser_s > 0) loop_.push_back({Phase::kLaser, o_.laser_s});
+  if (o_.camera_pan_s > 0)
+    loop_.push_back({Phase::kCamera, o_.camera_pan_s * static_cast<double>(o_.camera_pans.size())});
 }
 
 std::vector<ChannelSpec> SimLab::channels() const {
-  return {{"pose", ChannelType::kPose},
-          {"sonar", ChannelType::kSonarRanges},
-          {"laser", ChannelType::kRangeScan},
-          {"camera", ChannelType::kImageSet}};
+  return {{"pose", readingType<Pose2D>()},
+          {"sonar", readingType<SonarRanges>()},
+          {"laser", readingType<RangeScan>()},
+          {"camera", readingType<ImageSet>()}};
 }
 
 std::optional<double> SimLab::nextTime() const {
   const double t = phase_start_ + loop_[phase_index_].duration;
-  if (truePose(t).x > start_x_ + world_.length_cm) return std::nullopt;  // off the end of the floor
+  if (truePose(t).x > o_.start_x_cm + world_.length_cm)
+    return std::nullopt;  // off the end of the floor
   return t;
 }
 
 Pose2D SimLab::odometry(double t) {
   // Random walk in x, y and heading, growing with the square root of the distance travelled.
-  const double dd = std::max(0.0, speed_ * (t - odom_last_t_)) / 100.0;
+  const double dd = std::max(0.0, o_.speed_cm_s * (t - odom_last_t_)) / 100.0;
   odom_last_t_ = std::max(odom_last_t_, t);
   std::normal_distribution<double> n(0.0, 1.0);
-  odom_error_.x += odom_sigma_ * std::sqrt(dd) * n(rng_odom_);
-  odom_error_.y += odom_sigma_ * std::sqrt(dd) * n(rng_odom_);
-  odom_error_.yaw += odom_yaw_sigma_ * std::sqrt(dd) * n(rng_odom_);
+  odom_error_.x += o_.odom_sigma_cm_per_m * std::sqrt(dd) * n(rng_odom_);
+  odom_error_.y += o_.odom_sigma_cm_per_m * std::sqrt(dd) * n(rng_odom_);
+  odom_error_.yaw += o_.odom_yaw_sigma_per_m * std::sqrt(dd) * n(rng_odom_);
   const Pose2D truth = truePose(t);
   return {truth.x + odom_error_.x, truth.y + odom_error_.y, truth.yaw + odom_error_.yaw, t};
 }
@@ -394,23 +439,24 @@ Pose2D SimLab::odometry(double t) {
 SonarRanges SimLab::sonar(const Pose2D& truth, const Pose2D& odom) {
   SonarRanges s;
   s.pose = odom;
-  s.max_range_cm = sonar_max_;
-  std::normal_distribution<double> n(0.0, sonar_sigma_);
+  s.max_range_cm = o_.sonar_max_range_cm;
+  std::normal_distribution<double> n(0.0, o_.sonar_sigma_cm);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  for (const Pose2D& m : sonar_mounts_) {
+  const int rays = o_.sonar_rays;
+  const double lobe = o_.sonar_lobe, max_range = o_.sonar_max_range_cm;
+  for (const Pose2D& m : o_.sonar_mounts) {
     const Pose2D w = truth.compose(m);
     std::optional<double> best;
-    for (int k = 0; k < sonar_rays_; ++k) {
-      const double off =
-          sonar_rays_ == 1 ? 0.0 : -sonar_lobe_ / 2 + sonar_lobe_ * k / (sonar_rays_ - 1);
+    for (int k = 0; k < rays; ++k) {
+      const double off = rays == 1 ? 0.0 : -lobe / 2 + lobe * k / (rays - 1);
       const auto hit =
           rayCast(world_.cylinders, {w.x, w.y}, {std::cos(w.yaw + off), std::sin(w.yaw + off)});
       if (hit && (!best || *hit < *best)) best = hit;
     }
     const double noise = n(rng_sonar_);
-    const bool specular = u(rng_sonar_) < sonar_specular_;
-    double r = sonar_max_;
-    if (best && *best < sonar_max_ && !specular) r = std::clamp(*best + noise, 0.0, sonar_max_);
+    const bool specular = u(rng_sonar_) < o_.sonar_specular_prob;
+    double r = max_range;
+    if (best && *best < max_range && !specular) r = std::clamp(*best + noise, 0.0, max_range);
     s.transducers.push_back({m, r});
   }
   return s;
@@ -419,21 +465,22 @@ SonarRanges SimLab::sonar(const Pose2D& truth, const Pose2D& odom) {
 RangeScan SimLab::laser(const Pose2D& truth, const Pose2D& odom) {
   RangeScan s;
   s.pose = odom;
-  s.mount = laser_mount_;
-  s.start_angle = laser_start_;
-  s.increment = laser_inc_;
-  s.max_range_cm = laser_max_;
-  std::uniform_real_distribution<double> sys(-laser_sys_, laser_sys_);
-  std::normal_distribution<double> n(0.0, laser_sigma_);
-  const double offset = laser_sys_ > 0 ? sys(rng_laser_) : 0.0;
-  const Pose2D w = truth.compose(laser_mount_);
-  s.ranges_cm.resize(static_cast<std::size_t>(laser_beams_));
-  for (int b = 0; b < laser_beams_; ++b) {
-    const double a = w.yaw + laser_start_ + b * laser_inc_;
+  s.mount = o_.laser_mount;
+  s.start_angle = o_.laser_start;
+  s.increment = o_.laser_increment;
+  s.max_range_cm = o_.laser_max_range_cm;
+  const double sys_cm = o_.laser_systematic_cm, max_range = o_.laser_max_range_cm;
+  std::uniform_real_distribution<double> sys(-sys_cm, sys_cm);
+  std::normal_distribution<double> n(0.0, o_.laser_sigma_cm);
+  const double offset = sys_cm > 0 ? sys(rng_laser_) : 0.0;
+  const Pose2D w = truth.compose(o_.laser_mount);
+  s.ranges_cm.resize(static_cast<std::size_t>(o_.laser_beams));
+  for (int b = 0; b < o_.laser_beams; ++b) {
+    const double a = w.yaw + o_.laser_start + b * o_.laser_increment;
     const auto hit = rayCast(world_.cylinders, {w.x, w.y}, {std::cos(a), std::sin(a)});
     const double noise = n(rng_laser_);
     s.ranges_cm[static_cast<std::size_t>(b)] = static_cast<float>(
-        hit && *hit < laser_max_ ? std::clamp(*hit + offset + noise, 0.0, laser_max_) : laser_max_);
+        hit && *hit < max_range ? std::clamp(*hit + offset + noise, 0.0, max_range) : max_range);
   }
   return s;
 }
@@ -457,16 +504,17 @@ void SimLab::step(DriverOutput& out) {
       break;
     }
     case Phase::kCamera: {
-      // SPEC 3: pan order alternates between camera cycles to save pan travel.
+      // The thesis alternates the pan order between camera cycles to save pan travel.
       ImageSet set;
       const bool reverse = camera_cycles_ % 2 == 1;
-      for (std::size_t k = 0; k < pans_.size(); ++k) {
-        const double pan = pans_[reverse ? pans_.size() - 1 - k : k];
-        const double tk = phase_start_ + camera_pan_s_ * static_cast<double>(k + 1);
+      const std::vector<double>& pans = o_.camera_pans;
+      for (std::size_t k = 0; k < pans.size(); ++k) {
+        const double pan = pans[reverse ? pans.size() - 1 - k : k];
+        const double tk = phase_start_ + o_.camera_pan_s * static_cast<double>(k + 1);
         const Pose2D odom = odometry(tk);
-        Image im = camera_.render(world_, decoys_, truePose(tk), pan, dark, rng_camera_());
+        Image im = o_.camera.render(world_, decoys_, truePose(tk), pan, dark, rng_camera_());
         im.pose = odom;
-        im.tilt = tilt_;
+        im.tilt = o_.camera_tilt;
         set.images.push_back(std::move(im));
       }
       out.publish("pose", set.images.back().pose);
@@ -482,4 +530,4 @@ void SimLab::step(DriverOutput& out) {
 
 }  // namespace gridfuse::drivers
 
-GRIDFUSE_PLUGIN(Driver, gridfuse::drivers::SimLab, gridfuse::drivers::simLabInfo)
+GRIDFUSE_PLUGIN(gridfuse::drivers::SimLab, gridfuse::drivers::simLabInfo)

@@ -1,7 +1,8 @@
 #pragma once
 
+#include <filesystem>
 #include <gridfuse/plugin/driver.hpp>
-#include <gridfuse/sensors/camera_calibration.hpp>
+#include <gridfuse/world/camera_calibration.hpp>
 #include <gridfuse/world/world.hpp>
 #include <random>
 
@@ -24,10 +25,40 @@ struct CameraRender {
                              std::uint64_t noise_seed) const;
 };
 
+/// What the simulator needs, in the session file's units (angles converted to radians).
+struct SimLabOptions {
+  std::filesystem::path world;  ///< world file (absolute)
+  double speed_cm_s = 10, start_x_cm = 0;
+  double odom_sigma_cm_per_m = 0.5;                           ///< [cm/√m] random walk in x and y
+  double odom_yaw_sigma_per_m = 0;                            ///< [rad/√m] random walk in heading
+  double sonar_s = 0.35, laser_s = 0.35, camera_pan_s = 0.6;  ///< [s] per acquisition, 0 = off
+  std::vector<Pose2D> sonar_mounts;                           ///< [cm, rad]
+  double sonar_lobe = 0;                                      ///< [rad] full width of the main lobe
+  int sonar_rays = 15;
+  double sonar_sigma_cm = 1, sonar_specular_prob = 0.05, sonar_max_range_cm = 500;
+  int laser_beams = 181;
+  double laser_start = 0, laser_increment = 0;  ///< [rad]
+  double laser_sigma_cm = 0.5, laser_systematic_cm = 1.5, laser_max_range_cm = 800;
+  Pose2D laser_mount;               ///< [cm, rad]
+  std::vector<double> camera_pans;  ///< [rad]
+  double camera_tilt = 0;           ///< [rad]
+  CameraRender camera;              ///< image size, noise, calibration, pivot
+  int lights_off_from_cycle = -1;   ///< −1: the world file's setting
+};
+
+/// @throws ConfigError located at the offending parameter.
+[[nodiscard]] SimLabOptions parseSimLabOptions(const Params& params);
+
 /// The simulated thesis lab: a Pioneer 2-AT driving straight through the world with a sonar
-/// ring, a laser and a pan-tilt camera (SPEC 3, 4, 10).
+/// ring, a laser and a pan-tilt camera.
 class SimLab final : public Driver {
  public:
+  SimLab() = default;
+  /// Loads the world and draws this seed's decoys. @throws ConfigError for a bad world file.
+  SimLab(PluginContext context, SimLabOptions options) : Driver(std::move(context)) {
+    setOptions(std::move(options));
+  }
+
   std::vector<ChannelSpec> channels() const override;
   std::optional<double> nextTime() const override;
   void step(DriverOutput& out) override;
@@ -37,42 +68,32 @@ class SimLab final : public Driver {
   [[nodiscard]] const World& world() const { return world_; }
 
  protected:
-  void onConfigure(const Params& params) override;
+  void onConfigure(const Params& params) override { setOptions(parseSimLabOptions(params)); }
 
  private:
+  void setOptions(SimLabOptions options);
+
   enum class Phase { kSonar, kLaser, kCamera };
   struct Schedule {
     Phase phase;
     double duration;
   };
-  [[nodiscard]] Pose2D truePose(double t) const { return {start_x_ + speed_ * t, 0.0, 0.0, t}; }
+  [[nodiscard]] Pose2D truePose(double t) const {
+    return {o_.start_x_cm + o_.speed_cm_s * t, 0.0, 0.0, t};
+  }
   Pose2D odometry(double t);
   SonarRanges sonar(const Pose2D& truth, const Pose2D& odom);
   RangeScan laser(const Pose2D& truth, const Pose2D& odom);
 
+  SimLabOptions o_;
   World world_;
   std::vector<Decoy> decoys_;
-  double speed_ = 10, start_x_ = 0;
-  double odom_sigma_ = 0.5, odom_yaw_sigma_ = 0;
   std::vector<Schedule> loop_;
   std::size_t phase_index_ = 0;
   double phase_start_ = 0;
   std::uint64_t published_ = 0;
   std::uint64_t camera_cycles_ = 0;
   int lights_off_from_ = -1;
-
-  // Sonar
-  std::vector<Pose2D> sonar_mounts_;
-  double sonar_lobe_ = 0, sonar_sigma_ = 1, sonar_specular_ = 0.05, sonar_max_ = 500;
-  int sonar_rays_ = 15;
-  // Laser
-  int laser_beams_ = 181;
-  double laser_start_ = 0, laser_inc_ = 0, laser_sigma_ = 0.5, laser_sys_ = 1.5, laser_max_ = 800;
-  Pose2D laser_mount_;
-  // Camera
-  CameraRender camera_;
-  std::vector<double> pans_;
-  double camera_pan_s_ = 0.6, tilt_ = 0;
 
   std::mt19937_64 rng_sonar_, rng_laser_, rng_odom_, rng_camera_;
   Pose2D odom_error_;  // accumulated odometry error

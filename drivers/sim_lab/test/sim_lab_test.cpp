@@ -18,8 +18,8 @@ using testing::paramsFrom;
 const GridGeometry kLocal = GridGeometry::centred(140, 240, 5);
 
 struct Capture final : DriverOutput {
-  std::vector<std::pair<std::string, ChannelValue>> got;
-  void publish(const std::string& ch, ChannelValue v) override {
+  std::vector<std::pair<std::string, Reading>> got;
+  void publishReading(const std::string& ch, Reading v) override {
     got.emplace_back(ch, std::move(v));
   }
 };
@@ -48,7 +48,7 @@ std::vector<T> stepAll(SimLab& sim, int steps, const std::string& channel) {
     Capture c;
     sim.step(c);
     for (auto& [ch, v] : c.got)
-      if (ch == channel) out.push_back(std::get<T>(v));
+      if (ch == channel) out.push_back(v.template as<T>());
   }
   return out;
 }
@@ -154,7 +154,7 @@ TEST(SimLab, ScheduleAndPanOrder) {
       if (ch == "pose") continue;
       order.push_back(ch);
       if (ch == "camera") {
-        const auto& set = std::get<ImageSet>(v);
+        const auto& set = v.as<ImageSet>();
         ASSERT_EQ(set.images.size(), 4u);
         EXPECT_NEAR(set.images.back().pose.stamp, t, 1e-9);
         first_pans.push_back(radToDeg(set.images.front().pan));

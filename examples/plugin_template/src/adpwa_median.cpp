@@ -7,27 +7,23 @@ namespace example {
 
 gridfuse::PluginInfo adpwaMedianInfo() {
   using gridfuse::ParamType;
-  return {"adpwa_median",
-          gridfuse::PluginKind::kFusion,
-          "0.1.0",
+  return {
+      .name = "adpwa_median",
+      .version = "0.1.0",
+      .summary =
           "AdpWA with each sensor weighted by the median of its recent Type I measures (example "
           "plugin)",
-          {{"initial_weights",
-            ParamType::kTable,
-            "",
-            "",
-            std::nullopt,
-            std::nullopt,
-            {},
-            "initial weight per logical sensor: {NAME: 0..1} (every sensor required)"},
-           {"window",
-            ParamType::kInt,
-            "cycles",
-            "5",
-            1.0,
-            1000.0,
-            {},
-            "how many recent measures the median uses"}}};
+      .params = {{.name = "initial_weights",
+                  .type = ParamType::kTable,
+                  .description =
+                      "initial weight per logical sensor: {NAME: 0..1} (every sensor required)"},
+                 {.name = "window",
+                  .type = ParamType::kInt,
+                  .unit = "cycles",
+                  .default_value = "5",
+                  .min = 1,
+                  .max = 1000,
+                  .description = "how many recent measures the median uses"}}};
 }
 
 double median(std::vector<double> v) {
@@ -36,22 +32,30 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-void AdpWaMedian::onConfigure(const gridfuse::Params& params) {
-  window_ = static_cast<std::size_t>(params.integer("window"));
+AdpWaMedianOptions parseAdpWaMedianOptions(const gridfuse::Params& params,
+                                           const gridfuse::PluginContext& context) {
+  AdpWaMedianOptions o;
+  o.window = static_cast<std::size_t>(params.integer("window"));
   const gridfuse::ConfigNode init = params.node("initial_weights");
-  init.expectMap(context().sensors);
-  history_.clear();
-  for (const std::string& name : context().sensors) {
+  init.expectMap(context.sensors);
+  for (const std::string& name : context.sensors) {
     const gridfuse::ConfigNode e = init[name];
     if (!e.defined()) e.fail("no initial weight for logical sensor '" + name + "'");
     const double w = e.as<double>();
     if (w < 0 || w > 1) e.fail("must be within [0, 1]");
-    history_.push_back({w});
+    o.initial_weights.push_back(w);
   }
+  return o;
+}
+
+void AdpWaMedian::setOptions(AdpWaMedianOptions options) {
+  options_ = std::move(options);
+  history_.clear();
+  for (const double w : options_.initial_weights) history_.push_back({w});
 }
 
 gridfuse::FusionOutput AdpWaMedian::fuse(const gridfuse::FusionInput& input) {
-  const auto& grids = *input.grids;
+  const auto& grids = input.grids;
   const gridfuse::GridGeometry& g = context().local_grid;
   std::vector<double> w(grids.size());
   for (std::size_t i = 0; i < grids.size(); ++i) {
@@ -74,7 +78,7 @@ gridfuse::FusionOutput AdpWaMedian::fuse(const gridfuse::FusionInput& input) {
   for (std::size_t i = 0; i < grids.size(); ++i) {
     const double um = gridfuse::typeI(grids[i], fused).um();  // feedback against our own map
     history_[i].push_back(um);
-    while (history_[i].size() > window_) history_[i].pop_front();
+    while (history_[i].size() > options_.window) history_[i].pop_front();
     reports[i].weight = w[i];
     reports[i].values = {{"um", um}};
   }
@@ -83,4 +87,4 @@ gridfuse::FusionOutput AdpWaMedian::fuse(const gridfuse::FusionInput& input) {
 
 }  // namespace example
 
-GRIDFUSE_PLUGIN(Fusion, example::AdpWaMedian, example::adpwaMedianInfo)
+GRIDFUSE_PLUGIN(example::AdpWaMedian, example::adpwaMedianInfo)

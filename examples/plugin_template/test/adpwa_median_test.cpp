@@ -29,15 +29,24 @@ TEST(Median, OddAndEven) {
 TEST(AdpWaMedian, WeightsFollowTheMedianOfRecentMeasures) {
   // A agrees with the fused map (UM = 1) every cycle, B never (UM = 0).
   const std::vector<gridfuse::Grid> in{row({5, 5, 0, 0}), row({0, 5, 5, 0})};
-  example::AdpWaMedian a = make("{initial_weights: {A: 1.0, B: 0.3}, window: 3}");
+  gridfuse::PluginContext ctx;
+  ctx.local_grid = gridfuse::GridGeometry(1, 4, 5, {0, 0});
+  ctx.sensors = {"A", "B"};
+  example::AdpWaMedian a(ctx, {.window = 3, .initial_weights = {1.0, 0.3}});
   const std::vector<double> expected_b{0.3, 0.15, 0.0,
                                        0.0};  // median of {0.3}, {0.3, 0}, {0.3, 0, 0}, {0, 0, 0}
   for (int c = 0; c < 4; ++c) {
-    const gridfuse::FusionOutput out = a.fuse({c, &in, {}});
+    const gridfuse::FusionOutput out = a.fuse({c, in, {}});
     EXPECT_EQ(out.fused, row({5, 5, 0, 0})) << c;
     EXPECT_DOUBLE_EQ(out.sensors[0].weight, 1.0);
     EXPECT_DOUBLE_EQ(out.sensors[1].weight, expected_b[static_cast<std::size_t>(c)]) << c;
   }
+}
+
+TEST(AdpWaMedian, ParametersFromTheSessionFile) {
+  example::AdpWaMedian a = make("{initial_weights: {A: 1.0, B: 0.3}, window: 3}");
+  const std::vector<gridfuse::Grid> in{row({5, 5, 0, 0}), row({0, 5, 5, 0})};
+  EXPECT_DOUBLE_EQ(a.fuse({0, in, {}}).sensors[1].weight, 0.3);
 }
 
 TEST(AdpWaMedian, MissingInitialWeightIsAnError) {

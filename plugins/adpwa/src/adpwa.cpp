@@ -3,58 +3,45 @@
 #include <algorithm>
 #include <array>
 #include <cstring>
-#include <gridfuse/grid/simd.hpp>
-#include <gridfuse/grid/tiles.hpp>
+#include <gridfuse/kernels/fuse_tiles.hpp>
+#include <gridfuse/kernels/simd.hpp>
 #include <gridfuse/plugin/api.hpp>
 #include <utility>
 
 namespace gridfuse::plugins {
 
 PluginInfo adpwaInfo() {
-  return {"adpwa",
-          PluginKind::kFusion,
-          "1.0.0",
+  return {
+      .name = "adpwa",
+      .version = "1.0.0",
+      .summary =
           "adaptive weighted average (Kapach): per-sensor weights from online performance measures",
-          {{"initial_weights",
-            ParamType::kTable,
-            "",
-            "",
-            std::nullopt,
-            std::nullopt,
-            {},
-            "initial weight per logical sensor: {NAME: 0..1} (every sensor required)"},
-           {"performance_measure",
-            ParamType::kChoice,
-            "",
-            "type1",
-            std::nullopt,
-            std::nullopt,
-            {"type1", "type2", "agreement"},
-            "weight source: Type I UM, normalised Type II, or GridFuse's agreement measure"},
-           {"enhancement",
-            ParamType::kBool,
-            "",
-            "false",
-            std::nullopt,
-            std::nullopt,
-            {},
-            "apply the 8-neighbour map enhancement (SPEC 6.4) to every local grid first"},
-           {"keep",
-            ParamType::kChoice,
-            "",
-            "weighted_at_least_average",
-            std::nullopt,
-            std::nullopt,
-            {"weighted_at_least_average", "average_above_weighted"},
-            "keep a cell's average when W >= Avg (appendix code) or when Avg > W (prose)"},
-           {"normalize",
-            ParamType::kChoice,
-            "",
-            "none",
-            std::nullopt,
-            std::nullopt,
-            {"none", "all_sensors"},
-            "divide the weighted sum by 1 (none) or by the sum of all weights (all_sensors)"}}};
+      .params = {{.name = "initial_weights",
+                  .type = ParamType::kTable,
+                  .description = "initial weight per logical sensor: {NAME: 0..1} (every sensor "
+                                 "required)"},
+                 {.name = "performance_measure",
+                  .type = ParamType::kChoice,
+                  .default_value = "type1",
+                  .choices = {"type1", "type2", "agreement"},
+                  .description = "weight source: Type I UM, normalised Type II, or GridFuse's "
+                                 "agreement measure"},
+                 {.name = "enhancement",
+                  .type = ParamType::kBool,
+                  .default_value = "false",
+                  .description = "apply the 8-neighbour map enhancement to every local grid first"},
+                 {.name = "keep",
+                  .type = ParamType::kChoice,
+                  .default_value = "weighted_at_least_average",
+                  .choices = {"weighted_at_least_average", "average_above_weighted"},
+                  .description = "keep a cell's average when W >= Avg (appendix code) or when "
+                                 "Avg > W (prose)"},
+                 {.name = "normalize",
+                  .type = ParamType::kChoice,
+                  .default_value = "none",
+                  .choices = {"none", "all_sensors"},
+                  .description = "divide the weighted sum by 1 (none) or by the sum of all "
+                                 "weights (all_sensors)"}}};
 }
 
 Grid enhance(const Grid& grid) {
@@ -89,32 +76,40 @@ Grid enhance(const Grid& grid) {
   return out;
 }
 
-void AdpWa::onConfigure(const Params& params) {
+AdpWaOptions parseAdpWaOptions(const Params& params, const PluginContext& context) {
+  using O = AdpWaOptions;
+  O o;
   const std::string pm = params.text("performance_measure");
-  measure_ = pm == "type1"   ? Measure::kType1
-             : pm == "type2" ? Measure::kType2
-                             : Measure::kAgreement;
-  keep_ = params.text("keep") == "weighted_at_least_average" ? Keep::kWeightedAtLeastAverage
-                                                             : Keep::kAverageAboveWeighted;
-  normalize_ = params.text("normalize") == "none" ? Normalize::kNone : Normalize::kAllSensors;
-  enhancement_ = params.boolean("enhancement");
+  o.measure = pm == "type1"   ? O::Measure::kType1
+              : pm == "type2" ? O::Measure::kType2
+                              : O::Measure::kAgreement;
+  o.keep = params.text("keep") == "weighted_at_least_average" ? O::Keep::kWeightedAtLeastAverage
+                                                              : O::Keep::kAverageAboveWeighted;
+  o.normalize =
+      params.text("normalize") == "none" ? O::Normalize::kNone : O::Normalize::kAllSensors;
+  o.enhancement = params.boolean("enhancement");
   const ConfigNode init = params.node("initial_weights");
-  init.expectMap(context().sensors);
-  weights_.clear();
-  for (const std::string& name : context().sensors) {
+  init.expectMap(context.sensors);
+  for (const std::string& name : context.sensors) {
     const ConfigNode e = init[name];
-    if (!e.defined())
-      e.fail("no initial weight for logical sensor '" + name + "' (SPEC 5.3: required)");
+    if (!e.defined()) e.fail("no initial weight for logical sensor '" + name + "' (required)");
     const double w = e.as<double>();
     if (w < 0 || w > 1) e.fail("must be within [0, 1]");
-    weights_.emplace_back(w);
+    o.initial_weights.push_back(w);
   }
+  return o;
+}
+
+void AdpWa::setOptions(AdpWaOptions options) {
+  options_ = std::move(options);
+  weights_.clear();
+  for (const double w : options_.initial_weights) weights_.emplace_back(w);
 }
 
 namespace {
 
 // Tile kernels on raw, non-aliasing pointers in 32-bit lanes (int32 counts, float weights),
-// cloned for AVX2 (gridfuse/grid/simd.hpp). The element-wise loops are written with plain
+// cloned for AVX2 (gridfuse/kernels/simd.hpp). The element-wise loops are written with plain
 // conditionals so that GCC vectorises them (std::max on references and short-circuit && defeat
 // the vectoriser); float sums run in 8 explicit lanes, reduced in a fixed order, so results are
 // the same on every CPU. Kept out of line: inlined into the tile loop, GCC loses the restrict
@@ -348,20 +343,21 @@ GRIDFUSE_KERNEL void agreementSums(const std::int32_t* __restrict__ p,
 }  // namespace
 
 FusionOutput AdpWa::fuse(const FusionInput& input) {
-  const std::size_t n = input.grids->size();
+  const std::size_t n = input.grids.size();
   std::vector<Grid> enhanced;
-  if (enhancement_) {
+  if (options_.enhancement) {
     enhanced.reserve(n);
-    for (const Grid& g : *input.grids) enhanced.push_back(enhance(g));
+    for (const Grid& g : input.grids) enhanced.push_back(enhance(g));
   }
-  const std::vector<Grid>& u = enhancement_ ? enhanced : *input.grids;
+  const std::span<const Grid> u =
+      options_.enhancement ? std::span<const Grid>(enhanced) : input.grids;
 
   // Weights: smoothed measure clamped to [0, 1] (SPEC 6.3); divisor per `normalize`.
   std::vector<double> w(n);
   double total = 0;
   for (std::size_t i = 0; i < n; ++i) total += w[i] = std::clamp(weights_[i].value(), 0.0, 1.0);
   double divisor = 1.0;
-  if (normalize_ == Normalize::kAllSensors) {
+  if (options_.normalize == Normalize::kAllSensors) {
     if (total > 0) {
       divisor = total;
     } else {
@@ -383,8 +379,8 @@ FusionOutput AdpWa::fuse(const FusionInput& input) {
   std::vector<double> t2(n, 0.0);
   std::vector<AgreementSums> ag(n);
   long fused_occupied = 0;
-  const bool at_least = keep_ == Keep::kWeightedAtLeastAverage;
-  const Measure measure = measure_;
+  const bool at_least = options_.keep == Keep::kWeightedAtLeastAverage;
+  const Measure measure = options_.measure;
   forEachTile(cells, [&](long base, long m) {
     alignas(64) float fused_f[kTileCells], inv_f[kTileCells];
     const bool fused_type1 = measure == Measure::kType1 && n >= 1 && n <= 8;
@@ -441,4 +437,4 @@ FusionOutput AdpWa::fuse(const FusionInput& input) {
 
 }  // namespace gridfuse::plugins
 
-GRIDFUSE_PLUGIN(Fusion, gridfuse::plugins::AdpWa, gridfuse::plugins::adpwaInfo)
+GRIDFUSE_PLUGIN(gridfuse::plugins::AdpWa, gridfuse::plugins::adpwaInfo)

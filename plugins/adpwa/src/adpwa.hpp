@@ -9,23 +9,45 @@ namespace gridfuse::plugins {
 /// becomes v + ⌈mean of the m occupied neighbours⌉ if 2m ≥ n, else 0; empty cells stay 0.
 [[nodiscard]] Grid enhance(const Grid& grid);
 
-/// AdpWA — adaptive weighted average (Kapach, SPEC 6.3).
-class AdpWa final : public FusionAlgorithm {
- public:
+/// The variant (performance measure, enhancement), the thesis's two readings of the keep rule
+/// and of the divisor, and every sensor's initial weight.
+struct AdpWaOptions {
   enum class Measure { kType1, kType2, kAgreement };
   enum class Keep { kWeightedAtLeastAverage, kAverageAboveWeighted };
   enum class Normalize { kNone, kAllSensors };
+  Measure measure = Measure::kType1;
+  Keep keep = Keep::kWeightedAtLeastAverage;
+  Normalize normalize = Normalize::kNone;
+  bool enhancement = false;
+  std::vector<double> initial_weights;  ///< per logical sensor, session order, in [0, 1]
+};
+
+/// @throws ConfigError located at the offending parameter (every sensor needs a weight).
+[[nodiscard]] AdpWaOptions parseAdpWaOptions(const Params& params, const PluginContext& context);
+
+/// AdpWA — adaptive weighted average (Kapach 2007).
+class AdpWa final : public FusionAlgorithm {
+ public:
+  using Measure = AdpWaOptions::Measure;
+  using Keep = AdpWaOptions::Keep;
+  using Normalize = AdpWaOptions::Normalize;
+
+  AdpWa() = default;
+  AdpWa(PluginContext context, AdpWaOptions options) : FusionAlgorithm(std::move(context)) {
+    setOptions(std::move(options));
+  }
 
   FusionOutput fuse(const FusionInput& input) override;
 
  protected:
-  void onConfigure(const Params& params) override;
+  void onConfigure(const Params& params) override {
+    setOptions(parseAdpWaOptions(params, context()));
+  }
 
  private:
-  Measure measure_ = Measure::kType1;
-  Keep keep_ = Keep::kWeightedAtLeastAverage;
-  Normalize normalize_ = Normalize::kNone;
-  bool enhancement_ = false;
+  void setOptions(AdpWaOptions options);
+
+  AdpWaOptions options_;
   std::vector<SmoothedMeasure> weights_;  // per sensor, session order
 };
 

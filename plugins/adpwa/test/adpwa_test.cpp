@@ -30,7 +30,7 @@ TEST(AdpWa, AverageIsTruncated) {
   AdpWa a = make(g, {"A", "B", "C"}, "{initial_weights: {A: 1, B: 1, C: 1}}");
   const std::vector<Grid> in{gridOf(1, 2, {7, 1}), gridOf(1, 2, {4, 0}), gridOf(1, 2, {0, 2})};
   // Avg(0,0) = (7 + 4) / 2 = 5 (5.5 truncated); Avg(0,1) = (1 + 2) / 2 = 1.
-  EXPECT_EQ(a.fuse({0, &in, {}}).fused, gridOf(1, 2, {5, 1}));
+  EXPECT_EQ(a.fuse({0, in, {}}).fused, gridOf(1, 2, {5, 1}));
 }
 
 struct KeepCase {
@@ -52,7 +52,7 @@ TEST(AdpWa, KeepRulesTimesNormalisations) {
     AdpWa a = make(in[0].geometry(), {"A", "B"},
                    std::string("{initial_weights: {A: 1.0, B: 0.5}, keep: ") + k.keep +
                        ", normalize: " + k.normalize + "}");
-    EXPECT_EQ(a.fuse({0, &in, {}}).fused, gridOf(1, 5, k.expected))
+    EXPECT_EQ(a.fuse({0, in, {}}).fused, gridOf(1, 5, k.expected))
         << k.keep << " / " << k.normalize;
   }
 }
@@ -61,7 +61,7 @@ TEST(AdpWa, AllZeroWeightsWithAllSensorsFallBackToEqualWeights) {
   const std::vector<Grid> in{gridOf(1, 2, {10, 10}), gridOf(1, 2, {0, 10})};
   AdpWa a =
       make(in[0].geometry(), {"A", "B"}, "{initial_weights: {A: 0, B: 0}, normalize: all_sensors}");
-  const FusionOutput out = a.fuse({0, &in, {}});
+  const FusionOutput out = a.fuse({0, in, {}});
   EXPECT_EQ(out.fused, gridOf(1, 2, {0, 10}));  // W = mean: 5 < 10, 10 ≥ 10
   EXPECT_DOUBLE_EQ(out.sensors[0].weight, 0.5);
   EXPECT_DOUBLE_EQ(out.sensors[1].weight, 0.5);
@@ -76,7 +76,7 @@ TEST(AdpWa, ThreeCyclesOfFeedbackByHand) {
   AdpWa a = make(in[0].geometry(), {"A", "B"}, "{initial_weights: {A: 1.0, B: 0.3}}");
   const std::vector<std::pair<double, double>> weights{{1.0, 0.3}, {1.0, 0.15}, {1.0, 0.0}};
   for (int cycle = 0; cycle < 3; ++cycle) {
-    const FusionOutput out = a.fuse({cycle, &in, {}});
+    const FusionOutput out = a.fuse({cycle, in, {}});
     EXPECT_EQ(out.fused, gridOf(1, 4, {5, 5, 0, 0})) << cycle;
     EXPECT_DOUBLE_EQ(out.sensors[0].weight, weights[cycle].first) << cycle;
     EXPECT_NEAR(out.sensors[1].weight, weights[cycle].second, 1e-12) << cycle;
@@ -89,15 +89,15 @@ TEST(AdpWa, NegativeMeasureGivesWeightZero) {
   // B is the inverse of the fused map: UM = −1 → smoothed (−1 + 0.3)/2 < 0 → clamped to 0.
   const std::vector<Grid> in{gridOf(1, 2, {5, 0}), gridOf(1, 2, {0, 5})};
   AdpWa a = make(in[0].geometry(), {"A", "B"}, "{initial_weights: {A: 1.0, B: 0.3}}");
-  (void)a.fuse({0, &in, {}});
-  EXPECT_DOUBLE_EQ(a.fuse({1, &in, {}}).sensors[1].weight, 0.0);
+  (void)a.fuse({0, in, {}});
+  EXPECT_DOUBLE_EQ(a.fuse({1, in, {}}).sensors[1].weight, 0.0);
 }
 
 TEST(AdpWa, AgreementMeasureScoresAPerfectSensorOne) {
   const std::vector<Grid> in{gridOf(1, 3, {5, 0, 2}), gridOf(1, 3, {0, 9, 0})};
   AdpWa a = make(in[0].geometry(), {"A", "B"},
                  "{initial_weights: {A: 1.0, B: 0.0}, performance_measure: agreement}");
-  const FusionOutput out = a.fuse({0, &in, {}});
+  const FusionOutput out = a.fuse({0, in, {}});
   EXPECT_EQ(out.fused, in[0]);
   EXPECT_DOUBLE_EQ(out.sensors[0].values[0].second, 1.0);
   EXPECT_LT(out.sensors[1].values[0].second, 1.0);
@@ -112,7 +112,7 @@ TEST(AdpWa, Deterministic) {
         pm + "}";
     AdpWa a = make(in[0].geometry(), {"A", "B"}, y), b = make(in[0].geometry(), {"A", "B"}, y);
     for (int c = 0; c < 4; ++c) {
-      const FusionOutput x = a.fuse({c, &in, {}}), z = b.fuse({c, &in, {}});
+      const FusionOutput x = a.fuse({c, in, {}}), z = b.fuse({c, in, {}});
       ASSERT_EQ(x.fused, z.fused);
       ASSERT_EQ(x.sensors[1].weight, z.sensors[1].weight);
     }
@@ -123,7 +123,7 @@ TEST(AdpWa, MissingInitialWeightIsAnError) {
   const auto ctx = contextFor(GridGeometry(1, 1, 5, {0, 0}), {"US1", "US2"});
   EXPECT_EQ(testing::configureError<AdpWa>(adpwaInfo, ctx, "{initial_weights: {US1: 0.3}}"),
             "test.yaml:1:27: params.initial_weights.US2: no initial weight for logical sensor "
-            "'US2' (SPEC 5.3: required)");
+            "'US2' (required)");
 }
 
 TEST(AdpWa, VectorLanesAndTailDecideAlike) {

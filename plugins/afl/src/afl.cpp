@@ -1,8 +1,8 @@
 #include "afl.hpp"
 
 #include <cstring>
-#include <gridfuse/grid/simd.hpp>
-#include <gridfuse/grid/tiles.hpp>
+#include <gridfuse/kernels/fuse_tiles.hpp>
+#include <gridfuse/kernels/simd.hpp>
 #include <gridfuse/plugin/api.hpp>
 #include <set>
 
@@ -10,34 +10,24 @@ namespace gridfuse::plugins {
 
 PluginInfo aflInfo() {
   return {
-      "afl",
-      PluginKind::kFusion,
-      "1.0.0",
-      "adaptive fuzzy logic (Cohen): Mamdani rules on each sensor's Type I rates",
-      {{"initial",
-        ParamType::kTable,
-        "",
-        "",
-        std::nullopt,
-        std::nullopt,
-        {},
-        "initial rates per logical sensor: {NAME: {tt: 0..1, ff: 0..1}} (every sensor required)"},
-       {"defuzzify",
-        ParamType::kChoice,
-        "",
-        "centroid",
-        std::nullopt,
-        std::nullopt,
-        {"centroid", "area_weighted_sum"},
-        "Mamdani centroid (SPEC), or the thesis code's unnormalised sum of area × centroid"},
-       {"sets",
-        ParamType::kTable,
-        "",
-        "{low: [0, 0, 0.3, 0.45], average: [0.4, 0.45, 0.55, 0.6], high: [0.55, 0.7, 1, 1]}",
-        std::nullopt,
-        std::nullopt,
-        {},
-        "trapezoids (a, b, c, d) shared by all inputs and outputs"}}};
+      .name = "afl",
+      .version = "1.0.0",
+      .summary = "adaptive fuzzy logic (Cohen): Mamdani rules on each sensor's Type I rates",
+      .params = {{.name = "initial",
+                  .type = ParamType::kTable,
+                  .description = "initial rates per logical sensor: {NAME: {tt: 0..1, ff: 0..1}} "
+                                 "(every sensor required)"},
+                 {.name = "defuzzify",
+                  .type = ParamType::kChoice,
+                  .default_value = "centroid",
+                  .choices = {"centroid", "area_weighted_sum"},
+                  .description = "Mamdani centroid, or the thesis code's unnormalised sum of "
+                                 "area × centroid"},
+                 {.name = "sets",
+                  .type = ParamType::kTable,
+                  .default_value = "{low: [0, 0, 0.3, 0.45], average: [0.4, 0.45, 0.55, 0.6], "
+                                   "high: [0.55, 0.7, 1, 1]}",
+                  .description = "trapezoids (a, b, c, d) shared by all inputs and outputs"}}};
 }
 
 AflCrisp aflInfer(const FuzzySets& s, const TypeIRates& r, Defuzzify how) {
@@ -75,29 +65,38 @@ Trapezoid parseSet(const ConfigNode& n) {
 
 }  // namespace
 
-void Afl::onConfigure(const Params& params) {
-  defuzzify_ =
+AflOptions parseAflOptions(const Params& params, const PluginContext& context) {
+  AflOptions o;
+  o.defuzzify =
       params.text("defuzzify") == "centroid" ? Defuzzify::kCentroid : Defuzzify::kAreaWeightedSum;
   const ConfigNode sets = params.node("sets");
   sets.expectMap({"low", "average", "high"});
-  if (sets["low"].defined()) sets_.low = parseSet(sets["low"]);
-  if (sets["average"].defined()) sets_.average = parseSet(sets["average"]);
-  if (sets["high"].defined()) sets_.high = parseSet(sets["high"]);
+  if (sets["low"].defined()) o.sets.low = parseSet(sets["low"]);
+  if (sets["average"].defined()) o.sets.average = parseSet(sets["average"]);
+  if (sets["high"].defined()) o.sets.high = parseSet(sets["high"]);
 
   const ConfigNode init = params.node("initial");
-  init.expectMap(context().sensors);
-  rates_.clear();
-  for (const std::string& name : context().sensors) {
+  init.expectMap(context.sensors);
+  for (const std::string& name : context.sensors) {
     const ConfigNode e = init[name];
-    if (!e.defined())
-      e.fail("no initial rates for logical sensor '" + name + "' (SPEC 5.3: required)");
+    if (!e.defined()) e.fail("no initial rates for logical sensor '" + name + "' (required)");
     e.expectMap({"tt", "ff"});
     const double tt = e.require<double>("tt"), ff = e.require<double>("ff");
     if (tt < 0 || tt > 1) e["tt"].fail("must be within [0, 1]");
     if (ff < 0 || ff > 1) e["ff"].fail("must be within [0, 1]");
-    // SPEC 11.8: TF = 1 − FF and FT = 1 − TT initially.
-    rates_.push_back({SmoothedMeasure(tt), SmoothedMeasure(ff), SmoothedMeasure(1 - ff),
-                      SmoothedMeasure(1 - tt)});
+    // The thesis's table of initial rates swaps its OE/EO columns; their definitions give
+    // TF = 1 − FF and FT = 1 − TT.
+    o.initial.push_back({tt, ff, 1 - ff, 1 - tt});
+  }
+  return o;
+}
+
+void Afl::setOptions(AflOptions options) {
+  options_ = std::move(options);
+  rates_.clear();
+  for (const TypeIRates& r : options_.initial) {
+    rates_.push_back({SmoothedMeasure(r.tt), SmoothedMeasure(r.ff), SmoothedMeasure(r.tf),
+                      SmoothedMeasure(r.ft)});
   }
 }
 
@@ -150,7 +149,7 @@ GRIDFUSE_SIMD_CLONES __attribute__((noinline)) long aflTile(
 }  // namespace
 
 FusionOutput Afl::fuse(const FusionInput& input) {
-  const std::vector<Grid>& grids = *input.grids;
+  const std::span<const Grid> grids = input.grids;
   const std::size_t n = grids.size();
   std::vector<SensorReport> reports(n);
   std::vector<double> occ(n), emp(n);
@@ -158,7 +157,7 @@ FusionOutput Afl::fuse(const FusionInput& input) {
     const Rates& r = rates_[i];
     const TypeIRates used{r.tt.value(), r.ff.value(), r.tf.value(), r.ft.value()};
     // The inference runs once per sensor and cycle: independent of the grid size.
-    const AflCrisp crisp = aflInfer(sets_, used, defuzzify_);
+    const AflCrisp crisp = aflInfer(options_.sets, used, options_.defuzzify);
     occ[i] = crisp.occupy;
     emp[i] = crisp.empty;
     reports[i].values = {{"occupy", crisp.occupy}, {"empty", crisp.empty}, {"tt_used", used.tt},
@@ -182,4 +181,4 @@ FusionOutput Afl::fuse(const FusionInput& input) {
 
 }  // namespace gridfuse::plugins
 
-GRIDFUSE_PLUGIN(Fusion, gridfuse::plugins::Afl, gridfuse::plugins::aflInfo)
+GRIDFUSE_PLUGIN(gridfuse::plugins::Afl, gridfuse::plugins::aflInfo)

@@ -33,19 +33,38 @@ struct AflCrisp {
 /// Per cycle: each sensor's smoothed TT/FF/TF/FT give crisp Occupy_i and Empty_i; a cell is
 /// occupied iff Σ_{u_i > 0} Occupy_i > Σ_{u_i = 0} Empty_i (ties → empty, SPEC 11.5). Then the
 /// rates are recomputed against the fused map and smoothed over two cycles (SPEC 5.3).
+/// The fuzzy sets, the defuzzification and every sensor's initial Type I rates.
+struct AflOptions {
+  FuzzySets sets;
+  Defuzzify defuzzify = Defuzzify::kCentroid;
+  std::vector<TypeIRates>
+      initial;  ///< per logical sensor, session order (TF = 1 − FF, FT = 1 − TT)
+};
+
+/// @throws ConfigError located at the offending parameter (every sensor needs initial rates).
+[[nodiscard]] AflOptions parseAflOptions(const Params& params, const PluginContext& context);
+
 class Afl final : public FusionAlgorithm {
  public:
+  Afl() = default;
+  Afl(PluginContext context, AflOptions options) : FusionAlgorithm(std::move(context)) {
+    setOptions(std::move(options));
+  }
+
   FusionOutput fuse(const FusionInput& input) override;
 
  protected:
-  void onConfigure(const Params& params) override;
+  void onConfigure(const Params& params) override {
+    setOptions(parseAflOptions(params, context()));
+  }
 
  private:
+  void setOptions(AflOptions options);
+
   struct Rates {
     SmoothedMeasure tt, ff, tf, ft;
   };
-  FuzzySets sets_;
-  Defuzzify defuzzify_ = Defuzzify::kCentroid;
+  AflOptions options_;
   std::vector<Rates> rates_;  // per sensor, session order
 };
 

@@ -106,7 +106,7 @@ TEST(Afl, DecisionOnThreeByThreeWithThreeSensors) {
   const std::vector<Grid> in{gridOf(3, 3, {1, 0, 1, 0, 0, 4, 0, 0, 0}),
                              gridOf(3, 3, {0, 2, 1, 0, 3, 0, 5, 0, 0}),
                              gridOf(3, 3, {0, 2, 1, 0, 0, 0, 0, 0, 0})};
-  const FusionOutput out = afl.fuse({0, &in, {}});
+  const FusionOutput out = afl.fuse({0, in, {}});
   // (0,0) A alone: 0.81 > 0.38 → 1.  (0,1) B+C: 0.38 < 0.81 → 0.  (0,2) all: 1.19 > 0 → 1.
   // (1,1) B alone: 0.19 < 1.0 → 0.    (1,2) A alone → 1.           (2,0) B alone → 0.
   EXPECT_EQ(out.fused, gridOf(3, 3, {1, 0, 1, 0, 0, 1, 0, 0, 0}));
@@ -122,7 +122,7 @@ TEST(Afl, TieIsEmpty) {
       contextFor(g, {"A", "B"}),
       paramsFrom(aflInfo().params, "{initial: {A: {tt: 0.5, ff: 0.5}, B: {tt: 0.5, ff: 0.5}}}"));
   const std::vector<Grid> in{gridOf(1, 2, {1, 1}), gridOf(1, 2, {0, 1})};
-  EXPECT_EQ(afl.fuse({0, &in, {}}).fused, gridOf(1, 2, {0, 1}));  // 0.5 vs 0.5 → empty
+  EXPECT_EQ(afl.fuse({0, in, {}}).fused, gridOf(1, 2, {0, 1}));  // 0.5 vs 0.5 → empty
 }
 
 TEST(Afl, FeedbackSmoothsWithTheInitialValues) {
@@ -132,8 +132,8 @@ TEST(Afl, FeedbackSmoothsWithTheInitialValues) {
   const std::vector<Grid> in{gridOf(3, 3, {1, 0, 1, 0, 0, 4, 0, 0, 0}),
                              gridOf(3, 3, {0, 2, 1, 0, 3, 0, 5, 0, 0}),
                              gridOf(3, 3, {0, 2, 1, 0, 0, 0, 0, 0, 0})};
-  const Grid fused = afl.fuse({0, &in, {}}).fused;
-  const FusionOutput second = afl.fuse({1, &in, {}});
+  const Grid fused = afl.fuse({0, in, {}}).fused;
+  const FusionOutput second = afl.fuse({1, in, {}});
   for (std::size_t i = 0; i < 3; ++i) {
     const TypeIRates fb = typeI(in[i], fused);
     const double tt0 = i == 0 ? 0.9 : 0.2;
@@ -147,8 +147,8 @@ TEST(Afl, FeedbackSmoothsWithTheInitialValues) {
 TEST(Afl, MissingOrUnknownInitialEntriesAreErrors) {
   const auto ctx = contextFor(GridGeometry(1, 1, 5, {0, 0}), {"US1", "US2"});
   EXPECT_EQ(testing::configureError<Afl>(aflInfo, ctx, "{initial: {US1: {tt: 0.85, ff: 0.9}}}"),
-            "test.yaml:1:19: params.initial.US2: no initial rates for logical sensor 'US2' (SPEC "
-            "5.3: required)");
+            "test.yaml:1:19: params.initial.US2: no initial rates for logical sensor 'US2' "
+            "(required)");
   EXPECT_EQ(testing::configureError<Afl>(
                 aflInfo, ctx, "{initial: {US1: {tt: 0.85, ff: 0.9}, US3: {tt: 1, ff: 1}}}"),
             "test.yaml:1:46: params.initial.US3: unknown key; allowed keys: 'US1', 'US2'");

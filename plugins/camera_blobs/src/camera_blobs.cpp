@@ -1,94 +1,85 @@
 #include "camera_blobs.hpp"
 
 #include <gridfuse/error.hpp>
+#include <gridfuse/kernels/stamp.hpp>
 #include <gridfuse/plugin/api.hpp>
-#include <gridfuse/sensors/stamp.hpp>
 #include <opencv2/imgproc.hpp>
 
 namespace gridfuse::plugins {
 
 PluginInfo cameraBlobsInfo() {
   return {
-      "camera_blobs",
-      PluginKind::kLogicalSensor,
-      "1.0.0",
-      "camera blob detection (threshold, morphology, contour areas) mapped to the floor by "
-      "calibration",
-      {{"threshold",
-        ParamType::kInt,
-        "grey level",
-        "120",
-        0.0,
-        255.0,
-        {},
-        "pixels brighter than this are foreground"},
-       {"erode_iterations", ParamType::kInt, "", "0", 0.0, 50.0, {}, "erosions with the kernel"},
-       {"dilate_iterations", ParamType::kInt, "", "0", 0.0, 50.0, {}, "dilations after eroding"},
-       {"kernel_px",
-        ParamType::kInt,
-        "px",
-        "3",
-        1.0,
-        31.0,
-        {},
-        "side of the square structuring element"},
-       {"area_windows",
-        ParamType::kTable,
-        "px²",
-        "[[15000, 47000]]",
-        std::nullopt,
-        std::nullopt,
-        {},
-        "accepted contour areas, a list of [min, max]"},
-       {"border_px",
-        ParamType::kNumberList,
-        "px",
-        "[50, 566, 10, 758]",
-        0.0,
-        std::nullopt,
-        {},
-        "accepted centroid rows [min, max] and columns [min, max]"},
-       {"calibration",
-        ParamType::kTable,
-        "",
-        "{}",
-        std::nullopt,
-        std::nullopt,
-        {},
-        "{x_poly: [c0..c5] (X(ρ) = Σ cₖρᵏ cm), lateral_gain, lateral_col0, lateral_row0, "
-        "lateral_offset}"},
-       {"pivot_cm",
-        ParamType::kNumberList,
-        "cm",
-        "[0, 0]",
-        std::nullopt,
-        std::nullopt,
-        {},
-        "camera pivot position relative to the local-grid origin"},
-       {"stamp_radii_cm",
-        ParamType::kNumberList,
-        "cm",
-        "[0, 2, 4, 6, 8, 10, 12, 14]",
-        0.0,
-        std::nullopt,
-        {},
-        "radii of the disc stamped at each detection"},
-       {"stamp_angle_step_deg",
-        ParamType::kNumber,
-        "deg",
-        "30",
-        1.0,
-        360.0,
-        {},
-        "angle step around each radius"},
-       {"motion_compensation",
-        ParamType::kBool,
-        "",
-        "true",
-        std::nullopt,
-        std::nullopt,
-        {},
-        "re-express detections in the pose of the cycle's last image"}}};
+      .name = "camera_blobs",
+      .version = "1.0.0",
+      .summary =
+          "camera blob detection (threshold, morphology, contour areas) mapped to the floor by "
+          "calibration",
+      .params = {
+          {.name = "threshold",
+           .type = ParamType::kInt,
+           .unit = "grey level",
+           .default_value = "120",
+           .min = 0,
+           .max = 255,
+           .description = "pixels brighter than this are foreground"},
+          {.name = "erode_iterations",
+           .type = ParamType::kInt,
+           .default_value = "0",
+           .min = 0,
+           .max = 50,
+           .description = "erosions with the kernel"},
+          {.name = "dilate_iterations",
+           .type = ParamType::kInt,
+           .default_value = "0",
+           .min = 0,
+           .max = 50,
+           .description = "dilations after eroding"},
+          {.name = "kernel_px",
+           .type = ParamType::kInt,
+           .unit = "px",
+           .default_value = "3",
+           .min = 1,
+           .max = 31,
+           .description = "side of the square structuring element"},
+          {.name = "area_windows",
+           .type = ParamType::kTable,
+           .unit = "px²",
+           .default_value = "[[15000, 47000]]",
+           .description = "accepted contour areas, a list of [min, max]"},
+          {.name = "border_px",
+           .type = ParamType::kNumberList,
+           .unit = "px",
+           .default_value = "[50, 566, 10, 758]",
+           .min = 0,
+           .description = "accepted centroid rows [min, max] and columns [min, max]"},
+          {.name = "calibration",
+           .type = ParamType::kTable,
+           .default_value = "{}",
+           .description =
+               "{x_poly: [c0..c5] (X(ρ) = Σ cₖρᵏ cm), lateral_gain, lateral_col0, lateral_row0, "
+               "lateral_offset}"},
+          {.name = "pivot_cm",
+           .type = ParamType::kNumberList,
+           .unit = "cm",
+           .default_value = "[0, 0]",
+           .description = "camera pivot position relative to the local-grid origin"},
+          {.name = "stamp_radii_cm",
+           .type = ParamType::kNumberList,
+           .unit = "cm",
+           .default_value = "[0, 2, 4, 6, 8, 10, 12, 14]",
+           .min = 0,
+           .description = "radii of the disc stamped at each detection"},
+          {.name = "stamp_angle_step_deg",
+           .type = ParamType::kNumber,
+           .unit = "deg",
+           .default_value = "30",
+           .min = 1,
+           .max = 360,
+           .description = "angle step around each radius"},
+          {.name = "motion_compensation",
+           .type = ParamType::kBool,
+           .default_value = "true",
+           .description = "re-express detections in the pose of the cycle's last image"}}};
 }
 
 std::vector<Blob> BlobDetector::detect(const Image& image) const {
@@ -133,48 +124,57 @@ std::vector<Blob> BlobDetector::detect(const Image& image) const {
   return blobs;
 }
 
-void CameraBlobs::onConfigure(const Params& params) {
-  detector_.threshold = static_cast<int>(params.integer("threshold"));
-  detector_.erode_iterations = static_cast<int>(params.integer("erode_iterations"));
-  detector_.dilate_iterations = static_cast<int>(params.integer("dilate_iterations"));
-  detector_.kernel = static_cast<int>(params.integer("kernel_px"));
+CameraBlobsOptions parseCameraBlobsOptions(const Params& params) {
+  CameraBlobsOptions o;
+  BlobDetector& d = o.detector;
+  d.threshold = static_cast<int>(params.integer("threshold"));
+  d.erode_iterations = static_cast<int>(params.integer("erode_iterations"));
+  d.dilate_iterations = static_cast<int>(params.integer("dilate_iterations"));
+  d.kernel = static_cast<int>(params.integer("kernel_px"));
   const ConfigNode windows = params.node("area_windows");
   if (!windows.isSequence() || windows.size() == 0)
     windows.fail("expected a list of [min, max] areas");
-  detector_.area_windows.clear();
+  d.area_windows.clear();
   for (std::size_t i = 0; i < windows.size(); ++i) {
     const ConfigNode w = windows[i];
     if (!w.isSequence() || w.size() != 2) w.fail("expected [min, max]");
     const double lo = w[0].as<double>(), hi = w[1].as<double>();
     if (lo < 0 || hi < lo) w.fail("expected 0 <= min <= max");
-    detector_.area_windows.push_back({lo, hi});
+    d.area_windows.push_back({lo, hi});
   }
   const std::vector<double> border = params.numbers("border_px");
   if (border.size() != 4) params.fail("border_px", "expected [row min, row max, col min, col max]");
-  detector_.border = {border[0], border[1], border[2], border[3]};
+  d.border = {border[0], border[1], border[2], border[3]};
 
-  calibration_ = parseCameraCalibration(params.node("calibration"));
+  o.calibration = parseCameraCalibration(params.node("calibration"));
 
   const std::vector<double> pivot = params.numbers("pivot_cm");
   if (pivot.size() != 2) params.fail("pivot_cm", "expected [x cm, y cm]");
-  pivot_ = {pivot[0], pivot[1]};
-  stamp_ = discStamp(params.numbers("stamp_radii_cm"), params.number("stamp_angle_step_deg"));
-  motion_compensation_ = params.boolean("motion_compensation");
+  o.pivot = {pivot[0], pivot[1]};
+  o.stamp_radii_cm = params.numbers("stamp_radii_cm");
+  o.stamp_angle_step_deg = params.number("stamp_angle_step_deg");
+  o.motion_compensation = params.boolean("motion_compensation");
+  return o;
 }
 
-std::optional<LocalGrid> CameraBlobs::update(const ChannelValue& reading) {
-  const auto& set = std::get<ImageSet>(reading);
+void CameraBlobs::setOptions(CameraBlobsOptions options) {
+  options_ = std::move(options);
+  stamp_ = discStamp(options_.stamp_radii_cm, options_.stamp_angle_step_deg);
+}
+
+std::optional<LocalGrid> CameraBlobs::update(const Reading& reading) {
+  const auto& set = reading.as<ImageSet>();
   if (set.images.empty()) return std::nullopt;
   const GridGeometry& g = context().local_grid;
   Grid out(g);
-  const Pose2D& last = set.images.back().pose;  // SPEC 4.3 step 6: the cycle's last image
+  const Pose2D& last = set.images.back().pose;  // motion compensation: the cycle's last image
   for (const Image& img : set.images) {
     ++images_;
-    const Pose2D to_last = motion_compensation_ ? last.between(img.pose) : Pose2D{};
-    const Pose2D pan{pivot_.x(), pivot_.y(), img.pan};
-    for (const Blob& b : detector_.detect(img)) {
+    const Pose2D to_last = options_.motion_compensation ? last.between(img.pose) : Pose2D{};
+    const Pose2D pan{options_.pivot.x(), options_.pivot.y(), img.pan};
+    for (const Blob& b : options_.detector.detect(img)) {
       ++detections_;
-      const Eigen::Vector2d p = to_last.apply(pan.apply(calibration_.ground(b.row, b.col)));
+      const Eigen::Vector2d p = to_last.apply(pan.apply(options_.calibration.ground(b.row, b.col)));
       if (!g.indexOf(p)) ++outside_;
       for (const Eigen::Vector2d& off : stamp_) {
         if (const auto idx = g.indexOf(p + off)) ++out.at(*idx);
@@ -186,4 +186,4 @@ std::optional<LocalGrid> CameraBlobs::update(const ChannelValue& reading) {
 
 }  // namespace gridfuse::plugins
 
-GRIDFUSE_PLUGIN(LogicalSensor, gridfuse::plugins::CameraBlobs, gridfuse::plugins::cameraBlobsInfo)
+GRIDFUSE_PLUGIN(gridfuse::plugins::CameraBlobs, gridfuse::plugins::cameraBlobsInfo)

@@ -4,91 +4,91 @@
 
 #include <algorithm>
 #include <cmath>
+#include <gridfuse/kernels/stamp.hpp>
 #include <gridfuse/plugin/api.hpp>
-#include <gridfuse/sensors/stamp.hpp>
 
 namespace gridfuse::plugins {
 
 PluginInfo laserEndpointsInfo() {
-  return {"laser_endpoints",
-          PluginKind::kLogicalSensor,
-          "1.0.0",
-          "laser scan endpoints stamped as small discs (+12 per endpoint cell), optional ray free "
-          "space",
-          {{"stride",
-            ParamType::kInt,
-            "beams",
-            "1",
-            1.0,
-            std::nullopt,
-            {},
-            "use beams 0, stride, 2·stride, ... (1 → LASER1, 3 → LASER2)"},
-           {"stamp_radii_cm",
-            ParamType::kNumberList,
-            "cm",
-            "[0, 2, 4]",
-            0.0,
-            std::nullopt,
-            {},
-            "radii of the stamped disc"},
-           {"stamp_angle_step_deg",
-            ParamType::kNumber,
-            "deg",
-            "30",
-            1.0,
-            360.0,
-            {},
-            "angle step around each radius"},
-           {"mount",
-            ParamType::kNumberList,
-            "[cm, cm, deg]",
-            "[-60, 0, 0]",
-            std::nullopt,
-            std::nullopt,
-            {},
-            "laser pose x, y, yaw relative to the local-grid origin"},
-           {"mount_from_reading",
-            ParamType::kBool,
-            "",
-            "false",
-            std::nullopt,
-            std::nullopt,
-            {},
-            "use the mount pose carried by each scan instead of `mount`"},
-           {"max_range_cm",
-            ParamType::kNumber,
-            "cm",
-            "0",
-            0.0,
-            std::nullopt,
-            {},
-            "readings at or beyond this are 'no return' (0: the scan's own maximum range)"},
-           {"min_range_cm",
-            ParamType::kNumber,
-            "cm",
-            "0",
-            0.0,
-            std::nullopt,
-            {},
-            "readings below this are invalid"},
-           {"free_space",
-            ParamType::kChoice,
-            "",
-            "none",
-            std::nullopt,
-            std::nullopt,
-            {"none", "ray"},
-            "'none' (thesis) or 'ray': mark cells crossed by each beam as observed free (-1)"}}};
+  return {
+      .name = "laser_endpoints",
+      .version = "1.0.0",
+      .summary =
+          "laser scan endpoints stamped as small discs (+12 per endpoint cell), optional "
+          "ray free space",
+      .params = {
+          {.name = "stride",
+           .type = ParamType::kInt,
+           .unit = "beams",
+           .default_value = "1",
+           .min = 1,
+           .description = "use beams 0, stride, 2·stride, ... (1 → LASER1, 3 → LASER2)"},
+          {.name = "stamp_radii_cm",
+           .type = ParamType::kNumberList,
+           .unit = "cm",
+           .default_value = "[0, 2, 4]",
+           .min = 0,
+           .description = "radii of the stamped disc"},
+          {.name = "stamp_angle_step_deg",
+           .type = ParamType::kNumber,
+           .unit = "deg",
+           .default_value = "30",
+           .min = 1,
+           .max = 360,
+           .description = "angle step around each radius"},
+          {.name = "mount",
+           .type = ParamType::kNumberList,
+           .unit = "[cm, cm, deg]",
+           .default_value = "[-60, 0, 0]",
+           .description = "laser pose x, y, yaw relative to the local-grid origin"},
+          {.name = "mount_from_reading",
+           .type = ParamType::kBool,
+           .default_value = "false",
+           .description = "use the mount pose carried by each scan instead of `mount`"},
+          {.name = "max_range_cm",
+           .type = ParamType::kNumber,
+           .unit = "cm",
+           .default_value = "0",
+           .min = 0,
+           .description =
+               "readings at or beyond this are 'no return' (0: the scan's own maximum range)"},
+          {.name = "min_range_cm",
+           .type = ParamType::kNumber,
+           .unit = "cm",
+           .default_value = "0",
+           .min = 0,
+           .description = "readings below this are invalid"},
+          {.name = "free_space",
+           .type = ParamType::kChoice,
+           .default_value = "none",
+           .choices = {"none", "ray"},
+           .description = "'none' (thesis) or 'ray': mark cells crossed by each beam as observed "
+                          "free (-1)"}}};
 }
 
-void LaserEndpoints::onConfigure(const Params& params) {
-  stride_ = static_cast<int>(params.integer("stride"));
+LaserEndpointsOptions parseLaserEndpointsOptions(const Params& params) {
+  LaserEndpointsOptions o;
+  o.stride = static_cast<int>(params.integer("stride"));
+  o.stamp_radii_cm = params.numbers("stamp_radii_cm");
+  o.stamp_angle_step_deg = params.number("stamp_angle_step_deg");
+  const std::vector<double> m = params.numbers("mount");
+  if (m.size() != 3) params.fail("mount", "expected [x cm, y cm, yaw deg]");
+  o.mount = {m[0], m[1], degToRad(m[2])};
+  o.mount_from_reading = params.boolean("mount_from_reading");
+  o.max_range_cm = params.number("max_range_cm");
+  o.min_range_cm = params.number("min_range_cm");
+  o.ray = params.text("free_space") == "ray";
+  return o;
+}
+
+void LaserEndpoints::setOptions(LaserEndpointsOptions options) {
+  options_ = std::move(options);
   stamp_.clear();
   stamp_reach_ = 0;
   table_ = {};
   const double cell_cm = context().local_grid.cellCm();
   for (const Eigen::Vector2d& point :
-       discStamp(params.numbers("stamp_radii_cm"), params.number("stamp_angle_step_deg"))) {
+       discStamp(options_.stamp_radii_cm, options_.stamp_angle_step_deg)) {
     const Eigen::Vector2d off = point / cell_cm;
     const auto same = std::find_if(stamp_.begin(), stamp_.end(),
                                    [&](const StampPoint& sp) { return sp.offset == off; });
@@ -99,13 +99,6 @@ void LaserEndpoints::onConfigure(const Params& params) {
     }
     stamp_reach_ = std::max(stamp_reach_, off.lpNorm<Eigen::Infinity>() + 1e-9);
   }
-  const std::vector<double> m = params.numbers("mount");
-  if (m.size() != 3) params.fail("mount", "expected [x cm, y cm, yaw deg]");
-  mount_ = {m[0], m[1], degToRad(m[2])};
-  mount_from_reading_ = params.boolean("mount_from_reading");
-  max_range_cm_ = params.number("max_range_cm");
-  min_range_cm_ = params.number("min_range_cm");
-  ray_ = params.text("free_space") == "ray";
 }
 
 const std::vector<Eigen::Vector2d>& LaserEndpoints::directions(const RangeScan& scan, double yaw) {
@@ -113,7 +106,7 @@ const std::vector<Eigen::Vector2d>& LaserEndpoints::directions(const RangeScan& 
   if (t.start != scan.start_angle || t.increment != scan.increment || t.yaw != yaw ||
       t.beams != scan.ranges_cm.size() || t.dirs.empty()) {
     t = {scan.start_angle, scan.increment, yaw, scan.ranges_cm.size(), {}};
-    for (std::size_t n = 0; n < t.beams; n += static_cast<std::size_t>(stride_)) {
+    for (std::size_t n = 0; n < t.beams; n += static_cast<std::size_t>(options_.stride)) {
       const double bearing = yaw + scan.start_angle + static_cast<double>(n) * scan.increment;
       t.dirs.emplace_back(std::cos(bearing), std::sin(bearing));
     }
@@ -121,35 +114,35 @@ const std::vector<Eigen::Vector2d>& LaserEndpoints::directions(const RangeScan& 
   return t.dirs;
 }
 
-std::optional<LocalGrid> LaserEndpoints::update(const ChannelValue& reading) {
-  const auto& scan = std::get<RangeScan>(reading);
+std::optional<LocalGrid> LaserEndpoints::update(const Reading& reading) {
+  const auto& scan = reading.as<RangeScan>();
   ++readings_;
   const GridGeometry& g = context().local_grid;
-  const Pose2D mount = mount_from_reading_ ? scan.mount : mount_;
+  const Pose2D mount = options_.mount_from_reading ? scan.mount : options_.mount;
   const Eigen::Vector2d origin(mount.x, mount.y);
-  const double max_range = max_range_cm_ > 0 ? max_range_cm_ : scan.max_range_cm;
+  const double max_range = options_.max_range_cm > 0 ? options_.max_range_cm : scan.max_range_cm;
   const std::vector<Eigen::Vector2d>& dirs = directions(scan, mount.yaw);
   hits_.clear();
   ray_ends_.clear();
   for (std::size_t k = 0; k < dirs.size(); ++k) {
-    const double r = scan.ranges_cm[k * static_cast<std::size_t>(stride_)];
-    if (!std::isfinite(r) || r < 0 || r < min_range_cm_) {
+    const double r = scan.ranges_cm[k * static_cast<std::size_t>(options_.stride)];
+    if (!std::isfinite(r) || r < 0 || r < options_.min_range_cm) {
       ++invalid_;
       continue;
     }
     if (max_range > 0 && r >= max_range) {
       ++max_range_;  // no obstacle (SPEC 4.2); with rays the beam still saw free space
-      if (ray_) ray_ends_.push_back(origin + max_range * dirs[k]);
+      if (options_.ray) ray_ends_.push_back(origin + max_range * dirs[k]);
       continue;
     }
     ++used_;
     hits_.push_back(origin + r * dirs[k]);
-    if (ray_) ray_ends_.push_back(hits_.back());
+    if (options_.ray) ray_ends_.push_back(hits_.back());
   }
   Grid out(g);
   // Free space first, stamps after: a stamp lifts a free cell (−1) to its count as if it had been
   // 0, so free evidence never erases a mark, exactly as if rays only cleared unmarked cells.
-  if (ray_) markFreeFan(out, origin, ray_ends_);
+  if (options_.ray) markFreeFan(out, origin, ray_ends_);
   const double inv_cell = 1.0 / g.cellCm(), rows = g.rows(), cols = g.cols();
   const long row_stride = g.cols();
   std::int32_t* const cells = out.data().data();
@@ -175,5 +168,4 @@ std::optional<LocalGrid> LaserEndpoints::update(const ChannelValue& reading) {
 
 }  // namespace gridfuse::plugins
 
-GRIDFUSE_PLUGIN(LogicalSensor, gridfuse::plugins::LaserEndpoints,
-                gridfuse::plugins::laserEndpointsInfo)
+GRIDFUSE_PLUGIN(gridfuse::plugins::LaserEndpoints, gridfuse::plugins::laserEndpointsInfo)

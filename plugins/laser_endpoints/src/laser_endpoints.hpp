@@ -6,11 +6,33 @@
 
 namespace gridfuse::plugins {
 
-/// LASER1 / LASER2: laser scan → local grid by stamping a disc at every used endpoint (SPEC 4.2).
+/// What the laser mapper needs, in the session file's units.
+struct LaserEndpointsOptions {
+  int stride = 1;                               ///< use beams 0, stride, 2·stride, …
+  std::vector<double> stamp_radii_cm{0, 2, 4};  ///< [cm] radii of the stamped disc
+  double stamp_angle_step_deg = 30;             ///< [deg] angle step around each radius
+  Pose2D mount{-60, 0, 0};                      ///< laser pose in the local-grid frame [cm, rad]
+  bool mount_from_reading = false;              ///< use each scan's own mount instead
+  double max_range_cm = 0;                      ///< [cm] 0: the scan's own maximum range
+  double min_range_cm = 0;                      ///< [cm] shorter readings are invalid
+  bool ray = false;                             ///< mark the cells each beam crosses as free
+};
+
+/// @throws ConfigError located at the offending parameter.
+[[nodiscard]] LaserEndpointsOptions parseLaserEndpointsOptions(const Params& params);
+
+/// LASER1 / LASER2: laser scan → local grid by stamping a disc at every used endpoint (Kapach
+/// 2007), optionally with the free space the beams crossed.
 class LaserEndpoints final : public LogicalSensor {
  public:
-  ChannelType inputType() const override { return ChannelType::kRangeScan; }
-  std::optional<LocalGrid> update(const ChannelValue& reading) override;
+  LaserEndpoints() = default;
+  LaserEndpoints(PluginContext context, LaserEndpointsOptions options)
+      : LogicalSensor(std::move(context)) {
+    setOptions(std::move(options));
+  }
+
+  ReadingType inputType() const override { return readingType<RangeScan>(); }
+  std::optional<LocalGrid> update(const Reading& reading) override;
   std::vector<std::pair<std::string, std::uint64_t>> counters() const override {
     return {{"readings", readings_},
             {"beams_used", used_},
@@ -19,10 +41,14 @@ class LaserEndpoints final : public LogicalSensor {
   }
 
  protected:
-  void onConfigure(const Params& params) override;
+  void onConfigure(const Params& params) override {
+    setOptions(parseLaserEndpointsOptions(params));
+  }
 
  private:
-  int stride_ = 1;
+  void setOptions(LaserEndpointsOptions options);
+
+  LaserEndpointsOptions options_;
   struct StampPoint {
     Eigen::Vector2d offset;  // [cells]
     int weight;              // how many of the disc's points coincide here (12 at ρ = 0)
@@ -41,11 +67,6 @@ class LaserEndpoints final : public LogicalSensor {
   // every beam that clears free space ends (no-return beams at the maximum range).
   std::vector<Eigen::Vector2d> hits_, ray_ends_;
   BeamTable table_;
-  Pose2D mount_;
-  bool mount_from_reading_ = false;
-  double max_range_cm_ = 0;
-  double min_range_cm_ = 0;
-  bool ray_ = false;
   std::uint64_t readings_ = 0, used_ = 0, max_range_ = 0, invalid_ = 0;
 };
 

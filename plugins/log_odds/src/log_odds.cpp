@@ -1,86 +1,76 @@
 #include "log_odds.hpp"
 
 #include <cstring>
-#include <gridfuse/grid/simd.hpp>
-#include <gridfuse/grid/tiles.hpp>
+#include <gridfuse/kernels/fuse_tiles.hpp>
+#include <gridfuse/kernels/simd.hpp>
 #include <gridfuse/plugin/api.hpp>
 
 namespace gridfuse::plugins {
 
 PluginInfo logOddsInfo() {
   constexpr double kEps = 1e-6;
-  return {
-      "log_odds",
-      PluginKind::kFusion,
-      "1.0.0",
-      "Bayesian log-odds occupancy fusion with clamping (beyond the thesis)",
-      {{"p_hit",
-        ParamType::kNumber,
-        "probability",
-        "0.7",
-        0.5 + kEps,
-        1 - kEps,
-        {},
-        "P(occupied) when a sensor marks a cell (default for every sensor)"},
-       {"p_miss",
-        ParamType::kNumber,
-        "probability",
-        "0.4",
-        kEps,
-        0.5,
-        {},
-        "P(occupied) when a sensor leaves a cell empty (default for every sensor)"},
-       {"clamp_min",
-        ParamType::kNumber,
-        "probability",
-        "0.1192",
-        kEps,
-        0.5,
-        {},
-        "lower clamping bound"},
-       {"clamp_max",
-        ParamType::kNumber,
-        "probability",
-        "0.971",
-        0.5,
-        1 - kEps,
-        {},
-        "upper clamping bound"},
-       {"threshold",
-        ParamType::kNumber,
-        "probability",
-        "0.5",
-        kEps,
-        1 - kEps,
-        {},
-        "a fused cell is occupied when its probability exceeds this"},
-       {"sensors",
-        ParamType::kTable,
-        "",
-        "{}",
-        std::nullopt,
-        std::nullopt,
-        {},
-        "per logical sensor overrides: {NAME: {p_hit, p_miss, weight}} (weight 0..1, default 1)"},
-       {"reliability",
-        ParamType::kChoice,
-        "",
-        "fixed",
-        std::nullopt,
-        std::nullopt,
-        {"fixed", "type1_um"},
-        "weights fixed, or learnt online from each sensor's Type I UM against the fused map"}}};
+  return {.name = "log_odds",
+          .version = "1.0.0",
+          .summary = "Bayesian log-odds occupancy fusion with clamping (beyond the thesis)",
+          .params = {
+              {.name = "p_hit",
+               .type = ParamType::kNumber,
+               .unit = "probability",
+               .default_value = "0.7",
+               .min = 0.5 + kEps,
+               .max = 1 - kEps,
+               .description = "P(occupied) when a sensor marks a cell (default for every sensor)"},
+              {.name = "p_miss",
+               .type = ParamType::kNumber,
+               .unit = "probability",
+               .default_value = "0.4",
+               .min = kEps,
+               .max = 0.5,
+               .description =
+                   "P(occupied) when a sensor leaves a cell empty (default for every sensor)"},
+              {.name = "clamp_min",
+               .type = ParamType::kNumber,
+               .unit = "probability",
+               .default_value = "0.1192",
+               .min = kEps,
+               .max = 0.5,
+               .description = "lower clamping bound"},
+              {.name = "clamp_max",
+               .type = ParamType::kNumber,
+               .unit = "probability",
+               .default_value = "0.971",
+               .min = 0.5,
+               .max = 1 - kEps,
+               .description = "upper clamping bound"},
+              {.name = "threshold",
+               .type = ParamType::kNumber,
+               .unit = "probability",
+               .default_value = "0.5",
+               .min = kEps,
+               .max = 1 - kEps,
+               .description = "a fused cell is occupied when its probability exceeds this"},
+              {.name = "sensors",
+               .type = ParamType::kTable,
+               .default_value = "{}",
+               .description = "per logical sensor overrides: {NAME: {p_hit, p_miss, weight}} "
+                              "(weight 0..1, default 1)"},
+              {.name = "reliability",
+               .type = ParamType::kChoice,
+               .default_value = "fixed",
+               .choices = {"fixed", "type1_um"},
+               .description = "weights fixed, or learnt online from each sensor's Type I UM "
+                              "against the fused map"}}};
 }
 
-void LogOdds::onConfigure(const Params& params) {
-  lmin_ = static_cast<float>(logit(params.number("clamp_min")));
-  lmax_ = static_cast<float>(logit(params.number("clamp_max")));
-  lthreshold_ = static_cast<float>(logit(params.number("threshold")));
-  online_ = params.text("reliability") == "type1_um";
+LogOddsOptions parseLogOddsOptions(const Params& params, const PluginContext& context) {
+  LogOddsOptions o;
+  o.lmin = static_cast<float>(logit(params.number("clamp_min")));
+  o.lmax = static_cast<float>(logit(params.number("clamp_max")));
+  o.lthreshold = static_cast<float>(logit(params.number("threshold")));
+  o.online = params.text("reliability") == "type1_um";
   const ConfigNode table = params.node("sensors");
-  table.expectMap(context().sensors);
-  sensors_.clear();
-  for (const std::string& name : context().sensors) {
+  table.expectMap(context.sensors);
+  for (const std::string& name : context.sensors) {
     const ConfigNode e = table[name];
     double hit = params.number("p_hit"), miss = params.number("p_miss"), weight = 1.0;
     if (e.defined()) {
@@ -92,9 +82,15 @@ void LogOdds::onConfigure(const Params& params) {
       if (!(miss > 0 && miss <= 0.5)) e["p_miss"].fail("must be within (0, 0.5]");
       if (weight < 0 || weight > 1) e["weight"].fail("must be within [0, 1]");
     }
-    sensors_.push_back(
-        {static_cast<float>(logit(hit)), static_cast<float>(logit(miss)), SmoothedMeasure(weight)});
+    o.sensors.push_back({static_cast<float>(logit(hit)), static_cast<float>(logit(miss)), weight});
   }
+  return o;
+}
+
+void LogOdds::setOptions(LogOddsOptions options) {
+  options_ = std::move(options);
+  reliability_.clear();
+  for (const auto& s : options_.sensors) reliability_.emplace_back(s.weight);
 }
 
 namespace {
@@ -141,28 +137,28 @@ GRIDFUSE_SIMD_CLONES __attribute__((noinline)) long logOddsTile(
 }  // namespace
 
 FusionOutput LogOdds::fuse(const FusionInput& input) {
-  const std::vector<Grid>& grids = *input.grids;
+  const std::span<const Grid> grids = input.grids;
   const std::size_t n = grids.size();
   std::vector<SensorReport> reports(n);
   std::vector<float> hit(n), miss(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const float w = static_cast<float>(std::clamp(sensors_[i].reliability.value(), 0.0, 1.0));
-    hit[i] = w * sensors_[i].hit;
-    miss[i] = w * sensors_[i].miss;
+    const float w = static_cast<float>(std::clamp(reliability_[i].value(), 0.0, 1.0));
+    hit[i] = w * options_.sensors[i].hit;
+    miss[i] = w * options_.sensors[i].miss;
     reports[i].weight = w;
   }
   Grid fused(context().local_grid);
   const std::vector<TypeICounts> counts =
-      fuseTiles(grids, fused, online_,
+      fuseTiles(grids, fused, options_.online,
                 [&](const std::int32_t* const* in, long base, long m, std::int32_t* out) {
                   return logOddsTile(in, static_cast<int>(n), base, m, hit.data(), miss.data(),
-                                     lmin_, lmax_, lthreshold_, out);
+                                     options_.lmin, options_.lmax, options_.lthreshold, out);
                 });
   for (std::size_t i = 0; i < counts.size(); ++i)
-    sensors_[i].reliability.push(typeIFromCounts(counts[i]).um());
+    reliability_[i].push(typeIFromCounts(counts[i]).um());
   return {std::move(fused), std::move(reports)};
 }
 
 }  // namespace gridfuse::plugins
 
-GRIDFUSE_PLUGIN(Fusion, gridfuse::plugins::LogOdds, gridfuse::plugins::logOddsInfo)
+GRIDFUSE_PLUGIN(gridfuse::plugins::LogOdds, gridfuse::plugins::logOddsInfo)

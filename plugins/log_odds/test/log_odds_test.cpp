@@ -25,7 +25,7 @@ TEST(LogOdds, SymmetricModelCancels) {
   // p_hit = 0.7, p_miss = 0.3: one hit and one miss give log-odds 0 = the threshold → empty.
   const std::vector<Grid> in{gridOf(1, 3, {1, 1, 0}), gridOf(1, 3, {0, 4, 0})};
   LogOdds lo = make(2, "{p_hit: 0.7, p_miss: 0.3}", in[0].geometry());
-  EXPECT_EQ(lo.fuse({0, &in, {}}).fused, gridOf(1, 3, {0, 1, 0}));
+  EXPECT_EQ(lo.fuse({0, in, {}}).fused, gridOf(1, 3, {0, 1, 0}));
 }
 
 TEST(LogOdds, ClampingBoundsTheEvidence) {
@@ -35,9 +35,9 @@ TEST(LogOdds, ClampingBoundsTheEvidence) {
   in.push_back(gridOf(1, 1, {1}));
   in.push_back(gridOf(1, 1, {1}));
   const GridGeometry g = in[0].geometry();
-  EXPECT_EQ(make(7, "{p_hit: 0.7, p_miss: 0.3, clamp_min: 0.3}", g).fuse({0, &in, {}}).fused,
+  EXPECT_EQ(make(7, "{p_hit: 0.7, p_miss: 0.3, clamp_min: 0.3}", g).fuse({0, in, {}}).fused,
             gridOf(1, 1, {1}));
-  EXPECT_EQ(make(7, "{p_hit: 0.7, p_miss: 0.3, clamp_min: 0.01}", g).fuse({0, &in, {}}).fused,
+  EXPECT_EQ(make(7, "{p_hit: 0.7, p_miss: 0.3, clamp_min: 0.01}", g).fuse({0, in, {}}).fused,
             gridOf(1, 1, {0}));
 }
 
@@ -53,10 +53,10 @@ TEST(LogOdds, MonotoneInTheVotes) {
       in.push_back(x);
     }
     const std::string yaml = "{p_hit: 0.8, p_miss: 0.35, threshold: 0.6}";
-    const Grid before = make(5, yaml, g).fuse({0, &in, {}}).fused;
+    const Grid before = make(5, yaml, g).fuse({0, in, {}}).fused;
     const int k = static_cast<int>(rng() % 5);
     in[static_cast<std::size_t>(k)].fill(1);  // one sensor now marks every cell
-    const Grid after = make(5, yaml, g).fuse({0, &in, {}}).fused;
+    const Grid after = make(5, yaml, g).fuse({0, in, {}}).fused;
     ASSERT_TRUE((after.data() >= before.data()).all()) << "seed " << seed << " trial " << trial;
   }
 }
@@ -65,12 +65,12 @@ TEST(LogOdds, PerSensorWeightsAndOnlineReliability) {
   const std::vector<Grid> in{gridOf(1, 2, {1, 0}), gridOf(1, 2, {1, 1})};
   const GridGeometry g = in[0].geometry();
   // S1 weighted 0: only S0 counts → (1, 0).
-  EXPECT_EQ(make(2, "{sensors: {S1: {weight: 0}}}", g).fuse({0, &in, {}}).fused,
+  EXPECT_EQ(make(2, "{sensors: {S1: {weight: 0}}}", g).fuse({0, in, {}}).fused,
             gridOf(1, 2, {1, 0}));
   // Online: S0 agrees with the fused map (UM = 1), S1 does not (UM = 0) → S1's weight drops.
   LogOdds lo = make(2, "{reliability: type1_um, sensors: {S1: {weight: 0.2}}}", g);
-  (void)lo.fuse({0, &in, {}});
-  const FusionOutput second = lo.fuse({1, &in, {}});
+  (void)lo.fuse({0, in, {}});
+  const FusionOutput second = lo.fuse({1, in, {}});
   EXPECT_DOUBLE_EQ(second.sensors[0].weight, 1.0);
   EXPECT_NEAR(second.sensors[1].weight, 0.1, 1e-6);  // (0 + 0.2) / 2
 }

@@ -8,76 +8,64 @@
 namespace gridfuse::plugins {
 
 PluginInfo sonarGridInfo() {
-  return {"sonar_grid",
-          PluginKind::kLogicalSensor,
-          "1.0.0",
-          "sonar cone model with three-valued per-transducer maps combined by OR or probabilistic "
-          "table",
-          {{"combine",
-            ParamType::kChoice,
-            "",
-            "or",
-            std::nullopt,
-            std::nullopt,
-            {"or", "probabilistic"},
-            "transducer combination table: 'or' (US1) or 'probabilistic' (US2, Ribo & Pinz)"},
-           {"logm_cell_cm",
-            ParamType::kNumber,
-            "cm",
-            "10",
-            0.5,
-            100.0,
-            {},
-            "cell size of the sonar's own map"},
-           {"cone_half_width_deg",
-            ParamType::kNumber,
-            "deg",
-            "5",
-            0.0,
-            90.0,
-            {},
-            "half-width of the cone"},
-           {"angle_step_deg",
-            ParamType::kNumber,
-            "deg",
-            "1",
-            0.01,
-            90.0,
-            {},
-            "bearing offset step inside the cone"},
-           {"distance_step_cm",
-            ParamType::kNumber,
-            "cm",
-            "1",
-            0.01,
-            100.0,
-            {},
-            "step along each bearing"},
-           {"arc_cm",
-            ParamType::kNumber,
-            "cm",
-            "10",
-            0.0,
-            1000.0,
-            {},
-            "depth of the occupied arc beyond the range"},
-           {"mounts",
-            ParamType::kTable,
-            "[x cm, y cm, bearing deg] per transducer",
-            "[[-54.5, 11.5, 50], [-51, 8, 30], [-49, 2.5, 10], [-49, -2.5, -10], [-51, -8, -30], "
-            "[-54.5, -11.5, -50]]",
-            std::nullopt,
-            std::nullopt,
-            {},
-            "transducer poses relative to the local-grid origin, in reading order"},
-           {"max_range_arc",
-            ParamType::kBool,
-            "",
-            "false",
-            std::nullopt,
-            std::nullopt,
-            {},
-            "draw the occupied arc for readings at the maximum range (no echo) too"}}};
+  return {.name = "sonar_grid",
+          .version = "1.0.0",
+          .summary =
+              "sonar cone model with three-valued per-transducer maps combined by OR or "
+              "probabilistic table",
+          .params = {{.name = "combine",
+                      .type = ParamType::kChoice,
+                      .default_value = "or",
+                      .choices = {"or", "probabilistic"},
+                      .description = "transducer combination table: 'or' (US1) or "
+                                     "'probabilistic' (US2, Ribo & Pinz)"},
+                     {.name = "logm_cell_cm",
+                      .type = ParamType::kNumber,
+                      .unit = "cm",
+                      .default_value = "10",
+                      .min = 0.5,
+                      .max = 100,
+                      .description = "cell size of the sonar's own map"},
+                     {.name = "cone_half_width_deg",
+                      .type = ParamType::kNumber,
+                      .unit = "deg",
+                      .default_value = "5",
+                      .min = 0,
+                      .max = 90,
+                      .description = "half-width of the cone"},
+                     {.name = "angle_step_deg",
+                      .type = ParamType::kNumber,
+                      .unit = "deg",
+                      .default_value = "1",
+                      .min = 0.01,
+                      .max = 90,
+                      .description = "bearing offset step inside the cone"},
+                     {.name = "distance_step_cm",
+                      .type = ParamType::kNumber,
+                      .unit = "cm",
+                      .default_value = "1",
+                      .min = 0.01,
+                      .max = 100,
+                      .description = "step along each bearing"},
+                     {.name = "arc_cm",
+                      .type = ParamType::kNumber,
+                      .unit = "cm",
+                      .default_value = "10",
+                      .min = 0,
+                      .max = 1000,
+                      .description = "depth of the occupied arc beyond the range"},
+                     {.name = "mounts",
+                      .type = ParamType::kTable,
+                      .unit = "[x cm, y cm, bearing deg] per transducer",
+                      .default_value = "[[-54.5, 11.5, 50], [-51, 8, 30], [-49, 2.5, 10], "
+                                       "[-49, -2.5, -10], [-51, -8, -30], [-54.5, -11.5, -50]]",
+                      .description = "transducer poses relative to the local-grid origin, in "
+                                     "reading order"},
+                     {.name = "max_range_arc",
+                      .type = ParamType::kBool,
+                      .default_value = "false",
+                      .description = "draw the occupied arc for readings at the maximum range (no "
+                                     "echo) too"}}};
 }
 
 std::int32_t combineCells(std::int32_t i, std::int32_t j, SonarCombine rule) {
@@ -119,15 +107,16 @@ Grid::Array sonarMap(const GridGeometry& logm, const Pose2D& mount, double range
   return map;
 }
 
-void SonarGrid::onConfigure(const Params& params) {
-  combine_ = params.text("combine") == "or" ? SonarCombine::kOr : SonarCombine::kProbabilistic;
-  model_ = {params.number("cone_half_width_deg"), params.number("angle_step_deg"),
-            params.number("distance_step_cm"), params.number("arc_cm")};
-  max_range_arc_ = params.boolean("max_range_arc");
-  const GridGeometry& lg = context().local_grid;
+SonarGridOptions parseSonarGridOptions(const Params& params, const PluginContext& context) {
+  SonarGridOptions o;
+  o.combine = params.text("combine") == "or" ? SonarCombine::kOr : SonarCombine::kProbabilistic;
+  o.model = {params.number("cone_half_width_deg"), params.number("angle_step_deg"),
+             params.number("distance_step_cm"), params.number("arc_cm")};
+  o.max_range_arc = params.boolean("max_range_arc");
+  o.logm_cell_cm = params.number("logm_cell_cm");
+  const GridGeometry& lg = context.local_grid;
   try {
-    logm_ = GridGeometry::fromExtent(lg.sizeXCm(), lg.sizeYCm(), params.number("logm_cell_cm"),
-                                     lg.origin());
+    (void)GridGeometry::fromExtent(lg.sizeXCm(), lg.sizeYCm(), o.logm_cell_cm, lg.origin());
   } catch (const ConfigError& e) {
     params.fail("logm_cell_cm",
                 std::string("the local grid must be a whole number of LOGM cells: ") + e.what());
@@ -135,24 +124,31 @@ void SonarGrid::onConfigure(const Params& params) {
   const ConfigNode mounts = params.node("mounts");
   if (!mounts.isSequence() || mounts.size() == 0)
     mounts.fail("expected a list of [x, y, bearing] triples");
-  mounts_.clear();
   for (std::size_t i = 0; i < mounts.size(); ++i) {
     const ConfigNode m = mounts[i];
     if (!m.isSequence() || m.size() != 3) m.fail("expected [x cm, y cm, bearing deg]");
-    mounts_.push_back({m[0].as<double>(), m[1].as<double>(), degToRad(m[2].as<double>())});
+    o.mounts.push_back({m[0].as<double>(), m[1].as<double>(), degToRad(m[2].as<double>())});
   }
+  return o;
 }
 
-std::optional<LocalGrid> SonarGrid::update(const ChannelValue& reading) {
-  const auto& sonar = std::get<SonarRanges>(reading);
-  if (sonar.transducers.size() != mounts_.size()) {
+void SonarGrid::setOptions(SonarGridOptions options) {
+  options_ = std::move(options);
+  const GridGeometry& lg = context().local_grid;
+  logm_ = GridGeometry::fromExtent(lg.sizeXCm(), lg.sizeYCm(), options_.logm_cell_cm, lg.origin());
+}
+
+std::optional<LocalGrid> SonarGrid::update(const Reading& reading) {
+  const auto& sonar = reading.as<SonarRanges>();
+  const std::vector<Pose2D>& mounts = options_.mounts;
+  if (sonar.transducers.size() != mounts.size()) {
     throw DataError("sonar reading has " + std::to_string(sonar.transducers.size()) +
                     " transducers, " + "the 'mounts' parameter describes " +
-                    std::to_string(mounts_.size()));
+                    std::to_string(mounts.size()));
   }
   ++readings_;
   Grid::Array combined = Grid::Array::Constant(logm_->rows(), logm_->cols(), kUnknown);
-  for (std::size_t t = 0; t < mounts_.size(); ++t) {
+  for (std::size_t t = 0; t < mounts.size(); ++t) {
     const double r = sonar.transducers[t].range_cm;
     if (!std::isfinite(r) || r < 0) {
       ++invalid_;
@@ -160,10 +156,11 @@ std::optional<LocalGrid> SonarGrid::update(const ChannelValue& reading) {
     }
     const bool at_max = sonar.max_range_cm > 0 && r >= sonar.max_range_cm;
     max_range_ += at_max;
-    const Grid::Array map = sonarMap(*logm_, mounts_[t], r, model_, !at_max || max_range_arc_);
+    const Grid::Array map =
+        sonarMap(*logm_, mounts[t], r, options_.model, !at_max || options_.max_range_arc);
     // Serial combination: map 1 with map 2, the result with map 3, ... (SPEC 4.1). An all-UNKNOWN
     // start is the identity of both tables, so the first map passes through unchanged.
-    combined = combined.binaryExpr(map, [rule = combine_](std::int32_t a, std::int32_t b) {
+    combined = combined.binaryExpr(map, [rule = options_.combine](std::int32_t a, std::int32_t b) {
       return combineCells(a, b, rule);
     });
   }
@@ -173,4 +170,4 @@ std::optional<LocalGrid> SonarGrid::update(const ChannelValue& reading) {
 
 }  // namespace gridfuse::plugins
 
-GRIDFUSE_PLUGIN(LogicalSensor, gridfuse::plugins::SonarGrid, gridfuse::plugins::sonarGridInfo)
+GRIDFUSE_PLUGIN(gridfuse::plugins::SonarGrid, gridfuse::plugins::sonarGridInfo)

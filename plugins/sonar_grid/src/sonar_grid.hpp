@@ -25,25 +25,44 @@ struct SonarModel {
 [[nodiscard]] Grid::Array sonarMap(const GridGeometry& logm, const Pose2D& mount, double range_cm,
                                    const SonarModel& model, bool arc);
 
-/// US1 / US2: sonar ring → local grid (SPEC 4.1).
+/// What the sonar mapper needs, in the session file's units.
+struct SonarGridOptions {
+  SonarCombine combine = SonarCombine::kOr;
+  SonarModel model;
+  double logm_cell_cm = 10;    ///< [cm] cell of the sonar's own map
+  std::vector<Pose2D> mounts;  ///< transducer poses in the local-grid frame [cm, rad]
+  bool max_range_arc = false;  ///< draw the arc for no-echo readings too
+};
+
+/// @throws ConfigError located at the offending parameter.
+[[nodiscard]] SonarGridOptions parseSonarGridOptions(const Params& params,
+                                                     const PluginContext& context);
+
+/// US1 / US2: sonar ring → local grid (the thesis's two combination tables).
 class SonarGrid final : public LogicalSensor {
  public:
-  ChannelType inputType() const override { return ChannelType::kSonarRanges; }
-  std::optional<LocalGrid> update(const ChannelValue& reading) override;
+  SonarGrid() = default;
+  SonarGrid(PluginContext context, SonarGridOptions options) : LogicalSensor(std::move(context)) {
+    setOptions(std::move(options));
+  }
+
+  ReadingType inputType() const override { return readingType<SonarRanges>(); }
+  std::optional<LocalGrid> update(const Reading& reading) override;
   std::vector<std::pair<std::string, std::uint64_t>> counters() const override {
     return {
         {"readings", readings_}, {"invalid_ranges", invalid_}, {"max_range_ranges", max_range_}};
   }
 
  protected:
-  void onConfigure(const Params& params) override;
+  void onConfigure(const Params& params) override {
+    setOptions(parseSonarGridOptions(params, context()));
+  }
 
  private:
-  SonarCombine combine_ = SonarCombine::kOr;
-  SonarModel model_;
+  void setOptions(SonarGridOptions options);
+
+  SonarGridOptions options_;
   std::optional<GridGeometry> logm_;
-  std::vector<Pose2D> mounts_;
-  bool max_range_arc_ = false;
   std::uint64_t readings_ = 0, invalid_ = 0, max_range_ = 0;
 };
 

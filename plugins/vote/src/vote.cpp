@@ -1,33 +1,31 @@
 #include "vote.hpp"
 
 #include <cstring>
-#include <gridfuse/grid/simd.hpp>
+#include <gridfuse/kernels/simd.hpp>
 #include <gridfuse/plugin/api.hpp>
 
 namespace gridfuse::plugins {
 
 PluginInfo voteInfo() {
-  return {"vote",
-          PluginKind::kFusion,
-          "1.0.0",
-          "OR / MOST / AND: a cell is occupied when at least min_votes logical sensors mark it",
-          {{"min_votes",
-            ParamType::kString,
-            "",
-            "majority",
-            std::nullopt,
-            std::nullopt,
-            {},
-            "'1' (OR), 'majority' (MOST: more than half), 'all' (AND), or an integer 1..N"}}};
+  return {.name = "vote",
+          .version = "1.0.0",
+          .summary =
+              "OR / MOST / AND: a cell is occupied when at least min_votes logical sensors mark it",
+          .params = {{.name = "min_votes",
+                      .type = ParamType::kString,
+                      .default_value = "majority",
+                      .description = "'1' (OR), 'majority' (MOST: more than half), 'all' (AND), "
+                                     "or an integer 1..N"}}};
 }
 
-void Vote::onConfigure(const Params& params) {
-  const int n = static_cast<int>(context().sensors.size());
+VoteOptions parseVoteOptions(const Params& params, const PluginContext& context) {
+  const int n = static_cast<int>(context.sensors.size());
   const std::string rule = params.text("min_votes");
+  VoteOptions o;
   if (rule == "majority") {
-    needed_ = n / 2 + 1;  // strictly more than half (SPEC 6.1, decision 11.6)
+    o.votes_needed = n / 2 + 1;  // strictly more than half (the thesis text, not its code)
   } else if (rule == "all") {
-    needed_ = n;
+    o.votes_needed = n;
   } else {
     std::size_t used = 0;
     long v = 0;
@@ -43,9 +41,10 @@ void Vote::onConfigure(const Params& params) {
       params.fail("min_votes", "must be between 1 and the number of logical sensors (" +
                                    std::to_string(n) + "), got " + rule);
     }
-    needed_ = static_cast<int>(v);
+    o.votes_needed = static_cast<int>(v);
   }
-  needed_ = std::max(needed_, 1);
+  o.votes_needed = std::max(o.votes_needed, 1);
+  return o;
 }
 
 namespace {
@@ -78,9 +77,9 @@ GRIDFUSE_SIMD_CLONES void voteKernel(const std::int32_t* const* __restrict__ inp
 FusionOutput Vote::fuse(const FusionInput& input) {
   Grid fused(context().local_grid);
   std::vector<const std::int32_t*> in;
-  for (const Grid& g : *input.grids) in.push_back(g.data().data());
+  for (const Grid& g : input.grids) in.push_back(g.data().data());
   if (!in.empty()) {
-    voteKernel(in.data(), static_cast<int>(in.size()), fused.data().size(), needed_,
+    voteKernel(in.data(), static_cast<int>(in.size()), fused.data().size(), options_.votes_needed,
                fused.data().data());
   }
   return {std::move(fused), {}};
@@ -88,4 +87,4 @@ FusionOutput Vote::fuse(const FusionInput& input) {
 
 }  // namespace gridfuse::plugins
 
-GRIDFUSE_PLUGIN(Fusion, gridfuse::plugins::Vote, gridfuse::plugins::voteInfo)
+GRIDFUSE_PLUGIN(gridfuse::plugins::Vote, gridfuse::plugins::voteInfo)

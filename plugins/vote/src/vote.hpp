@@ -4,18 +4,33 @@
 
 namespace gridfuse::plugins {
 
-/// Vote family (SPEC 6.1): a cell is occupied iff at least `n` logical sensors mark it.
+/// What the vote needs: the number of logical sensors that must mark a cell.
+struct VoteOptions {
+  int votes_needed = 1;
+};
+
+/// Parses `min_votes` (`1`…N, `majority`, `all`) against the session's N logical sensors.
+/// @throws ConfigError located at `min_votes`.
+[[nodiscard]] VoteOptions parseVoteOptions(const Params& params, const PluginContext& context);
+
+/// Vote family (thesis OR / MOST / AND): a cell is occupied iff at least `votes_needed` logical
+/// sensors mark it.
 class Vote final : public FusionAlgorithm {
  public:
+  Vote() = default;
+  Vote(PluginContext context, VoteOptions options)
+      : FusionAlgorithm(std::move(context)), options_(options) {}
+
   FusionOutput fuse(const FusionInput& input) override;
-  /// Votes needed with the configured rule and this session's number of sensors.
-  [[nodiscard]] int votesNeeded() const { return needed_; }
+  [[nodiscard]] const VoteOptions& options() const { return options_; }
 
  protected:
-  void onConfigure(const Params& params) override;
+  void onConfigure(const Params& params) override {
+    options_ = parseVoteOptions(params, context());
+  }
 
  private:
-  int needed_ = 1;
+  VoteOptions options_;
 };
 
 PluginInfo voteInfo();

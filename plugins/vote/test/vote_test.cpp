@@ -25,15 +25,26 @@ Vote make(const std::string& yaml, int sensors, const GridGeometry& g) {
   return v;
 }
 
+int votesNeeded(const std::string& yaml, int sensors) {
+  return parseVoteOptions(paramsFrom(voteInfo().params, yaml),
+                          contextFor(GridGeometry(1, 1, 5, {0, 0}), names(sensors)))
+      .votes_needed;
+}
+
 TEST(Vote, RulesGiveTheThesisThresholds) {
-  const GridGeometry g(1, 1, 5, {0, 0});
-  EXPECT_EQ(make("{min_votes: 1}", 7, g).votesNeeded(), 1);
-  EXPECT_EQ(make("{min_votes: majority}", 7, g).votesNeeded(), 4);
-  EXPECT_EQ(make("{min_votes: all}", 7, g).votesNeeded(), 7);
-  EXPECT_EQ(make("{min_votes: 3}", 7, g).votesNeeded(), 3);
-  // Even N: strictly more than half (SPEC 11.6): 6 sensors → 4, 4 sensors → 3.
-  EXPECT_EQ(make("{min_votes: majority}", 6, g).votesNeeded(), 4);
-  EXPECT_EQ(make("{min_votes: majority}", 4, g).votesNeeded(), 3);
+  EXPECT_EQ(votesNeeded("{min_votes: 1}", 7), 1);
+  EXPECT_EQ(votesNeeded("{min_votes: majority}", 7), 4);
+  EXPECT_EQ(votesNeeded("{min_votes: all}", 7), 7);
+  EXPECT_EQ(votesNeeded("{min_votes: 3}", 7), 3);
+  // Even N: strictly more than half (the thesis text): 6 sensors → 4, 4 sensors → 3.
+  EXPECT_EQ(votesNeeded("{min_votes: majority}", 6), 4);
+  EXPECT_EQ(votesNeeded("{min_votes: majority}", 4), 3);
+}
+
+TEST(Vote, ConfiguredFromOptionsDirectly) {
+  const std::vector<Grid> in{gridOf(1, 2, {1, 0}), gridOf(1, 2, {1, 1})};
+  Vote v(contextFor(in[0].geometry(), names(2)), {.votes_needed = 2});
+  EXPECT_EQ(v.fuse({0, in, {}}).fused, gridOf(1, 2, {1, 0}));
 }
 
 TEST(Vote, BadRulesAreConfigErrors) {
@@ -50,7 +61,7 @@ TEST(Vote, FusesCellByCell) {
   const std::vector<Grid> in{gridOf(1, 4, {3, 0, 1, 0}), gridOf(1, 4, {1, 2, 0, 0}),
                              gridOf(1, 4, {9, 0, 0, 0})};
   const GridGeometry g = in[0].geometry();
-  const FusionInput fi{0, &in, {}};
+  const FusionInput fi{0, in, {}};
   EXPECT_EQ(make("{min_votes: '1'}", 3, g).fuse(fi).fused, gridOf(1, 4, {1, 1, 1, 0}));
   EXPECT_EQ(make("{min_votes: majority}", 3, g).fuse(fi).fused, gridOf(1, 4, {1, 0, 0, 0}));
   EXPECT_EQ(make("{min_votes: all}", 3, g).fuse(fi).fused, gridOf(1, 4, {1, 0, 0, 0}));
@@ -68,7 +79,7 @@ TEST(Vote, OrContainsMostContainsAnd) {
         x.data()(c) = static_cast<int>(rng() % 4 == 0) * static_cast<int>(rng() % 20);
       in.push_back(x);
     }
-    const FusionInput fi{trial, &in, {}};
+    const FusionInput fi{trial, in, {}};
     const Grid o = make("{min_votes: '1'}", 7, g).fuse(fi).fused;
     const Grid m = make("{min_votes: majority}", 7, g).fuse(fi).fused;
     const Grid a = make("{min_votes: all}", 7, g).fuse(fi).fused;

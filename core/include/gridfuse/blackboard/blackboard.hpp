@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "gridfuse/export.hpp"
-#include "gridfuse/readings.hpp"
+#include "gridfuse/reading/reading.hpp"
 
 namespace gridfuse {
 
@@ -18,22 +18,25 @@ struct ChannelStamp {
   double time = 0.0;  ///< [s]
 };
 
-/// Named, typed channels shared by drivers, logical sensors and fusion algorithms.
+/// Named, typed channels shared by drivers, logical sensors and fusion algorithms: drivers
+/// publish raw readings (`<driver>/<channel>`), logical sensors local grids (`ls/<name>`), fusion
+/// algorithms fused grids (`fusion/<name>`).
 ///
-/// Channels are declared with their type before the session starts (so wiring mistakes are
-/// configuration errors); every write bumps the channel's sequence number.
+/// Channels are declared with their reading type before the session starts (so wiring mistakes
+/// are configuration errors); every write bumps the channel's sequence number. Readings are
+/// immutable and shared: reading a channel never copies its payload.
 class GRIDFUSE_API Blackboard {
  public:
   /// Declares a channel. Re-declaring with the same type is a no-op.
   /// @throws ConfigError if the channel exists with another type.
-  void declare(const std::string& name, ChannelType type);
+  void declare(const std::string& name, const ReadingType& type);
 
-  [[nodiscard]] std::optional<ChannelType> typeOf(const std::string& name) const;
+  [[nodiscard]] std::optional<ReadingType> typeOf(const std::string& name) const;
   [[nodiscard]] std::vector<std::string> channels() const;
 
   /// Stores `value` as the latest value of `name` at simulated time `time` [s].
   /// @throws Error if the channel is undeclared or `value` has another type.
-  void write(const std::string& name, ChannelValue value, double time);
+  void write(const std::string& name, Reading value, double time);
 
   [[nodiscard]] ChannelStamp stamp(const std::string& name) const;
   /// True if `name` was written after the reader saw sequence number `seen`.
@@ -41,18 +44,19 @@ class GRIDFUSE_API Blackboard {
     return stamp(name).seq > seen;
   }
 
-  /// Latest value, or nullptr if never written (or of another type).
+  /// Latest value, or nullptr if never written.
+  [[nodiscard]] const Reading* latest(const std::string& name) const;
+  /// Latest value as a `T`, or nullptr if never written (or of another type).
   template <typename T>
-  [[nodiscard]] const T* latest(const std::string& name) const {
-    const ChannelValue* v = latestValue(name);
-    return v ? std::get_if<T>(v) : nullptr;
+  [[nodiscard]] const T* latestAs(const std::string& name) const {
+    const Reading* r = latest(name);
+    return r ? r->get<T>() : nullptr;
   }
-  [[nodiscard]] const ChannelValue* latestValue(const std::string& name) const;
 
  private:
   struct Channel {
-    ChannelType type;
-    std::optional<ChannelValue> value;
+    ReadingType type;
+    Reading value;
     ChannelStamp stamp;
   };
   std::map<std::string, Channel> channels_;

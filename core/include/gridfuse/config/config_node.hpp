@@ -33,6 +33,12 @@ class GRIDFUSE_API ConfigNode {
   /// scalar or flow value `value`. Must be called on the root node.
   /// @throws ConfigError if the path is malformed or runs through a scalar.
   void override(const std::string& key_path, const std::string& value);
+  /// As above with an already parsed value.
+  void override(const std::string& key_path, const YAML::Node& value);
+
+  /// A deep copy of this document (same source file for error locations): overriding the copy
+  /// leaves the original untouched.
+  [[nodiscard]] ConfigNode clone() const;
 
   [[nodiscard]] bool defined() const { return node_.IsDefined() && !node_.IsNull(); }
   [[nodiscard]] bool isMap() const { return node_.IsMap(); }

@@ -12,17 +12,14 @@
 
 namespace gridfuse {
 
-/// One experiment: the condition of every logical sensor and of the environment (SPEC 9.1).
+/// One experiment: the condition of every logical sensor and of the environment.
 struct Experiment {
   std::string name;
-  struct SensorCondition {
-    std::string sensor;
-    std::string mode;  ///< "empty", "full" or "shift" (regular sensors are not listed)
-    double dx_cm = 0, dy_cm = 0;
-  };
-  std::vector<SensorCondition> sensors;
-  std::vector<std::pair<std::string, std::string>>
-      sets;                 ///< session overrides (key.path, YAML value)
+  /// Faults of the non-regular sensors (`empty`, `full`, `shift`), active in every cycle.
+  std::vector<FaultConfig> faults;
+  /// Session values this experiment changes: (key.path, YAML value), e.g. the simulator's
+  /// `drivers[0].params.lights_off_from_cycle`.
+  std::vector<std::pair<std::string, YAML::Node>> sets;
   std::string environment;  ///< human-readable, for the report
 };
 
@@ -43,6 +40,16 @@ struct Design {
 /// Loads and validates a design and its base session (sensor and algorithm names, conditions).
 /// @throws ConfigError with `file:line:col: key.path: ...`.
 GRIDFUSE_API Design loadDesign(const std::filesystem::path& file);
+
+/// The session of one repetition of one experiment: the base session with the experiment's
+/// faults and values, the design's algorithms (in design order) and seed `design.seed + r`.
+/// Works on the typed configuration; the base session file is not read again.
+/// @throws ConfigError if an experiment's values do not fit the base session.
+GRIDFUSE_API SessionConfig experimentSession(const Design& design, const Experiment& experiment,
+                                             int repetition);
+
+/// "regular", "empty", "full" or "shift dx, dy" for a sensor in an experiment (report tables).
+GRIDFUSE_API std::string conditionText(const Experiment& experiment, const std::string& sensor);
 
 /// True for measures where lower is better (OE, EO).
 [[nodiscard]] inline bool lowerIsBetter(const std::string& measure) {

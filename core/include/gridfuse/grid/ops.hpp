@@ -1,7 +1,5 @@
 #pragma once
 
-#include <iosfwd>
-#include <string>
 #include <string_view>
 #include <utility>
 
@@ -56,14 +54,5 @@ GRIDFUSE_API Grid growToInclude(const Grid& grid, const Eigen::Vector2d& lo,
 /// Axis-aligned box [cm] covered by a robot-frame grid placed at `pose`.
 GRIDFUSE_API std::pair<Eigen::Vector2d, Eigen::Vector2d> footprint(const GridGeometry& local,
                                                                    const Pose2D& pose);
-
-/// Writes one line per row (X cell), comma-separated integers per column (Y cell).
-GRIDFUSE_API void writeCsv(std::ostream& out, const Grid& grid);
-/// Reads a CSV grid written by `writeCsv` (any integers; blank lines ignored).
-/// @throws DataError naming `source:line` for ragged rows or non-integer fields.
-GRIDFUSE_API Grid::Array readCsvArray(std::istream& in, const std::string& source);
-/// Reads a CSV grid file.
-/// @throws DataError if the file cannot be opened or is malformed.
-GRIDFUSE_API Grid::Array readCsvFile(const std::string& path);
 
 }  // namespace gridfuse

@@ -5,7 +5,6 @@
 
 #include "gridfuse/export.hpp"
 #include "gridfuse/grid/grid.hpp"
-#include "gridfuse/grid/tiles.hpp"
 
 namespace gridfuse {
 
@@ -28,47 +27,6 @@ struct TypeICounts {
   long fused_occupied = 0;  ///< fused > 0
   long cells = 0;
 };
-
-/// Adds the Type I counts of `m` cells of a sensor grid `ls` against fused cells `fused` (both
-/// raw pointers into tiles): the kernel fusion plugins run while fusing. `fused_occupied` and
-/// `cells` are left to the caller (they are the same for every sensor).
-inline void accumulateTypeI(const std::int32_t* __restrict__ ls,
-                            const std::int32_t* __restrict__ fused, long m, TypeICounts& counts) {
-  int both = 0, marked = 0;  // per tile: fits in 32 bits and vectorises
-  for (long c = 0; c < m; ++c) {
-    const int a = ls[c] > 0 ? 1 : 0, b = fused[c] > 0 ? 1 : 0;
-    both += a & b;
-    marked += a;
-  }
-  counts.both += both;
-  counts.ls_occupied += marked;
-}
-
-/// One tiled fusion pass with Type I feedback: for each tile of `kTileCells` cells,
-/// `decide(inputs, base, m, out)` writes the fused cells [base, base + m) to `out` (reading the
-/// sensor grids through `inputs`, one base pointer per sensor) and returns how many it made
-/// occupied; then, with `feedback`, every sensor's counts against the tile are accumulated while
-/// it is still in L1. Returns the complete counts, one per sensor (empty without `feedback`).
-template <typename Decide>
-std::vector<TypeICounts> fuseTiles(const std::vector<Grid>& grids, Grid& fused, bool feedback,
-                                   Decide&& decide) {
-  std::vector<const std::int32_t*> inputs;
-  for (const Grid& g : grids) inputs.push_back(g.data().data());
-  std::int32_t* const out = fused.data().data();
-  const long cells = fused.data().size();
-  std::vector<TypeICounts> counts(feedback ? grids.size() : 0);
-  long occupied = 0;
-  forEachTile(cells, [&](long base, long m) {
-    occupied += decide(inputs.data(), base, m, out + base);
-    for (std::size_t i = 0; i < counts.size(); ++i)
-      accumulateTypeI(inputs[i] + base, out + base, m, counts[i]);
-  });
-  for (TypeICounts& c : counts) {
-    c.fused_occupied = occupied;
-    c.cells = cells;
-  }
-  return counts;
-}
 
 /// Type I rates from counts (SPEC 5.1, with its degenerate cases).
 GRIDFUSE_API TypeIRates typeIFromCounts(const TypeICounts& counts);

@@ -3,27 +3,33 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "gridfuse/export.hpp"
 #include "gridfuse/plugin/context.hpp"
 #include "gridfuse/plugin/params.hpp"
-#include "gridfuse/readings.hpp"
+#include "gridfuse/reading/builtin.hpp"
 
 namespace gridfuse {
 
 /// One channel a driver publishes, relative to the instance (`sonar` → `<instance>/sonar`).
 struct ChannelSpec {
   std::string name;
-  ChannelType type;
+  ReadingType type;
 };
 
 /// Where a driver's `step()` puts its readings.
 class GRIDFUSE_API DriverOutput {
  public:
   virtual ~DriverOutput();
-  /// Publishes `value` on the driver's channel `channel` at the current simulated time.
-  virtual void publish(const std::string& channel, ChannelValue value) = 0;
+  /// Publishes `reading` on the driver's channel `channel` at the current simulated time.
+  virtual void publishReading(const std::string& channel, Reading reading) = 0;
+  /// Publishes `value` (any type declared with `GRIDFUSE_READING_TYPE`).
+  template <typename T>
+  void publish(const std::string& channel, T value) {
+    publishReading(channel, Reading::of(std::move(value)));
+  }
 };
 
 /// Counters a driver reports for the manifest.
@@ -39,12 +45,14 @@ struct DriverStats {
 /// until `nextTime()` returns `std::nullopt` or the session ends.
 class GRIDFUSE_API Driver {
  public:
+  Driver() = default;
   virtual ~Driver();
 
-  /// Stores the context, then calls `onConfigure()`.
+  /// Stores the context, then calls `onConfigure()`; a ParamError from it is reported at the
+  /// parameter it blames.
   void configure(const PluginContext& context, const Params& params) {
     context_ = context;
-    onConfigure(params);
+    params.locateErrors([&] { onConfigure(params); });
   }
   [[nodiscard]] const PluginContext& context() const { return context_; }
 
@@ -58,6 +66,8 @@ class GRIDFUSE_API Driver {
   [[nodiscard]] virtual DriverStats stats() const { return {}; }
 
  protected:
+  /// For plugins configured from Options directly (unit tests, embedding).
+  explicit Driver(PluginContext context) : context_(std::move(context)) {}
   virtual void onConfigure(const Params& params) = 0;
 
  private:

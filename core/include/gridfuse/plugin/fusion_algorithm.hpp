@@ -1,6 +1,7 @@
 #pragma once
 
 #include <limits>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -17,7 +18,7 @@ namespace gridfuse {
 /// already shifted to the current pose and with faults applied.
 struct FusionInput {
   int cycle = 0;
-  const std::vector<Grid>* grids = nullptr;
+  std::span<const Grid> grids;
   Pose2D pose;  ///< robot pose of this cycle
 };
 
@@ -33,16 +34,18 @@ struct FusionOutput {
   std::vector<SensorReport> sensors;
 };
 
-/// A fusion algorithm: N local grids in, one fused grid out (SPEC 6). Keeps its own state
-/// (performance measures, weights) across cycles; never shares it with other instances.
+/// A fusion algorithm: N local grids in, one fused grid out. Keeps its own state (performance
+/// measures, weights) across cycles; never shares it with other instances.
 class GRIDFUSE_API FusionAlgorithm {
  public:
+  FusionAlgorithm() = default;
   virtual ~FusionAlgorithm();
 
-  /// Stores the context, then calls `onConfigure()`.
+  /// Stores the context, then calls `onConfigure()`; a ParamError from it is reported at the
+  /// parameter it blames.
   void configure(const PluginContext& context, const Params& params) {
     context_ = context;
-    onConfigure(params);
+    params.locateErrors([&] { onConfigure(params); });
   }
   [[nodiscard]] const PluginContext& context() const { return context_; }
 
@@ -50,6 +53,8 @@ class GRIDFUSE_API FusionAlgorithm {
   [[nodiscard]] virtual FusionOutput fuse(const FusionInput& input) = 0;
 
  protected:
+  /// For plugins configured from Options directly (unit tests, embedding).
+  explicit FusionAlgorithm(PluginContext context) : context_(std::move(context)) {}
   virtual void onConfigure(const Params& params) = 0;
 
  private:

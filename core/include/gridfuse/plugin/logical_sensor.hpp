@@ -9,33 +9,37 @@
 #include "gridfuse/export.hpp"
 #include "gridfuse/plugin/context.hpp"
 #include "gridfuse/plugin/params.hpp"
-#include "gridfuse/readings.hpp"
+#include "gridfuse/reading/builtin.hpp"
 
 namespace gridfuse {
 
-/// A mapping algorithm: turns one physical sensor's readings into local grid maps (SPEC 4).
+/// A mapping algorithm: turns one physical sensor's readings into local grid maps.
 class GRIDFUSE_API LogicalSensor {
  public:
+  LogicalSensor() = default;
   virtual ~LogicalSensor();
 
-  /// Stores the context, then calls `onConfigure()`.
+  /// Stores the context, then calls `onConfigure()`; a ParamError from it is reported at the
+  /// parameter it blames.
   void configure(const PluginContext& context, const Params& params) {
     context_ = context;
-    onConfigure(params);
+    params.locateErrors([&] { onConfigure(params); });
   }
   [[nodiscard]] const PluginContext& context() const { return context_; }
 
-  /// The channel type this sensor reads (checked against the wiring before the first cycle).
-  [[nodiscard]] virtual ChannelType inputType() const = 0;
-  /// Maps one reading to a local grid over `context().local_grid`, expressed in the robot frame
-  /// of the returned pose; `std::nullopt` if this reading yields no new map.
-  [[nodiscard]] virtual std::optional<LocalGrid> update(const ChannelValue& reading) = 0;
+  /// The reading type this sensor reads (checked against the wiring before the first cycle).
+  [[nodiscard]] virtual ReadingType inputType() const = 0;
+  /// Maps one reading (of `inputType()`) to a local grid over `context().local_grid`, expressed
+  /// in the robot frame of the returned pose; `std::nullopt` if this reading yields no new map.
+  [[nodiscard]] virtual std::optional<LocalGrid> update(const Reading& reading) = 0;
   /// Named counters for the manifest, e.g. readings skipped as invalid (optional).
   [[nodiscard]] virtual std::vector<std::pair<std::string, std::uint64_t>> counters() const {
     return {};
   }
 
  protected:
+  /// For plugins configured from Options directly (unit tests, embedding).
+  explicit LogicalSensor(PluginContext context) : context_(std::move(context)) {}
   virtual void onConfigure(const Params& params) = 0;
 
  private:

@@ -1,15 +1,17 @@
 #pragma once
 
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "gridfuse/config/config_node.hpp"
+#include "gridfuse/error.hpp"
 #include "gridfuse/export.hpp"
 
 namespace gridfuse {
 
-/// The three plugin kinds the host loads.
+/// The plugin kinds the host loads.
 enum class PluginKind { kDriver, kLogicalSensor, kFusion };
 
 GRIDFUSE_API const char* toString(PluginKind kind);
@@ -19,15 +21,19 @@ enum class ParamType {
   kBool,        ///< true / false
   kInt,         ///< integer, optional [min, max]
   kNumber,      ///< real number, optional [min, max]
-  kString,      ///< free text (paths, expressions)
+  kString,      ///< free text (expressions, names)
   kChoice,      ///< one of `choices`
   kNumberList,  ///< flow list of numbers, each within [min, max] if given
   kTable,       ///< structured value (maps, lists of lists); the plugin validates it
+  kPath,        ///< a file or folder; relative paths are resolved by the host (see `Params::path`)
 };
 
 GRIDFUSE_API const char* toString(ParamType type);
 
 /// Schema of one parameter: drives validation, defaults, `gridfuse plugins` and the docs.
+/// Written with designated initializers, e.g.
+/// `{.name = "stride", .type = ParamType::kInt, .unit = "beams", .default_value = "1", .min = 1,
+///   .description = "use every n-th beam"}`.
 struct ParamSpec {
   std::string name;
   ParamType type = ParamType::kNumber;
@@ -41,27 +47,34 @@ struct ParamSpec {
 
 /// What a plugin says about itself; returned by its exported `gridfuse_info` function.
 struct PluginInfo {
-  std::string name;  ///< type name used in session files (`plugin: vote`)
-  PluginKind kind = PluginKind::kFusion;
+  std::string name;     ///< type name used in session files (`plugin: vote`)
   std::string version;  ///< plugin's own semantic version
   std::string summary;  ///< one line
   std::vector<ParamSpec> params;
+  /// Set by the export macro from the class's interface; a plugin does not fill it in.
+  PluginKind kind = PluginKind::kFusion;
 };
 
 /// A plugin instance's validated parameters (the session file's `params:` map).
 ///
 /// Construction checks every key against the schema (unknown keys, types, ranges, choices,
-/// missing required values). Accessors return the configured value or the schema default.
+/// missing required values). Accessors return the configured value or the schema default. Plugins
+/// read them once, into their own Options struct.
 class GRIDFUSE_API Params {
  public:
+  /// `path_base` is the folder relative `kPath` parameters are resolved against (the session
+  /// file's folder; empty = the current directory).
   /// @throws ConfigError with `file:line:col: key.path: ...` for any violation of `specs`.
-  Params(ConfigNode node, std::vector<ParamSpec> specs);
+  Params(ConfigNode node, std::vector<ParamSpec> specs, std::filesystem::path path_base = {});
 
   [[nodiscard]] bool boolean(const std::string& name) const;
   [[nodiscard]] long integer(const std::string& name) const;
   [[nodiscard]] double number(const std::string& name) const;
   [[nodiscard]] std::string text(const std::string& name) const;
   [[nodiscard]] std::vector<double> numbers(const std::string& name) const;
+  /// A `kPath` parameter: absolute as given, relative ones resolved against the session file's
+  /// folder; empty if the parameter is unset and has no default.
+  [[nodiscard]] std::filesystem::path path(const std::string& name) const;
   /// The configured node, or the parsed default, for kTable (and any other) parameters.
   [[nodiscard]] ConfigNode node(const std::string& name) const;
   /// True if the session file set this parameter explicitly.
@@ -69,6 +82,16 @@ class GRIDFUSE_API Params {
 
   /// Throws a ConfigError located at parameter `name` (or at `params` if it is unset).
   [[noreturn]] void fail(const std::string& name, const std::string& message) const;
+
+  /// Runs `f`; a ParamError it throws becomes a ConfigError located at the parameter it blames.
+  template <typename F>
+  void locateErrors(F&& f) const {
+    try {
+      f();
+    } catch (const ParamError& e) {
+      fail(e.param(), e.what());
+    }
+  }
 
   [[nodiscard]] const std::vector<ParamSpec>& specs() const { return specs_; }
 
@@ -79,6 +102,7 @@ class GRIDFUSE_API Params {
   ConfigNode node_;
   std::vector<ParamSpec> specs_;
   std::vector<ConfigNode> defaults_;  // parsed default per spec
+  std::filesystem::path path_base_;
 };
 
 }  // namespace gridfuse

@@ -7,10 +7,7 @@
 #include <vector>
 
 #include "gridfuse/export.hpp"
-#include "gridfuse/plugin/driver.hpp"
-#include "gridfuse/plugin/fusion_algorithm.hpp"
-#include "gridfuse/plugin/logical_sensor.hpp"
-#include "gridfuse/plugin/params.hpp"
+#include "gridfuse/plugin/kind.hpp"
 
 namespace gridfuse {
 
@@ -21,13 +18,29 @@ struct PluginEntry {
   std::shared_ptr<void> library;  ///< keeps the shared library mapped (type-erased)
 };
 
+/// Why a file that looks like a GridFuse plugin cannot be used.
+enum class RejectReason {
+  kNotLoadable,     ///< the dynamic loader refused it (missing library, undefined symbol, ...)
+  kMissingExport,   ///< one of the four `gridfuse` exports is absent
+  kApiVersion,      ///< built for another plugin API version
+  kFingerprint,     ///< built with another compiler / library set (kBuildFingerprint)
+  kBadDescription,  ///< its description threw or has no name
+  kShadowed,        ///< a plugin of the same kind and name comes earlier in the search path
+};
+
 /// A file in the search path that looks like a GridFuse plugin but cannot be used.
 struct RejectedPlugin {
   std::filesystem::path file;
-  std::string reason;
+  RejectReason reason = RejectReason::kNotLoadable;
+  std::string detail;  ///< completes "<file> ...", e.g. "was built for plugin API version 1, ..."
+
+  /// True when rebuilding the plugin against this GridFuse would fix it.
+  [[nodiscard]] bool isAbiMismatch() const {
+    return reason == RejectReason::kApiVersion || reason == RejectReason::kFingerprint;
+  }
 };
 
-/// Where to look for plugins, in priority order (SPEC of the core issue): `--plugin-path`
+/// Where to look for plugins, in priority order: `--plugin-path`
 /// flags, then `GRIDFUSE_PLUGIN_PATH` (colon-separated), then the session's `plugin_paths`,
 /// then the build/install default next to the running executable.
 struct SearchPath {
@@ -59,16 +72,17 @@ class GRIDFUSE_API PluginRegistry {
   /// (and the rejected files), or naming the file and why it was refused.
   const PluginEntry& find(PluginKind kind, const std::string& name);
 
+  /// A new instance of the plugin `name` implementing `Interface` (Driver, LogicalSensor or
+  /// FusionAlgorithm); the object keeps its library mapped for as long as it lives.
   /// @throws PluginLoadError as `find`, or if the factory throws.
-  std::shared_ptr<Driver> createDriver(const std::string& name);
-  std::shared_ptr<LogicalSensor> createLogicalSensor(const std::string& name);
-  std::shared_ptr<FusionAlgorithm> createFusion(const std::string& name);
+  template <typename Interface>
+  std::shared_ptr<Interface> create(const std::string& name);
 
   /// Inspects one file without adding it: the entry, or the reason it is not usable.
   /// `std::nullopt` reason + no entry means "not a GridFuse plugin".
   struct Probe {
     std::optional<PluginEntry> entry;
-    std::optional<std::string> rejection;
+    std::optional<RejectedPlugin> rejection;
   };
   static Probe probe(const std::filesystem::path& file);
 

@@ -1,19 +1,19 @@
 #pragma once
 
-#include <filesystem>
+#include <cstdint>
 #include <functional>
-#include <map>
 #include <memory>
+#include <optional>
+#include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "gridfuse/blackboard/blackboard.hpp"
 #include "gridfuse/export.hpp"
 #include "gridfuse/grid/grid.hpp"
 #include "gridfuse/measures/performance.hpp"
-#include "gridfuse/plugin/driver.hpp"
 #include "gridfuse/plugin/fusion_algorithm.hpp"
-#include "gridfuse/plugin/logical_sensor.hpp"
 #include "gridfuse/registry/registry.hpp"
 #include "gridfuse/session/session_config.hpp"
 
@@ -21,10 +21,8 @@ namespace gridfuse {
 
 /// How to run a session.
 struct RunOptions {
-  std::filesystem::path out_dir;  ///< empty = keep results in memory only
-  bool save_cycles = false;       ///< also write every local and fused grid per cycle
-  bool progress = false;          ///< progress line on stderr (only if stderr is a terminal)
-  bool realtime = false;          ///< pace simulated time with the wall clock
+  bool progress = false;  ///< progress line on stderr (only if stderr is a terminal)
+  bool realtime = false;  ///< pace simulated time with the wall clock
 };
 
 /// What a finished run did.
@@ -36,7 +34,7 @@ struct RunResult {
   std::string end_reason;  ///< "distance", "cycles", "time" or "input exhausted"
   std::uint64_t skipped_lines = 0;
   /// Wall time split [s]: drivers (simulation / replay), logical sensors, fusion (including the
-  /// shift, faults, pasting and measures), writing outputs.
+  /// shift, faults, pasting and measures), writing outputs (set by the output writer).
   double drivers_s = 0.0, sensors_s = 0.0, fusion_s = 0.0, output_s = 0.0;
 };
 
@@ -44,7 +42,7 @@ struct RunResult {
 struct CycleView {
   int cycle = 0;
   Pose2D pose;
-  const std::vector<Grid>* inputs = nullptr;  ///< per logical sensor, shifted and faulted
+  std::span<const Grid> inputs;  ///< per logical sensor, shifted and faulted
   std::vector<std::pair<std::string, const Grid*>> fused;  ///< per fusion instance
 };
 
@@ -57,8 +55,9 @@ struct MeasureRow {
   SensorReport report;
 };
 
-/// A configured session: plugins instantiated, configured and wired, every channel type
-/// checked. Constructing it is `gridfuse validate`; `run()` is `gridfuse run`.
+/// A configured session: plugins instantiated, configured and wired through the blackboard, every
+/// channel type checked. Constructing it is `gridfuse validate`; `run()` is `gridfuse run` (the
+/// files are written by the output writer, `session/outputs.hpp`).
 class GRIDFUSE_API Session {
  public:
   /// @throws ConfigError for wiring/parameter problems, PluginLoadError for plugin problems,
@@ -68,15 +67,13 @@ class GRIDFUSE_API Session {
   Session(const Session&) = delete;
   Session& operator=(const Session&) = delete;
 
-  /// Runs to the end condition and, if `options.out_dir` is set, writes all outputs atomically
-  /// (the manifest last; a failed run leaves no manifest).
+  /// Runs to the end condition. Each cycle: shift the stale local grids, apply faults, fuse,
+  /// grow the global maps, paste, measure.
   /// @throws PluginError / DriverError / DataError on runtime failures.
   RunResult run(const RunOptions& options);
 
-  /// Called after every fusion cycle.
-  void setObserver(std::function<void(const CycleView&)> observer) {
-    observer_ = std::move(observer);
-  }
+  /// Called after every fusion cycle, in the order added.
+  void addObserver(std::function<void(const CycleView&)> observer);
 
   [[nodiscard]] const SessionConfig& config() const { return config_; }
   [[nodiscard]] const std::vector<std::string>& sensorNames() const { return sensor_names_; }
@@ -86,13 +83,17 @@ class GRIDFUSE_API Session {
   [[nodiscard]] const Grid& sensorGlobal(const std::string& sensor) const;
   [[nodiscard]] const std::vector<MeasureRow>& measures(const std::string& fusion) const;
   [[nodiscard]] const std::string& poseChannel() const { return pose_channel_; }
+  [[nodiscard]] const Blackboard& blackboard() const;
+
+  /// manifest.json of a finished run: configuration, plugins and their resolved parameters,
+  /// counters, timings. Plugin counters are read through the guarded plugin boundary.
+  [[nodiscard]] std::string manifest(const RunResult& result) const;
 
  private:
   struct Impl;
   SessionConfig config_;
   std::vector<std::string> sensor_names_;
   std::string pose_channel_;
-  std::function<void(const CycleView&)> observer_;
   std::unique_ptr<Impl> impl_;
 };
 
@@ -100,7 +101,8 @@ class GRIDFUSE_API Session {
 /// seed ⊕ FNV-1a(name)), so adding an instance never changes another instance's randomness.
 GRIDFUSE_API std::uint64_t instanceSeed(std::uint64_t session_seed, const std::string& instance);
 
-/// The GridFuse version string.
-GRIDFUSE_API const char* version();
+/// The truth map a session is scored against (`evaluation: {world: ...}`), if it has one.
+/// @throws ConfigError if the world file is invalid.
+GRIDFUSE_API std::optional<Grid> evaluationTruth(const SessionConfig& config);
 
 }  // namespace gridfuse

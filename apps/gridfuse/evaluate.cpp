@@ -1,0 +1,88 @@
+// gridfuse evaluate: an experiment design run, analysed and reported.
+
+#include <iostream>
+#include <sstream>
+
+#include "cli.hpp"
+#include "gridfuse/eval/analysis.hpp"
+#include "gridfuse/eval/outputs.hpp"
+#include "gridfuse/report/evaluation_report.hpp"
+
+namespace gridfuse::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+class EvaluateCommand final : public Command {
+ public:
+  explicit EvaluateCommand(CLI::App& parent)
+      : app_(parent.add_subcommand(
+            "evaluate", "Run an experiment design and rank the fusion algorithms (SPEC 7-9)")) {
+    app_->add_option("design", design_file_, "Design file (YAML)")
+        ->required()
+        ->check(CLI::ExistingFile);
+    app_->add_option("--out", out_dir_, "Output folder (default: out/<design name>)");
+    app_->add_option("--jobs", jobs_,
+                     "Parallel sessions (default: all cores); results do not depend on it");
+    app_->add_option("--experiments", experiments_,
+                     "Comma-separated experiment names to run (default: all)");
+    app_->add_option("--repetitions", repetitions_, "Override the design's repetitions");
+    app_->add_option("--plugin-path", plugin_paths_, "Extra plugin folder (repeatable)");
+    app_->add_flag("--check", check_,
+                   "Load and validate the design and its base session, run nothing");
+  }
+  CLI::App* app() const override { return app_; }
+
+  int run() override {
+    const Design d = loadDesign(design_file_);
+    EvaluateOptions eo;
+    eo.jobs = jobs_;
+    eo.repetitions = repetitions_;
+    eo.progress = true;
+    for (const auto& p : plugin_paths_) eo.plugin_paths.emplace_back(p);
+    std::stringstream ss(experiments_);
+    for (std::string item; std::getline(ss, item, ',');) {
+      if (!item.empty()) eo.experiments.push_back(item);
+    }
+    if (check_) return checkOnly(d, eo);
+    const fs::path out = out_dir_.empty() ? fs::path("out") / d.name : fs::path(out_dir_);
+    const EvaluationRuns runs = runDesign(d, eo);
+    const Analysis analysis = analyse(d, runs);
+    prepareEvaluationDir(out);
+    writeEvaluationData(d, runs, out);
+    report::writeEvaluationReport(d, runs, analysis, out);
+    writeStats(d, runs, analysis, out);
+    std::cout << "design " << d.name << ": " << runs.runs.size() << " sessions in " << runs.wall_s
+              << " s\n"
+              << analysis.verdict << "\n"
+              << "report:   " << (out / "report.md").string() << " and report.html\n"
+              << "stats:    " << (out / "stats.json").string() << "\n"
+              << "measures: " << (out / "measures.csv").string() << "\n";
+    return kOk;
+  }
+
+ private:
+  int checkOnly(const Design& d, const EvaluateOptions& eo) const {
+    const SearchPath sp{eo.plugin_paths, d.base.plugin_paths};
+    PluginRegistry registry(sp.resolve());
+    const Session session(d.base, registry);
+    std::cout << design_file_ << ": ok (" << d.experiments.size() << " experiments x "
+              << d.repetitions << " repetitions, " << d.algorithms.size() << " algorithms)\n";
+    return kOk;
+  }
+
+  CLI::App* app_;
+  std::string design_file_, out_dir_, experiments_;
+  std::vector<std::string> plugin_paths_;
+  int jobs_ = 0, repetitions_ = 0;
+  bool check_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> makeEvaluateCommand(CLI::App& parent) {
+  return std::make_unique<EvaluateCommand>(parent);
+}
+
+}  // namespace gridfuse::cli

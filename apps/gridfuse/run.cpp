@@ -1,0 +1,77 @@
+// gridfuse run: a session from its file to maps, measures, summary and manifest.
+
+#include <iostream>
+#include <optional>
+
+#include "cli.hpp"
+#include "gridfuse/report/session_report.hpp"
+#include "gridfuse/session/outputs.hpp"
+#include "gridfuse/session/session.hpp"
+
+namespace gridfuse::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+class RunCommand final : public Command {
+ public:
+  explicit RunCommand(CLI::App& parent)
+      : app_(
+            parent.add_subcommand("run", "Run a session and write maps, measures and a manifest")) {
+    app_->add_option("session", session_file_, "Session file (YAML)")
+        ->required()
+        ->check(CLI::ExistingFile);
+    app_->add_option("--out", out_dir_, "Output folder (default: out/<session name>)");
+    app_->add_option("--seed", seed_, "Override session.seed");
+    app_->add_option("--plugin-path", plugin_paths_,
+                     "Extra plugin folder (searched first; repeatable)");
+    app_->add_option("--set", overrides_,
+                     "Override a value: key.path=value (repeatable), e.g. session.end.cycles=5");
+    app_->add_flag("--strict", strict_,
+                   "Turn recoverable input problems (bad log lines) into errors");
+    app_->add_flag("--save-cycles", save_cycles_,
+                   "Also write every local and fused grid of every cycle");
+    app_->add_flag("--realtime", realtime_, "Pace simulated time with the wall clock");
+  }
+  CLI::App* app() const override { return app_; }
+
+  int run() override {
+    SessionConfig cfg = loadSession(session_file_, overrides_);
+    if (seed_) cfg.seed = *seed_;
+    PluginRegistry registry(searchPath(plugin_paths_, &cfg).resolve());
+    Session session(cfg, registry, strict_);
+    const fs::path out = out_dir_.empty() ? fs::path("out") / cfg.name : fs::path(out_dir_);
+    prepareOutputDir(out);
+    if (save_cycles_) session.addObserver(cycleWriter(out, session.sensorNames()));
+    RunOptions options;
+    options.progress = true;
+    options.realtime = realtime_;
+    RunResult r = session.run(options);
+    report::writeSessionOutputs(session, r, out);
+    std::cout << "session " << cfg.name << ": " << r.cycles << " cycles, " << r.distance_cm
+              << " cm, ended by " << r.end_reason << ", " << r.wall_s + r.output_s << " s\n"
+              << "maps:     " << (out / "global").string() << "/\n"
+              << "sensors:  " << (out / "ls").string() << "/\n"
+              << "measures: " << (out / "measures").string() << "/\n"
+              << "summary:  " << (out / "summary.md").string() << "\n"
+              << "manifest: " << (out / "manifest.json").string() << "\n";
+    if (r.skipped_lines) std::cout << "skipped input lines: " << r.skipped_lines << "\n";
+    return kOk;
+  }
+
+ private:
+  CLI::App* app_;
+  std::string session_file_, out_dir_;
+  std::vector<std::string> plugin_paths_, overrides_;
+  std::optional<std::uint64_t> seed_;
+  bool strict_ = false, save_cycles_ = false, realtime_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> makeRunCommand(CLI::App& parent) {
+  return std::make_unique<RunCommand>(parent);
+}
+
+}  // namespace gridfuse::cli

@@ -1,0 +1,20 @@
+# libgridfuse_report: presentation of what the core computes — pictures, summary.md, the
+# evaluation report (Markdown, HTML, SVG plots). The CLI and other front ends link it; plugins
+# never do.
+add_library(gridfuse_report STATIC
+  src/png.cpp
+  src/html.cpp
+  src/svg.cpp
+  src/session_report.cpp
+  src/evaluation_report.cpp)
+add_library(gridfuse::report ALIAS gridfuse_report)
+set_target_properties(gridfuse_report PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(gridfuse_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(gridfuse_report PUBLIC gridfuse::core)
+gridfuse_set_warnings(gridfuse_report)
+
+if(GRIDFUSE_BUILD_TESTS)
+  add_executable(gridfuse_report_tests test/report_test.cpp)
+  target_link_libraries(gridfuse_report_tests PRIVATE gridfuse::report GTest::gtest_main)
+  gtest_discover_tests(gridfuse_report_tests)
+endif()

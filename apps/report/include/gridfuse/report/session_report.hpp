@@ -1,0 +1,23 @@
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "gridfuse/session/session.hpp"
+
+namespace gridfuse::report {
+
+/// summary.md of a finished run: cycles, distance, end reason and, with an evaluation world, the
+/// map-quality measures of every global map against the truth map, with links to the pictures.
+[[nodiscard]] std::string sessionSummary(const Session& session, const RunResult& result);
+
+/// Writes the pictures of a finished run: `global/<fusion>.png` and `ls/<sensor>.png` when `png`
+/// is among the session's formats, and `truth.png` with an evaluation world.
+void writeSessionPictures(const Session& session, const std::filesystem::path& out);
+
+/// Every output of a finished run, each file atomically and manifest.json last: the data files
+/// (`writeSessionData`), the pictures, summary.md and the manifest. Sets `result.output_s`.
+void writeSessionOutputs(const Session& session, RunResult& result,
+                         const std::filesystem::path& out);
+
+}  // namespace gridfuse::report

@@ -1,0 +1,96 @@
+#include "gridfuse/report/session_report.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <cstdio>
+#include <sstream>
+
+#include "gridfuse/io/atomic_file.hpp"
+#include "gridfuse/measures/map_quality.hpp"
+#include "gridfuse/report/png.hpp"
+#include "gridfuse/session/outputs.hpp"
+
+namespace gridfuse::report {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+bool hasFormat(const SessionConfig& c, const char* format) {
+  return std::find(c.formats.begin(), c.formats.end(), format) != c.formats.end();
+}
+
+std::string shortest(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+}  // namespace
+
+std::string sessionSummary(const Session& session, const RunResult& result) {
+  const SessionConfig& c = session.config();
+  const std::optional<Grid> truth = evaluationTruth(c);
+  std::ostringstream md;
+  md << "# Session " << c.name << "\n\n"
+     << "- cycles: " << result.cycles << "\n- distance: " << shortest(result.distance_cm) << " cm\n"
+     << "- ended by: " << result.end_reason << "\n- seed: " << c.seed << "\n"
+     << "- logical sensors: " << session.sensorNames().size()
+     << ", fusion algorithms: " << session.fusionNames().size() << "\n\n";
+  auto qualityRow = [&](const std::string& name, const Grid& g, const std::string& link) {
+    md << "| " << name << " |";
+    if (truth) {
+      const MapQuality q = mapQuality(g.data(), truth->data());
+      char buf[128];
+      std::snprintf(buf, sizeof buf, " %.3f | %.3f | %.3f | %.3f |", q.oo, q.ee, q.oe, q.eo);
+      md << buf;
+    }
+    md << " " << (link.empty() ? "" : "![" + name + "](" + link + ")") << " |\n";
+  };
+  auto header = [&](const char* what) {
+    md << "| " << what << " |" << (truth ? " OO ↑ | EE ↑ | OE ↓ | EO ↓ |" : "") << " map |\n|---|"
+       << (truth ? "---|---|---|---|" : "") << "---|\n";
+  };
+  const std::vector<std::string> fusions = session.fusionNames();
+  if (truth && fusions.size() + session.sensorNames().size() > 0) {
+    md << "Map quality against the truth map of " << c.evaluation_world.filename().string()
+       << " (SPEC 8, first " << truth->rows() << " x " << truth->cols() << " cells).\n\n";
+  }
+  const bool png = hasFormat(c, "png");
+  if (!fusions.empty()) {
+    header("fusion");
+    for (const auto& f : fusions)
+      qualityRow(f, session.fusedGlobal(f), png ? "global/" + f + ".png" : "");
+    md << "\n";
+  }
+  header("logical sensor");
+  for (const auto& s : session.sensorNames())
+    qualityRow(s, session.sensorGlobal(s), png ? "ls/" + s + ".png" : "");
+  if (truth) md << "\nTruth map: ![truth](truth.png)\n";
+  return md.str();
+}
+
+void writeSessionPictures(const Session& session, const fs::path& out) {
+  const auto picture = [](const Grid& g) { return encodeCountPng(g, defaultPngScale(g)); };
+  if (hasFormat(session.config(), "png")) {
+    for (const std::string& f : session.fusionNames())
+      writeFileAtomic(out / "global" / (f + ".png"), picture(session.fusedGlobal(f)));
+    for (const std::string& s : session.sensorNames())
+      writeFileAtomic(out / "ls" / (s + ".png"), picture(session.sensorGlobal(s)));
+  }
+  // The truth map goes with summary.md whatever the formats.
+  if (const auto truth = evaluationTruth(session.config()))
+    writeFileAtomic(out / "truth.png", picture(*truth));
+}
+
+void writeSessionOutputs(const Session& session, RunResult& result, const fs::path& out) {
+  const auto t0 = std::chrono::steady_clock::now();
+  writeSessionData(session, out);
+  writeSessionPictures(session, out);
+  writeFileAtomic(out / "summary.md", sessionSummary(session, result));
+  result.output_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  writeManifest(session, result, out);
+}
+
+}  // namespace gridfuse::report

@@ -1,0 +1,71 @@
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "gridfuse/eval/design.hpp"
+#include "gridfuse/eval/runner.hpp"
+#include "gridfuse/export.hpp"
+#include "gridfuse/measures/map_quality.hpp"
+#include "gridfuse/stats/stats.hpp"
+
+namespace gridfuse {
+
+/// The Friedman test and homogeneous subgroups of one (experiment, measure) case.
+struct CaseTest {
+  std::size_t experiment = 0;  ///< index into `EvaluationRuns::experiments`
+  std::string measure;
+  FriedmanResult friedman;
+  std::vector<std::string> letters;  ///< per algorithm, "A" = the best group
+};
+
+/// The sign test between the two best algorithms.
+struct SignTestResult {
+  std::size_t best = 0, second = 0;  ///< indices into `Design::algorithms`
+  long wins = 0, losses = 0, ties = 0;
+  double p_value = 1;
+};
+
+/// Are experiments different and repetitions similar? (differing cells of the logical sensors'
+/// global maps, per pair of runs, maximum over sensors).
+struct OverlapCheck {
+  bool available = false;  ///< needs at least two experiments
+  long between_min = 0, between_max = 0, within_min = 0, within_max = 0;
+  std::size_t pairs_between = 0, pairs_within = 0;
+  double volr = 0;
+};
+
+/// Repetitions the procedure asks for, for one measure.
+struct RepetitionsCheck {
+  std::string measure;
+  double max_sd = 0, delta = 0;
+  int needed = 0;
+  bool enough = false;
+};
+
+/// Everything the statistics say about one evaluation: plain data for stats.json and the report.
+struct Analysis {
+  CriticalValue critical;
+  std::vector<CaseTest> tests;  ///< experiment-major, then the design's measure order
+  std::vector<int> top_count;   ///< per algorithm: cases in which it is in subgroup A
+  std::vector<double> total_rank;
+  SignTestResult sign;
+  OverlapCheck overlap;
+  std::vector<RepetitionsCheck> repetitions;  ///< per measure
+  std::string verdict;
+
+  [[nodiscard]] const CaseTest& test(std::size_t experiment, std::size_t measure,
+                                     std::size_t measures) const {
+    return tests[experiment * measures + measure];
+  }
+};
+
+/// One map-quality measure by name (OO, EE, OE or EO).
+[[nodiscard]] GRIDFUSE_API double pickMeasure(const MapQuality& q, const std::string& measure);
+
+/// Friedman tests and multiple comparisons per experiment and measure, the sign test between the
+/// two best algorithms, the overlap check and the repetitions check, and a verdict.
+GRIDFUSE_API Analysis analyse(const Design& design, const EvaluationRuns& runs);
+
+}  // namespace gridfuse

@@ -1,0 +1,29 @@
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "gridfuse/eval/analysis.hpp"
+#include "gridfuse/export.hpp"
+
+namespace gridfuse {
+
+/// Creates `out` and removes a stats.json left by an earlier evaluation, so one that fails cannot
+/// look complete. @throws Error if the folder cannot be created.
+GRIDFUSE_API void prepareEvaluationDir(const std::filesystem::path& out);
+
+/// measures.csv: one row per experiment, repetition and algorithm with OO, EE, OE, EO.
+GRIDFUSE_API std::string evaluationMeasuresCsv(const Design& design, const EvaluationRuns& runs);
+
+/// stats.json: the design's settings and every result of `analysis`.
+GRIDFUSE_API std::string statsJson(const Design& design, const EvaluationRuns& runs,
+                                   const Analysis& analysis);
+
+/// Writes measures.csv into `out` (atomically).
+GRIDFUSE_API void writeEvaluationData(const Design& design, const EvaluationRuns& runs,
+                                      const std::filesystem::path& out);
+/// Writes stats.json into `out` (atomically): call last, after every other file.
+GRIDFUSE_API void writeStats(const Design& design, const EvaluationRuns& runs,
+                             const Analysis& analysis, const std::filesystem::path& out);
+
+}  // namespace gridfuse

@@ -1,0 +1,57 @@
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "gridfuse/eval/design.hpp"
+#include "gridfuse/export.hpp"
+#include "gridfuse/grid/grid.hpp"
+#include "gridfuse/measures/map_quality.hpp"
+#include "gridfuse/session/session.hpp"
+
+namespace gridfuse {
+
+/// How to run a design.
+struct EvaluateOptions {
+  int jobs = 0;                                     ///< worker threads; 0 = all cores
+  std::vector<std::string> experiments;             ///< names to run; empty = all
+  int repetitions = 0;                              ///< 0 = the design's
+  std::vector<std::filesystem::path> plugin_paths;  ///< searched before the default folders
+  bool progress = false;                            ///< progress line on stderr (terminals only)
+};
+
+/// What one session of a design left behind for the analysis and the report.
+struct RunOutcome {
+  std::vector<MapQuality> quality;                // per design algorithm
+  std::vector<std::vector<std::uint8_t>> ls_bin;  // per logical sensor: binarised evaluation window
+  // Kept for the first repetition only (pictures and plots).
+  std::vector<Grid> fused, sensors;
+  std::vector<std::vector<MeasureRow>> rows;
+  int cycles = 0;
+};
+
+/// Every session of a design, run: experiment e, repetition r is `runs[e · repetitions + r]`.
+struct EvaluationRuns {
+  std::vector<const Experiment*> experiments;  ///< the experiments run, design order
+  int repetitions = 0;
+  std::vector<std::string> sensors;                 ///< the base session's logical sensors
+  Grid truth{GridGeometry(1, 1, 1.0, {0.0, 0.0})};  ///< what every map is scored against
+  std::vector<RunOutcome> runs;
+  double wall_s = 0;
+
+  [[nodiscard]] const RunOutcome& at(std::size_t experiment, int repetition) const {
+    return runs[experiment * static_cast<std::size_t>(repetitions) +
+                static_cast<std::size_t>(repetition)];
+  }
+};
+
+/// Runs every (experiment, repetition) session of `design` on a pool of `options.jobs` threads
+/// and scores every algorithm's global map against the truth map. Results do not depend on the
+/// number of jobs.
+/// @throws ConfigError (unknown experiment names, fewer than 2 repetitions) and whatever a
+/// session throws.
+GRIDFUSE_API EvaluationRuns runDesign(const Design& design, const EvaluateOptions& options);
+
+}  // namespace gridfuse

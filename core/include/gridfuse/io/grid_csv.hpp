@@ -1,0 +1,24 @@
+#pragma once
+
+#include <filesystem>
+#include <iosfwd>
+#include <string>
+
+#include "gridfuse/export.hpp"
+#include "gridfuse/grid/grid.hpp"
+
+namespace gridfuse {
+
+/// Writes one line per row (X cell), comma-separated integers per column (Y cell).
+GRIDFUSE_API void writeCsv(std::ostream& out, const Grid& grid);
+/// Reads a CSV grid written by `writeCsv` (any integers; blank lines ignored).
+/// @throws DataError naming `source:line` for ragged rows or non-integer fields.
+GRIDFUSE_API Grid::Array readCsvArray(std::istream& in, const std::string& source);
+/// Reads a CSV grid file.
+/// @throws DataError if the file cannot be opened or is malformed.
+GRIDFUSE_API Grid::Array readCsvFile(const std::filesystem::path& path);
+
+/// The grid as CSV text (`writeCsv`).
+GRIDFUSE_API std::string gridCsv(const Grid& grid);
+
+}  // namespace gridfuse

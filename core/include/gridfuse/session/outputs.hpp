@@ -1,0 +1,37 @@
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "gridfuse/export.hpp"
+#include "gridfuse/session/session.hpp"
+
+namespace gridfuse {
+
+/// Creates `out` and removes a manifest left by an earlier run, so a run that fails cannot look
+/// complete. Call before `Session::run`. @throws Error if the folder cannot be created.
+GRIDFUSE_API void prepareOutputDir(const std::filesystem::path& out);
+
+/// Writes a finished session's data files into `out`, each atomically, as the session's
+/// `outputs.formats` select: `global/<fusion>.csv` (and `.pgm` + `.yaml` for map_server),
+/// `ls/<sensor>.csv`, `measures/<fusion>.csv` and, with an evaluation world, `truth.csv`.
+/// @throws Error on I/O failure.
+GRIDFUSE_API void writeSessionData(const Session& session, const std::filesystem::path& out);
+
+/// Writes `manifest.json` (atomically): call last, after every other file.
+GRIDFUSE_API void writeManifest(const Session& session, const RunResult& result,
+                                const std::filesystem::path& out);
+
+/// An observer (`Session::addObserver`) that writes every cycle's local grids and fused grids as
+/// `cycles/NNNN/ls_<sensor>.csv` and `cycles/NNNN/fused_<fusion>.csv` under `out`.
+GRIDFUSE_API std::function<void(const CycleView&)> cycleWriter(
+    std::filesystem::path out, std::vector<std::string> sensor_names);
+
+/// `measures/<fusion>.csv`: per cycle and sensor the Type I rates, UM, Type II and what the
+/// algorithm reported (weight and named values).
+GRIDFUSE_API std::string measuresCsv(const std::vector<MeasureRow>& rows,
+                                     const std::vector<std::string>& sensors);
+
+}  // namespace gridfuse

@@ -1,0 +1,262 @@
+#include "gridfuse/config/config_node.hpp"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace gridfuse {
+
+namespace {
+
+std::string joinQuoted(const std::vector<std::string>& names) {
+  std::string out;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (i) out += ", ";
+    out += "'" + names[i] + "'";
+  }
+  return out;
+}
+
+const char* describeKind(const YAML::Node& n) {
+  if (!n.IsDefined() || n.IsNull()) return "nothing";
+  if (n.IsMap()) return "a map";
+  if (n.IsSequence()) return "a list";
+  return "a scalar";
+}
+
+}  // namespace
+
+ConfigNode::ConfigNode(YAML::Node node, std::string path, std::shared_ptr<Source> source,
+                       YAML::Mark mark)
+    : node_(std::move(node)), path_(std::move(path)), source_(std::move(source)), mark_(mark) {}
+
+ConfigNode ConfigNode::loadFile(const std::filesystem::path& file) {
+  auto source = std::make_shared<Source>(Source{file, {}});
+  try {
+    YAML::Node root = YAML::LoadFile(file.string());
+    return ConfigNode(root, "", source, root.Mark());
+  } catch (const YAML::BadFile&) {
+    throw ConfigError(file.string() + ": cannot open file");
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(file.string() + ":" + std::to_string(e.mark.line + 1) + ":" +
+                      std::to_string(e.mark.column + 1) + ": malformed YAML: " + e.msg);
+  }
+}
+
+ConfigNode ConfigNode::loadString(const std::string& text, const std::string& source_name) {
+  auto source = std::make_shared<Source>(Source{source_name, {}});
+  try {
+    YAML::Node root = YAML::Load(text);
+    return ConfigNode(root, "", source, root.Mark());
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(source_name + ":" + std::to_string(e.mark.line + 1) + ":" +
+                      std::to_string(e.mark.column + 1) + ": malformed YAML: " + e.msg);
+  }
+}
+
+std::filesystem::path ConfigNode::file() const { return source_ ? source_->file : ""; }
+
+std::string ConfigNode::location() const {
+  if (source_) {
+    for (const std::string& p : source_->overridden) {
+      if (path_ == p || path_.starts_with(p + ".") || path_.starts_with(p + "[")) {
+        return "--set " + p;
+      }
+    }
+  }
+  const std::string file = source_ ? source_->file.string() : "<config>";
+  if (mark_.is_null()) return file;
+  return file + ":" + std::to_string(mark_.line + 1) + ":" + std::to_string(mark_.column + 1);
+}
+
+void ConfigNode::fail(const std::string& message) const {
+  std::string prefix = location() + ": ";
+  if (!path_.empty()) prefix += path_ + ": ";
+  throw ConfigError(prefix + message);
+}
+
+std::string ConfigNode::childPath(const std::string& key) const {
+  return path_.empty() ? key : path_ + "." + key;
+}
+
+ConfigNode ConfigNode::operator[](const std::string& key) const {
+  const std::string p = childPath(key);
+  if (!node_.IsMap()) return ConfigNode(YAML::Node(YAML::NodeType::Undefined), p, source_, mark_);
+  const YAML::Node& self = node_;
+  YAML::Node child = self[key];
+  // A missing key yields an invalid yaml-cpp node that throws on most calls: replace it.
+  if (!child.IsDefined())
+    return ConfigNode(YAML::Node(YAML::NodeType::Undefined), p, source_, mark_);
+  const YAML::Mark m = child.Mark();
+  return ConfigNode(child, p, source_, m.is_null() ? mark_ : m);
+}
+
+ConfigNode ConfigNode::operator[](std::size_t index) const {
+  const std::string p = path_ + "[" + std::to_string(index) + "]";
+  if (!node_.IsSequence() || index >= node_.size()) {
+    return ConfigNode(YAML::Node(YAML::NodeType::Undefined), p, source_, mark_);
+  }
+  const YAML::Node& self = node_;
+  YAML::Node child = self[index];
+  return ConfigNode(child, p, source_, child.Mark().is_null() ? mark_ : child.Mark());
+}
+
+std::vector<std::string> ConfigNode::keys() const {
+  std::vector<std::string> out;
+  if (!node_.IsMap()) return out;
+  for (const auto& kv : node_) out.push_back(kv.first.Scalar());
+  return out;
+}
+
+ConfigNode ConfigNode::requireChild(const std::string& key) const {
+  if (!node_.IsMap()) fail("expected a map with key '" + key + "', got " + describeKind(node_));
+  ConfigNode child = (*this)[key];
+  if (!child.defined()) {
+    ConfigNode(YAML::Node(), childPath(key), source_, mark_).fail("required key is missing");
+  }
+  return child;
+}
+
+void ConfigNode::expectMap(const std::vector<std::string>& allowed) const {
+  if (!node_.IsMap()) fail(std::string("expected a map, got ") + describeKind(node_));
+  for (const auto& kv : node_) {
+    const std::string key = kv.first.Scalar();
+    bool ok = false;
+    for (const auto& a : allowed) ok = ok || a == key;
+    if (!ok) {
+      ConfigNode(kv.second, childPath(key), source_, kv.first.Mark())
+          .fail("unknown key; allowed keys: " + joinQuoted(allowed));
+    }
+  }
+}
+
+void ConfigNode::expectMap(std::initializer_list<std::string_view> allowed) const {
+  std::vector<std::string> v;
+  for (auto a : allowed) v.emplace_back(a);
+  expectMap(v);
+}
+
+void ConfigNode::expectSequence() const {
+  if (node_.IsDefined() && !node_.IsNull() && !node_.IsSequence()) {
+    fail(std::string("expected a list, got ") + describeKind(node_));
+  }
+}
+
+namespace {
+
+template <typename T>
+T convertScalar(const ConfigNode& n, const char* what) {
+  if (!n.yaml().IsScalar())
+    n.fail(std::string("expected ") + what + ", got " + describeKind(n.yaml()));
+  try {
+    return n.yaml().as<T>();
+  } catch (const YAML::Exception&) {
+    n.fail(std::string("expected ") + what + ", got '" + n.yaml().Scalar() + "'");
+  }
+}
+
+}  // namespace
+
+template <>
+bool ConfigNode::as<bool>() const {
+  return convertScalar<bool>(*this, "true or false");
+}
+template <>
+int ConfigNode::as<int>() const {
+  return convertScalar<int>(*this, "an integer");
+}
+template <>
+long ConfigNode::as<long>() const {
+  return convertScalar<long>(*this, "an integer");
+}
+template <>
+unsigned long ConfigNode::as<unsigned long>() const {
+  if (isScalar() && !node_.Scalar().empty() && node_.Scalar()[0] == '-') {
+    fail("expected a non-negative integer, got '" + node_.Scalar() + "'");
+  }
+  return convertScalar<unsigned long>(*this, "a non-negative integer");
+}
+template <>
+double ConfigNode::as<double>() const {
+  const double v = convertScalar<double>(*this, "a number");
+  if (!std::isfinite(v)) fail("expected a finite number, got '" + node_.Scalar() + "'");
+  return v;
+}
+template <>
+std::string ConfigNode::as<std::string>() const {
+  return convertScalar<std::string>(*this, "a string");
+}
+
+void ConfigNode::override(const std::string& key_path, const std::string& value) {
+  YAML::Node parsed;
+  try {
+    parsed = YAML::Load(value);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError("--set " + key_path + ": value is not valid YAML: " + e.msg);
+  }
+  override(key_path, parsed);
+}
+
+ConfigNode ConfigNode::clone() const {
+  auto source = std::make_shared<Source>(source_ ? *source_ : Source{});
+  return ConfigNode(YAML::Clone(node_), path_, std::move(source), mark_);
+}
+
+void ConfigNode::override(const std::string& key_path, const YAML::Node& parsed) {
+  // Split "a.b[2].c" into segments; a segment is either a key or an index.
+  struct Seg {
+    std::string key;
+    long index = -1;
+  };
+  std::vector<Seg> segs;
+  std::size_t i = 0;
+  auto bad = [&](const std::string& why) { throw ConfigError("--set " + key_path + ": " + why); };
+  while (i < key_path.size()) {
+    if (key_path[i] == '[') {
+      const std::size_t close = key_path.find(']', i);
+      if (close == std::string::npos) bad("unclosed '['");
+      try {
+        segs.push_back({"", std::stol(key_path.substr(i + 1, close - i - 1))});
+      } catch (const std::exception&) {
+        bad("index is not an integer");
+      }
+      i = close + 1;
+      if (i < key_path.size() && key_path[i] == '.') ++i;
+    } else {
+      const std::size_t end = key_path.find_first_of(".[", i);
+      const std::string key = key_path.substr(i, end == std::string::npos ? end : end - i);
+      if (key.empty()) bad("empty key");
+      segs.push_back({key, -1});
+      i = end == std::string::npos ? key_path.size() : end;
+      if (i < key_path.size() && key_path[i] == '.') ++i;
+    }
+  }
+  if (segs.empty()) bad("empty key path");
+  // yaml-cpp nodes are handles: walking with operator[] on non-const nodes creates map entries.
+  YAML::Node cur = node_;
+  for (std::size_t s = 0; s < segs.size(); ++s) {
+    const bool last = s + 1 == segs.size();
+    if (segs[s].index >= 0) {
+      if (!cur.IsSequence() || segs[s].index >= static_cast<long>(cur.size())) {
+        bad("no list element [" + std::to_string(segs[s].index) + "]");
+      }
+      if (last) {
+        cur[static_cast<std::size_t>(segs[s].index)] = parsed;
+      } else {
+        cur.reset(cur[static_cast<std::size_t>(segs[s].index)]);
+      }
+    } else {
+      if (cur.IsDefined() && !cur.IsNull() && !cur.IsMap())
+        bad("'" + segs[s].key + "' is not inside a map");
+      if (last) {
+        cur[segs[s].key] = parsed;
+      } else {
+        YAML::Node next = cur[segs[s].key];
+        cur.reset(next);
+      }
+    }
+  }
+  source_->overridden.insert(key_path);
+}
+
+}  // namespace gridfuse

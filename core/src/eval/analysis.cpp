@@ -1,0 +1,171 @@
+#include "gridfuse/eval/analysis.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+#include <sstream>
+
+namespace gridfuse {
+
+namespace {
+
+std::string num(double v, int digits = 4) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*g", digits, v);
+  return b;
+}
+
+// Friedman test and subgroups for every (experiment, measure) case; tallies of top-subgroup
+// memberships and rank sums per algorithm.
+void caseTests(const Design& design, const EvaluationRuns& runs, Analysis& a) {
+  const std::size_t K = design.algorithms.size();
+  const int R = runs.repetitions;
+  a.top_count.assign(K, 0);
+  a.total_rank.assign(K, 0.0);
+  for (std::size_t e = 0; e < runs.experiments.size(); ++e) {
+    for (const std::string& m : design.measures) {
+      std::vector<std::vector<double>> scores(static_cast<std::size_t>(R), std::vector<double>(K));
+      for (int r = 0; r < R; ++r)
+        for (std::size_t k = 0; k < K; ++k)
+          scores[static_cast<std::size_t>(r)][k] = pickMeasure(runs.at(e, r).quality[k], m);
+      CaseTest c{e, m, friedman(scores, lowerIsBetter(m)), {}};
+      c.letters = subgroupLetters(c.friedman.rank_sums, a.critical.value);
+      for (std::size_t k = 0; k < K; ++k) {
+        if (c.letters[k].find('A') != std::string::npos) ++a.top_count[k];
+        a.total_rank[k] += c.friedman.rank_sums[k];
+      }
+      a.tests.push_back(std::move(c));
+    }
+  }
+}
+
+// The two best (most often in the top subgroup; ties: larger total rank sum), compared
+// repetition by repetition over every case.
+SignTestResult signTest(const Design& design, const EvaluationRuns& runs, const Analysis& a) {
+  const std::size_t K = design.algorithms.size();
+  std::vector<std::size_t> order(K);
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
+    return a.top_count[x] != a.top_count[y] ? a.top_count[x] > a.top_count[y]
+                                            : a.total_rank[x] > a.total_rank[y];
+  });
+  SignTestResult s;
+  s.best = order[0];
+  s.second = order[1];
+  for (std::size_t e = 0; e < runs.experiments.size(); ++e)
+    for (const std::string& m : design.measures)
+      for (int r = 0; r < runs.repetitions; ++r) {
+        const double x = pickMeasure(runs.at(e, r).quality[s.best], m);
+        const double y = pickMeasure(runs.at(e, r).quality[s.second], m);
+        if (x == y) {
+          ++s.ties;
+        } else if ((x > y) != lowerIsBetter(m)) {
+          ++s.wins;
+        } else {
+          ++s.losses;
+        }
+      }
+  s.p_value = signTestP(s.wins, s.losses);
+  return s;
+}
+
+OverlapCheck overlap(const EvaluationRuns& runs) {
+  auto pairMax = [&](const RunOutcome& a, const RunOutcome& b) {
+    long best = 0;
+    for (std::size_t s = 0; s < runs.sensors.size(); ++s) {
+      long diff = 0;
+      for (std::size_t c = 0; c < a.ls_bin[s].size(); ++c) diff += a.ls_bin[s][c] != b.ls_bin[s][c];
+      best = std::max(best, diff);
+    }
+    return best;
+  };
+  const std::size_t E = runs.experiments.size();
+  const int R = runs.repetitions;
+  std::vector<long> between, within;
+  for (std::size_t e1 = 0; e1 < E; ++e1) {
+    for (std::size_t e2 = e1 + 1; e2 < E; ++e2)
+      for (int r1 = 0; r1 < R; ++r1)
+        for (int r2 = 0; r2 < R; ++r2) between.push_back(pairMax(runs.at(e1, r1), runs.at(e2, r2)));
+    for (int r1 = 0; r1 < R; ++r1)
+      for (int r2 = r1 + 1; r2 < R; ++r2)
+        within.push_back(pairMax(runs.at(e1, r1), runs.at(e1, r2)));
+  }
+  auto minNonZero = [](const std::vector<long>& v) {
+    long m = 0;
+    for (const long x : v)
+      if (x > 0 && (m == 0 || x < m)) m = x;
+    return m;
+  };
+  auto maxOf = [](const std::vector<long>& v) {
+    return v.empty() ? 0L : *std::max_element(v.begin(), v.end());
+  };
+  OverlapCheck o;
+  o.available = !between.empty() && !within.empty();
+  o.between_min = minNonZero(between);
+  o.between_max = maxOf(between);
+  o.within_min = minNonZero(within);
+  o.within_max = maxOf(within);
+  o.pairs_between = between.size();
+  o.pairs_within = within.size();
+  if (o.available) {
+    o.volr = volr(static_cast<double>(o.between_min), static_cast<double>(o.between_max),
+                  static_cast<double>(o.within_min), static_cast<double>(o.within_max));
+  }
+  return o;
+}
+
+std::vector<RepetitionsCheck> repetitionsChecks(const Design& design, const EvaluationRuns& runs) {
+  const int R = runs.repetitions;
+  std::vector<RepetitionsCheck> out;
+  for (const std::string& m : design.measures) {
+    double s_max = 0, mean_max = 0;
+    for (std::size_t e = 0; e < runs.experiments.size(); ++e)
+      for (std::size_t k = 0; k < design.algorithms.size(); ++k) {
+        double mean = 0, sq = 0;
+        for (int r = 0; r < R; ++r) mean += pickMeasure(runs.at(e, r).quality[k], m) / R;
+        for (int r = 0; r < R; ++r)
+          sq += std::pow(pickMeasure(runs.at(e, r).quality[k], m) - mean, 2);
+        s_max = std::max(s_max, std::sqrt(sq / (R - 1)));
+        mean_max = std::max(mean_max, mean);
+      }
+    const int need = repetitionsNeeded(s_max, design.delta * mean_max, design.alpha, design.beta);
+    out.push_back({m, s_max, design.delta * mean_max, need, need >= 0 && need <= R});
+  }
+  return out;
+}
+
+std::string verdict(const Design& design, const EvaluationRuns& runs, const Analysis& a) {
+  const auto& algs = design.algorithms;
+  const SignTestResult& s = a.sign;
+  std::ostringstream v;
+  v << "Best: " << algs[s.best] << " (top subgroup in " << a.top_count[s.best] << " of "
+    << runs.experiments.size() * design.measures.size() << " experiment × measure cases), then "
+    << algs[s.second] << " (" << a.top_count[s.second] << "). Sign test " << algs[s.best] << " vs "
+    << algs[s.second] << ": " << s.wins << " wins, " << s.losses << " losses, " << s.ties
+    << " ties, two-sided p = " << num(s.p_value, 3)
+    << (s.p_value <= design.alpha ? " (significant at α = " + num(design.alpha) + ")"
+                                  : " (not significant at α = " + num(design.alpha) + ")")
+    << ".";
+  return v.str();
+}
+
+}  // namespace
+
+double pickMeasure(const MapQuality& q, const std::string& m) {
+  return m == "OO" ? q.oo : m == "EE" ? q.ee : m == "OE" ? q.oe : q.eo;
+}
+
+Analysis analyse(const Design& design, const EvaluationRuns& runs) {
+  Analysis a;
+  a.critical =
+      criticalValue(static_cast<int>(design.algorithms.size()), runs.repetitions, design.alpha);
+  caseTests(design, runs, a);
+  a.sign = signTest(design, runs, a);
+  a.overlap = overlap(runs);
+  a.repetitions = repetitionsChecks(design, runs);
+  a.verdict = verdict(design, runs, a);
+  return a;
+}
+
+}  // namespace gridfuse

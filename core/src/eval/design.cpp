@@ -1,0 +1,174 @@
+#include "gridfuse/eval/design.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <sstream>
+
+namespace gridfuse {
+
+Design loadDesign(const std::filesystem::path& file) {
+  const ConfigNode root = ConfigNode::loadFile(file);
+  root.expectMap({"design", "experiments"});
+  Design d;
+  d.file = file;
+  const ConfigNode h = root.requireChild("design");
+  h.expectMap({"name", "base_session", "algorithms", "measures", "repetitions", "alpha", "beta",
+               "delta", "seed"});
+  d.name = h.require<std::string>("name");
+  std::filesystem::path base = h.require<std::string>("base_session");
+  d.base_session = base.is_absolute() ? base : file.parent_path() / base;
+  if (!std::filesystem::exists(d.base_session)) {
+    h["base_session"].fail("session file " + d.base_session.string() + " does not exist");
+  }
+  d.base = loadSession(d.base_session);
+  if (d.base.evaluation_world.empty()) {
+    h["base_session"].fail("the base session needs `evaluation: {world: ...}` (the truth map)");
+  }
+  const ConfigNode algs = h.requireChild("algorithms");
+  algs.expectSequence();
+  for (std::size_t i = 0; i < algs.size(); ++i) {
+    const std::string a = algs[i].as<std::string>();
+    const bool known = std::any_of(d.base.fusion.begin(), d.base.fusion.end(),
+                                   [&](const InstanceConfig& f) { return f.name == a; });
+    if (!known) {
+      std::string list;
+      for (const auto& f : d.base.fusion) list += (list.empty() ? "" : ", ") + f.name;
+      algs[i].fail("no fusion instance '" + a + "' in the base session; it has: " + list);
+    }
+    if (std::find(d.algorithms.begin(), d.algorithms.end(), a) != d.algorithms.end())
+      algs[i].fail("listed twice");
+    d.algorithms.push_back(a);
+  }
+  if (d.algorithms.size() < 2) algs.fail("compare at least two algorithms");
+  const ConfigNode ms = h["measures"];
+  if (ms.defined()) {
+    ms.expectSequence();
+    for (std::size_t i = 0; i < ms.size(); ++i) {
+      const std::string m = ms[i].as<std::string>();
+      if (m != "OO" && m != "EE" && m != "OE" && m != "EO") ms[i].fail("expected OO, EE, OE or EO");
+      d.measures.push_back(m);
+    }
+  } else {
+    d.measures = {"OO", "EE", "OE", "EO"};
+  }
+  d.repetitions = h.get<int>("repetitions", d.repetitions);
+  if (d.repetitions < 2) h["repetitions"].fail("at least 2 repetitions are needed");
+  d.alpha = h.get<double>("alpha", d.alpha);
+  d.beta = h.get<double>("beta", d.beta);
+  d.delta = h.get<double>("delta", d.delta);
+  if (!(d.alpha > 0 && d.alpha < 1)) h["alpha"].fail("must be within (0, 1)");
+  if (!(d.beta > 0 && d.beta < 1)) h["beta"].fail("must be within (0, 1)");
+  if (!(d.delta > 0)) h["delta"].fail("must be positive");
+  d.seed = h.get<unsigned long>("seed", d.seed);
+
+  const ConfigNode ex = root.requireChild("experiments");
+  ex.expectSequence();
+  if (ex.size() == 0) ex.fail("at least one experiment is needed");
+  for (std::size_t i = 0; i < ex.size(); ++i) {
+    const ConfigNode e = ex[i];
+    e.expectMap({"name", "sensors", "environment"});
+    Experiment x;
+    x.name = e.get<std::string>("name", std::to_string(i + 1));
+    for (const auto& other : d.experiments) {
+      if (other.name == x.name) e["name"].fail("duplicate experiment name '" + x.name + "'");
+    }
+    const ConfigNode s = e["sensors"];
+    if (s.defined()) {
+      std::vector<std::string> names;
+      for (const auto& ls : d.base.logical_sensors) names.push_back(ls.name);
+      s.expectMap(names);
+      for (const std::string& name : s.keys()) {
+        const ConfigNode c = s[name];
+        FaultConfig f;
+        f.sensor = name;
+        f.node = c;
+        if (c.isScalar()) {
+          const std::string mode = c.as<std::string>();
+          if (mode == "regular") continue;
+          if (mode == "empty") {
+            f.mode = FaultConfig::Mode::kEmpty;
+          } else if (mode == "full") {
+            f.mode = FaultConfig::Mode::kFull;
+          } else {
+            c.fail("expected regular, empty, full or {shift: [dx_cm, dy_cm]}");
+          }
+        } else {
+          c.expectMap({"shift"});
+          const ConfigNode sh = c.requireChild("shift");
+          if (!sh.isSequence() || sh.size() != 2) sh.fail("expected [dx_cm, dy_cm]");
+          f.mode = FaultConfig::Mode::kShift;
+          f.dx_cm = sh[0].as<double>();
+          f.dy_cm = sh[1].as<double>();
+        }
+        x.faults.push_back(std::move(f));
+      }
+    }
+    const ConfigNode env = e["environment"];
+    if (env.defined()) {
+      env.expectMap({"lights_off_from_cycle", "set"});
+      std::ostringstream desc;
+      if (env["lights_off_from_cycle"].defined()) {
+        const int c = env["lights_off_from_cycle"].as<int>();
+        if (c < 0) env["lights_off_from_cycle"].fail("must be >= 0");
+        // The simulator driver (the first driver) takes the lights-off cycle as a parameter.
+        x.sets.emplace_back("drivers[0].params.lights_off_from_cycle", YAML::Node(c));
+        desc << (c == 0 ? "lights off" : "lights off from cycle " + std::to_string(c));
+      }
+      const ConfigNode set = env["set"];
+      if (set.defined()) {
+        if (!set.isMap()) set.fail("expected a map of key.path: value");
+        for (const std::string& k : set.keys()) {
+          x.sets.emplace_back(k, YAML::Clone(set[k].yaml()));
+          desc << (desc.tellp() > 0 ? "; " : "") << k << " = " << YAML::Dump(set[k].yaml());
+        }
+      }
+      x.environment = desc.str();
+    }
+    d.experiments.push_back(std::move(x));
+  }
+  return d;
+}
+
+SessionConfig experimentSession(const Design& design, const Experiment& experiment,
+                                int repetition) {
+  SessionConfig cfg = design.base;
+  if (!experiment.sets.empty()) {
+    // Values anywhere in the session (driver parameters, grids): applied to a copy of the parsed
+    // document, which is parsed again; the base stays untouched.
+    ConfigNode root = design.base.root.clone();
+    for (const auto& [key, value] : experiment.sets) root.override(key, value);
+    cfg = parseSession(root);
+  }
+  cfg.seed = design.seed + static_cast<std::uint64_t>(repetition);
+  cfg.faults = experiment.faults;
+  std::vector<InstanceConfig> fusion;
+  for (const std::string& a : design.algorithms) {
+    for (const InstanceConfig& f : cfg.fusion) {
+      if (f.name == a) fusion.push_back(f);
+    }
+  }
+  cfg.fusion = std::move(fusion);
+  return cfg;
+}
+
+std::string conditionText(const Experiment& e, const std::string& sensor) {
+  const auto num = [](double v) {
+    char b[64];
+    std::snprintf(b, sizeof b, "%.4g", v);
+    return std::string(b);
+  };
+  for (const FaultConfig& f : e.faults) {
+    if (f.sensor != sensor) continue;
+    switch (f.mode) {
+      case FaultConfig::Mode::kEmpty:
+        return "empty";
+      case FaultConfig::Mode::kFull:
+        return "full";
+      case FaultConfig::Mode::kShift:
+        return "shift " + num(f.dx_cm) + ", " + num(f.dy_cm);
+    }
+  }
+  return "regular";
+}
+
+}  // namespace gridfuse

@@ -1,0 +1,125 @@
+#include "gridfuse/eval/runner.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+#include "gridfuse/error.hpp"
+#include "gridfuse/world/world.hpp"
+
+namespace gridfuse {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::vector<const Experiment*> selectExperiments(const Design& design,
+                                                 const std::vector<std::string>& names) {
+  for (const std::string& n : names) {
+    if (std::none_of(design.experiments.begin(), design.experiments.end(),
+                     [&](const Experiment& e) { return e.name == n; })) {
+      throw ConfigError("--experiments: the design has no experiment '" + n + "'");
+    }
+  }
+  std::vector<const Experiment*> out;
+  for (const Experiment& e : design.experiments) {
+    if (names.empty() || std::find(names.begin(), names.end(), e.name) != names.end())
+      out.push_back(&e);
+  }
+  return out;
+}
+
+// One session: run it and keep what the analysis (and, for the first repetition, the report)
+// needs.
+RunOutcome runOne(const Design& design, const EvaluationRuns& plan, const Experiment& e, int r,
+                  PluginRegistry& registry) {
+  Session session(experimentSession(design, e, r), registry);
+  const RunResult rr = session.run({});
+  RunOutcome out;
+  out.cycles = rr.cycles;
+  const Grid& truth = plan.truth;
+  for (const std::string& a : design.algorithms)
+    out.quality.push_back(mapQuality(session.fusedGlobal(a).data(), truth.data()));
+  for (const std::string& s : plan.sensors) {
+    const Grid& g = session.sensorGlobal(s);
+    std::vector<std::uint8_t> bin(static_cast<std::size_t>(truth.rows() * truth.cols()));
+    for (int i = 0; i < truth.rows(); ++i)
+      for (int j = 0; j < truth.cols(); ++j)
+        bin[static_cast<std::size_t>(i * truth.cols() + j)] =
+            (i < g.rows() && j < g.cols() && g(i, j) > 0);
+    out.ls_bin.push_back(std::move(bin));
+    if (r == 0) out.sensors.push_back(g);
+  }
+  if (r == 0) {
+    for (const std::string& a : design.algorithms) {
+      out.fused.push_back(session.fusedGlobal(a));
+      out.rows.push_back(session.measures(a));
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+EvaluationRuns runDesign(const Design& design, const EvaluateOptions& options) {
+  const auto t0 = Clock::now();
+  EvaluationRuns plan;
+  plan.experiments = selectExperiments(design, options.experiments);
+  plan.repetitions = options.repetitions > 0 ? options.repetitions : design.repetitions;
+  if (plan.repetitions < 2) throw ConfigError("--repetitions: at least 2 repetitions are needed");
+  for (const auto& ls : design.base.logical_sensors) plan.sensors.push_back(ls.name);
+  plan.truth = truthMap(loadWorld(design.base.evaluation_world));
+  const std::size_t R = static_cast<std::size_t>(plan.repetitions);
+  plan.runs.resize(plan.experiments.size() * R);
+
+  std::atomic<std::size_t> next{0}, done{0};
+  std::mutex error_mutex;
+  std::exception_ptr error;
+  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+  const int jobs = std::max(1, std::min<int>(options.jobs > 0 ? options.jobs : static_cast<int>(hw),
+                                             static_cast<int>(plan.runs.size())));
+  const bool show = options.progress && ::isatty(STDERR_FILENO);
+  auto worker = [&] {
+    try {
+      SearchPath sp;
+      sp.cli = options.plugin_paths;
+      sp.session = design.base.plugin_paths;
+      PluginRegistry registry(sp.resolve());
+      while (true) {
+        const std::size_t job = next++;
+        if (job >= plan.runs.size()) break;
+        {
+          std::lock_guard<std::mutex> lock(error_mutex);
+          if (error) break;
+        }
+        plan.runs[job] =
+            runOne(design, plan, *plan.experiments[job / R], static_cast<int>(job % R), registry);
+        const std::size_t d = ++done;
+        if (show) {
+          const double el = std::chrono::duration<double>(Clock::now() - t0).count();
+          const double rate = static_cast<double>(d) / std::max(el, 1e-9);
+          std::fprintf(stderr, "\r%zu/%zu sessions  %.1f/s  ETA %.0f s   ", d, plan.runs.size(),
+                       rate, static_cast<double>(plan.runs.size() - d) / std::max(rate, 1e-9));
+        }
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(error_mutex);
+      if (!error) error = std::current_exception();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  if (show) std::fprintf(stderr, "\n");
+  if (error) std::rethrow_exception(error);
+  plan.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  return plan;
+}
+
+}  // namespace gridfuse

@@ -1,0 +1,26 @@
+#include "gridfuse/plugin/driver.hpp"
+#include "gridfuse/plugin/fusion_algorithm.hpp"
+#include "gridfuse/plugin/logical_sensor.hpp"
+#include "gridfuse/plugin/params.hpp"
+
+namespace gridfuse {
+
+// Key functions: the interfaces' vtables and typeinfo live once, in the core.
+Driver::~Driver() = default;
+DriverOutput::~DriverOutput() = default;
+LogicalSensor::~LogicalSensor() = default;
+FusionAlgorithm::~FusionAlgorithm() = default;
+
+const char* toString(PluginKind kind) {
+  switch (kind) {
+    case PluginKind::kDriver:
+      return "driver";
+    case PluginKind::kLogicalSensor:
+      return "logical-sensor";
+    case PluginKind::kFusion:
+      return "fusion";
+  }
+  return "?";
+}
+
+}  // namespace gridfuse

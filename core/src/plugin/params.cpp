@@ -1,0 +1,162 @@
+#include "gridfuse/plugin/params.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gridfuse {
+
+const char* toString(ParamType type) {
+  switch (type) {
+    case ParamType::kBool:
+      return "bool";
+    case ParamType::kInt:
+      return "int";
+    case ParamType::kNumber:
+      return "number";
+    case ParamType::kString:
+      return "string";
+    case ParamType::kChoice:
+      return "choice";
+    case ParamType::kNumberList:
+      return "number list";
+    case ParamType::kTable:
+      return "table";
+    case ParamType::kPath:
+      return "path";
+  }
+  return "?";
+}
+
+namespace {
+
+std::string formatBound(double v) {
+  std::string s = std::to_string(v);
+  s.erase(s.find_last_not_of('0') + 1);
+  if (!s.empty() && s.back() == '.') s.pop_back();
+  return s;
+}
+
+void checkRange(const ParamSpec& spec, const ConfigNode& at, double v) {
+  const bool low = spec.min && v < *spec.min;
+  const bool high = spec.max && v > *spec.max;
+  if (!low && !high) return;
+  std::string range("[");
+  range += spec.min ? formatBound(*spec.min) : std::string("-inf");
+  range += ", ";
+  range += spec.max ? formatBound(*spec.max) : std::string("inf");
+  range += "]";
+  at.fail("value " + formatBound(v) + " is outside the allowed range " + range +
+          (spec.unit.empty() ? "" : " " + spec.unit));
+}
+
+}  // namespace
+
+Params::Params(ConfigNode node, std::vector<ParamSpec> specs, std::filesystem::path path_base)
+    : node_(std::move(node)), specs_(std::move(specs)), path_base_(std::move(path_base)) {
+  defaults_.reserve(specs_.size());
+  for (const ParamSpec& s : specs_) {
+    defaults_.push_back(s.default_value.empty()
+                            ? ConfigNode()
+                            : ConfigNode::loadString(s.default_value, "default of " + s.name));
+  }
+  if (node_.defined()) {
+    std::vector<std::string> names;
+    for (const ParamSpec& s : specs_) names.push_back(s.name);
+    if (names.empty() && node_.isMap() && node_.size() > 0) {
+      node_[node_.keys().front()].fail("unknown parameter; this plugin takes no parameters");
+    }
+    node_.expectMap(names);
+  }
+  for (std::size_t i = 0; i < specs_.size(); ++i) {
+    const ConfigNode v = node_[specs_[i].name];
+    if (v.defined()) {
+      check(specs_[i], v);
+    } else if (specs_[i].default_value.empty()) {
+      v.fail("required parameter is missing (" + specs_[i].description + ")");
+    }
+  }
+}
+
+void Params::check(const ParamSpec& spec, const ConfigNode& v) const {
+  switch (spec.type) {
+    case ParamType::kBool:
+      (void)v.as<bool>();
+      break;
+    case ParamType::kInt:
+      checkRange(spec, v, static_cast<double>(v.as<long>()));
+      break;
+    case ParamType::kNumber:
+      checkRange(spec, v, v.as<double>());
+      break;
+    case ParamType::kString:
+      (void)v.as<std::string>();
+      break;
+    case ParamType::kPath:
+      if (v.as<std::string>().empty()) v.fail("expected a path, got an empty string");
+      break;
+    case ParamType::kChoice: {
+      const std::string s = v.as<std::string>();
+      if (std::find(spec.choices.begin(), spec.choices.end(), s) == spec.choices.end()) {
+        std::string list;
+        for (std::size_t i = 0; i < spec.choices.size(); ++i) {
+          list +=
+              (i ? (i + 1 == spec.choices.size() ? " or '" : ", '") : "'") + spec.choices[i] + "'";
+        }
+        v.fail("expected " + list + ", got '" + s + "'");
+      }
+      break;
+    }
+    case ParamType::kNumberList:
+      if (!v.isSequence()) v.fail("expected a list of numbers");
+      for (std::size_t i = 0; i < v.size(); ++i) checkRange(spec, v[i], v[i].as<double>());
+      break;
+    case ParamType::kTable:
+      break;
+  }
+}
+
+const ParamSpec& Params::spec(const std::string& name) const {
+  for (const ParamSpec& s : specs_) {
+    if (s.name == name) return s;
+  }
+  // A plugin asking for a parameter it did not declare is a programming error in the plugin.
+  throw Error("plugin asked for undeclared parameter '" + name + "'");
+}
+
+ConfigNode Params::node(const std::string& name) const {
+  const ParamSpec& s = spec(name);
+  const ConfigNode v = node_[name];
+  if (v.defined()) return v;
+  return defaults_[static_cast<std::size_t>(&s - specs_.data())];
+}
+
+bool Params::isSet(const std::string& name) const {
+  (void)spec(name);
+  return node_[name].defined();
+}
+
+bool Params::boolean(const std::string& name) const { return node(name).as<bool>(); }
+long Params::integer(const std::string& name) const { return node(name).as<long>(); }
+double Params::number(const std::string& name) const { return node(name).as<double>(); }
+std::string Params::text(const std::string& name) const {
+  const ConfigNode n = node(name);
+  return n.defined() ? n.as<std::string>() : std::string();
+}
+std::filesystem::path Params::path(const std::string& name) const {
+  const std::filesystem::path p = text(name);
+  if (p.empty() || p.is_absolute()) return p.lexically_normal();
+  return std::filesystem::absolute(path_base_ / p).lexically_normal();
+}
+
+std::vector<double> Params::numbers(const std::string& name) const {
+  const ConfigNode n = node(name);
+  std::vector<double> out;
+  for (std::size_t i = 0; i < n.size(); ++i) out.push_back(n[i].as<double>());
+  return out;
+}
+
+void Params::fail(const std::string& name, const std::string& message) const {
+  node_[name].fail(message);
+}
+
+}  // namespace gridfuse

@@ -1,0 +1,244 @@
+#include "gridfuse/registry/registry.hpp"
+
+#include <algorithm>
+#include <boost/dll/library_info.hpp>
+#include <boost/dll/shared_library.hpp>
+#include <cstdlib>
+#include <sstream>
+#include <system_error>
+
+#include "gridfuse/error.hpp"
+#include "gridfuse/plugin/api.hpp"
+
+namespace gridfuse {
+
+namespace fs = std::filesystem;
+namespace dll = boost::dll;
+
+std::vector<fs::path> defaultPluginDirs() {
+  std::vector<fs::path> dirs;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    // Installed layout: <prefix>/bin/gridfuse and <prefix>/<libdir>/gridfuse/plugins.
+    const fs::path installed = exe.parent_path().parent_path() / GRIDFUSE_INSTALLED_PLUGIN_DIR;
+    if (fs::is_directory(installed, ec)) {
+      dirs.push_back(installed);
+      return dirs;
+    }
+  }
+#ifdef GRIDFUSE_BUILD_PLUGIN_DIR
+  dirs.emplace_back(GRIDFUSE_BUILD_PLUGIN_DIR);
+#endif
+  return dirs;
+}
+
+std::vector<fs::path> SearchPath::resolve() const {
+  std::vector<fs::path> out = cli;
+  if (use_environment) {
+    if (const char* env = std::getenv("GRIDFUSE_PLUGIN_PATH")) {
+      std::stringstream ss(env);
+      std::string item;
+      while (std::getline(ss, item, ':')) {
+        if (!item.empty()) out.emplace_back(item);
+      }
+    }
+  }
+  out.insert(out.end(), session.begin(), session.end());
+  if (use_default) {
+    for (auto& d : defaultPluginDirs()) out.push_back(std::move(d));
+  }
+  return out;
+}
+
+namespace {
+
+bool looksLikeLibrary(const fs::path& p) {
+  const std::string name = p.filename().string();
+  return name.size() > 3 && (name.ends_with(".so") || name.find(".so.") != std::string::npos);
+}
+
+}  // namespace
+
+PluginRegistry::Probe PluginRegistry::probe(const fs::path& file) {
+  Probe result;
+  // 1. Is it ours? Read the symbol table without loading (no code of the file runs).
+  try {
+    dll::library_info info(file, /*throw_if_not_native=*/true);
+    const std::vector<std::string> syms = info.symbols(kSection);
+    if (std::find(syms.begin(), syms.end(), kApiVersionSymbol) == syms.end()) return result;
+  } catch (const std::exception&) {
+    return result;  // not an ELF shared object of this platform
+  }
+  // 2. Load it, resolving every symbol now so a plugin with missing symbols fails here.
+  auto lib = std::make_shared<dll::shared_library>();
+  try {
+    lib->load(file, dll::load_mode::rtld_now | dll::load_mode::rtld_local);
+  } catch (const std::exception& e) {
+    // Boost appends an unrelated errno text; keep only the loader's own message.
+    std::string why = e.what();
+    const std::string tag = "dlerror system message: ";
+    if (const auto at = why.find(tag); at != std::string::npos) {
+      why = why.substr(at + tag.size());
+      if (const auto close = why.rfind(')'); close != std::string::npos) why.resize(close);
+    }
+    result.rejection = RejectedPlugin{file, RejectReason::kNotLoadable, "cannot be loaded: " + why};
+    return result;
+  }
+  // 3. ABI handshake before anything else of the plugin is called.
+  for (const char* sym : {kApiVersionSymbol, kFingerprintSymbol, kInfoSymbol, kCreateSymbol}) {
+    if (!lib->has(sym)) {
+      result.rejection = RejectedPlugin{file, RejectReason::kMissingExport,
+                                        std::string("does not export '") + sym + "'"};
+      return result;
+    }
+  }
+  const int version = lib->get_alias<int()>(kApiVersionSymbol)();
+  if (version != kPluginApiVersion) {
+    result.rejection =
+        RejectedPlugin{file, RejectReason::kApiVersion,
+                       "was built for plugin API version " + std::to_string(version) +
+                           ", this host uses version " + std::to_string(kPluginApiVersion)};
+    return result;
+  }
+  const std::string fingerprint = lib->get_alias<const char*()>(kFingerprintSymbol)();
+  if (fingerprint != kBuildFingerprint) {
+    result.rejection =
+        RejectedPlugin{file, RejectReason::kFingerprint,
+                       "was built as '" + fingerprint + "', this host is '" +
+                           std::string(kBuildFingerprint) + "' (rebuild the plugin)"};
+    return result;
+  }
+  try {
+    PluginEntry entry{lib->get_alias<PluginInfo()>(kInfoSymbol)(), file, lib};
+    if (entry.info.name.empty()) {
+      result.rejection =
+          RejectedPlugin{file, RejectReason::kBadDescription, "describes itself without a name"};
+      return result;
+    }
+    result.entry = std::move(entry);
+  } catch (const std::exception& e) {
+    result.rejection = RejectedPlugin{file, RejectReason::kBadDescription,
+                                      std::string("failed to describe itself: ") + e.what()};
+  }
+  return result;
+}
+
+PluginRegistry::PluginRegistry(std::vector<fs::path> search_path) : path_(std::move(search_path)) {
+  std::vector<fs::path> seen;
+  for (const fs::path& dir : path_) {
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) continue;
+    const fs::path canon = fs::weakly_canonical(dir, ec);
+    if (std::find(seen.begin(), seen.end(), canon) != seen.end()) continue;
+    seen.push_back(canon);
+    std::vector<fs::path> files;
+    for (const auto& de : fs::directory_iterator(dir, ec)) {
+      if (de.is_regular_file(ec) && looksLikeLibrary(de.path())) files.push_back(de.path());
+    }
+    std::sort(files.begin(), files.end());
+    for (const fs::path& f : files) {
+      Probe p = probe(f);
+      if (p.rejection) {
+        rejected_.push_back(std::move(*p.rejection));
+      } else if (p.entry) {
+        const auto dup = std::find_if(plugins_.begin(), plugins_.end(), [&](const PluginEntry& e) {
+          return e.info.name == p.entry->info.name && e.info.kind == p.entry->info.kind;
+        });
+        if (dup != plugins_.end()) {
+          rejected_.push_back({f, RejectReason::kShadowed,
+                               "is shadowed by " + dup->file.string() +
+                                   " (same plugin name earlier in the search path)"});
+        } else {
+          plugins_.push_back(std::move(*p.entry));
+        }
+      }
+    }
+  }
+}
+
+const PluginEntry& PluginRegistry::find(PluginKind kind, const std::string& name) {
+  const bool is_path = name.find('/') != std::string::npos || name.ends_with(".so");
+  if (is_path) {
+    const fs::path file = fs::absolute(name);
+    for (const PluginEntry& e : plugins_) {
+      std::error_code ec;
+      if (fs::equivalent(e.file, file, ec) && e.info.kind == kind) return e;
+    }
+    if (!fs::exists(file)) throw PluginLoadError("plugin file " + name + " does not exist");
+    Probe p = probe(file);
+    if (p.rejection) {
+      const std::string msg = "plugin file " + name + " " + p.rejection->detail;
+      if (p.rejection->isAbiMismatch()) throw ApiVersionMismatch(msg);
+      throw PluginLoadError(msg);
+    }
+    if (!p.entry) {
+      throw PluginLoadError("plugin file " + name + " is not a GridFuse plugin (it exports no '" +
+                            std::string(kApiVersionSymbol) + "' in section '" + kSection + "')");
+    }
+    if (p.entry->info.kind != kind) {
+      throw PluginLoadError("plugin file " + name + " is a " + toString(p.entry->info.kind) +
+                            " plugin, not a " + toString(kind) + " plugin");
+    }
+    plugins_.push_back(std::move(*p.entry));
+    return plugins_.back();
+  }
+  for (const PluginEntry& e : plugins_) {
+    if (e.info.name == name && e.info.kind == kind) return e;
+  }
+  std::ostringstream msg;
+  msg << "unknown " << toString(kind) << " plugin '" << name << "'";
+  for (const PluginEntry& e : plugins_) {
+    if (e.info.name == name) {
+      msg << " ('" << name << "' is a " << toString(e.info.kind) << " plugin)";
+      break;
+    }
+  }
+  std::vector<std::string> names;
+  for (const PluginEntry& e : plugins_) {
+    if (e.info.kind == kind) names.push_back(e.info.name);
+  }
+  std::sort(names.begin(), names.end());
+  msg << "; available " << toString(kind) << " plugins: ";
+  if (names.empty()) msg << "(none)";
+  for (std::size_t i = 0; i < names.size(); ++i) msg << (i ? ", " : "") << names[i];
+  msg << "; searched:";
+  if (path_.empty()) msg << " (no folders)";
+  for (const fs::path& d : path_) msg << " " << d.string();
+  for (const RejectedPlugin& r : rejected_)
+    msg << "; refused " << r.file.string() << ": it " << r.detail;
+  throw PluginLoadError(msg.str());
+}
+
+namespace {
+
+template <typename Base>
+std::shared_ptr<Base> createFrom(const PluginEntry& entry) {
+  auto lib = std::static_pointer_cast<dll::shared_library>(entry.library);
+  Base* raw = nullptr;
+  try {
+    raw = lib->get_alias<Base*()>(kCreateSymbol)();
+  } catch (const std::exception& e) {
+    throw PluginLoadError("plugin '" + entry.info.name + "' (" + entry.file.string() +
+                          ") failed to construct: " + e.what());
+  }
+  if (!raw) {
+    throw PluginLoadError("plugin '" + entry.info.name + "' (" + entry.file.string() +
+                          ") returned no object");
+  }
+  // The deleter owns the library, so the object's code stays mapped until it is destroyed.
+  return std::shared_ptr<Base>(raw, [lib](Base* p) { delete p; });
+}
+
+}  // namespace
+
+template <typename Interface>
+std::shared_ptr<Interface> PluginRegistry::create(const std::string& name) {
+  return createFrom<Interface>(find(kindOf<Interface>(), name));
+}
+template std::shared_ptr<Driver> PluginRegistry::create<Driver>(const std::string&);
+template std::shared_ptr<LogicalSensor> PluginRegistry::create<LogicalSensor>(const std::string&);
+template std::shared_ptr<FusionAlgorithm> PluginRegistry::create<FusionAlgorithm>(
+    const std::string&);
+
+}  // namespace gridfuse

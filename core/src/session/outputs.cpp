@@ -1,0 +1,107 @@
+#include "gridfuse/session/outputs.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+
+#include "gridfuse/error.hpp"
+#include "gridfuse/io/atomic_file.hpp"
+#include "gridfuse/io/grid_csv.hpp"
+#include "gridfuse/io/map_server.hpp"
+
+namespace gridfuse {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string fmtNumber(double v) {
+  if (std::isnan(v)) return "";
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+bool hasFormat(const SessionConfig& c, const char* format) {
+  return std::find(c.formats.begin(), c.formats.end(), format) != c.formats.end();
+}
+
+}  // namespace
+
+void prepareOutputDir(const fs::path& out) {
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) throw Error("cannot create output folder " + out.string() + ": " + ec.message());
+  fs::remove(out / "manifest.json", ec);
+}
+
+std::string measuresCsv(const std::vector<MeasureRow>& rows,
+                        const std::vector<std::string>& sensors) {
+  std::vector<std::string> extra;
+  for (const auto& r : rows) {
+    for (const auto& [name, v] : r.report.values) {
+      if (std::find(extra.begin(), extra.end(), name) == extra.end()) extra.push_back(name);
+    }
+  }
+  std::string out = "cycle,sensor,TT,FF,TF,FT,UM,type2,weight";
+  for (const auto& e : extra) out += "," + e;
+  out += "\n";
+  for (const auto& r : rows) {
+    out += std::to_string(r.cycle) + "," + sensors[static_cast<std::size_t>(r.sensor)] + "," +
+           fmtNumber(r.type1.tt) + "," + fmtNumber(r.type1.ff) + "," + fmtNumber(r.type1.tf) + "," +
+           fmtNumber(r.type1.ft) + "," + fmtNumber(r.type1.um()) + "," + fmtNumber(r.type2) + "," +
+           fmtNumber(r.report.weight);
+    for (const auto& e : extra) {
+      out += ",";
+      for (const auto& [name, v] : r.report.values) {
+        if (name == e) {
+          out += fmtNumber(v);
+          break;
+        }
+      }
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+void writeSessionData(const Session& session, const fs::path& out) {
+  const SessionConfig& c = session.config();
+  const bool csv = hasFormat(c, "csv"), pgm = hasFormat(c, "pgm");
+  for (const std::string& f : session.fusionNames()) {
+    const Grid& g = session.fusedGlobal(f);
+    const fs::path base = out / "global" / f;
+    if (csv) writeFileAtomic(base.string() + ".csv", gridCsv(g));
+    if (pgm) {
+      writeFileAtomic(base.string() + ".pgm", encodeMapPgm(g));
+      writeFileAtomic(base.string() + ".yaml", mapServerYaml(g, f + ".pgm"));
+    }
+    writeFileAtomic(out / "measures" / (f + ".csv"),
+                    measuresCsv(session.measures(f), session.sensorNames()));
+  }
+  if (csv) {
+    for (const std::string& s : session.sensorNames())
+      writeFileAtomic(out / "ls" / (s + ".csv"), gridCsv(session.sensorGlobal(s)));
+  }
+  if (const auto truth = evaluationTruth(c)) writeFileAtomic(out / "truth.csv", gridCsv(*truth));
+}
+
+void writeManifest(const Session& session, const RunResult& result, const fs::path& out) {
+  writeFileAtomic(out / "manifest.json", session.manifest(result));
+}
+
+std::function<void(const CycleView&)> cycleWriter(fs::path out,
+                                                  std::vector<std::string> sensor_names) {
+  return [out = std::move(out), names = std::move(sensor_names)](const CycleView& v) {
+    char dir[16];
+    std::snprintf(dir, sizeof dir, "%04d", v.cycle);
+    const fs::path d = out / "cycles" / dir;
+    for (const auto& [name, grid] : v.fused)
+      writeFileAtomic(d / ("fused_" + name + ".csv"), gridCsv(*grid));
+    for (std::size_t k = 0; k < v.inputs.size(); ++k)
+      writeFileAtomic(d / ("ls_" + names[k] + ".csv"), gridCsv(v.inputs[k]));
+  };
+}
+
+}  // namespace gridfuse

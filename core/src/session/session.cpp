@@ -1,0 +1,193 @@
+// The session's run loop: the next reading, the robot pose, the logical sensors, then a fusion
+// cycle whenever a logical sensor produced a local grid.
+
+#include "gridfuse/session/session.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <thread>
+
+#include "gridfuse/world/world.hpp"
+#include "session_impl.hpp"
+
+namespace gridfuse {
+
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+// A progress line on stderr at most five times a second (terminals only).
+class Progress {
+ public:
+  explicit Progress(bool enabled) : enabled_(enabled && ::isatty(STDERR_FILENO)) {}
+  void cycle(int cycle, double distance_cm) {
+    if (!enabled_ || Clock::now() - last_ < std::chrono::milliseconds(200)) return;
+    last_ = Clock::now();
+    std::fprintf(stderr, "\rcycle %d  distance %.1f cm  %.0f cycles/s   ", cycle, distance_cm,
+                 cycle / std::max(seconds(start_, last_), 1e-9));
+  }
+  ~Progress() {
+    if (enabled_) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  bool enabled_;
+  Clock::time_point start_ = Clock::now(), last_ = start_;
+};
+
+}  // namespace
+
+std::uint64_t instanceSeed(std::uint64_t session_seed, const std::string& instance) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (const char c : instance) {
+    h ^= static_cast<std::uint8_t>(c);
+    h *= 1099511628211ULL;
+  }
+  std::uint64_t z = session_seed ^ h;
+  z += 0x9E3779B97F4A7C15ULL;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
+std::optional<Grid> evaluationTruth(const SessionConfig& config) {
+  if (config.evaluation_world.empty()) return std::nullopt;
+  return truthMap(loadWorld(config.evaluation_world));
+}
+
+std::optional<std::pair<std::size_t, double>> Session::Impl::nextDriver() const {
+  // The driver whose next reading is due first; ties go to the earlier driver.
+  std::optional<std::pair<std::size_t, double>> best;
+  for (std::size_t d = 0; d < drivers.size(); ++d) {
+    const auto t = drivers[d].inst.call("nextTime", [](Driver& p) { return p.nextTime(); });
+    if (t && (!best || *t < best->second)) best = {d, *t};
+  }
+  return best;
+}
+
+void Session::Impl::stepDriver(std::size_t driver, double time, RunResult& result) {
+  detail::DriverSlot& d = drivers[driver];
+  d.out->time = time;
+  result.sim_time_s = time;
+  d.inst.call("step", [&](Driver& p) { p.step(*d.out); });
+}
+
+void Session::Impl::updatePose(const std::string& pose_channel, detail::RunState& st) const {
+  if (!board.newerThan(pose_channel, st.pose_seen)) return;
+  st.pose_seen = board.stamp(pose_channel).seq;
+  const Pose2D pose = *board.latestAs<Pose2D>(pose_channel);
+  if (st.have_pose) st.result.distance_cm += std::hypot(pose.x - st.pose.x, pose.y - st.pose.y);
+  st.pose = pose;
+  st.have_pose = true;
+}
+
+bool Session::Impl::updateSensors(const GridGeometry& local, double time) {
+  bool fresh = false;
+  for (detail::SensorSlot& s : sensors) {
+    const std::string& input = s.inst.cfg.input;
+    if (!board.newerThan(input, s.seen)) continue;
+    s.seen = board.stamp(input).seq;
+    const Reading& reading = *board.latest(input);
+    auto grid = s.inst.call("update", [&](LogicalSensor& p) { return p.update(reading); });
+    if (!grid) continue;
+    if (!(grid->grid.geometry() == local)) {
+      throw PluginError("instance '" + s.inst.cfg.name + "' (plugin '" + s.inst.cfg.plugin +
+                        "') returned a " + std::to_string(grid->grid.rows()) + " x " +
+                        std::to_string(grid->grid.cols()) + " grid; the local grid is " +
+                        std::to_string(local.rows()) + " x " + std::to_string(local.cols()));
+    }
+    board.write(s.channel, Reading::of(std::move(*grid)), time);
+    fresh = true;
+  }
+  return fresh;
+}
+
+RunResult Session::run(const RunOptions& options) {
+  const auto wall0 = Clock::now();
+  Impl& im = *impl_;
+  detail::RunState st;
+  st.inputs.assign(im.sensors.size(), Grid(config_.local_grid));
+  RunResult& result = st.result;
+  Progress progress(options.progress);
+  while (true) {
+    const auto next = im.nextDriver();
+    if (!next) {
+      result.end_reason = "input exhausted";
+      break;
+    }
+    const auto [driver, t] = *next;
+    if (config_.end.time_s && t > *config_.end.time_s) {
+      result.end_reason = "time";
+      break;
+    }
+    if (options.realtime) std::this_thread::sleep_until(wall0 + std::chrono::duration<double>(t));
+    const auto t0 = Clock::now();
+    im.stepDriver(driver, t, result);
+    const auto t1 = Clock::now();
+    result.drivers_s += seconds(t0, t1);
+    im.updatePose(pose_channel_, st);
+    if (config_.end.distance_cm && result.distance_cm >= *config_.end.distance_cm) {
+      result.end_reason = "distance";
+      break;
+    }
+    const bool fresh = im.updateSensors(config_.local_grid, t);
+    const auto t2 = Clock::now();
+    result.sensors_s += seconds(t1, t2);
+    if (!fresh) continue;
+    im.runCycle(config_, st);
+    result.fusion_s += seconds(t2, Clock::now());
+    result.cycles = ++st.cycle;
+    progress.cycle(st.cycle, result.distance_cm);
+    if (config_.end.cycles && st.cycle >= *config_.end.cycles) {
+      result.end_reason = "cycles";
+      break;
+    }
+  }
+  for (const auto& d : im.drivers) {
+    result.skipped_lines += d.inst.call("stats", [](Driver& p) { return p.stats(); }).skipped_lines;
+  }
+  result.wall_s = seconds(wall0, Clock::now());
+  return result;
+}
+
+void Session::addObserver(std::function<void(const CycleView&)> observer) {
+  impl_->observers.push_back(std::move(observer));
+}
+
+std::vector<std::string> Session::fusionNames() const {
+  std::vector<std::string> out;
+  for (const auto& f : impl_->fusions) out.push_back(f.inst.cfg.name);
+  return out;
+}
+
+const Grid& Session::fusedGlobal(const std::string& fusion) const {
+  for (const auto& f : impl_->fusions) {
+    if (f.inst.cfg.name == fusion) return f.global;
+  }
+  throw Error("no fusion instance '" + fusion + "'");
+}
+
+const Grid& Session::sensorGlobal(const std::string& sensor) const {
+  for (const auto& s : impl_->sensors) {
+    if (s.inst.cfg.name == sensor) return s.global;
+  }
+  throw Error("no logical sensor '" + sensor + "'");
+}
+
+const std::vector<MeasureRow>& Session::measures(const std::string& fusion) const {
+  for (const auto& f : impl_->fusions) {
+    if (f.inst.cfg.name == fusion) return f.rows;
+  }
+  throw Error("no fusion instance '" + fusion + "'");
+}
+
+const Blackboard& Session::blackboard() const { return impl_->board; }
+
+}  // namespace gridfuse

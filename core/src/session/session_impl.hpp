@@ -1,0 +1,157 @@
+#pragma once
+
+// Internals of Session shared by its source files (wiring, cycle, manifest). Not installed.
+
+#include <cstdint>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "gridfuse/blackboard/blackboard.hpp"
+#include "gridfuse/error.hpp"
+#include "gridfuse/plugin/driver.hpp"
+#include "gridfuse/plugin/fusion_algorithm.hpp"
+#include "gridfuse/plugin/logical_sensor.hpp"
+#include "gridfuse/session/session.hpp"
+
+namespace gridfuse::detail {
+
+using Json = nlohmann::ordered_json;
+
+/// Runs a plugin call; any exception becomes a host-owned error naming the instance. This runs
+/// while the plugin's library is mapped (the instance holds it), so the exception object's code
+/// is still there when it is inspected and destroyed.
+template <typename F>
+auto guarded(const InstanceConfig& inst, const char* what, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const ConfigError&) {
+    throw;  // already located at the offending key
+  } catch (const std::exception& e) {
+    throw PluginError("instance '" + inst.name + "' (plugin '" + inst.plugin + "') failed in " +
+                      what + ": " + e.what());
+  } catch (...) {
+    throw PluginError("instance '" + inst.name + "' (plugin '" + inst.plugin + "') failed in " +
+                      what + ": unknown exception");
+  }
+}
+
+/// A configured plugin instance of one kind: its entry in the session file, what the plugin says
+/// about itself, the object (which keeps its library mapped) and the resolved parameters.
+template <typename Interface>
+struct Instance {
+  InstanceConfig cfg;
+  PluginInfo info;
+  std::shared_ptr<Interface> plugin;
+  Json params;  ///< every parameter with the value used (defaults filled in, paths absolute)
+
+  /// Calls `f(plugin)` behind the plugin boundary (see `guarded`).
+  template <typename F>
+  auto call(const char* what, F&& f) const -> decltype(f(*plugin)) {
+    return guarded(cfg, what, [&]() -> decltype(f(*plugin)) { return f(*plugin); });
+  }
+};
+
+/// Where a driver's readings go: its own channels on the blackboard, stamped with the current
+/// simulated time; every reading keeps the driver (and so its library) alive.
+class Publisher final : public DriverOutput {
+ public:
+  Publisher(Blackboard& board, std::string instance, std::set<std::string> channels,
+            std::shared_ptr<const void> owner)
+      : board_(board),
+        instance_(std::move(instance)),
+        channels_(std::move(channels)),
+        owner_(std::move(owner)) {}
+  void publishReading(const std::string& channel, Reading reading) override;
+
+  double time = 0.0;
+  std::uint64_t published = 0;
+
+ private:
+  Blackboard& board_;
+  std::string instance_;
+  std::set<std::string> channels_;
+  std::shared_ptr<const void> owner_;
+};
+
+struct DriverSlot {
+  Instance<Driver> inst;
+  std::unique_ptr<Publisher> out;
+};
+
+struct SensorSlot {
+  Instance<LogicalSensor> inst;
+  std::string channel;     ///< `ls/<name>`: where its local grids go
+  std::uint64_t seen = 0;  ///< sequence number of the input reading last mapped
+  Grid global;
+};
+
+struct FusionSlot {
+  Instance<FusionAlgorithm> inst;
+  std::string channel;  ///< `fusion/<name>`: where its fused grids go
+  Grid global;
+  std::vector<MeasureRow> rows;
+};
+
+/// Everything that changes while a session runs.
+struct RunState {
+  RunResult result;
+  Pose2D pose;
+  bool have_pose = false;
+  std::uint64_t pose_seen = 0;
+  int cycle = 0;
+  std::vector<Grid> inputs;  ///< this cycle's local grids, shifted and faulted
+};
+
+/// Resolved parameters as JSON (for the manifest): every schema entry with its configured value
+/// or default; paths absolute.
+Json resolvedParams(const Params& params);
+/// A YAML tree as JSON (scalars typed as YAML would read them, quoted scalars stay text).
+Json yamlToJson(const YAML::Node& node);
+
+}  // namespace gridfuse::detail
+
+namespace gridfuse {
+
+struct Session::Impl {
+  // Plugins first: the blackboard, declared last, is destroyed first, so readings never outlive
+  // the code that made them.
+  std::vector<detail::DriverSlot> drivers;
+  std::vector<detail::SensorSlot> sensors;
+  std::vector<detail::FusionSlot> fusions;
+  std::vector<std::function<void(const CycleView&)>> observers;
+  Blackboard board;
+
+  // Wiring (wiring.cpp).
+  void wireDrivers(const SessionConfig& config, PluginRegistry& registry,
+                   const PluginContext& base);
+  [[nodiscard]] std::string findPoseChannel(const SessionConfig& config) const;
+  void wireSensors(const SessionConfig& config, PluginRegistry& registry,
+                   const PluginContext& base);
+  void wireFusions(const SessionConfig& config, PluginRegistry& registry,
+                   const PluginContext& base);
+
+  // The run (session.cpp): the next reading, the pose, the logical sensors.
+  [[nodiscard]] std::optional<std::pair<std::size_t, double>> nextDriver() const;
+  void stepDriver(std::size_t driver, double time, RunResult& result);
+  void updatePose(const std::string& pose_channel, detail::RunState& state) const;
+  [[nodiscard]] bool updateSensors(const GridGeometry& local, double time);
+
+  // One fusion cycle (cycle.cpp): shift → faults → fuse → grow → paste → measures.
+  void runCycle(const SessionConfig& config, detail::RunState& state);
+  void shiftInputs(const GridGeometry& local, const Pose2D& pose, std::vector<Grid>& inputs) const;
+  void applyFaults(const SessionConfig& config, int cycle, std::vector<Grid>& inputs) const;
+  [[nodiscard]] std::vector<FusionOutput> fuseAll(const GridGeometry& local,
+                                                  const FusionInput& input);
+  void growGlobals(const SessionConfig& config, const Pose2D& pose, bool first);
+  void pasteAll(const SessionConfig& config, const std::vector<Grid>& inputs,
+                const std::vector<FusionOutput>& fused, const Pose2D& pose);
+  void measure(int cycle, const std::vector<Grid>& inputs, const std::vector<FusionOutput>& fused);
+  void publishFused(std::vector<FusionOutput> fused, const Pose2D& pose, double time);
+  void notify(int cycle, const Pose2D& pose, const std::vector<Grid>& inputs) const;
+};
+
+}  // namespace gridfuse

@@ -1,0 +1,193 @@
+// Session construction: every instance made by one factory, then wired through the blackboard.
+
+#include <charconv>
+
+#include "session_impl.hpp"
+
+namespace gridfuse {
+
+namespace detail {
+
+Json yamlToJson(const YAML::Node& n) {
+  if (!n.IsDefined() || n.IsNull()) return nullptr;
+  if (n.IsMap()) {
+    Json o = Json::object();
+    for (const auto& kv : n) o[kv.first.Scalar()] = yamlToJson(kv.second);
+    return o;
+  }
+  if (n.IsSequence()) {
+    Json a = Json::array();
+    for (const auto& e : n) a.push_back(yamlToJson(e));
+    return a;
+  }
+  const std::string& s = n.Scalar();
+  if (n.Tag() == "!") return s;  // quoted in the file: keep as text
+  long iv = 0;
+  const auto ri = std::from_chars(s.data(), s.data() + s.size(), iv);
+  if (ri.ec == std::errc() && ri.ptr == s.data() + s.size()) return iv;
+  double dv = 0;
+  const auto rd = std::from_chars(s.data(), s.data() + s.size(), dv);
+  if (rd.ec == std::errc() && rd.ptr == s.data() + s.size()) return dv;
+  if (s == "true") return true;
+  if (s == "false") return false;
+  return s;
+}
+
+Json resolvedParams(const Params& p) {
+  Json o = Json::object();
+  for (const ParamSpec& s : p.specs()) {
+    if (s.type == ParamType::kPath) {
+      const std::filesystem::path path = p.path(s.name);
+      o[s.name] = path.empty() ? Json(nullptr) : Json(path.string());
+      continue;
+    }
+    const ConfigNode n = p.node(s.name);
+    o[s.name] = n.defined() ? yamlToJson(n.yaml()) : Json(nullptr);
+  }
+  return o;
+}
+
+void Publisher::publishReading(const std::string& channel, Reading reading) {
+  if (!channels_.count(channel)) throw Error("published on undeclared channel '" + channel + "'");
+  reading.retain(owner_);
+  board_.write(instance_ + "/" + channel, std::move(reading), time);
+  ++published;
+}
+
+namespace {
+
+// The one instance factory: finds the plugin (load errors located at the `plugin:` key), creates
+// it, validates its parameters against its schema and configures it behind the plugin boundary.
+template <typename Interface>
+Instance<Interface> makeInstance(PluginRegistry& registry, const InstanceConfig& cfg,
+                                 PluginContext context) {
+  Instance<Interface> inst{cfg, {}, nullptr, {}};
+  try {
+    inst.info = registry.find(kindOf<Interface>(), cfg.plugin).info;
+    inst.plugin = registry.create<Interface>(cfg.plugin);
+  } catch (const PluginLoadError& e) {
+    const ConfigNode at = cfg.node["plugin"];
+    const std::string where = at.location() + ": " + at.path() + ": " + e.what();
+    if (dynamic_cast<const ApiVersionMismatch*>(&e)) throw ApiVersionMismatch(where);
+    throw PluginLoadError(where);
+  }
+  const Params params(cfg.params, inst.info.params, context.session_dir);
+  inst.params = resolvedParams(params);
+  context.instance = cfg.name;
+  inst.call("configure", [&](Interface& p) { p.configure(context, params); });
+  return inst;
+}
+
+std::string joined(const std::vector<std::string>& items) {
+  std::string list;
+  for (const auto& c : items) list += (list.empty() ? "" : ", ") + c;
+  return list.empty() ? "(none)" : list;
+}
+
+}  // namespace
+
+}  // namespace detail
+
+using detail::joined;
+using detail::makeInstance;
+
+void Session::Impl::wireDrivers(const SessionConfig& config, PluginRegistry& registry,
+                                const PluginContext& base) {
+  for (const InstanceConfig& cfg : config.drivers) {
+    PluginContext ctx = base;
+    ctx.seed = instanceSeed(config.seed, cfg.name);
+    detail::DriverSlot d{makeInstance<Driver>(registry, cfg, ctx), nullptr};
+    std::set<std::string> names;
+    for (const ChannelSpec& ch : d.inst.call("channels", [](Driver& p) { return p.channels(); })) {
+      board.declare(cfg.name + "/" + ch.name, ch.type);
+      names.insert(ch.name);
+    }
+    d.out = std::make_unique<detail::Publisher>(board, cfg.name, std::move(names), d.inst.plugin);
+    drivers.push_back(std::move(d));
+  }
+}
+
+std::string Session::Impl::findPoseChannel(const SessionConfig& config) const {
+  // The robot pose: the configured channel, or the only Pose2D channel any driver publishes.
+  const ReadingType pose_type = readingType<Pose2D>();
+  std::vector<std::string> pose_channels;
+  for (const auto& ch : board.channels()) {
+    if (board.typeOf(ch) == pose_type) pose_channels.push_back(ch);
+  }
+  if (!config.pose_channel.empty()) {
+    if (board.typeOf(config.pose_channel) != pose_type) {
+      config.root["session"]["pose"].fail(
+          "'" + config.pose_channel +
+          "' is not a Pose2D channel; pose channels: " + joined(pose_channels));
+    }
+    return config.pose_channel;
+  }
+  if (pose_channels.size() == 1) return pose_channels.front();
+  if (pose_channels.empty()) {
+    config.root["drivers"].fail(
+        "no driver publishes a Pose2D channel; the session needs the robot pose");
+  }
+  config.root["session"].fail("several pose channels (" + joined(pose_channels) +
+                              "); set session.pose");
+}
+
+void Session::Impl::wireSensors(const SessionConfig& config, PluginRegistry& registry,
+                                const PluginContext& base) {
+  for (const InstanceConfig& cfg : config.logical_sensors) {
+    PluginContext ctx = base;
+    ctx.seed = instanceSeed(config.seed, cfg.name);
+    detail::SensorSlot s{makeInstance<LogicalSensor>(registry, cfg, ctx), "ls/" + cfg.name, 0,
+                         Grid(config.global_grid)};
+    const ReadingType wants =
+        s.inst.call("inputType", [](LogicalSensor& p) { return p.inputType(); });
+    const auto has = board.typeOf(cfg.input);
+    if (!has) {
+      std::vector<std::string> same_type;
+      for (const auto& c : board.channels()) {
+        if (board.typeOf(c) == wants) same_type.push_back(c);
+      }
+      cfg.node["input"].fail("no channel '" + cfg.input + "'; " + wants.name +
+                             " channels: " + joined(same_type));
+    }
+    if (*has != wants) {
+      const bool same_name = has->name == wants.name;
+      cfg.node["input"].fail("channel '" + cfg.input + "' carries " +
+                             (same_name ? has->str() : has->name) + " but plugin '" + cfg.plugin +
+                             "' reads " + (same_name ? wants.str() : wants.name));
+    }
+    board.declare(s.channel, readingType<LocalGrid>());
+    sensors.push_back(std::move(s));
+  }
+}
+
+void Session::Impl::wireFusions(const SessionConfig& config, PluginRegistry& registry,
+                                const PluginContext& base) {
+  for (const InstanceConfig& cfg : config.fusion) {
+    PluginContext ctx = base;
+    ctx.seed = instanceSeed(config.seed, cfg.name);
+    detail::FusionSlot f{makeInstance<FusionAlgorithm>(registry, cfg, ctx),
+                         "fusion/" + cfg.name,
+                         Grid(config.global_grid),
+                         {}};
+    board.declare(f.channel, readingType<LocalGrid>());
+    fusions.push_back(std::move(f));
+  }
+}
+
+Session::Session(SessionConfig config, PluginRegistry& registry, bool strict)
+    : config_(std::move(config)), impl_(std::make_unique<Impl>()) {
+  for (const auto& ls : config_.logical_sensors) sensor_names_.push_back(ls.name);
+  PluginContext base;
+  base.local_grid = config_.local_grid;
+  base.sensors = sensor_names_;
+  base.session_dir = config_.dir();
+  base.strict = strict;
+  impl_->wireDrivers(config_, registry, base);
+  pose_channel_ = impl_->findPoseChannel(config_);
+  impl_->wireSensors(config_, registry, base);
+  impl_->wireFusions(config_, registry, base);
+}
+
+Session::~Session() = default;
+
+}  // namespace gridfuse
