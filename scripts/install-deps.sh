@@ -8,7 +8,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libmrpt-maps-dev libmrpt-obs-dev
   librosbag-storage-dev pluginlib-dev libclass-loader-dev librcpputils-dev libament-index-cpp-dev
-  clang-format
+  clang-format clang-tidy
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The plugin SDK as an outside author sees it: install GridFuse to a temporary prefix, build the
-# example plugin and the three `new-plugin` skeletons against the installed package only, run
-# their tests and the example's session with the installed CLI, and check that nothing of the
-# installed core was rebuilt or changed.  Usage: scripts/sdk-test.sh [build-dir]
+# example plugin, the custom-reading example (a driver and a logical sensor exchanging a reading
+# type of their own) and the three `new-plugin` skeletons against the installed package only, run
+# their tests and sessions with the installed CLI, and check that nothing of the installed core
+# was rebuilt or changed.  Usage: scripts/sdk-test.sh [build-dir]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-${BUILD_DIR:-build}}
@@ -24,6 +25,22 @@ ctest --test-dir "$work/build-ext" --output-on-failure
 grep -q '"plugin": "adpwa_median"' "$work/out/manifest.json" || { echo "sdk-test: example plugin not in the manifest"; exit 1; }
 test -f "$work/out/global/AdpWA-median.png"
 
+# A reading type the core has never seen, exchanged by an out-of-tree driver and logical sensor.
+cmake -S examples/custom_reading -B "$work/build-cr" -G Ninja -DCMAKE_PREFIX_PATH="$prefix" > "$work/cr.log"
+cmake --build "$work/build-cr" >> "$work/cr.log"
+"$gf" run examples/custom_reading/session.yaml --plugin-path "$work/build-cr" --out "$work/out-cr" > "$work/run-cr.log"
+grep -q '"plugin": "example_cloud_grid"' "$work/out-cr/manifest.json" ||
+  { echo "sdk-test: the custom-reading session did not run"; exit 1; }
+if ! grep -q '[1-9]' "$work/out-cr/global/OR.csv"; then
+  echo "sdk-test: the custom reading produced an empty map"; exit 1
+fi
+if "$gf" validate examples/custom_reading/session.yaml --plugin-path "$work/build-cr/v2" \
+    --plugin-path "$work/build-cr" > "$work/v2.log" 2>&1; then
+  echo "sdk-test: a sensor built for reading version 2 was wired to a version-1 driver"; exit 1
+fi
+grep -q "carries example.PointCloud2D v1 but plugin 'example_cloud_grid' reads example.PointCloud2D v2" \
+  "$work/v2.log" || { echo "sdk-test: unexpected version-mismatch message:"; cat "$work/v2.log"; exit 1; }
+
 for kind in fusion logical-sensor driver; do
   name="my_${kind//-/_}"
   "$gf" new-plugin --kind "$kind" "$name" --dir "$work/skeletons" > /dev/null
@@ -38,4 +55,4 @@ core_hashes > "$work/after.txt"
 if ! cmp -s "$work/before.txt" "$work/after.txt"; then
   echo "sdk-test: installed core files changed:"; diff "$work/before.txt" "$work/after.txt" || true; exit 1
 fi
-echo "sdk-test: ok (installed package, example plugin and session, 3 new-plugin skeletons, installed core unchanged)"
+echo "sdk-test: ok (installed package, example plugin and session, a custom reading type, 3 new-plugin skeletons, installed core unchanged)"

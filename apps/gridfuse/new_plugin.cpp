@@ -81,7 +81,7 @@ fs::path writeSkeleton(const std::string& kind, const std::string& name, const f
   }
   if (kind != "fusion" && kind != "logical-sensor" && kind != "driver")
     throw ConfigError("--kind must be fusion, logical-sensor or driver, got '" + kind + "'");
-  const fs::path root = dir / name;
+  fs::path root = dir / name;
   if (fs::exists(root)) throw ConfigError(root.string() + " already exists; not overwriting it");
   const std::string folder = kind == "logical-sensor" ? "logical_sensor" : kind;
   const std::vector<std::pair<std::string, std::string>> vars{

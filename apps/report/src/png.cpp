@@ -115,7 +115,9 @@ std::string encodeCountPng(const Grid& grid, int scale) {
       for (int dy = 0; dy < scale; ++dy) {
         for (int dx = 0; dx < scale; ++dx) {
           const std::size_t p =
-              (static_cast<std::size_t>(col * scale + dy) * w + i * scale + dx) * 3;
+              (static_cast<std::size_t>(col * scale + dy) * static_cast<std::size_t>(w) +
+               static_cast<std::size_t>(i * scale + dx)) *
+              3;
           rgb[p] = c[0];
           rgb[p + 1] = c[1];
           rgb[p + 2] = c[2];

@@ -26,9 +26,9 @@ const char* describeKind(const YAML::Node& n) {
 
 }  // namespace
 
-ConfigNode::ConfigNode(YAML::Node node, std::string path, std::shared_ptr<Source> source,
+ConfigNode::ConfigNode(const YAML::Node& node, std::string path, std::shared_ptr<Source> source,
                        YAML::Mark mark)
-    : node_(std::move(node)), path_(std::move(path)), source_(std::move(source)), mark_(mark) {}
+    : node_(node), path_(std::move(path)), source_(std::move(source)), mark_(mark) {}
 
 ConfigNode ConfigNode::loadFile(const std::filesystem::path& file) {
   auto source = std::make_shared<Source>(Source{file, {}});
@@ -64,7 +64,7 @@ std::string ConfigNode::location() const {
       }
     }
   }
-  const std::string file = source_ ? source_->file.string() : "<config>";
+  std::string file = source_ ? source_->file.string() : "<config>";
   if (mark_.is_null()) return file;
   return file + ":" + std::to_string(mark_.line + 1) + ":" + std::to_string(mark_.column + 1);
 }

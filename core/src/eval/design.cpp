@@ -2,9 +2,79 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <optional>
 #include <sstream>
 
 namespace gridfuse {
+
+namespace {
+
+// One entry of `sensors:`: regular (no fault), empty, full or {shift: [dx_cm, dy_cm]}.
+std::optional<FaultConfig> parseCondition(const std::string& sensor, const ConfigNode& c) {
+  FaultConfig f;
+  f.sensor = sensor;
+  f.node = c;
+  if (c.isScalar()) {
+    const std::string mode = c.as<std::string>();
+    if (mode == "regular") return std::nullopt;
+    if (mode == "empty") {
+      f.mode = FaultConfig::Mode::kEmpty;
+    } else if (mode == "full") {
+      f.mode = FaultConfig::Mode::kFull;
+    } else {
+      c.fail("expected regular, empty, full or {shift: [dx_cm, dy_cm]}");
+    }
+    return f;
+  }
+  c.expectMap({"shift"});
+  const ConfigNode sh = c.requireChild("shift");
+  if (!sh.isSequence() || sh.size() != 2) sh.fail("expected [dx_cm, dy_cm]");
+  f.mode = FaultConfig::Mode::kShift;
+  f.dx_cm = sh[0].as<double>();
+  f.dy_cm = sh[1].as<double>();
+  return f;
+}
+
+// `environment:`: lights off from a cycle, and any session values to set.
+void parseEnvironment(const ConfigNode& env, Experiment& x) {
+  env.expectMap({"lights_off_from_cycle", "set"});
+  std::ostringstream desc;
+  if (env["lights_off_from_cycle"].defined()) {
+    const int c = env["lights_off_from_cycle"].as<int>();
+    if (c < 0) env["lights_off_from_cycle"].fail("must be >= 0");
+    // The simulator driver (the first driver) takes the lights-off cycle as a parameter.
+    x.sets.emplace_back("drivers[0].params.lights_off_from_cycle", YAML::Node(c));
+    desc << (c == 0 ? "lights off" : "lights off from cycle " + std::to_string(c));
+  }
+  const ConfigNode set = env["set"];
+  if (set.defined()) {
+    if (!set.isMap()) set.fail("expected a map of key.path: value");
+    for (const std::string& k : set.keys()) {
+      x.sets.emplace_back(k, YAML::Clone(set[k].yaml()));
+      desc << (desc.tellp() > 0 ? "; " : "") << k << " = " << YAML::Dump(set[k].yaml());
+    }
+  }
+  x.environment = desc.str();
+}
+
+Experiment parseExperiment(const ConfigNode& e, std::size_t index, const SessionConfig& base) {
+  e.expectMap({"name", "sensors", "environment"});
+  Experiment x;
+  x.name = e.get<std::string>("name", std::to_string(index + 1));
+  const ConfigNode s = e["sensors"];
+  if (s.defined()) {
+    std::vector<std::string> names;
+    for (const auto& ls : base.logical_sensors) names.push_back(ls.name);
+    s.expectMap(names);
+    for (const std::string& name : s.keys()) {
+      if (auto f = parseCondition(name, s[name])) x.faults.push_back(std::move(*f));
+    }
+  }
+  if (e["environment"].defined()) parseEnvironment(e["environment"], x);
+  return x;
+}
+
+}  // namespace
 
 Design loadDesign(const std::filesystem::path& file) {
   const ConfigNode root = ConfigNode::loadFile(file);
@@ -65,64 +135,9 @@ Design loadDesign(const std::filesystem::path& file) {
   ex.expectSequence();
   if (ex.size() == 0) ex.fail("at least one experiment is needed");
   for (std::size_t i = 0; i < ex.size(); ++i) {
-    const ConfigNode e = ex[i];
-    e.expectMap({"name", "sensors", "environment"});
-    Experiment x;
-    x.name = e.get<std::string>("name", std::to_string(i + 1));
+    Experiment x = parseExperiment(ex[i], i, d.base);
     for (const auto& other : d.experiments) {
-      if (other.name == x.name) e["name"].fail("duplicate experiment name '" + x.name + "'");
-    }
-    const ConfigNode s = e["sensors"];
-    if (s.defined()) {
-      std::vector<std::string> names;
-      for (const auto& ls : d.base.logical_sensors) names.push_back(ls.name);
-      s.expectMap(names);
-      for (const std::string& name : s.keys()) {
-        const ConfigNode c = s[name];
-        FaultConfig f;
-        f.sensor = name;
-        f.node = c;
-        if (c.isScalar()) {
-          const std::string mode = c.as<std::string>();
-          if (mode == "regular") continue;
-          if (mode == "empty") {
-            f.mode = FaultConfig::Mode::kEmpty;
-          } else if (mode == "full") {
-            f.mode = FaultConfig::Mode::kFull;
-          } else {
-            c.fail("expected regular, empty, full or {shift: [dx_cm, dy_cm]}");
-          }
-        } else {
-          c.expectMap({"shift"});
-          const ConfigNode sh = c.requireChild("shift");
-          if (!sh.isSequence() || sh.size() != 2) sh.fail("expected [dx_cm, dy_cm]");
-          f.mode = FaultConfig::Mode::kShift;
-          f.dx_cm = sh[0].as<double>();
-          f.dy_cm = sh[1].as<double>();
-        }
-        x.faults.push_back(std::move(f));
-      }
-    }
-    const ConfigNode env = e["environment"];
-    if (env.defined()) {
-      env.expectMap({"lights_off_from_cycle", "set"});
-      std::ostringstream desc;
-      if (env["lights_off_from_cycle"].defined()) {
-        const int c = env["lights_off_from_cycle"].as<int>();
-        if (c < 0) env["lights_off_from_cycle"].fail("must be >= 0");
-        // The simulator driver (the first driver) takes the lights-off cycle as a parameter.
-        x.sets.emplace_back("drivers[0].params.lights_off_from_cycle", YAML::Node(c));
-        desc << (c == 0 ? "lights off" : "lights off from cycle " + std::to_string(c));
-      }
-      const ConfigNode set = env["set"];
-      if (set.defined()) {
-        if (!set.isMap()) set.fail("expected a map of key.path: value");
-        for (const std::string& k : set.keys()) {
-          x.sets.emplace_back(k, YAML::Clone(set[k].yaml()));
-          desc << (desc.tellp() > 0 ? "; " : "") << k << " = " << YAML::Dump(set[k].yaml());
-        }
-      }
-      x.environment = desc.str();
+      if (other.name == x.name) ex[i]["name"].fail("duplicate experiment name '" + x.name + "'");
     }
     d.experiments.push_back(std::move(x));
   }

@@ -51,8 +51,8 @@ RunOutcome runOne(const Design& design, const EvaluationRuns& plan, const Experi
     std::vector<std::uint8_t> bin(static_cast<std::size_t>(truth.rows() * truth.cols()));
     for (int i = 0; i < truth.rows(); ++i)
       for (int j = 0; j < truth.cols(); ++j)
-        bin[static_cast<std::size_t>(i * truth.cols() + j)] =
-            (i < g.rows() && j < g.cols() && g(i, j) > 0);
+        bin[static_cast<std::size_t>(i) * static_cast<std::size_t>(truth.cols()) +
+            static_cast<std::size_t>(j)] = (i < g.rows() && j < g.cols() && g(i, j) > 0);
     out.ls_bin.push_back(std::move(bin));
     if (r == 0) out.sensors.push_back(g);
   }
@@ -114,6 +114,7 @@ EvaluationRuns runDesign(const Design& design, const EvaluateOptions& options) {
     }
   };
   std::vector<std::thread> pool;
+  pool.reserve(static_cast<std::size_t>(jobs));
   for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
   if (show) std::fprintf(stderr, "\n");

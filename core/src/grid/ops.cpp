@@ -190,7 +190,7 @@ void paste(Grid& global, const Grid& local, const Pose2D& pose, PasteRule rule) 
 Grid growToInclude(const Grid& grid, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {
   const GridGeometry& g = grid.geometry();
   const double c = g.cellCm();
-  const Eigen::Vector2d o = g.origin();
+  const Eigen::Vector2d& o = g.origin();
   const Eigen::Vector2d end = o + Eigen::Vector2d(g.sizeXCm(), g.sizeYCm());
   if (lo.x() >= o.x() && lo.y() >= o.y() && hi.x() <= end.x() && hi.y() <= end.y()) return grid;
   // Whole cells of the old lattice on each side.
@@ -207,7 +207,7 @@ Grid growToInclude(const Grid& grid, const Eigen::Vector2d& lo, const Eigen::Vec
 
 std::pair<Eigen::Vector2d, Eigen::Vector2d> footprint(const GridGeometry& local,
                                                       const Pose2D& pose) {
-  const Eigen::Vector2d o = local.origin();
+  const Eigen::Vector2d& o = local.origin();
   Eigen::Vector2d lo = pose.apply(o), hi = lo;
   for (const Eigen::Vector2d& d :
        {Eigen::Vector2d(local.sizeXCm(), 0), Eigen::Vector2d(0, local.sizeYCm()),

@@ -125,7 +125,7 @@ const ParamSpec& Params::spec(const std::string& name) const {
 
 ConfigNode Params::node(const std::string& name) const {
   const ParamSpec& s = spec(name);
-  const ConfigNode v = node_[name];
+  ConfigNode v = node_[name];
   if (v.defined()) return v;
   return defaults_[static_cast<std::size_t>(&s - specs_.data())];
 }

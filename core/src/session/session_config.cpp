@@ -67,39 +67,31 @@ GridGeometry parseGrid(const ConfigNode& n, bool global, double local_cell) {
   }
 }
 
-}  // namespace
-
-SessionConfig parseSession(const ConfigNode& root) {
-  SessionConfig cfg;
-  cfg.root = root;
-  cfg.file = root.file();
-  root.expectMap({"session", "local_grid", "global_grid", "plugin_paths", "drivers",
-                  "logical_sensors", "fusion", "faults", "outputs", "evaluation"});
-
-  const ConfigNode s = root.requireChild("session");
+// session: {name, seed, end, pose}
+void parseHeader(const ConfigNode& s, SessionConfig& cfg) {
   s.expectMap({"name", "seed", "end", "pose"});
   cfg.name = s.require<std::string>("name");
   cfg.seed = s.get<unsigned long>("seed", 1);
   cfg.pose_channel = s.get<std::string>("pose", "");
   const ConfigNode end = s["end"];
-  if (end.defined()) {
-    end.expectMap({"distance_cm", "cycles", "time_s"});
-    if (end["distance_cm"].defined()) {
-      cfg.end.distance_cm = end["distance_cm"].as<double>();
-      if (*cfg.end.distance_cm <= 0) end["distance_cm"].fail("must be positive");
-    }
-    if (end["cycles"].defined()) {
-      cfg.end.cycles = end["cycles"].as<int>();
-      if (*cfg.end.cycles <= 0) end["cycles"].fail("must be positive");
-    }
-    if (end["time_s"].defined()) {
-      cfg.end.time_s = end["time_s"].as<double>();
-      if (*cfg.end.time_s <= 0) end["time_s"].fail("must be positive");
-    }
+  if (!end.defined()) return;
+  end.expectMap({"distance_cm", "cycles", "time_s"});
+  if (end["distance_cm"].defined()) {
+    cfg.end.distance_cm = end["distance_cm"].as<double>();
+    if (*cfg.end.distance_cm <= 0) end["distance_cm"].fail("must be positive");
   }
+  if (end["cycles"].defined()) {
+    cfg.end.cycles = end["cycles"].as<int>();
+    if (*cfg.end.cycles <= 0) end["cycles"].fail("must be positive");
+  }
+  if (end["time_s"].defined()) {
+    cfg.end.time_s = end["time_s"].as<double>();
+    if (*cfg.end.time_s <= 0) end["time_s"].fail("must be positive");
+  }
+}
 
-  cfg.local_grid = parseGrid(root.requireChild("local_grid"), false, 0.0);
-  const ConfigNode gg = root.requireChild("global_grid");
+// global_grid: a fixed extent, or `size: auto`; and the paste rule.
+void parseGlobalGrid(const ConfigNode& gg, SessionConfig& cfg) {
   if (gg.isMap() && gg["size"].defined()) {
     gg.expectMap({"size", "cell_cm", "update"});
     if (gg["size"].as<std::string>() != "auto")
@@ -119,6 +111,81 @@ SessionConfig parseSession(const ConfigNode& root) {
     if (!rule) gg["update"].fail("expected 'overwrite_nonzero', 'max' or 'overwrite'");
     cfg.global_update = *rule;
   }
+}
+
+FaultConfig parseFault(const ConfigNode& f, const std::vector<InstanceConfig>& sensors) {
+  f.expectMap({"sensor", "mode", "dx_cm", "dy_cm", "from_cycle", "to_cycle"});
+  FaultConfig fc;
+  fc.node = f;
+  fc.sensor = f.require<std::string>("sensor");
+  bool known = false;
+  for (const auto& ls : sensors) known = known || ls.name == fc.sensor;
+  if (!known) f["sensor"].fail("no logical sensor named '" + fc.sensor + "'");
+  const std::string mode = f.require<std::string>("mode");
+  if (mode == "empty") {
+    fc.mode = FaultConfig::Mode::kEmpty;
+  } else if (mode == "full") {
+    fc.mode = FaultConfig::Mode::kFull;
+  } else if (mode == "shift") {
+    fc.mode = FaultConfig::Mode::kShift;
+  } else {
+    f["mode"].fail("expected 'empty', 'full' or 'shift', got '" + mode + "'");
+  }
+  const bool has_d = f["dx_cm"].defined() || f["dy_cm"].defined();
+  if (fc.mode == FaultConfig::Mode::kShift && !has_d)
+    f.fail("mode 'shift' needs dx_cm and/or dy_cm");
+  if (fc.mode != FaultConfig::Mode::kShift && has_d) {
+    (f["dx_cm"].defined() ? f["dx_cm"] : f["dy_cm"]).fail("only mode 'shift' takes an offset");
+  }
+  fc.dx_cm = f.get<double>("dx_cm", 0.0);
+  fc.dy_cm = f.get<double>("dy_cm", 0.0);
+  fc.from_cycle = f.get<int>("from_cycle", 0);
+  if (fc.from_cycle < 0) f["from_cycle"].fail("must be >= 0");
+  if (f["to_cycle"].defined()) {
+    fc.to_cycle = f["to_cycle"].as<int>();
+    if (*fc.to_cycle < fc.from_cycle) f["to_cycle"].fail("must be >= from_cycle");
+  }
+  return fc;
+}
+
+// evaluation: {world} and outputs: {formats}.
+void parseEvaluationAndOutputs(const ConfigNode& root, SessionConfig& cfg) {
+  const ConfigNode ev = root["evaluation"];
+  if (ev.defined()) {
+    ev.expectMap({"world"});
+    std::filesystem::path w = ev.require<std::string>("world");
+    cfg.evaluation_world = w.is_absolute() ? w : cfg.dir() / w;
+    if (!std::filesystem::exists(cfg.evaluation_world)) {
+      ev["world"].fail("world file " + cfg.evaluation_world.string() + " does not exist");
+    }
+  }
+  const ConfigNode out = root["outputs"];
+  if (!out.defined()) return;
+  out.expectMap({"formats"});
+  const ConfigNode fm = out["formats"];
+  if (!fm.defined()) return;
+  fm.expectSequence();
+  cfg.formats.clear();
+  for (std::size_t i = 0; i < fm.size(); ++i) {
+    const std::string f = fm[i].as<std::string>();
+    if (f != "csv" && f != "pgm" && f != "png") {
+      fm[i].fail("expected 'csv', 'pgm' or 'png', got '" + f + "'");
+    }
+    cfg.formats.push_back(f);
+  }
+}
+
+}  // namespace
+
+SessionConfig parseSession(const ConfigNode& root) {
+  SessionConfig cfg;
+  cfg.root = root;
+  cfg.file = root.file();
+  root.expectMap({"session", "local_grid", "global_grid", "plugin_paths", "drivers",
+                  "logical_sensors", "fusion", "faults", "outputs", "evaluation"});
+  parseHeader(root.requireChild("session"), cfg);
+  cfg.local_grid = parseGrid(root.requireChild("local_grid"), false, 0.0);
+  parseGlobalGrid(root.requireChild("global_grid"), cfg);
 
   const ConfigNode pp = root["plugin_paths"];
   pp.expectSequence();
@@ -138,68 +205,9 @@ SessionConfig parseSession(const ConfigNode& root) {
 
   const ConfigNode faults = root["faults"];
   faults.expectSequence();
-  for (std::size_t i = 0; i < faults.size(); ++i) {
-    const ConfigNode f = faults[i];
-    f.expectMap({"sensor", "mode", "dx_cm", "dy_cm", "from_cycle", "to_cycle"});
-    FaultConfig fc;
-    fc.node = f;
-    fc.sensor = f.require<std::string>("sensor");
-    bool known = false;
-    for (const auto& ls : cfg.logical_sensors) known = known || ls.name == fc.sensor;
-    if (!known) f["sensor"].fail("no logical sensor named '" + fc.sensor + "'");
-    const std::string mode = f.require<std::string>("mode");
-    if (mode == "empty") {
-      fc.mode = FaultConfig::Mode::kEmpty;
-    } else if (mode == "full") {
-      fc.mode = FaultConfig::Mode::kFull;
-    } else if (mode == "shift") {
-      fc.mode = FaultConfig::Mode::kShift;
-    } else {
-      f["mode"].fail("expected 'empty', 'full' or 'shift', got '" + mode + "'");
-    }
-    const bool has_d = f["dx_cm"].defined() || f["dy_cm"].defined();
-    if (fc.mode == FaultConfig::Mode::kShift && !has_d)
-      f.fail("mode 'shift' needs dx_cm and/or dy_cm");
-    if (fc.mode != FaultConfig::Mode::kShift && has_d) {
-      (f["dx_cm"].defined() ? f["dx_cm"] : f["dy_cm"]).fail("only mode 'shift' takes an offset");
-    }
-    fc.dx_cm = f.get<double>("dx_cm", 0.0);
-    fc.dy_cm = f.get<double>("dy_cm", 0.0);
-    fc.from_cycle = f.get<int>("from_cycle", 0);
-    if (fc.from_cycle < 0) f["from_cycle"].fail("must be >= 0");
-    if (f["to_cycle"].defined()) {
-      fc.to_cycle = f["to_cycle"].as<int>();
-      if (*fc.to_cycle < fc.from_cycle) f["to_cycle"].fail("must be >= from_cycle");
-    }
-    cfg.faults.push_back(std::move(fc));
-  }
-
-  const ConfigNode ev = root["evaluation"];
-  if (ev.defined()) {
-    ev.expectMap({"world"});
-    std::filesystem::path w = ev.require<std::string>("world");
-    cfg.evaluation_world = w.is_absolute() ? w : cfg.dir() / w;
-    if (!std::filesystem::exists(cfg.evaluation_world)) {
-      ev["world"].fail("world file " + cfg.evaluation_world.string() + " does not exist");
-    }
-  }
-
-  const ConfigNode out = root["outputs"];
-  if (out.defined()) {
-    out.expectMap({"formats"});
-    const ConfigNode fm = out["formats"];
-    if (fm.defined()) {
-      fm.expectSequence();
-      cfg.formats.clear();
-      for (std::size_t i = 0; i < fm.size(); ++i) {
-        const std::string f = fm[i].as<std::string>();
-        if (f != "csv" && f != "pgm" && f != "png") {
-          fm[i].fail("expected 'csv', 'pgm' or 'png', got '" + f + "'");
-        }
-        cfg.formats.push_back(f);
-      }
-    }
-  }
+  for (std::size_t i = 0; i < faults.size(); ++i)
+    cfg.faults.push_back(parseFault(faults[i], cfg.logical_sensors));
+  parseEvaluationAndOutputs(root, cfg);
   return cfg;
 }
 

@@ -23,23 +23,19 @@ FriedmanResult friedman(const std::vector<std::vector<double>>& scores, bool low
   for (const auto& row : scores) {
     if (static_cast<int>(row.size()) != k)
       throw DataError("Friedman test: every block needs one score per treatment");
-    std::vector<int> order(static_cast<std::size_t>(k));
-    std::iota(order.begin(), order.end(), 0);
-    auto better = [&](int a, int b) {
-      return lower_is_better ? row[static_cast<std::size_t>(a)] > row[static_cast<std::size_t>(b)]
-                             : row[static_cast<std::size_t>(a)] < row[static_cast<std::size_t>(b)];
+    const std::size_t kk = row.size();
+    std::vector<std::size_t> order(kk);
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    auto better = [&](std::size_t a, std::size_t b) {
+      return lower_is_better ? row[a] > row[b] : row[a] < row[b];
     };
     std::sort(order.begin(), order.end(), better);  // worst first → rank 1
-    for (int i = 0; i < k;) {
-      int j = i;
-      while (j + 1 < k && row[static_cast<std::size_t>(order[static_cast<std::size_t>(j + 1)])] ==
-                              row[static_cast<std::size_t>(order[static_cast<std::size_t>(i)])]) {
-        ++j;
-      }
-      const double mid = (i + j) / 2.0 + 1.0;  // mid-rank of positions i..j
-      for (int m = i; m <= j; ++m)
-        r.rank_sums[static_cast<std::size_t>(order[static_cast<std::size_t>(m)])] += mid;
-      const double t = j - i + 1;
+    for (std::size_t i = 0; i < kk;) {
+      std::size_t j = i;
+      while (j + 1 < kk && row[order[j + 1]] == row[order[i]]) ++j;
+      const double mid = static_cast<double>(i + j) / 2.0 + 1.0;  // mid-rank of positions i..j
+      for (std::size_t m = i; m <= j; ++m) r.rank_sums[order[m]] += mid;
+      const auto t = static_cast<double>(j - i + 1);
       tie_sum += t * t * t - t;
       i = j + 1;
     }

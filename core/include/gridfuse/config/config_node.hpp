@@ -92,7 +92,8 @@ class GRIDFUSE_API ConfigNode {
     std::filesystem::path file;
     std::set<std::string> overridden;
   };
-  ConfigNode(YAML::Node node, std::string path, std::shared_ptr<Source> source, YAML::Mark mark);
+  ConfigNode(const YAML::Node& node, std::string path, std::shared_ptr<Source> source,
+             YAML::Mark mark);
   [[nodiscard]] std::string childPath(const std::string& key) const;
 
   YAML::Node node_;

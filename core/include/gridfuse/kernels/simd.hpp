@@ -8,10 +8,10 @@
 /// reductions in a fixed lane order, and neither clone may contract a multiply-add into an FMA
 /// (AVX2 does not imply FMA; the project builds with -ffp-contract=off). Configure with
 /// -DGRIDFUSE_SIMD_CLONES=OFF to build the baseline code only.
-// Clones dispatch through an ELF ifunc, which glibc provides (and musl does not).
+// Clones dispatch through an ELF ifunc, which glibc provides (and musl does not). GCC only: clang
+// refuses target_clones on the noinline kernels (and builds the baseline code).
 #if defined(__x86_64__) && defined(__ELF__) && defined(__GLIBC__) && \
-    !defined(GRIDFUSE_NO_SIMD_CLONES) &&                             \
-    ((defined(__GNUC__) && !defined(__clang__)) || (defined(__clang__) && __clang_major__ >= 14))
+    !defined(GRIDFUSE_NO_SIMD_CLONES) && defined(__GNUC__) && !defined(__clang__)
 #define GRIDFUSE_SIMD_CLONES __attribute__((target_clones("avx2", "default")))
 #else
 #define GRIDFUSE_SIMD_CLONES

@@ -47,7 +47,8 @@ class Reading {
   Reading() = default;
 
   /// Any declared reading type converts implicitly (e.g. `sensor.update(scan)` in a test).
-  template <typename T, typename = decltype(ReadingTraits<std::decay_t<T>>::kVersion)>
+  template <typename T, typename = std::enable_if_t<!std::is_same_v<std::decay_t<T>, Reading>>,
+            typename = decltype(ReadingTraits<std::decay_t<T>>::kVersion)>
   Reading(T&& value)  // NOLINT(google-explicit-constructor)
       : Reading(of(std::decay_t<T>(std::forward<T>(value)))) {}
 
