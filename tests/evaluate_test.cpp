@@ -73,9 +73,13 @@ TEST_F(Evaluate, TwoExperimentsTwoRepetitionsEndToEndAndJobsDoNotMatter) {
 
 TEST_F(Evaluate, SubsetOfExperimentsAndRepetitions) {
   const fs::path d = design(kSmall);
-  const Result r = gridfuse("evaluate " + d.string() +
-                            " --experiments dark --repetitions 3 --out " + (dir_ / "o").string());
-  ASSERT_EQ(r.code, 0) << r.out;
+  // Two workers set up sessions from the same design at once, every time: run it a few times
+  // (workers once shared the base session's YAML tree, which yaml-cpp does not allow).
+  for (int i = 0; i < 4; ++i) {
+    const Result r = gridfuse("evaluate " + d.string() + " --jobs 2 --experiments dark " +
+                              "--repetitions 3 --out " + (dir_ / "o").string());
+    ASSERT_EQ(r.code, 0) << r.out;
+  }
   const auto s = nlohmann::json::parse(slurp(dir_ / "o" / "stats.json"));
   EXPECT_EQ(s["experiments"], nlohmann::json::array({"dark"}));
   EXPECT_EQ(s["repetitions"], 3);

@@ -65,6 +65,20 @@ RunOutcome runOne(const Design& design, const EvaluationRuns& plan, const Experi
   return out;
 }
 
+// A design whose YAML trees are this thread's own. yaml-cpp nodes are not safe to read from two
+// threads at once (they cache sizes lazily), and every session reads its parameters from the
+// base session's tree, so each worker parses a deep copy; copying reads the shared tree, hence
+// the lock.
+Design privateCopy(const Design& design, std::mutex& yaml_lock) {
+  const std::lock_guard<std::mutex> lock(yaml_lock);
+  Design d = design;
+  d.base = parseSession(design.base.root.clone());
+  for (Experiment& e : d.experiments) {
+    for (auto& [key, value] : e.sets) value = YAML::Clone(value);
+  }
+  return d;
+}
+
 }  // namespace
 
 EvaluationRuns runDesign(const Design& design, const EvaluateOptions& options) {
@@ -79,7 +93,7 @@ EvaluationRuns runDesign(const Design& design, const EvaluateOptions& options) {
   plan.runs.resize(plan.experiments.size() * R);
 
   std::atomic<std::size_t> next{0}, done{0};
-  std::mutex error_mutex;
+  std::mutex error_mutex, yaml_lock;
   std::exception_ptr error;
   const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
   const int jobs = std::max(1, std::min<int>(options.jobs > 0 ? options.jobs : static_cast<int>(hw),
@@ -87,6 +101,7 @@ EvaluationRuns runDesign(const Design& design, const EvaluateOptions& options) {
   const bool show = options.progress && ::isatty(STDERR_FILENO);
   auto worker = [&] {
     try {
+      const Design mine = privateCopy(design, yaml_lock);
       SearchPath sp;
       sp.cli = options.plugin_paths;
       sp.session = design.base.plugin_paths;
@@ -98,8 +113,11 @@ EvaluationRuns runDesign(const Design& design, const EvaluateOptions& options) {
           std::lock_guard<std::mutex> lock(error_mutex);
           if (error) break;
         }
+        // The same experiment in this worker's own copy of the design.
+        const auto e =
+            static_cast<std::size_t>(plan.experiments[job / R] - design.experiments.data());
         plan.runs[job] =
-            runOne(design, plan, *plan.experiments[job / R], static_cast<int>(job % R), registry);
+            runOne(mine, plan, mine.experiments[e], static_cast<int>(job % R), registry);
         const std::size_t d = ++done;
         if (show) {
           const double el = std::chrono::duration<double>(Clock::now() - t0).count();
