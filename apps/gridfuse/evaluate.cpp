@@ -31,6 +31,10 @@ class EvaluateCommand final : public Command {
     app_->add_option("--plugin-path", plugin_paths_, "Extra plugin folder (repeatable)");
     app_->add_flag("--check", check_,
                    "Load and validate the design and its base session, run nothing");
+    app_->add_option("--from-measures", from_measures_,
+                     "Analyse and report the scores of a measures.csv instead of running "
+                     "(e.g. an earlier run, or published results in the same layout)")
+        ->check(CLI::ExistingFile);
   }
   CLI::App* app() const override { return app_; }
 
@@ -47,10 +51,11 @@ class EvaluateCommand final : public Command {
     }
     if (check_) return checkOnly(d, eo);
     const fs::path out = out_dir_.empty() ? fs::path("out") / d.name : fs::path(out_dir_);
-    const EvaluationRuns runs = runDesign(d, eo);
+    const EvaluationRuns runs =
+        from_measures_.empty() ? runDesign(d, eo) : readEvaluationMeasures(d, from_measures_);
     const Analysis analysis = analyse(d, runs);
     prepareEvaluationDir(out);
-    writeEvaluationData(d, runs, out);
+    if (from_measures_.empty()) writeEvaluationData(d, runs, out);
     report::writeEvaluationReport(d, runs, analysis, out);
     writeStats(d, runs, analysis, out);
     std::cout << "design " << d.name << ": " << runs.runs.size() << " sessions in " << runs.wall_s
@@ -73,7 +78,7 @@ class EvaluateCommand final : public Command {
   }
 
   CLI::App* app_;
-  std::string design_file_, out_dir_, experiments_;
+  std::string design_file_, out_dir_, experiments_, from_measures_;
   std::vector<std::string> plugin_paths_;
   int jobs_ = 0, repetitions_ = 0;
   bool check_ = false;

@@ -6,9 +6,10 @@ design:
   algorithms: [AdpWA1, AdpWA2, AdpWA3, AdpWA4, AFL]
   measures: [OO, EE, OE, EO]
   repetitions: 6
-  alpha: 0.05
+  alpha: 0.05             # sign test and repetitions check
+  comparison_alpha: 0.05  # multiple comparisons as the thesis ran them: k = 5, n = 6 → 15
   beta: 0.2
-  delta: 0.15
+  delta: 0.2
   seed: 1
 experiments:
   - name: "1"

@@ -6,9 +6,10 @@ design:
   algorithms: [OR, AND, MOST, AFL]
   measures: [OO, EE, OE, EO]
   repetitions: 7
-  alpha: 0.05
+  alpha: 0.05             # sign test and repetitions check
+  comparison_alpha: 0.02  # multiple comparisons as the thesis ran them: k = 4, n = 7 → 14
   beta: 0.2
-  delta: 0.15
+  delta: 0.2              # the thesis's 20 % of the largest mean
   seed: 1
 experiments:
   - name: "1"

@@ -110,18 +110,31 @@ TEST(TranslateCells, MovesContentAndZeroesVacatedCells) {
   EXPECT_EQ(translateCells(src, 100, 0).data().sum(), 0);
 }
 
-TEST(Paste, StraightMotionUsesFlooredRowOffset) {
-  const GridGeometry global = GridGeometry::centred(800, 240, 5);  // SPEC 2.2: 160 x 48
+TEST(Paste, StraightMotionUsesTheNearestRowOffset) {
+  const GridGeometry global = GridGeometry::centred(800, 240, 5);  // the thesis's 160 x 48
   const Grid local = numbered(lab());
-  for (const double xr : {0.0, 7.0, 8.0, 10.0, 399.9}) {
+  // 7 cm → 1 row, 8 cm → 2 rows (nearest, not floored), 399.9 cm → 80 rows.
+  for (const double xr : {0.0, 7.0, 8.0, 10.0, 12.4, 399.9}) {
     Grid g(global);
     paste(g, local, {xr, 0, 0}, PasteRule::kOverwrite);
-    const int off = static_cast<int>(std::floor(xr / 5));
+    const int off = static_cast<int>(std::lround(xr / 5));
     EXPECT_EQ(g(off, 0), local(0, 0)) << xr;
     EXPECT_EQ(g(off + 27, 47), local(27, 47)) << xr;
     if (off > 0) EXPECT_EQ(g(off - 1, 0), 0) << xr;
     EXPECT_EQ(g.data().sum(), local.data().sum()) << xr;
   }
+}
+
+TEST(Paste, ATinyLateralOdometryErrorDoesNotMoveTheMap) {
+  // Flooring would put the map one column to the right for y = −0.01 cm.
+  const GridGeometry global = GridGeometry::centred(800, 240, 5);
+  const Grid local = numbered(lab());
+  Grid exact(global), off(global), left(global);
+  paste(exact, local, {100, 0, 0}, PasteRule::kOverwrite);
+  paste(off, local, {100, -0.01, 0}, PasteRule::kOverwrite);
+  paste(left, local, {100, 2.6, 0}, PasteRule::kOverwrite);  // over half a cell: one column left
+  EXPECT_EQ(off, exact);
+  EXPECT_EQ(left(20, 1), exact(20, 0));
 }
 
 TEST(Paste, WiderGlobalGridCentresTheColumns) {
@@ -174,7 +187,7 @@ TEST(Paste, ObliquePoseCoversTheFootprintArea) {
   const double covered = static_cast<double>((g.data() != 0).count());
   EXPECT_NEAR(covered, 28 * 48, 0.05 * 28 * 48);
   // Every written cell's centre lies inside the rotated footprint (pulled, not pushed).
-  const Pose2D q{30, -15, M_PI / 5};  // translation floored to the 5 cm lattice
+  const Pose2D q{35, -10, M_PI / 5};  // translation rounded to the 5 cm lattice
   for (int i = 0; i < 200; ++i)
     for (int j = 0; j < 200; ++j)
       if (g(i, j)) ASSERT_TRUE(lab().indexOf(q.inverse().apply(g.geometry().cellCenter({i, j}))));

@@ -120,5 +120,20 @@ TEST(SmoothedMeasure, TwoCycleAverage) {
   EXPECT_DOUBLE_EQ(m.value(), 0.3);
 }
 
+TEST(SmoothedMeasure, ExponentialAsTheAppendixCode) {
+  // p̄ = (p + p̄_old) / 2 from the initial value: 0.8 → 0.6 → 0.4 → 0.7.
+  SmoothedMeasure m(0.8, Smoothing::kExponential);
+  EXPECT_DOUBLE_EQ(m.value(), 0.8);
+  m.push(0.4);
+  EXPECT_DOUBLE_EQ(m.value(), 0.6);
+  m.push(0.2);
+  EXPECT_DOUBLE_EQ(m.value(), 0.4);
+  m.push(1.0);
+  EXPECT_DOUBLE_EQ(m.value(), 0.7);
+  EXPECT_EQ(parseSmoothing("exponential"), Smoothing::kExponential);
+  EXPECT_EQ(parseSmoothing("two_point"), Smoothing::kTwoPoint);
+  EXPECT_FALSE(parseSmoothing("ewma"));
+}
+
 }  // namespace
 }  // namespace gridfuse

@@ -36,6 +36,7 @@ std::map<std::string, std::string> mapPictures(const Design& design, const Evalu
   for (std::size_t e = 0; e < runs.experiments.size(); ++e) {
     const Experiment& x = *runs.experiments[e];
     const RunOutcome& o = runs.at(e, 0);
+    if (o.fused.empty()) continue;  // scores read from a measures.csv: no maps
     for (std::size_t a = 0; a < design.algorithms.size(); ++a)
       pngs[mapPath(x, design.algorithms[a])] = picture(o.fused[a]);
     for (std::size_t s = 0; s < runs.sensors.size(); ++s)
@@ -50,7 +51,7 @@ std::map<std::string, std::string> weightPlots(const Design& design, const Evalu
   std::map<std::string, std::string> svgs;
   for (std::size_t e = 0; e < runs.experiments.size(); ++e) {
     const Experiment& x = *runs.experiments[e];
-    for (std::size_t a = 0; a < design.algorithms.size(); ++a) {
+    for (std::size_t a = 0; a < runs.at(e, 0).rows.size(); ++a) {
       const auto& rows = runs.at(e, 0).rows[a];
       bool has_weight = false;
       std::string value_name;
@@ -119,14 +120,42 @@ void comparisonsSection(std::ostringstream& md, const Design& design, const Eval
   }
 }
 
-void checksSection(std::ostringstream& md, const Design& design, const Analysis& a) {
+void signTestSection(std::ostringstream& md, const Design& design, const EvaluationRuns& runs,
+                     const Analysis& a) {
   const auto& algs = design.algorithms;
   const SignTestResult& s = a.sign;
-  md << "## Sign test\n\n| best | second | wins | losses | ties | p (two-sided, exact) "
-        "|\n|---|---|---|---|---|---|\n| "
+  md << "## Sign test\n\nThe unit is the (experiment, measure) case: in each case, the algorithm "
+        "better in more repetitions wins it; equal counts tie it.\n\n"
+        "| best | second | cases won | lost | tied | p (two-sided, exact) |\n"
+        "|---|---|---|---|---|---|\n| "
      << algs[s.best] << " | " << algs[s.second] << " | " << s.wins << " | " << s.losses << " | "
      << s.ties << " | " << num(s.p_value, 3) << " |\n\n"
-     << "Top-subgroup memberships:";
+     << "Repetitions in which " << algs[s.best] << " / " << algs[s.second]
+     << " was better, per case (→ the case's winner):\n\n| exp |";
+  for (const std::string& m : design.measures) md << " " << m << " |";
+  md << "\n|---|";
+  for (std::size_t mi = 0; mi < design.measures.size(); ++mi) md << "---|";
+  md << "\n";
+  for (std::size_t e = 0; e < runs.experiments.size(); ++e) {
+    md << "| " << runs.experiments[e]->name << " |";
+    for (const SignTestCase& c : s.cases) {
+      if (c.experiment != e) continue;
+      md << " " << c.best_better << " / " << c.second_better << " → "
+         << (c.winner() > 0   ? algs[s.best]
+             : c.winner() < 0 ? algs[s.second]
+                              : "tie")
+         << " |";
+    }
+    md << "\n";
+  }
+  md << "\nCounted per repetition instead (not the thesis's unit, for comparison only): "
+     << s.repetition_wins << " wins, " << s.repetition_losses << " losses, " << s.repetition_ties
+     << " ties, p = " << num(s.repetition_p_value, 3) << ".\n\n";
+}
+
+void checksSection(std::ostringstream& md, const Design& design, const Analysis& a) {
+  const auto& algs = design.algorithms;
+  md << "Top-subgroup memberships:";
   for (std::size_t k = 0; k < algs.size(); ++k)
     md << " " << algs[k] << " " << a.top_count[k] << ";";
   md << "\n\n## Are experiments different and repetitions similar? (SPEC 9.2)\n\n";
@@ -154,6 +183,7 @@ void checksSection(std::ostringstream& md, const Design& design, const Analysis&
 
 void mapsSection(std::ostringstream& md, const Design& design, const EvaluationRuns& runs,
                  const std::map<std::string, std::string>& svgs) {
+  if (runs.runs.empty() || runs.runs.front().fused.empty()) return;
   md << "\n## Maps (first repetition)\n\nTruth: ![truth](maps/truth.png)\n\n";
   for (const Experiment* e : runs.experiments) {
     md << "### Experiment " << e->name << "\n\n| algorithm | global map |\n|---|---|\n";
@@ -180,10 +210,11 @@ std::string markdown(const Design& design, const EvaluationRuns& runs, const Ana
   for (const auto& alg : design.algorithms) md << " " << alg;
   md << ". Map measures against the truth map (SPEC 8); Friedman tests and multiple comparisons at "
         "α = "
-     << num(design.alpha) << " (SPEC 9.4).\n\n## Verdict\n\n"
+     << num(design.comparison_alpha) << " (SPEC 9.4).\n\n## Verdict\n\n"
      << a.verdict << "\n\n";
   designSection(md, runs);
   comparisonsSection(md, design, runs, a);
+  signTestSection(md, design, runs, a);
   checksSection(md, design, a);
   mapsSection(md, design, runs, svgs);
   return md.str();

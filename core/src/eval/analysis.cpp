@@ -53,20 +53,34 @@ SignTestResult signTest(const Design& design, const EvaluationRuns& runs, const 
   SignTestResult s;
   s.best = order[0];
   s.second = order[1];
-  for (std::size_t e = 0; e < runs.experiments.size(); ++e)
-    for (const std::string& m : design.measures)
+  if (design.sign_test_pair.size() == 2) {
+    const auto index = [&](const std::string& name) {
+      return static_cast<std::size_t>(
+          std::find(design.algorithms.begin(), design.algorithms.end(), name) -
+          design.algorithms.begin());
+    };
+    s.best = index(design.sign_test_pair[0]);
+    s.second = index(design.sign_test_pair[1]);
+  }
+  for (std::size_t e = 0; e < runs.experiments.size(); ++e) {
+    for (const std::string& m : design.measures) {
+      SignTestCase c{e, m, 0, 0};
       for (int r = 0; r < runs.repetitions; ++r) {
         const double x = pickMeasure(runs.at(e, r).quality[s.best], m);
         const double y = pickMeasure(runs.at(e, r).quality[s.second], m);
-        if (x == y) {
-          ++s.ties;
-        } else if ((x > y) != lowerIsBetter(m)) {
-          ++s.wins;
-        } else {
-          ++s.losses;
-        }
+        if (x == y) continue;
+        ++((x > y) != lowerIsBetter(m) ? c.best_better : c.second_better);
       }
+      const long reps = runs.repetitions;
+      s.repetition_wins += c.best_better;
+      s.repetition_losses += c.second_better;
+      s.repetition_ties += reps - c.best_better - c.second_better;
+      ++(c.winner() > 0 ? s.wins : c.winner() < 0 ? s.losses : s.ties);
+      s.cases.push_back(std::move(c));
+    }
+  }
   s.p_value = signTestP(s.wins, s.losses);
+  s.repetition_p_value = signTestP(s.repetition_wins, s.repetition_losses);
   return s;
 }
 
@@ -83,6 +97,7 @@ OverlapCheck overlap(const EvaluationRuns& runs) {
   const std::size_t E = runs.experiments.size();
   const int R = runs.repetitions;
   std::vector<long> between, within;
+  if (runs.runs.empty() || runs.runs.front().ls_bin.empty()) return {};  // scores without maps
   for (std::size_t e1 = 0; e1 < E; ++e1) {
     for (std::size_t e2 = e1 + 1; e2 < E; ++e2)
       for (int r1 = 0; r1 < R; ++r1)
@@ -142,8 +157,9 @@ std::string verdict(const Design& design, const EvaluationRuns& runs, const Anal
   v << "Best: " << algs[s.best] << " (top subgroup in " << a.top_count[s.best] << " of "
     << runs.experiments.size() * design.measures.size() << " experiment × measure cases), then "
     << algs[s.second] << " (" << a.top_count[s.second] << "). Sign test " << algs[s.best] << " vs "
-    << algs[s.second] << ": " << s.wins << " wins, " << s.losses << " losses, " << s.ties
-    << " ties, two-sided p = " << num(s.p_value, 3)
+    << algs[s.second] << (design.sign_test_pair.empty() ? "" : " (the design's pair)")
+    << " over the " << s.cases.size() << " experiment × measure cases: " << s.wins << " wins, "
+    << s.losses << " losses, " << s.ties << " ties, two-sided p = " << num(s.p_value, 3)
     << (s.p_value <= design.alpha ? " (significant at α = " + num(design.alpha) + ")"
                                   : " (not significant at α = " + num(design.alpha) + ")")
     << ".";
@@ -158,8 +174,8 @@ double pickMeasure(const MapQuality& q, const std::string& m) {
 
 Analysis analyse(const Design& design, const EvaluationRuns& runs) {
   Analysis a;
-  a.critical =
-      criticalValue(static_cast<int>(design.algorithms.size()), runs.repetitions, design.alpha);
+  a.critical = criticalValue(static_cast<int>(design.algorithms.size()), runs.repetitions,
+                             design.comparison_alpha);
   caseTests(design, runs, a);
   a.sign = signTest(design, runs, a);
   a.overlap = overlap(runs);

@@ -82,8 +82,8 @@ Design loadDesign(const std::filesystem::path& file) {
   Design d;
   d.file = file;
   const ConfigNode h = root.requireChild("design");
-  h.expectMap({"name", "base_session", "algorithms", "measures", "repetitions", "alpha", "beta",
-               "delta", "seed"});
+  h.expectMap({"name", "base_session", "algorithms", "measures", "repetitions", "alpha",
+               "comparison_alpha", "sign_test_pair", "beta", "delta", "seed"});
   d.name = h.require<std::string>("name");
   std::filesystem::path base = h.require<std::string>("base_session");
   d.base_session = base.is_absolute() ? base : file.parent_path() / base;
@@ -127,9 +127,22 @@ Design loadDesign(const std::filesystem::path& file) {
   d.beta = h.get<double>("beta", d.beta);
   d.delta = h.get<double>("delta", d.delta);
   if (!(d.alpha > 0 && d.alpha < 1)) h["alpha"].fail("must be within (0, 1)");
+  d.comparison_alpha = h.get<double>("comparison_alpha", d.alpha);
+  if (!(d.comparison_alpha > 0 && d.comparison_alpha < 1))
+    h["comparison_alpha"].fail("must be within (0, 1)");
   if (!(d.beta > 0 && d.beta < 1)) h["beta"].fail("must be within (0, 1)");
   if (!(d.delta > 0)) h["delta"].fail("must be positive");
   d.seed = h.get<unsigned long>("seed", d.seed);
+  if (const ConfigNode pair = h["sign_test_pair"]; pair.defined()) {
+    if (!pair.isSequence() || pair.size() != 2) pair.fail("expected [algorithm, algorithm]");
+    for (std::size_t i = 0; i < 2; ++i) {
+      const std::string a = pair[i].as<std::string>();
+      if (std::find(d.algorithms.begin(), d.algorithms.end(), a) == d.algorithms.end())
+        pair[i].fail("'" + a + "' is not one of the design's algorithms");
+      d.sign_test_pair.push_back(a);
+    }
+    if (d.sign_test_pair[0] == d.sign_test_pair[1]) pair.fail("expected two different algorithms");
+  }
 
   const ConfigNode ex = root.requireChild("experiments");
   ex.expectSequence();

@@ -1,10 +1,15 @@
 #include "gridfuse/eval/outputs.hpp"
 
 #include <cstdio>
+#include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <sstream>
+#include <tuple>
 
 #include "gridfuse/error.hpp"
 #include "gridfuse/io/atomic_file.hpp"
+#include "gridfuse/world/world.hpp"
 
 namespace gridfuse {
 
@@ -53,7 +58,7 @@ std::string statsJson(const Design& design, const EvaluationRuns& runs, const An
   stats["critical_value"] = {
       {"value", a.critical.value},   {"achieved_alpha", a.critical.achieved_alpha},
       {"method", a.critical.method}, {"k", K},
-      {"n", runs.repetitions},       {"alpha", design.alpha}};
+      {"n", runs.repetitions},       {"alpha", design.comparison_alpha}};
   Json tests = Json::array();
   for (const CaseTest& c : a.tests) {
     Json j{{"experiment", runs.experiments[c.experiment]->name},
@@ -70,8 +75,29 @@ std::string statsJson(const Design& design, const EvaluationRuns& runs, const An
   stats["top_subgroup_counts"] = Json::object();
   for (std::size_t k = 0; k < K; ++k) stats["top_subgroup_counts"][algs[k]] = a.top_count[k];
   const SignTestResult& s = a.sign;
-  stats["sign_test"] = {{"best", algs[s.best]}, {"second", algs[s.second]}, {"wins", s.wins},
-                        {"losses", s.losses},   {"ties", s.ties},           {"p_value", s.p_value}};
+  Json cases = Json::array();
+  for (const SignTestCase& c : s.cases) {
+    cases.push_back({{"experiment", runs.experiments[c.experiment]->name},
+                     {"measure", c.measure},
+                     {"best_better", c.best_better},
+                     {"second_better", c.second_better},
+                     {"winner", c.winner() > 0   ? algs[s.best]
+                                : c.winner() < 0 ? algs[s.second]
+                                                 : "tie"}});
+  }
+  stats["sign_test"] = {{"unit", "experiment x measure case"},
+                        {"best", algs[s.best]},
+                        {"second", algs[s.second]},
+                        {"wins", s.wins},
+                        {"losses", s.losses},
+                        {"ties", s.ties},
+                        {"p_value", s.p_value},
+                        {"cases", cases},
+                        {"per_repetition",
+                         {{"wins", s.repetition_wins},
+                          {"losses", s.repetition_losses},
+                          {"ties", s.repetition_ties},
+                          {"p_value", s.repetition_p_value}}}};
   const OverlapCheck& o = a.overlap;
   const std::size_t n_ls = runs.sensors.size();
   stats["volr"] = o.available ? Json{{"between_min", o.between_min},
@@ -91,6 +117,68 @@ std::string statsJson(const Design& design, const EvaluationRuns& runs, const An
   stats["repetitions_needed"] = reps;
   stats["verdict"] = a.verdict;
   return stats.dump(2) + "\n";
+}
+
+EvaluationRuns readEvaluationMeasures(const Design& design, const fs::path& csv) {
+  const std::string file = csv.string();
+  std::ifstream in(csv);
+  if (!in) throw DataError(file + ": cannot open file");
+  std::string line;
+  if (!std::getline(in, line) || line.rfind("experiment,repetition,algorithm,OO,EE,OE,EO", 0) != 0)
+    throw DataError(file + ":1: expected the header experiment,repetition,algorithm,OO,EE,OE,EO");
+  // (experiment, repetition, algorithm) → scores
+  std::map<std::tuple<std::string, int, std::string>, MapQuality> scores;
+  int max_rep = -1;
+  for (long n = 2; std::getline(in, line); ++n) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+    const auto bad = [&](const std::string& why) {
+      throw DataError(file + ":" + std::to_string(n) + ": " + why);
+    };
+    if (f.size() != 7) bad("expected 7 fields, found " + std::to_string(f.size()));
+    double v[4];
+    int rep = -1;
+    try {
+      rep = std::stoi(f[1]);
+      for (int k = 0; k < 4; ++k) v[k] = std::stod(f[3 + static_cast<std::size_t>(k)]);
+    } catch (const std::exception&) {
+      bad("repetition and scores must be numbers");
+    }
+    if (rep < 0) bad("negative repetition");
+    max_rep = std::max(max_rep, rep);
+    scores[{f[0], rep, f[2]}] = {v[0], v[1], v[2], v[3]};
+  }
+  EvaluationRuns runs;
+  for (const Experiment& e : design.experiments) {
+    for (const auto& [key, q] : scores) {
+      if (std::get<0>(key) == e.name) {
+        runs.experiments.push_back(&e);
+        break;
+      }
+    }
+  }
+  if (runs.experiments.empty()) throw DataError(file + ": no experiment of the design");
+  runs.repetitions = max_rep + 1;
+  for (const auto& ls : design.base.logical_sensors) runs.sensors.push_back(ls.name);
+  runs.truth = truthMap(loadWorld(design.base.evaluation_world));
+  for (const Experiment* e : runs.experiments) {
+    for (int r = 0; r < runs.repetitions; ++r) {
+      RunOutcome o;
+      for (const std::string& a : design.algorithms) {
+        const auto it = scores.find({e->name, r, a});
+        if (it == scores.end()) {
+          throw DataError(file + ": no scores for experiment " + e->name + ", repetition " +
+                          std::to_string(r) + ", algorithm " + a);
+        }
+        o.quality.push_back(it->second);
+      }
+      runs.runs.push_back(std::move(o));
+    }
+  }
+  return runs;
 }
 
 void writeEvaluationData(const Design& design, const EvaluationRuns& runs, const fs::path& out) {

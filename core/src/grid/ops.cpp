@@ -64,7 +64,8 @@ bool noRotation(double yaw) { return std::abs(Pose2D::normalizeAngle(yaw)) < 1e-
 // pose arithmetic (9.999999999 cm must count as two 5 cm cells).
 constexpr double kCellEps = 1e-9;
 double truncCells(double v) { return std::trunc(v + (v > 0 ? kCellEps : -kCellEps)); }
-double floorCells(double v) { return std::floor(v + kCellEps); }
+// Nearest whole cell (halves away from zero).
+double roundCells(double v) { return std::round(v); }
 
 }  // namespace
 
@@ -148,10 +149,11 @@ void paste(Grid& global, const Grid& local, const Pose2D& pose, PasteRule rule) 
   const GridGeometry& gg = global.geometry();
   const GridGeometry& lg = local.geometry();
   const double c = gg.cellCm();
-  // SPEC 2.2: the robot position is floored to whole global cells.
+  // The robot position is rounded to the nearest whole global cell. The thesis floors it, so an
+  // odometry error of −0.01 cm across the path would move the whole fused map by one column.
   Pose2D q = pose;
-  q.x = gg.origin().x() + c * floorCells((pose.x - gg.origin().x()) / c);
-  q.y = gg.origin().y() + c * floorCells((pose.y - gg.origin().y()) / c);
+  q.x = gg.origin().x() + c * roundCells((pose.x - gg.origin().x()) / c);
+  q.y = gg.origin().y() + c * roundCells((pose.y - gg.origin().y()) / c);
 
   if (noRotation(pose.yaw) && lg.cellCm() == c) {
     // Fast path: a whole-cell block copy.

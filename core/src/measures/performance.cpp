@@ -5,6 +5,12 @@
 
 namespace gridfuse {
 
+std::optional<Smoothing> parseSmoothing(std::string_view text) {
+  if (text == "two_point") return Smoothing::kTwoPoint;
+  if (text == "exponential") return Smoothing::kExponential;
+  return std::nullopt;
+}
+
 TypeIRates typeIFromCounts(const TypeICounts& c) {
   const double tt = static_cast<double>(c.both);
   const double ft = static_cast<double>(c.fused_occupied - c.both);

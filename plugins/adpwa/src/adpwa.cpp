@@ -41,7 +41,25 @@ PluginInfo adpwaInfo() {
                   .default_value = "none",
                   .choices = {"none", "all_sensors"},
                   .description = "divide the weighted sum by 1 (none) or by the sum of all "
-                                 "weights (all_sensors)"}}};
+                                 "weights (all_sensors)"},
+                 {.name = "smoothing",
+                  .type = ParamType::kChoice,
+                  .default_value = "two_point",
+                  .choices = {"two_point", "exponential"},
+                  .description = "weight used = mean of the last two measures (prose), or "
+                                 "w = (measure + previous w) / 2 (appendix code)"},
+                 {.name = "type2_zero_error",
+                  .type = ParamType::kChoice,
+                  .default_value = "keep_previous",
+                  .choices = {"keep_previous", "zero"},
+                  .description = "Type II of a sensor without co-occupied cells: keep its "
+                                 "previous value (appendix code), or 0"},
+                 {.name = "first_cycle",
+                  .type = ParamType::kChoice,
+                  .default_value = "same",
+                  .choices = {"same", "strict", "weight_sum_divisor"},
+                  .description = "first cycle as the others, with W > Avg instead of W >= Avg, "
+                                 "or divided by the sum of the initial weights (appendix code)"}}};
 }
 
 Grid enhance(const Grid& grid) {
@@ -88,6 +106,14 @@ AdpWaOptions parseAdpWaOptions(const Params& params, const PluginContext& contex
   o.normalize =
       params.text("normalize") == "none" ? O::Normalize::kNone : O::Normalize::kAllSensors;
   o.enhancement = params.boolean("enhancement");
+  o.smoothing = *parseSmoothing(params.text("smoothing"));
+  o.type2_zero_error = params.text("type2_zero_error") == "keep_previous"
+                           ? O::Type2ZeroError::kKeepPrevious
+                           : O::Type2ZeroError::kZero;
+  const std::string fc = params.text("first_cycle");
+  o.first_cycle = fc == "same"     ? O::FirstCycle::kSame
+                  : fc == "strict" ? O::FirstCycle::kStrict
+                                   : O::FirstCycle::kWeightSumDivisor;
   const ConfigNode init = params.node("initial_weights");
   init.expectMap(context.sensors);
   for (const std::string& name : context.sensors) {
@@ -103,7 +129,8 @@ AdpWaOptions parseAdpWaOptions(const Params& params, const PluginContext& contex
 void AdpWa::setOptions(AdpWaOptions options) {
   options_ = std::move(options);
   weights_.clear();
-  for (const double w : options_.initial_weights) weights_.emplace_back(w);
+  for (const double w : options_.initial_weights) weights_.emplace_back(w, options_.smoothing);
+  cycles_ = 0;
 }
 
 namespace {
@@ -149,9 +176,26 @@ GRIDFUSE_KERNEL void accumulate(const std::int32_t* __restrict__ p, long m, floa
   }
 }
 
+// The keep rules, as kernel template arguments.
+enum KeepRule : int { kWeightedAtLeast = 0, kAverageAbove = 1, kWeightedAbove = 2 };
+
+// W and Avg equal up to float rounding count as equal: each rule decides on W vs Avg ± tol.
+// (The result is an out-parameter: returning a 32-byte vector would tie the helper to the AVX
+// calling convention.)
+template <typename B, typename F>
+void keepBy(int rule, const F& weighted, const F& a, const F& tol, B& keep) {
+  if (rule == kWeightedAtLeast) {
+    keep = weighted >= a - tol;
+  } else if (rule == kAverageAbove) {
+    keep = a > weighted + tol;
+  } else {
+    keep = weighted > a + tol;
+  }
+}
+
 GRIDFUSE_KERNEL long decide(const std::int32_t* __restrict__ sum,
                             const std::int32_t* __restrict__ count,
-                            const float* __restrict__ weighted, long m, bool at_least,
+                            const float* __restrict__ weighted, long m, int rule,
                             std::int32_t* __restrict__ out) {
   int occupied = 0;
   for (long c = 0; c < m; ++c) {
@@ -160,8 +204,9 @@ GRIDFUSE_KERNEL long decide(const std::int32_t* __restrict__ sum,
     const std::int32_t k = count[c] > 0 ? count[c] : 1;
     const auto avg = static_cast<std::int32_t>(static_cast<float>(sum[c]) / static_cast<float>(k));
     const float a = static_cast<float>(avg), tol = kTieEps * a;
-    const bool ge = weighted[c] >= a - tol, gt = a > weighted[c] + tol;
-    const bool keep = (avg > 0) & (at_least ? ge : gt);
+    bool by_rule = false;
+    keepBy(rule, weighted[c], a, tol, by_rule);
+    const bool keep = (avg > 0) & by_rule;
     out[c] = keep ? avg : 0;
     occupied += keep ? 1 : 0;
   }
@@ -171,7 +216,7 @@ GRIDFUSE_KERNEL long decide(const std::int32_t* __restrict__ sum,
 // Fused kernel for up to 8 sensors, 8 cells per step: the per-cell sums stay in registers while
 // the tile's inputs stream through once, and with Type1 each sensor's Type I counts against the
 // decided cells are accumulated in the same pass.
-template <int N, bool AtLeast, bool Type1>
+template <int N, int Rule, bool Type1>
 GRIDFUSE_KERNEL long fuseCells(const std::int32_t* const* __restrict__ in, long m,
                                const float* __restrict__ w, std::int32_t* __restrict__ out,
                                long* __restrict__ both, long* __restrict__ marked) {
@@ -195,7 +240,9 @@ GRIDFUSE_KERNEL long fuseCells(const std::int32_t* const* __restrict__ in, long 
     const I8 avg = __builtin_convertvector(
         __builtin_convertvector(sum, F8) / __builtin_convertvector(k1, F8), I8);
     const F8 a = __builtin_convertvector(avg, F8), tol = kTieEps * a;
-    const I8 keep = (avg > zero) & (AtLeast ? (weighted >= a - tol) : (a > weighted + tol));
+    I8 by_rule;
+    keepBy(Rule, weighted, a, tol, by_rule);
+    const I8 keep = (avg > zero) & by_rule;
     const I8 o = avg & keep;
     std::memcpy(out + c, &o, sizeof o);
     occ -= keep;
@@ -228,7 +275,9 @@ GRIDFUSE_KERNEL long fuseCells(const std::int32_t* const* __restrict__ in, long 
     const auto avg = static_cast<std::int32_t>(static_cast<float>(sum) /
                                                static_cast<float>(count > 0 ? count : 1));
     const float a = static_cast<float>(avg), tol = kTieEps * a;
-    const bool keep = (avg > 0) & (AtLeast ? weighted >= a - tol : a > weighted + tol);
+    bool by_rule = false;
+    keepBy(Rule, weighted, a, tol, by_rule);
+    const bool keep = (avg > 0) & by_rule;
     out[c] = keep ? avg : 0;
     occupied += keep ? 1 : 0;
     if constexpr (Type1) {
@@ -244,16 +293,19 @@ GRIDFUSE_KERNEL long fuseCells(const std::int32_t* const* __restrict__ in, long 
 
 using FuseCellsFn = long (*)(const std::int32_t* const*, long, const float*, std::int32_t*, long*,
                              long*);
-template <bool AtLeast, bool Type1, int... Ns>
+template <int Rule, bool Type1, int... Ns>
 constexpr std::array<FuseCellsFn, sizeof...(Ns)> fuseCellsTable(std::integer_sequence<int, Ns...>) {
-  return {&fuseCells<Ns + 1, AtLeast, Type1>...};
+  return {&fuseCells<Ns + 1, Rule, Type1>...};
 }
-// Indexed [at_least][type1][n − 1].
-constexpr std::array<std::array<std::array<FuseCellsFn, 8>, 2>, 2> kFuseCells{
-    {{{fuseCellsTable<false, false>(std::make_integer_sequence<int, 8>{}),
-       fuseCellsTable<false, true>(std::make_integer_sequence<int, 8>{})}},
-     {{fuseCellsTable<true, false>(std::make_integer_sequence<int, 8>{}),
-       fuseCellsTable<true, true>(std::make_integer_sequence<int, 8>{})}}}};
+template <int Rule>
+constexpr std::array<std::array<FuseCellsFn, 8>, 2> fuseCellsTables() {
+  return {fuseCellsTable<Rule, false>(std::make_integer_sequence<int, 8>{}),
+          fuseCellsTable<Rule, true>(std::make_integer_sequence<int, 8>{})};
+}
+// Indexed [keep rule][type1][n − 1].
+constexpr std::array<std::array<std::array<FuseCellsFn, 8>, 2>, 3> kFuseCells{
+    fuseCellsTables<kWeightedAtLeast>(), fuseCellsTables<kAverageAbove>(),
+    fuseCellsTables<kWeightedAbove>()};
 
 // The fused tile as floats, and 1 / F where F > 0 (0 elsewhere, which drops those cells from the
 // Type II sums): shared by every sensor's pass over the tile.
@@ -352,12 +404,16 @@ FusionOutput AdpWa::fuse(const FusionInput& input) {
   const std::span<const Grid> u =
       options_.enhancement ? std::span<const Grid>(enhanced) : input.grids;
 
-  // Weights: smoothed measure clamped to [0, 1] (SPEC 6.3); divisor per `normalize`.
+  // Weights: smoothed measure clamped to [0, 1]; divisor per `normalize`, and in the first cycle
+  // per `first_cycle` (the thesis code divides by the sum of the initial weights there).
+  const bool first = cycles_++ == 0;
   std::vector<double> w(n);
   double total = 0;
   for (std::size_t i = 0; i < n; ++i) total += w[i] = std::clamp(weights_[i].value(), 0.0, 1.0);
   double divisor = 1.0;
-  if (options_.normalize == Normalize::kAllSensors) {
+  const bool by_sum = options_.normalize == Normalize::kAllSensors ||
+                      (first && options_.first_cycle == FirstCycle::kWeightSumDivisor);
+  if (by_sum) {
     if (total > 0) {
       divisor = total;
     } else {
@@ -379,7 +435,9 @@ FusionOutput AdpWa::fuse(const FusionInput& input) {
   std::vector<double> t2(n, 0.0);
   std::vector<AgreementSums> ag(n);
   long fused_occupied = 0;
-  const bool at_least = options_.keep == Keep::kWeightedAtLeastAverage;
+  int rule = options_.keep == Keep::kWeightedAtLeastAverage ? kWeightedAtLeast : kAverageAbove;
+  if (first && rule == kWeightedAtLeast && options_.first_cycle == FirstCycle::kStrict)
+    rule = kWeightedAbove;
   const Measure measure = options_.measure;
   forEachTile(cells, [&](long base, long m) {
     alignas(64) float fused_f[kTileCells], inv_f[kTileCells];
@@ -389,7 +447,7 @@ FusionOutput AdpWa::fuse(const FusionInput& input) {
       long both[8] = {}, marked[8] = {};
       for (std::size_t i = 0; i < n; ++i) in[i] = u[i].data().data() + base;
       fused_occupied +=
-          kFuseCells[at_least][fused_type1][n - 1](in, m, scaled.data(), out + base, both, marked);
+          kFuseCells[rule][fused_type1][n - 1](in, m, scaled.data(), out + base, both, marked);
       for (std::size_t i = 0; fused_type1 && i < n; ++i) {
         t1[i].both += both[i];
         t1[i].ls_occupied += marked[i];
@@ -399,7 +457,7 @@ FusionOutput AdpWa::fuse(const FusionInput& input) {
       alignas(64) float weighted[kTileCells] = {};
       for (std::size_t i = 0; i < n; ++i)
         accumulate(u[i].data().data() + base, m, scaled[i], sum, count, weighted);
-      fused_occupied += decide(sum, count, weighted, m, at_least, out + base);
+      fused_occupied += decide(sum, count, weighted, m, rule, out + base);
     }
     if (measure == Measure::kType2) fusedAndInverse(out + base, m, fused_f, inv_f);
     for (std::size_t i = 0; i < n; ++i) {
@@ -414,9 +472,8 @@ FusionOutput AdpWa::fuse(const FusionInput& input) {
     }
   });
 
-  // Feedback against this algorithm's own fused map (SPEC 3 step 3).
+  // Feedback against this algorithm's own fused map.
   std::vector<double> p(n);
-  if (measure == Measure::kType2) p = typeIINormalized(t2);
   for (std::size_t i = 0; i < n; ++i) {
     if (measure == Measure::kType1) {
       t1[i].fused_occupied = fused_occupied;
@@ -426,13 +483,45 @@ FusionOutput AdpWa::fuse(const FusionInput& input) {
       p[i] = agreementFromSums(ag[i]);
     }
   }
+  if (measure == Measure::kType2) {
+    p = pushTypeII(t2);
+  } else {
+    for (std::size_t i = 0; i < n; ++i) weights_[i].push(p[i]);
+  }
   std::vector<SensorReport> reports(n);
   for (std::size_t i = 0; i < n; ++i) {
-    weights_[i].push(p[i]);
     reports[i].weight = w[i] / divisor;
     reports[i].values = {{"measure", p[i]}};
   }
   return {std::move(fused), std::move(reports)};
+}
+
+std::vector<double> AdpWa::pushTypeII(const std::vector<double>& raw) {
+  const std::size_t n = raw.size();
+  const bool keep = options_.type2_zero_error == Type2ZeroError::kKeepPrevious;
+  std::vector<double> p(n);
+  if (options_.smoothing == Smoothing::kExponential) {
+    // The appendix code: a sensor's new value is its raw error sum, or its previous value where
+    // the sum is 0; it is averaged with the previous value, and all are divided by their maximum.
+    double mx = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      p[i] = raw[i] > 0 || !keep ? raw[i] : weights_[i].value();
+      weights_[i].push(p[i]);
+      mx = std::max(mx, weights_[i].value());
+    }
+    if (mx > 0) {
+      for (SmoothedMeasure& m : weights_) m.rescale(1.0 / mx);
+    }
+    return p;
+  }
+  // Two-point: the measure is the raw sum over the largest one; a sensor without co-occupied
+  // cells keeps its previous measure (or drops to 0 with `type2_zero_error: zero`).
+  p = typeIINormalized(raw);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (keep && raw[i] == 0) p[i] = weights_[i].last();
+    weights_[i].push(p[i]);
+  }
+  return p;
 }
 
 }  // namespace gridfuse::plugins

@@ -9,16 +9,21 @@ namespace gridfuse::plugins {
 /// becomes v + ⌈mean of the m occupied neighbours⌉ if 2m ≥ n, else 0; empty cells stay 0.
 [[nodiscard]] Grid enhance(const Grid& grid);
 
-/// The variant (performance measure, enhancement), the thesis's two readings of the keep rule
-/// and of the divisor, and every sensor's initial weight.
+/// The variant (performance measure, enhancement), the thesis's readings of the keep rule, of
+/// the divisor, of the smoothing and of the first cycle, and every sensor's initial weight.
 struct AdpWaOptions {
   enum class Measure { kType1, kType2, kAgreement };
   enum class Keep { kWeightedAtLeastAverage, kAverageAboveWeighted };
   enum class Normalize { kNone, kAllSensors };
+  enum class Type2ZeroError { kKeepPrevious, kZero };
+  enum class FirstCycle { kSame, kStrict, kWeightSumDivisor };
   Measure measure = Measure::kType1;
   Keep keep = Keep::kWeightedAtLeastAverage;
   Normalize normalize = Normalize::kNone;
   bool enhancement = false;
+  Smoothing smoothing = Smoothing::kTwoPoint;
+  Type2ZeroError type2_zero_error = Type2ZeroError::kKeepPrevious;
+  FirstCycle first_cycle = FirstCycle::kSame;
   std::vector<double> initial_weights;  ///< per logical sensor, session order, in [0, 1]
 };
 
@@ -31,6 +36,8 @@ class AdpWa final : public FusionAlgorithm {
   using Measure = AdpWaOptions::Measure;
   using Keep = AdpWaOptions::Keep;
   using Normalize = AdpWaOptions::Normalize;
+  using Type2ZeroError = AdpWaOptions::Type2ZeroError;
+  using FirstCycle = AdpWaOptions::FirstCycle;
 
   AdpWa() = default;
   AdpWa(PluginContext context, AdpWaOptions options) : FusionAlgorithm(std::move(context)) {
@@ -46,9 +53,12 @@ class AdpWa final : public FusionAlgorithm {
 
  private:
   void setOptions(AdpWaOptions options);
+  /// Records this cycle's Type II sums; returns the measure of every sensor.
+  std::vector<double> pushTypeII(const std::vector<double>& raw);
 
   AdpWaOptions options_;
   std::vector<SmoothedMeasure> weights_;  // per sensor, session order
+  int cycles_ = 0;                        // fusions so far
 };
 
 PluginInfo adpwaInfo();

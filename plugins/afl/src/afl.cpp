@@ -27,11 +27,17 @@ PluginInfo aflInfo() {
                   .type = ParamType::kTable,
                   .default_value = "{low: [0, 0, 0.3, 0.45], average: [0.4, 0.45, 0.55, 0.6], "
                                    "high: [0.55, 0.7, 1, 1]}",
-                  .description = "trapezoids (a, b, c, d) shared by all inputs and outputs"}}};
+                  .description = "trapezoids (a, b, c, d) shared by all inputs and outputs"},
+                 {.name = "smoothing",
+                  .type = ParamType::kChoice,
+                  .default_value = "two_point",
+                  .choices = {"two_point", "exponential"},
+                  .description = "rates used = mean of the last two measured (prose), or "
+                                 "r = (measured + previous r) / 2 (appendix code)"}}};
 }
 
 AflCrisp aflInfer(const FuzzySets& s, const TypeIRates& r, Defuzzify how) {
-  // One clipped consequent per rule, in the order of the SPEC table.
+  // One clipped consequent per rule, in the order of the rule table (afl.hpp).
   const std::array<Clipped, 6> occupy{{{s.low, s.low(r.tt)},
                                        {s.average, s.average(r.tt)},
                                        {s.high, s.high(r.tt)},
@@ -69,6 +75,7 @@ AflOptions parseAflOptions(const Params& params, const PluginContext& context) {
   AflOptions o;
   o.defuzzify =
       params.text("defuzzify") == "centroid" ? Defuzzify::kCentroid : Defuzzify::kAreaWeightedSum;
+  o.smoothing = *parseSmoothing(params.text("smoothing"));
   const ConfigNode sets = params.node("sets");
   sets.expectMap({"low", "average", "high"});
   if (sets["low"].defined()) o.sets.low = parseSet(sets["low"]);
@@ -95,8 +102,9 @@ void Afl::setOptions(AflOptions options) {
   options_ = std::move(options);
   rates_.clear();
   for (const TypeIRates& r : options_.initial) {
-    rates_.push_back({SmoothedMeasure(r.tt), SmoothedMeasure(r.ff), SmoothedMeasure(r.tf),
-                      SmoothedMeasure(r.ft)});
+    const Smoothing sm = options_.smoothing;
+    rates_.push_back({SmoothedMeasure(r.tt, sm), SmoothedMeasure(r.ff, sm),
+                      SmoothedMeasure(r.tf, sm), SmoothedMeasure(r.ft, sm)});
   }
 }
 

@@ -37,8 +37,9 @@ struct AflCrisp {
 struct AflOptions {
   FuzzySets sets;
   Defuzzify defuzzify = Defuzzify::kCentroid;
-  std::vector<TypeIRates>
-      initial;  ///< per logical sensor, session order (TF = 1 − FF, FT = 1 − TT)
+  Smoothing smoothing = Smoothing::kTwoPoint;
+  /// Per logical sensor, session order (TF = 1 − FF, FT = 1 − TT).
+  std::vector<TypeIRates> initial;
 };
 
 /// @throws ConfigError located at the offending parameter (every sensor needs initial rates).

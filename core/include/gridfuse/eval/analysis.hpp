@@ -20,11 +20,27 @@ struct CaseTest {
   std::vector<std::string> letters;  ///< per algorithm, "A" = the best group
 };
 
-/// The sign test between the two best algorithms.
+/// One (experiment, measure) case of the sign test: in how many repetitions each of the two
+/// best algorithms did better; the one with more wins the case, equal counts tie it.
+struct SignTestCase {
+  std::size_t experiment = 0;  ///< index into `EvaluationRuns::experiments`
+  std::string measure;
+  long best_better = 0, second_better = 0;
+  [[nodiscard]] int winner() const {  ///< +1 best, −1 second, 0 tie
+    return best_better > second_better ? 1 : best_better < second_better ? -1 : 0;
+  }
+};
+
+/// The sign test between the two best algorithms. Its unit, as in the thesis, is the
+/// (experiment, measure) case: wins and losses count cases, ties are dropped. The count over single
+/// repetitions is kept too, labelled as such, for comparison.
 struct SignTestResult {
-  std::size_t best = 0, second = 0;  ///< indices into `Design::algorithms`
-  long wins = 0, losses = 0, ties = 0;
-  double p_value = 1;
+  std::size_t best = 0, second = 0;     ///< indices into `Design::algorithms`
+  long wins = 0, losses = 0, ties = 0;  ///< cases
+  double p_value = 1;                   ///< exact two-sided, over cases
+  std::vector<SignTestCase> cases;
+  long repetition_wins = 0, repetition_losses = 0, repetition_ties = 0;
+  double repetition_p_value = 1;
 };
 
 /// Are experiments different and repetitions similar? (differing cells of the logical sensors'

@@ -31,7 +31,15 @@ struct Design {
   std::vector<std::string> algorithms;  ///< fusion instances of the base session
   std::vector<std::string> measures;    ///< subset of OO, EE, OE, EO
   int repetitions = 7;
+  /// Significance level of the sign test and of the repetitions check; power 1 − β; smallest
+  /// difference to detect, as a fraction Δ of the largest mean.
   double alpha = 0.05, beta = 0.2, delta = 0.15;
+  /// Significance level of the multiple comparisons (the thesis: ≈ 0.02 for k = 4, n = 7 and
+  /// ≈ 0.049 for k = 5, n = 6); `alpha` if the design does not say.
+  double comparison_alpha = 0.05;
+  /// The two algorithms the sign test compares, if the design names them (as the thesis did for
+  /// the AdpWA set); otherwise the two most often in the top subgroup.
+  std::vector<std::string> sign_test_pair;
   std::uint64_t seed = 1;  ///< repetition r uses session seed `seed + r` (same in every experiment)
   std::vector<Experiment> experiments;
   SessionConfig base;  ///< the parsed base session

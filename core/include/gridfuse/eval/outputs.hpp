@@ -19,6 +19,14 @@ GRIDFUSE_API std::string evaluationMeasuresCsv(const Design& design, const Evalu
 GRIDFUSE_API std::string statsJson(const Design& design, const EvaluationRuns& runs,
                                    const Analysis& analysis);
 
+/// The scores of an evaluation read back from a measures.csv (this program's, or anyone's in the
+/// same layout, such as a published table): every run's OO, EE, OE and EO, no maps. The design's
+/// experiments present in the file are taken in design order; every one needs the same
+/// repetitions 0…R−1 for every algorithm of the design.
+/// @throws DataError naming `file:line` for malformed rows, unknown names or missing scores.
+GRIDFUSE_API EvaluationRuns readEvaluationMeasures(const Design& design,
+                                                   const std::filesystem::path& csv);
+
 /// Writes measures.csv into `out` (atomically).
 GRIDFUSE_API void writeEvaluationData(const Design& design, const EvaluationRuns& runs,
                                       const std::filesystem::path& out);

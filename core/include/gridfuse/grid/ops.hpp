@@ -40,8 +40,9 @@ GRIDFUSE_API Grid translateCells(const Grid& grid, int d_rows, int d_cols);
 
 /// Pastes a robot-frame `local` grid into `global` with the robot at `pose` (global frame).
 ///
-/// SPEC 2.2: the robot translation is floored to whole global cells, so for yaw = 0 local cell
-/// (i, j) lands exactly on global cell (i + ⌊x_r / c⌋, j + offset). For a rotated pose each global
+/// The robot translation is rounded to the nearest whole global cell, so for yaw = 0 local cell
+/// (i, j) lands exactly on global cell (i + round(x_r / c), j + offset); the thesis floors, which
+/// lets a −0.01 cm odometry error move a whole map by one cell. For a rotated pose each global
 /// cell in the footprint pulls the local cell containing its centre (no holes, no double writes).
 /// Cells outside the global grid are dropped.
 GRIDFUSE_API void paste(Grid& global, const Grid& local, const Pose2D& pose, PasteRule rule);

@@ -1,6 +1,8 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
+#include <string_view>
 #include <vector>
 
 #include "gridfuse/export.hpp"
@@ -67,20 +69,46 @@ GRIDFUSE_API std::vector<double> typeIINormalized(const std::vector<double>& raw
 /// @pre both grids have the same shape.
 GRIDFUSE_API double agreement(const Grid& sensor, const Grid& fused);
 
-/// Two-cycle smoothing of a performance measure (SPEC 5.3): the value used at cycle t is
-/// (p^{t−1} + p^{t−2}) / 2, with p^{−1} = p^{−2} = the configured initial value.
+/// How an adaptive algorithm smooths a sensor's performance measure over cycles.
+enum class Smoothing {
+  /// The thesis prose: the value used at cycle t is (p^{t−1} + p^{t−2}) / 2.
+  kTwoPoint,
+  /// The thesis appendix code: p̄^t = (p^t + p̄^{t−1}) / 2, and p̄^{t−1} is used at cycle t.
+  kExponential,
+};
+
+/// Parses `two_point` or `exponential`; `std::nullopt` otherwise.
+GRIDFUSE_API std::optional<Smoothing> parseSmoothing(std::string_view text);
+
+/// A smoothed performance measure. Before the first feedback both smoothings start from the
+/// configured initial value (p^{−1} = p^{−2} = p̄^{−1} = initial).
 class SmoothedMeasure {
  public:
-  explicit SmoothedMeasure(double initial = 0.0) : last_(initial), before_(initial) {}
+  explicit SmoothedMeasure(double initial = 0.0, Smoothing smoothing = Smoothing::kTwoPoint)
+      : smoothing_(smoothing), last_(initial), before_(initial) {}
   /// The value to use in the coming cycle.
-  [[nodiscard]] double value() const { return 0.5 * (last_ + before_); }
+  [[nodiscard]] double value() const {
+    return smoothing_ == Smoothing::kTwoPoint ? 0.5 * (last_ + before_) : last_;
+  }
+  /// The last measure recorded (two-point), or the smoothed value (exponential).
+  [[nodiscard]] double last() const { return last_; }
   /// Records the measure computed from this cycle's feedback.
   void push(double p) {
-    before_ = last_;
-    last_ = p;
+    if (smoothing_ == Smoothing::kTwoPoint) {
+      before_ = last_;
+      last_ = p;
+    } else {
+      last_ = 0.5 * (p + last_);
+    }
+  }
+  /// Replaces the value `value()` returns (the exponential smoothing's normalisation step).
+  void rescale(double factor) {
+    last_ *= factor;
+    before_ *= factor;
   }
 
  private:
+  Smoothing smoothing_;
   double last_;
   double before_;
 };

@@ -1,0 +1,93 @@
+// The evaluation's statistics on the thesis's own raw data (docs/data/thesis-raw): the same code
+// that analyses GridFuse's runs must reproduce the thesis's published tests.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+#include <set>
+
+#include "gridfuse/eval/analysis.hpp"
+#include "gridfuse/eval/outputs.hpp"
+
+namespace gridfuse {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kConfigs = GRIDFUSE_CONFIG_DIR;
+const fs::path kRaw = fs::path(GRIDFUSE_CONFIG_DIR) / ".." / "docs" / "data" / "thesis-raw";
+
+// A copy of a shipped design in a temporary folder, with extra header lines and the base session
+// by absolute path.
+fs::path designWith(const std::string& name, const std::string& extra) {
+  std::ifstream in(kConfigs / "experiments" / (name + ".yaml"));
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string key = "design:\n", base = "base_session: ../thesis_lab.yaml";
+  text.replace(text.find(base), base.size(),
+               "base_session: " + (kConfigs / "thesis_lab.yaml").string());
+  text.insert(text.find(key) + key.size(), extra);
+  const fs::path out = fs::temp_directory_path() /
+                       ("gridfuse_analysis_" + std::to_string(::getpid()) + "_" + name + ".yaml");
+  std::ofstream(out) << text;
+  return out;
+}
+
+TEST(ThesisRawData, ExtendedFrameworkSignTestIsTable20) {
+  const Design d = loadDesign(kConfigs / "experiments" / "extended_framework.yaml");
+  const Analysis a = analyse(d, readEvaluationMeasures(d, kRaw / "extended_framework.csv"));
+  // Multiple comparisons at the thesis's α ≈ 0.02: k = 4, n = 7 → 14.
+  EXPECT_EQ(a.critical.value, 14);
+  EXPECT_EQ(a.critical.method, "exact");
+  EXPECT_NEAR(a.critical.achieved_alpha, 0.019, 0.001);
+  // MOST and AFL are the two best; per (experiment, measure) case: AFL 12, MOST 4, 12 ties.
+  const std::string best = d.algorithms[a.sign.best], second = d.algorithms[a.sign.second];
+  EXPECT_EQ((std::set<std::string>{best, second}), (std::set<std::string>{"MOST", "AFL"}));
+  const long afl = best == "AFL" ? a.sign.wins : a.sign.losses;
+  const long most = best == "AFL" ? a.sign.losses : a.sign.wins;
+  EXPECT_EQ(afl, 12);
+  EXPECT_EQ(most, 4);
+  EXPECT_EQ(a.sign.ties, 12);
+  EXPECT_EQ(a.sign.cases.size(), 28u);
+  EXPECT_NEAR(a.sign.p_value, 0.0768, 5e-5);
+  // The thesis's table: experiments 1, 4, 6 tied on every measure; 2, 3 and 7 AFL on every
+  // measure; 5 MOST on every measure.
+  for (const SignTestCase& c : a.sign.cases) {
+    const std::string& e = readEvaluationMeasures(d, kRaw / "extended_framework.csv")
+                               .experiments[c.experiment]
+                               ->name;
+    const int afl_wins = best == "AFL" ? c.winner() : -c.winner();
+    if (e == "1" || e == "4" || e == "6") EXPECT_EQ(afl_wins, 0) << e << " " << c.measure;
+    if (e == "2" || e == "3" || e == "7") EXPECT_EQ(afl_wins, 1) << e << " " << c.measure;
+    if (e == "5") EXPECT_EQ(afl_wins, -1) << e << " " << c.measure;
+  }
+}
+
+TEST(ThesisRawData, AdpWaSetSignTestIsTable31AndSubgroupsAreAppendixXIV) {
+  const fs::path file = designWith("adpwa", "  sign_test_pair: [AdpWA1, AFL]\n");
+  const Design d = loadDesign(file);
+  fs::remove(file);
+  const EvaluationRuns runs = readEvaluationMeasures(d, kRaw / "adpwa.csv");
+  const Analysis a = analyse(d, runs);
+  EXPECT_EQ(a.critical.value, 15);  // k = 5, n = 6 at α ≈ 0.049
+  EXPECT_NEAR(a.critical.achieved_alpha, 0.049, 0.001);
+  EXPECT_EQ(a.sign.wins, 13);
+  EXPECT_EQ(a.sign.losses, 3);
+  EXPECT_EQ(a.sign.ties, 0);
+  EXPECT_NEAR(a.sign.p_value, 0.0213, 5e-5);
+  // Appendix XIV, experiment 1, OO: AdpWA4 29 A, AdpWA2 23 AB, AdpWA1 20 ABC, AFL 12 BC,
+  // AdpWA3 6 C (design order AdpWA1..4, AFL).
+  const CaseTest& oo1 = a.test(0, 0, d.measures.size());
+  EXPECT_EQ(oo1.friedman.rank_sums, (std::vector<double>{20, 23, 6, 29, 12}));
+  EXPECT_EQ(oo1.letters, (std::vector<std::string>{"ABC", "AB", "C", "A", "BC"}));
+  // Without a named pair the rule picks the two most often in the top subgroup: AdpWA1 (16 of
+  // 16) and AdpWA3 (10), not the thesis's AdpWA1 and AFL (9).
+  const Design plain = loadDesign(kConfigs / "experiments" / "adpwa.yaml");
+  const Analysis b = analyse(plain, readEvaluationMeasures(plain, kRaw / "adpwa.csv"));
+  EXPECT_EQ(b.top_count, (std::vector<int>{16, 6, 10, 7, 9}));
+  EXPECT_EQ(plain.algorithms[b.sign.second], "AdpWA3");
+}
+
+}  // namespace
+}  // namespace gridfuse
