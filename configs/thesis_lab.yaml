@@ -42,6 +42,7 @@ fusion:
   - name: AFL
     plugin: afl
     params:
+      smoothing: exponential  # the appendix code (docs/results.md: the prose's two-point mean fits no better)
       initial: &afl_initial   # SPEC 5.3
         US1: {tt: 0.85, ff: 0.90}
         US2: {tt: 0.78, ff: 0.91}
@@ -50,16 +51,20 @@ fusion:
         CAM3: {tt: 0.88, ff: 0.91}
         LASER1: {tt: 0.92, ff: 0.95}
         LASER2: {tt: 0.93, ff: 0.95}
+  # AdpWA as the appendix code ran it, the two choices that reproduce the thesis's raw data best
+  # (docs/results.md): exponential smoothing, and the first cycle divided by the initial weights.
   - name: AdpWA1
     plugin: adpwa
     params:
       performance_measure: type1
       enhancement: false
+      smoothing: exponential
+      first_cycle: weight_sum_divisor
       initial_weights: &adpwa_initial   # SPEC 5.3
         {US1: 0.3, US2: 0.3, CAM1: 0.1, CAM2: 0.1, CAM3: 0.1, LASER1: 1.0, LASER2: 1.0}
-  - {name: AdpWA2, plugin: adpwa, params: {performance_measure: type2, enhancement: false, initial_weights: *adpwa_initial}}
-  - {name: AdpWA3, plugin: adpwa, params: {performance_measure: type1, enhancement: true, initial_weights: *adpwa_initial}}
-  - {name: AdpWA4, plugin: adpwa, params: {performance_measure: type2, enhancement: true, initial_weights: *adpwa_initial}}
+  - {name: AdpWA2, plugin: adpwa, params: {performance_measure: type2, enhancement: false, smoothing: exponential, first_cycle: weight_sum_divisor, initial_weights: *adpwa_initial}}
+  - {name: AdpWA3, plugin: adpwa, params: {performance_measure: type1, enhancement: true, smoothing: exponential, first_cycle: weight_sum_divisor, initial_weights: *adpwa_initial}}
+  - {name: AdpWA4, plugin: adpwa, params: {performance_measure: type2, enhancement: true, smoothing: exponential, first_cycle: weight_sum_divisor, initial_weights: *adpwa_initial}}
   # Beyond the thesis: the field-standard Bayesian baseline and AdpWA with the agreement measure.
   - {name: LogOdds, plugin: log_odds, params: {p_hit: 0.7, p_miss: 0.4}}
   - {name: AdpWA-agreement, plugin: adpwa, params: {performance_measure: agreement, initial_weights: *adpwa_initial}}

@@ -29,6 +29,9 @@ class EvaluateCommand final : public Command {
                      "Comma-separated experiment names to run (default: all)");
     app_->add_option("--repetitions", repetitions_, "Override the design's repetitions");
     app_->add_option("--plugin-path", plugin_paths_, "Extra plugin folder (repeatable)");
+    app_->add_option("--set", overrides_,
+                     "Override a value of the base session: key.path=value (repeatable), e.g. "
+                     "'fusion[AdpWA1].params.smoothing=exponential'");
     app_->add_flag("--check", check_,
                    "Load and validate the design and its base session, run nothing");
     app_->add_option("--from-measures", from_measures_,
@@ -39,7 +42,7 @@ class EvaluateCommand final : public Command {
   CLI::App* app() const override { return app_; }
 
   int run() override {
-    const Design d = loadDesign(design_file_);
+    const Design d = loadDesign(design_file_, overrides_);
     EvaluateOptions eo;
     eo.jobs = jobs_;
     eo.repetitions = repetitions_;
@@ -79,7 +82,7 @@ class EvaluateCommand final : public Command {
 
   CLI::App* app_;
   std::string design_file_, out_dir_, experiments_, from_measures_;
-  std::vector<std::string> plugin_paths_;
+  std::vector<std::string> plugin_paths_, overrides_;
   int jobs_ = 0, repetitions_ = 0;
   bool check_ = false;
 };

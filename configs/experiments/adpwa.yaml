@@ -8,6 +8,7 @@ design:
   repetitions: 6
   alpha: 0.05             # sign test and repetitions check
   comparison_alpha: 0.05  # multiple comparisons as the thesis ran them: k = 5, n = 6 → 15
+  sign_test_pair: [AdpWA1, AFL]  # the thesis's comparison (its Table 31)
   beta: 0.2
   delta: 0.2
   seed: 1

@@ -19,15 +19,19 @@ namespace fs = std::filesystem;
 const fs::path kConfigs = GRIDFUSE_CONFIG_DIR;
 const fs::path kRaw = fs::path(GRIDFUSE_CONFIG_DIR) / ".." / "docs" / "data" / "thesis-raw";
 
-// A copy of a shipped design in a temporary folder, with extra header lines and the base session
-// by absolute path.
-fs::path designWith(const std::string& name, const std::string& extra) {
+// A copy of a shipped design in a temporary folder without its line containing `drop`, and the
+// base session by absolute path.
+fs::path designWithout(const std::string& name, const std::string& drop) {
   std::ifstream in(kConfigs / "experiments" / (name + ".yaml"));
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const std::string key = "design:\n", base = "base_session: ../thesis_lab.yaml";
+  const std::string base = "base_session: ../thesis_lab.yaml";
   text.replace(text.find(base), base.size(),
                "base_session: " + (kConfigs / "thesis_lab.yaml").string());
-  text.insert(text.find(key) + key.size(), extra);
+  const std::size_t at = text.find(drop);
+  if (at != std::string::npos) {
+    const std::size_t start = text.rfind('\n', at) + 1;
+    text.erase(start, text.find('\n', at) + 1 - start);
+  }
   const fs::path out = fs::temp_directory_path() /
                        ("gridfuse_analysis_" + std::to_string(::getpid()) + "_" + name + ".yaml");
   std::ofstream(out) << text;
@@ -65,9 +69,8 @@ TEST(ThesisRawData, ExtendedFrameworkSignTestIsTable20) {
 }
 
 TEST(ThesisRawData, AdpWaSetSignTestIsTable31AndSubgroupsAreAppendixXIV) {
-  const fs::path file = designWith("adpwa", "  sign_test_pair: [AdpWA1, AFL]\n");
-  const Design d = loadDesign(file);
-  fs::remove(file);
+  // The shipped design names the thesis's pair, AdpWA1 and AFL.
+  const Design d = loadDesign(kConfigs / "experiments" / "adpwa.yaml");
   const EvaluationRuns runs = readEvaluationMeasures(d, kRaw / "adpwa.csv");
   const Analysis a = analyse(d, runs);
   EXPECT_EQ(a.critical.value, 15);  // k = 5, n = 6 at α ≈ 0.049
@@ -83,7 +86,9 @@ TEST(ThesisRawData, AdpWaSetSignTestIsTable31AndSubgroupsAreAppendixXIV) {
   EXPECT_EQ(oo1.letters, (std::vector<std::string>{"ABC", "AB", "C", "A", "BC"}));
   // Without a named pair the rule picks the two most often in the top subgroup: AdpWA1 (16 of
   // 16) and AdpWA3 (10), not the thesis's AdpWA1 and AFL (9).
-  const Design plain = loadDesign(kConfigs / "experiments" / "adpwa.yaml");
+  const fs::path file = designWithout("adpwa", "sign_test_pair");
+  const Design plain = loadDesign(file);
+  fs::remove(file);
   const Analysis b = analyse(plain, readEvaluationMeasures(plain, kRaw / "adpwa.csv"));
   EXPECT_EQ(b.top_count, (std::vector<int>{16, 6, 10, 7, 9}));
   EXPECT_EQ(plain.algorithms[b.sign.second], "AdpWA3");

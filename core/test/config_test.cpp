@@ -109,6 +109,22 @@ TEST(ConfigNode, OverrideReplacesAndIsReportedAsSet) {
   EXPECT_THROW(root.override("drivers[7].name", "x"), ConfigError);
 }
 
+TEST(ConfigNode, OverrideAddressesListElementsByName) {
+  ConfigNode root = ConfigNode::loadString(kSession, "s.yaml");
+  root.override("logical_sensors[US1].params.combine", "bad");
+  EXPECT_EQ(root["logical_sensors"][0]["params"].require<std::string>("combine"), "bad");
+  // Errors at the replaced value name it as the user wrote it.
+  EXPECT_EQ(root["logical_sensors"][0]["params"]["combine"].location(),
+            "--set logical_sensors[US1].params.combine");
+  try {
+    root.override("logical_sensors[NOPE].params.combine", "or");
+    ADD_FAILURE();
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(),
+                 "--set logical_sensors[NOPE].params.combine: no list element named 'NOPE'");
+  }
+}
+
 std::vector<ParamSpec> specs() {
   return {{"cell_cm", ParamType::kNumber, "cm", "10", 0.5, 100.0, {}, "cell size"},
           {"combine",

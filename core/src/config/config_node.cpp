@@ -58,9 +58,9 @@ std::filesystem::path ConfigNode::file() const { return source_ ? source_->file 
 
 std::string ConfigNode::location() const {
   if (source_) {
-    for (const std::string& p : source_->overridden) {
+    for (const auto& [p, given] : source_->overridden) {
       if (path_ == p || path_.starts_with(p + ".") || path_.starts_with(p + "[")) {
-        return "--set " + p;
+        return "--set " + given;
       }
     }
   }
@@ -202,61 +202,91 @@ ConfigNode ConfigNode::clone() const {
   return ConfigNode(YAML::Clone(node_), path_, std::move(source), mark_);
 }
 
-void ConfigNode::override(const std::string& key_path, const YAML::Node& parsed) {
-  // Split "a.b[2].c" into segments; a segment is either a key or an index.
-  struct Seg {
-    std::string key;
-    long index = -1;
-  };
-  std::vector<Seg> segs;
-  std::size_t i = 0;
+namespace {
+
+// One step of a --set key path: a map key, a list index `[2]`, or a list element by name `[OR]`
+// (the element whose `name:` is OR).
+struct PathStep {
+  std::string key;
+  long index = -1;
+  std::string element;
+};
+
+std::vector<PathStep> parseKeyPath(const std::string& key_path) {
   auto bad = [&](const std::string& why) { throw ConfigError("--set " + key_path + ": " + why); };
+  std::vector<PathStep> steps;
+  std::size_t i = 0;
   while (i < key_path.size()) {
     if (key_path[i] == '[') {
       const std::size_t close = key_path.find(']', i);
       if (close == std::string::npos) bad("unclosed '['");
-      try {
-        segs.push_back({"", std::stol(key_path.substr(i + 1, close - i - 1))});
-      } catch (const std::exception&) {
-        bad("index is not an integer");
+      const std::string inside = key_path.substr(i + 1, close - i - 1);
+      if (inside.empty()) bad("empty '[]'");
+      PathStep step;
+      if (inside.find_first_not_of("0123456789") == std::string::npos) {
+        step.index = std::stol(inside);
+      } else {
+        step.element = inside;
       }
+      steps.push_back(step);
       i = close + 1;
       if (i < key_path.size() && key_path[i] == '.') ++i;
     } else {
       const std::size_t end = key_path.find_first_of(".[", i);
       const std::string key = key_path.substr(i, end == std::string::npos ? end : end - i);
       if (key.empty()) bad("empty key");
-      segs.push_back({key, -1});
+      steps.push_back({key, -1, {}});
       i = end == std::string::npos ? key_path.size() : end;
       if (i < key_path.size() && key_path[i] == '.') ++i;
     }
   }
-  if (segs.empty()) bad("empty key path");
+  if (steps.empty()) bad("empty key path");
+  return steps;
+}
+
+}  // namespace
+
+void ConfigNode::override(const std::string& key_path, const YAML::Node& parsed) {
+  auto bad = [&](const std::string& why) { throw ConfigError("--set " + key_path + ": " + why); };
+  const std::vector<PathStep> steps = parseKeyPath(key_path);
   // yaml-cpp nodes are handles: walking with operator[] on non-const nodes creates map entries.
   YAML::Node cur = node_;
-  for (std::size_t s = 0; s < segs.size(); ++s) {
-    const bool last = s + 1 == segs.size();
-    if (segs[s].index >= 0) {
-      if (!cur.IsSequence() || segs[s].index >= static_cast<long>(cur.size())) {
-        bad("no list element [" + std::to_string(segs[s].index) + "]");
+  std::string resolved;  // the path with names turned into indices, as error locations use it
+  for (std::size_t s = 0; s < steps.size(); ++s) {
+    const bool last = s + 1 == steps.size();
+    PathStep step = steps[s];
+    if (!step.element.empty()) {
+      if (!cur.IsSequence()) bad("'[" + step.element + "]' is not inside a list");
+      for (std::size_t k = 0; k < cur.size(); ++k) {
+        const YAML::Node e = cur[k];
+        if (e.IsMap() && e["name"] && e["name"].IsScalar() && e["name"].Scalar() == step.element)
+          step.index = static_cast<long>(k);
       }
+      if (step.index < 0) bad("no list element named '" + step.element + "'");
+    }
+    if (step.index >= 0) {
+      if (!cur.IsSequence() || step.index >= static_cast<long>(cur.size())) {
+        bad("no list element [" + std::to_string(step.index) + "]");
+      }
+      resolved += "[" + std::to_string(step.index) + "]";
       if (last) {
-        cur[static_cast<std::size_t>(segs[s].index)] = parsed;
+        cur[static_cast<std::size_t>(step.index)] = parsed;
       } else {
-        cur.reset(cur[static_cast<std::size_t>(segs[s].index)]);
+        cur.reset(cur[static_cast<std::size_t>(step.index)]);
       }
     } else {
       if (cur.IsDefined() && !cur.IsNull() && !cur.IsMap())
-        bad("'" + segs[s].key + "' is not inside a map");
+        bad("'" + step.key + "' is not inside a map");
+      resolved += (resolved.empty() ? "" : ".") + step.key;
       if (last) {
-        cur[segs[s].key] = parsed;
+        cur[step.key] = parsed;
       } else {
-        YAML::Node next = cur[segs[s].key];
+        YAML::Node next = cur[step.key];
         cur.reset(next);
       }
     }
   }
-  source_->overridden.insert(key_path);
+  source_->overridden[resolved] = key_path;
 }
 
 }  // namespace gridfuse

@@ -76,7 +76,8 @@ Experiment parseExperiment(const ConfigNode& e, std::size_t index, const Session
 
 }  // namespace
 
-Design loadDesign(const std::filesystem::path& file) {
+Design loadDesign(const std::filesystem::path& file,
+                  const std::vector<std::string>& base_overrides) {
   const ConfigNode root = ConfigNode::loadFile(file);
   root.expectMap({"design", "experiments"});
   Design d;
@@ -90,7 +91,7 @@ Design loadDesign(const std::filesystem::path& file) {
   if (!std::filesystem::exists(d.base_session)) {
     h["base_session"].fail("session file " + d.base_session.string() + " does not exist");
   }
-  d.base = loadSession(d.base_session);
+  d.base = loadSession(d.base_session, base_overrides);
   if (d.base.evaluation_world.empty()) {
     h["base_session"].fail("the base session needs `evaluation: {world: ...}` (the truth map)");
   }

@@ -91,6 +91,21 @@ PluginInfo simLabInfo() {
            .min = 0,
            .max = 100,
            .description = "Gaussian range noise"},
+          {.name = "sonar_critical_angle_deg",
+           .type = ParamType::kNumber,
+           .unit = "deg",
+           .default_value = "40",
+           .min = 0,
+           .max = 90,
+           .description = "rays meeting a surface more obliquely than this are reflected away "
+                          "(specular) and return no echo"},
+          {.name = "sonar_crosstalk_prob",
+           .type = ParamType::kNumber,
+           .unit = "probability",
+           .default_value = "0.05",
+           .min = 0,
+           .max = 1,
+           .description = "chance that a transducer reports the echo of a neighbour's ping"},
           {.name = "sonar_specular_prob",
            .type = ParamType::kNumber,
            .unit = "probability",
@@ -203,11 +218,12 @@ PluginInfo simLabInfo() {
                           "file's setting"}}};
 }
 
-std::optional<double> rayCast(const std::vector<Cylinder>& cylinders, const Eigen::Vector2d& o,
-                              const Eigen::Vector2d& d) {
-  std::optional<double> best;
+std::optional<RayHit> rayCastHit(const std::vector<Cylinder>& cylinders,
+                                 const Eigen::Vector2d& o, const Eigen::Vector2d& d) {
+  std::optional<RayHit> best;
   for (const Cylinder& c : cylinders) {
-    const Eigen::Vector2d f = o - Eigen::Vector2d(c.x_cm, c.y_cm);
+    const Eigen::Vector2d centre(c.x_cm, c.y_cm);
+    const Eigen::Vector2d f = o - centre;
     const double r = c.diameter_cm / 2;
     const double b = f.dot(d), cc = f.squaredNorm() - r * r;
     const double disc = b * b - cc;
@@ -215,9 +231,17 @@ std::optional<double> rayCast(const std::vector<Cylinder>& cylinders, const Eige
     double t = -b - std::sqrt(disc);
     if (t < 0) t = cc <= 0 ? 0.0 : -b + std::sqrt(disc);  // inside: distance 0
     if (t < 0) continue;
-    if (!best || t < *best) best = t;
+    if (best && t >= best->distance) continue;
+    const Eigen::Vector2d at = o + t * d - centre;
+    best = RayHit{t, at.norm() > 0 ? Eigen::Vector2d(at.normalized()) : Eigen::Vector2d(-d)};
   }
   return best;
+}
+
+std::optional<double> rayCast(const std::vector<Cylinder>& cylinders, const Eigen::Vector2d& o,
+                              const Eigen::Vector2d& d) {
+  const auto hit = rayCastHit(cylinders, o, d);
+  return hit ? std::optional<double>(hit->distance) : std::nullopt;
 }
 
 namespace {
@@ -365,6 +389,8 @@ SimLabOptions parseSimLabOptions(const Params& p) {
   o.sonar_rays = static_cast<int>(p.integer("sonar_rays"));
   o.sonar_sigma_cm = p.number("sonar_sigma_cm");
   o.sonar_specular_prob = p.number("sonar_specular_prob");
+  o.sonar_critical_angle = degToRad(p.number("sonar_critical_angle_deg"));
+  o.sonar_crosstalk_prob = p.number("sonar_crosstalk_prob");
   o.sonar_max_range_cm = p.number("sonar_max_range_cm");
 
   o.laser_beams = static_cast<int>(p.integer("laser_beams"));
@@ -436,28 +462,46 @@ Pose2D SimLab::odometry(double t) {
   return {truth.x + odom_error_.x, truth.y + odom_error_.y, truth.yaw + odom_error_.yaw, t};
 }
 
+std::optional<double> SimLab::firstEcho(const Pose2D& transducer) const {
+  // The nearest surface across the main lobe that reflects back: a ray meeting a cylinder more
+  // obliquely than the critical angle is mirrored away and returns nothing.
+  const int rays = o_.sonar_rays;
+  const double lobe = o_.sonar_lobe, cos_critical = std::cos(o_.sonar_critical_angle);
+  std::optional<double> best;
+  for (int k = 0; k < rays; ++k) {
+    const double off = rays == 1 ? 0.0 : -lobe / 2 + lobe * k / (rays - 1);
+    const Eigen::Vector2d o(transducer.x, transducer.y);
+    const Eigen::Vector2d d(std::cos(transducer.yaw + off), std::sin(transducer.yaw + off));
+    const auto hit = rayCastHit(world_.cylinders, o, d);
+    if (!hit || -d.dot(hit->normal) < cos_critical) continue;
+    if (!best || hit->distance < *best) best = hit->distance;
+  }
+  return best;
+}
+
 SonarRanges SimLab::sonar(const Pose2D& truth, const Pose2D& odom) {
   SonarRanges s;
   s.pose = odom;
   s.max_range_cm = o_.sonar_max_range_cm;
   std::normal_distribution<double> n(0.0, o_.sonar_sigma_cm);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  const int rays = o_.sonar_rays;
-  const double lobe = o_.sonar_lobe, max_range = o_.sonar_max_range_cm;
-  for (const Pose2D& m : o_.sonar_mounts) {
-    const Pose2D w = truth.compose(m);
-    std::optional<double> best;
-    for (int k = 0; k < rays; ++k) {
-      const double off = rays == 1 ? 0.0 : -lobe / 2 + lobe * k / (rays - 1);
-      const auto hit =
-          rayCast(world_.cylinders, {w.x, w.y}, {std::cos(w.yaw + off), std::sin(w.yaw + off)});
-      if (hit && (!best || *hit < *best)) best = hit;
+  const double max_range = o_.sonar_max_range_cm;
+  const std::size_t count = o_.sonar_mounts.size();
+  std::vector<std::optional<double>> echo(count);
+  for (std::size_t i = 0; i < count; ++i) echo[i] = firstEcho(truth.compose(o_.sonar_mounts[i]));
+  for (std::size_t i = 0; i < count; ++i) {
+    std::optional<double> best = echo[i];
+    // Crosstalk: the transducer hears the echo of a neighbour's ping (the ring fires in
+    // sequence), and reports half that ping's round trip from the neighbour.
+    if (count > 1 && u(rng_sonar_) < o_.sonar_crosstalk_prob) {
+      const std::size_t j = i == 0 ? 1 : i + 1 == count ? i - 1 : (u(rng_sonar_) < 0.5 ? i - 1 : i + 1);
+      if (echo[j] && (!best || *echo[j] < *best)) best = echo[j];
     }
     const double noise = n(rng_sonar_);
-    const bool specular = u(rng_sonar_) < o_.sonar_specular_prob;
+    const bool dropout = u(rng_sonar_) < o_.sonar_specular_prob;
     double r = max_range;
-    if (best && *best < max_range && !specular) r = std::clamp(*best + noise, 0.0, max_range);
-    s.transducers.push_back({m, r});
+    if (best && *best < max_range && !dropout) r = std::clamp(*best + noise, 0.0, max_range);
+    s.transducers.push_back({o_.sonar_mounts[i], r});
   }
   return s;
 }

@@ -8,6 +8,16 @@
 
 namespace gridfuse::drivers {
 
+/// Where a ray meets a surface: the distance [cm] and the outward surface normal there.
+struct RayHit {
+  double distance = 0;
+  Eigen::Vector2d normal{0, 0};
+};
+
+/// The first cylinder surface along the ray o + t·d (|d| = 1), if any.
+[[nodiscard]] std::optional<RayHit> rayCastHit(const std::vector<Cylinder>& cylinders,
+                                               const Eigen::Vector2d& o, const Eigen::Vector2d& d);
+
 /// Distance [cm] along the ray o + t·d (|d| = 1) to the first cylinder surface, if any.
 [[nodiscard]] std::optional<double> rayCast(const std::vector<Cylinder>& cylinders,
                                             const Eigen::Vector2d& o, const Eigen::Vector2d& d);
@@ -36,6 +46,8 @@ struct SimLabOptions {
   double sonar_lobe = 0;                                      ///< [rad] full width of the main lobe
   int sonar_rays = 15;
   double sonar_sigma_cm = 1, sonar_specular_prob = 0.05, sonar_max_range_cm = 500;
+  double sonar_critical_angle = 0.6981;  ///< [rad] beyond this incidence a ray is mirrored away
+  double sonar_crosstalk_prob = 0.05;
   int laser_beams = 181;
   double laser_start = 0, laser_increment = 0;  ///< [rad]
   double laser_sigma_cm = 0.5, laser_systematic_cm = 1.5, laser_max_range_cm = 800;
@@ -83,6 +95,8 @@ class SimLab final : public Driver {
   }
   Pose2D odometry(double t);
   SonarRanges sonar(const Pose2D& truth, const Pose2D& odom);
+  /// Range [cm] of the first echo that returns to a transducer at `transducer` (world frame).
+  [[nodiscard]] std::optional<double> firstEcho(const Pose2D& transducer) const;
   RangeScan laser(const Pose2D& truth, const Pose2D& odom);
 
   SimLabOptions o_;

@@ -33,6 +33,65 @@ TEST(AdpWa, AverageIsTruncated) {
   EXPECT_EQ(a.fuse({0, in, {}}).fused, gridOf(1, 2, {5, 1}));
 }
 
+TEST(AdpWa, TypeIIKeepsThePreviousValueWhenNothingIsCoOccupied) {
+  // Cycle 0: A and B each mark one cell alone with weight 0.6 (W = 1.2 < Avg = 2): the fused map
+  // is empty and both Type II sums are 0. Cycles 1 and 2: both mark cells 0 and 1 alike.
+  const GridGeometry g(1, 4, 5, {0, 0});
+  const std::vector<Grid> apart{gridOf(1, 4, {2, 0, 0, 0}), gridOf(1, 4, {0, 0, 0, 2})};
+  const std::vector<Grid> together{gridOf(1, 4, {2, 2, 0, 0}), gridOf(1, 4, {2, 2, 0, 0})};
+  const std::string base = "{performance_measure: type2, initial_weights: {A: 0.6, B: 0.6}, ";
+  AdpWa keep = make(g, {"A", "B"}, base + "type2_zero_error: keep_previous}");
+  AdpWa zero = make(g, {"A", "B"}, base + "type2_zero_error: zero}");
+  EXPECT_EQ(keep.fuse({0, apart, {}}).fused, gridOf(1, 4, {0, 0, 0, 0}));
+  EXPECT_EQ(zero.fuse({0, apart, {}}).fused, gridOf(1, 4, {0, 0, 0, 0}));
+  // Kept: the weights stay 0.6, W = 2.4 ≥ 2; zeroed: (0 + 0.6) / 2 = 0.3, W = 1.2 < 2.
+  const FusionOutput k1 = keep.fuse({1, together, {}}), z1 = zero.fuse({1, together, {}});
+  EXPECT_DOUBLE_EQ(k1.sensors[0].weight, 0.6);
+  EXPECT_DOUBLE_EQ(z1.sensors[0].weight, 0.3);
+  EXPECT_EQ(k1.fused, gridOf(1, 4, {2, 2, 0, 0}));
+  EXPECT_EQ(z1.fused, gridOf(1, 4, {0, 0, 0, 0}));
+  // Cycle 2: the zero rule has locked every weight at 0 and the map empty for good.
+  const FusionOutput k2 = keep.fuse({2, together, {}}), z2 = zero.fuse({2, together, {}});
+  EXPECT_EQ(k2.fused, gridOf(1, 4, {2, 2, 0, 0}));
+  EXPECT_DOUBLE_EQ(z2.sensors[0].weight, 0.0);
+  EXPECT_EQ(z2.fused, gridOf(1, 4, {0, 0, 0, 0}));
+}
+
+TEST(AdpWa, ExponentialTypeIIAveragesTheRawSumThenNormalises) {
+  // The appendix code: w ← (raw + w) / 2 per sensor, then all divided by the largest.
+  const GridGeometry g(1, 2, 5, {0, 0});
+  AdpWa a = make(g, {"A", "B"},
+                 "{performance_measure: type2, smoothing: exponential, "
+                 "initial_weights: {A: 1, B: 1}}");
+  // Fused: Avg of (4, 2) = 3 with W = 6 ≥ 3 in cell 0; raw A = (1/3)², raw B = (1/3)².
+  const std::vector<Grid> in{gridOf(1, 2, {4, 0}), gridOf(1, 2, {2, 0})};
+  (void)a.fuse({0, in, {}});
+  // Both (1/9 + 1) / 2, equal, normalised to 1.
+  const FusionOutput second = a.fuse({1, in, {}});
+  EXPECT_DOUBLE_EQ(second.sensors[0].weight, 1.0);
+  EXPECT_DOUBLE_EQ(second.sensors[1].weight, 1.0);
+}
+
+TEST(AdpWa, KnifeEdgeOfAFullSensorWithWeightOneInTheFirstCycle) {
+  // A marks every cell (a `full` fault) and has initial weight 1: W = Avg = 1 wherever A is alone.
+  const GridGeometry g(2, 2, 5, {0, 0});
+  const std::vector<Grid> in{Grid(g, 1), Grid(g, 0)};
+  const std::string base = "{initial_weights: {A: 1.0, B: 0.3}, first_cycle: ";
+  EXPECT_EQ(make(g, {"A", "B"}, base + "same}").fuse({0, in, {}}).fused, Grid(g, 1))
+      << "W >= Avg keeps the full map";
+  EXPECT_EQ(make(g, {"A", "B"}, base + "strict}").fuse({0, in, {}}).fused, Grid(g, 0))
+      << "W > Avg in the first cycle";
+  EXPECT_EQ(make(g, {"A", "B"}, base + "weight_sum_divisor}").fuse({0, in, {}}).fused, Grid(g, 0))
+      << "W = 1 / 1.3 < 1";
+  // The divisor is the first cycle's only: afterwards D = 1 again (two sensors, each weight 1,
+  // both marking with 1: W = 2 ≥ 1).
+  AdpWa later = make(g, {"A", "B"}, "{initial_weights: {A: 1.0, B: 1.0}, first_cycle: "
+                                    "weight_sum_divisor}");
+  const std::vector<Grid> both{Grid(g, 1), Grid(g, 1)};
+  EXPECT_EQ(later.fuse({0, both, {}}).fused, Grid(g, 1));  // W = 2 / 2 = 1 ≥ 1
+  EXPECT_DOUBLE_EQ(later.fuse({1, both, {}}).sensors[0].weight, 1.0);
+}
+
 struct KeepCase {
   const char* keep;
   const char* normalize;

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <initializer_list>
+#include <map>
 #include <memory>
 #include <set>
 #include <string>
@@ -90,7 +91,7 @@ class GRIDFUSE_API ConfigNode {
  private:
   struct Source {
     std::filesystem::path file;
-    std::set<std::string> overridden;
+    std::map<std::string, std::string> overridden;  ///< key path (indices) → as given to --set
   };
   ConfigNode(const YAML::Node& node, std::string path, std::shared_ptr<Source> source,
              YAML::Mark mark);

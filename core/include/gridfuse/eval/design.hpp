@@ -45,9 +45,11 @@ struct Design {
   SessionConfig base;  ///< the parsed base session
 };
 
-/// Loads and validates a design and its base session (sensor and algorithm names, conditions).
+/// Loads and validates a design and its base session (sensor and algorithm names, conditions);
+/// `base_overrides` (`key.path=value`, as `--set`) change the base session first.
 /// @throws ConfigError with `file:line:col: key.path: ...`.
-GRIDFUSE_API Design loadDesign(const std::filesystem::path& file);
+GRIDFUSE_API Design loadDesign(const std::filesystem::path& file,
+                               const std::vector<std::string>& base_overrides = {});
 
 /// The session of one repetition of one experiment: the base session with the experiment's
 /// faults and values, the design's algorithms (in design order) and seed `design.seed + r`.

@@ -1,0 +1,282 @@
+#!/usr/bin/env python3
+"""Regenerates the tables of docs/results.md from the runs they describe.
+
+Every table in docs/results.md sits between `<!-- begin: NAME -->` and `<!-- end: NAME -->` and
+is written by this script from the `measures.csv` / `stats.json` of the runs it names: the shipped
+thesis designs at their seeds, the thesis's own raw data (docs/data/thesis-raw) analysed by the
+same code, and the evidence runs that isolate each divergence (variants set with `--set`).
+
+    scripts/results.py                       # run everything, rewrite the tables
+    scripts/results.py --check               # the tables of the shipped designs and the thesis's
+                                             # data must equal a regeneration (a test runs this)
+Only the standard library is used.
+"""
+
+import argparse
+import csv
+import json
+import os
+import re
+import subprocess
+import sys
+from collections import defaultdict
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+MEASURES = ["OO", "EE", "OE", "EO"]
+DESIGNS = {
+    "extended_framework": {"raw": "extended_framework.csv", "pair": None},
+    "adpwa": {"raw": "adpwa.csv", "pair": ["AdpWA1", "AFL"]},
+}
+ADPWA = ["AdpWA1", "AdpWA2", "AdpWA3", "AdpWA4"]
+
+# Evidence runs: each changes the shipped session in one respect (`--set` on the base session).
+def sets_for(names, key, value):
+    return [f"fusion[{n}].params.{key}={value}" for n in names]
+
+SONAR_12 = [f"logical_sensors[{n}].params.cone_half_width_deg=12.5" for n in ("US1", "US2")]
+
+EVIDENCE = {
+    "adpwa": [
+        ("shipped", []),
+        ("smoothing: two_point (prose)", sets_for(ADPWA + ["AFL"], "smoothing", "two_point")),
+        ("smoothing: exponential (code)", sets_for(ADPWA + ["AFL"], "smoothing", "exponential")),
+        ("first_cycle: same", sets_for(ADPWA, "first_cycle", "same")),
+        ("first_cycle: strict", sets_for(ADPWA, "first_cycle", "strict")),
+        ("first_cycle: weight_sum_divisor", sets_for(ADPWA, "first_cycle", "weight_sum_divisor")),
+        ("first_cycle: same, laser weights 0.99",
+         sets_for(ADPWA, "first_cycle", "same")
+         + [f"fusion[{n}].params.initial_weights.{ls}=0.99" for n in ADPWA
+            for ls in ("LASER1", "LASER2")]),
+        ("exponential and weight_sum_divisor",
+         sets_for(ADPWA + ["AFL"], "smoothing", "exponential")
+         + sets_for(ADPWA, "first_cycle", "weight_sum_divisor")),
+        ("exponential and strict",
+         sets_for(ADPWA + ["AFL"], "smoothing", "exponential")
+         + sets_for(ADPWA, "first_cycle", "strict")),
+        ("type2_zero_error: zero (the old lock)", sets_for(["AdpWA2", "AdpWA4"],
+                                                           "type2_zero_error", "zero")),
+        ("sonar cones ±12.5° (a real Polaroid beam)", SONAR_12),
+    ],
+    "extended_framework": [
+        ("shipped", []),
+        ("smoothing: two_point (prose)", sets_for(["AFL"], "smoothing", "two_point")),
+        ("smoothing: exponential (code)", sets_for(["AFL"], "smoothing", "exponential")),
+        ("sonar cones ±12.5° (a real Polaroid beam)", SONAR_12),
+    ],
+}
+
+
+def run(cmd):
+    res = subprocess.run(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    if res.returncode != 0:
+        sys.exit("results: failed: " + " ".join(cmd) + "\n" + res.stdout)
+    return res.stdout
+
+
+def evaluate(cli, design, out, jobs, extra=()):
+    run([cli, "evaluate", f"configs/experiments/{design}.yaml", "--out", out, "--jobs", str(jobs),
+         *extra])
+    return load(out)
+
+
+def load(out):
+    with open(os.path.join(out, "stats.json")) as f:
+        stats = json.load(f)
+    means = defaultdict(list)
+    with open(os.path.join(out, "measures.csv")) as f:
+        for row in csv.DictReader(f):
+            for m in MEASURES:
+                means[(row["experiment"], row["algorithm"], m)].append(float(row[m]))
+    return {"stats": stats, "means": {k: sum(v) / len(v) for k, v in means.items()}}
+
+
+def raw_means(design):
+    means = defaultdict(list)
+    with open(os.path.join(ROOT, "docs", "data", "thesis-raw", DESIGNS[design]["raw"])) as f:
+        for row in csv.DictReader(f):
+            for m in MEASURES:
+                means[(row["experiment"], row["algorithm"], m)].append(float(row[m]))
+    return {k: sum(v) / len(v) for k, v in means.items()}
+
+
+def fmt(x, digits=3):
+    return f"{x:.{digits}f}"
+
+
+def mad(a, b, keys):
+    """Mean absolute difference of two tables of means over `keys`."""
+    return sum(abs(a[k] - b[k]) for k in keys) / len(keys)
+
+
+def means_table(design, thesis, ours):
+    stats = ours["stats"]
+    algs, exps = stats["algorithms"], stats["experiments"]
+    head = "| exp | algorithm | " + " | ".join(f"{m} thesis | {m} GridFuse" for m in MEASURES) + " |"
+    lines = [head, "|---|---|" + "---|" * (2 * len(MEASURES))]
+    for e in exps:
+        for a in algs:
+            cells = []
+            for m in MEASURES:
+                cells += [fmt(thesis[(e, a, m)]), fmt(ours["means"][(e, a, m)])]
+            lines.append(f"| {e} | {a} | " + " | ".join(cells) + " |")
+    lines.append("")
+    lines.append("Mean absolute difference to the thesis, per algorithm (all experiments and "
+                 "measures): " + ", ".join(
+                     f"{a} {fmt(mad(thesis, ours['means'], [(e, a, m) for e in exps for m in MEASURES]))}"
+                     for a in algs) + ".")
+    return "\n".join(lines)
+
+
+def verdict_table(thesis_stats, ours_stats):
+    def row(label, f):
+        return f"| {label} | {f(thesis_stats)} | {f(ours_stats)} |"
+
+    def tops(s):
+        return ", ".join(f"{a} {n}" for a, n in s["top_subgroup_counts"].items())
+
+    def sign(s):
+        t = s["sign_test"]
+        return (f"{t['best']} vs {t['second']}: {t['wins']} / {t['losses']} / {t['ties']} cases, "
+                f"p = {t['p_value']:.3g}")
+
+    def per_rep(s):
+        t = s["sign_test"]["per_repetition"]
+        return f"{t['wins']} / {t['losses']} / {t['ties']}, p = {t['p_value']:.3g}"
+
+    def crit(s):
+        c = s["critical_value"]
+        return f"{c['value']:g} ({c['method']}, α = {c['achieved_alpha']:.3f})"
+
+    lines = ["| | the thesis's raw data, analysed by GridFuse | GridFuse's runs |", "|---|---|---|",
+             row("critical rank-sum difference", crit),
+             row("top-subgroup memberships", tops),
+             row("sign test (won / lost / tied cases)", sign),
+             row("per repetition (for comparison only)", per_rep)]
+    return "\n".join(lines)
+
+
+def cases_table(thesis_stats, ours_stats):
+    def cell(c, t):
+        w = c["winner"]
+        return f"{c['best_better']}/{c['second_better']} {w}"
+
+    def by_key(s):
+        return {(c["experiment"], c["measure"]): c for c in s["sign_test"]["cases"]}
+
+    th, us = by_key(thesis_stats), by_key(ours_stats)
+    exps = ours_stats["experiments"]
+    t, u = thesis_stats["sign_test"], ours_stats["sign_test"]
+    lines = [f"Repetitions won by {t['best']} / {t['second']} in the thesis's data, and by "
+             f"{u['best']} / {u['second']} in GridFuse's runs, per case (→ winner):", "",
+             "| exp | " + " | ".join(f"{m} thesis | {m} GridFuse" for m in MEASURES) + " |",
+             "|---|" + "---|" * (2 * len(MEASURES))]
+    for e in exps:
+        cells = []
+        for m in MEASURES:
+            cells += [cell(th[(e, m)], t), cell(us[(e, m)], u)]
+        lines.append(f"| {e} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def evidence_table(design, thesis, runs):
+    base = runs[0][1]["stats"]
+    algs, exps = base["algorithms"], base["experiments"]
+    lines = ["| run | " + " | ".join(algs) + " | all |", "|---|" + "---|" * (len(algs) + 1)]
+    for label, r in runs:
+        keys_all = [(e, a, m) for e in exps for a in algs for m in MEASURES]
+        cells = [fmt(mad(thesis, r["means"], [(e, a, m) for e in exps for m in MEASURES]))
+                 for a in algs]
+        t = r["stats"]["sign_test"]
+        lines.append(f"| {label} | " + " | ".join(cells) + f" | {fmt(mad(thesis, r['means'], keys_all))} |")
+    return "\n".join(lines)
+
+
+def repetitions_table(ours, more, reps):
+    s = ours["stats"]
+    lines = ["| measure | largest SD | Δ | repetitions needed | enough with " +
+             str(s["repetitions"]) + "? |", "|---|---|---|---|---|"]
+    for m, r in s["repetitions_needed"].items():
+        lines.append(f"| {m} | {r['max_sd']:.3g} | {r['delta']:.3g} | {r['needed']} | "
+                     f"{'yes' if r['enough'] else 'no'} |")
+    if more is not None:
+        t, o = more["stats"]["sign_test"], ours["stats"]["sign_test"]
+        lines += ["", f"With {reps} repetitions: top-subgroup memberships " +
+                  ", ".join(f"{a} {n}" for a, n in more["stats"]["top_subgroup_counts"].items()) +
+                  f"; sign test {t['best']} vs {t['second']}: {t['wins']} / {t['losses']} / "
+                  f"{t['ties']} cases, p = {t['p_value']:.3g} (with {s['repetitions']}: "
+                  f"{o['best']} vs {o['second']}, {o['wins']} / {o['losses']} / {o['ties']}, "
+                  f"p = {o['p_value']:.3g})."]
+    return "\n".join(lines)
+
+
+def replace_blocks(text, blocks):
+    for name, body in blocks.items():
+        pattern = re.compile(r"(<!-- begin: " + re.escape(name) + r" -->\n).*?(<!-- end: " +
+                             re.escape(name) + r" -->)", re.S)
+        if not pattern.search(text):
+            sys.exit(f"results: docs/results.md has no block '{name}'")
+        text = pattern.sub(lambda m: m.group(1) + body + "\n" + m.group(2), text)
+    return text
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    p.add_argument("--build", default="build")
+    p.add_argument("--work", default=os.path.join("out", "results"))
+    p.add_argument("--jobs", type=int, default=os.cpu_count() or 2)
+    p.add_argument("--check", action="store_true",
+                   help="regenerate the shipped-design tables and compare with docs/results.md")
+    p.add_argument("--max-repetitions", type=int, default=60,
+                   help="cap on the repetitions run for the repetitions check (default 60)")
+    args = p.parse_args()
+    cli = os.path.abspath(os.path.join(args.build, "apps", "gridfuse", "gridfuse"))
+    work = os.path.abspath(args.work)
+    blocks = {}
+    for design, d in DESIGNS.items():
+        thesis_out = os.path.join(work, f"thesis-{design}")
+        extra = ["--from-measures", os.path.join(ROOT, "docs", "data", "thesis-raw", d["raw"])]
+        run([cli, "evaluate", f"configs/experiments/{design}.yaml", "--out", thesis_out, *extra])
+        thesis_stats = load_stats(thesis_out)
+        ours = evaluate(cli, design, os.path.join(work, design), args.jobs)
+        thesis = raw_means(design)
+        blocks[f"means-{design}"] = means_table(design, thesis, ours)
+        blocks[f"verdict-{design}"] = verdict_table(thesis_stats, ours["stats"])
+        blocks[f"cases-{design}"] = cases_table(thesis_stats, ours["stats"])
+        if args.check:
+            continue
+        runs = [(label, ours if not sets else
+                 evaluate(cli, design, os.path.join(work, f"{design}-v{i}"), args.jobs,
+                          [x for s in sets for x in ("--set", s)]))
+                for i, (label, sets) in enumerate(EVIDENCE[design])]
+        blocks[f"evidence-{design}"] = evidence_table(design, thesis, runs)
+        need = max(r["needed"] for r in ours["stats"]["repetitions_needed"].values())
+        reps = min(max(need, ours["stats"]["repetitions"]), args.max_repetitions)
+        more = None
+        if reps > ours["stats"]["repetitions"]:
+            more = evaluate(cli, design, os.path.join(work, f"{design}-r{reps}"), args.jobs,
+                            ["--repetitions", str(reps)])
+        blocks[f"repetitions-{design}"] = repetitions_table(ours, more, reps)
+    path = os.path.join(ROOT, "docs", "results.md")
+    with open(path) as f:
+        text = f.read()
+    new = replace_blocks(text, blocks)
+    if args.check:
+        if new != text:
+            with open(os.path.join(work, "results.md"), "w") as f:
+                f.write(new)
+            sys.exit("results: docs/results.md differs from a regeneration (see "
+                     f"{os.path.join(work, 'results.md')}; run scripts/results.py)")
+        print("results: the generated tables match")
+        return
+    with open(path, "w") as f:
+        f.write(new)
+    print(f"results: wrote {len(blocks)} tables into docs/results.md")
+
+
+def load_stats(out):
+    with open(os.path.join(out, "stats.json")) as f:
+        return json.load(f)
+
+
+if __name__ == "__main__":
+    main()
