@@ -2,7 +2,7 @@
 # Installs every Debian 12 package GridFuse needs to build, test and benchmark.
 set -euo pipefail
 packages=(
-  cmake ninja-build g++ pkg-config
+  cmake ninja-build g++ pkg-config python3
   libboost-dev libeigen3-dev libyaml-cpp-dev libopencv-dev
   libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev

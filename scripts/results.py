@@ -37,30 +37,26 @@ SONAR_12 = [f"logical_sensors[{n}].params.cone_half_width_deg=12.5" for n in ("U
 
 EVIDENCE = {
     "adpwa": [
-        ("shipped", []),
-        ("smoothing: two_point (prose)", sets_for(ADPWA + ["AFL"], "smoothing", "two_point")),
-        ("smoothing: exponential (code)", sets_for(ADPWA + ["AFL"], "smoothing", "exponential")),
-        ("first_cycle: same", sets_for(ADPWA, "first_cycle", "same")),
-        ("first_cycle: strict", sets_for(ADPWA, "first_cycle", "strict")),
-        ("first_cycle: weight_sum_divisor", sets_for(ADPWA, "first_cycle", "weight_sum_divisor")),
+        ("shipped: exponential smoothing, first cycle ÷ Σ initial weights", []),
+        ("smoothing: two_point (the prose)", sets_for(ADPWA + ["AFL"], "smoothing", "two_point")),
+        ("first_cycle: same (W ≥ Avg from the start: the knife edge)",
+         sets_for(ADPWA, "first_cycle", "same")),
+        ("first_cycle: strict (W > Avg in the first cycle)", sets_for(ADPWA, "first_cycle", "strict")),
         ("first_cycle: same, laser weights 0.99",
          sets_for(ADPWA, "first_cycle", "same")
          + [f"fusion[{n}].params.initial_weights.{ls}=0.99" for n in ADPWA
             for ls in ("LASER1", "LASER2")]),
-        ("exponential and weight_sum_divisor",
-         sets_for(ADPWA + ["AFL"], "smoothing", "exponential")
-         + sets_for(ADPWA, "first_cycle", "weight_sum_divisor")),
-        ("exponential and strict",
-         sets_for(ADPWA + ["AFL"], "smoothing", "exponential")
-         + sets_for(ADPWA, "first_cycle", "strict")),
-        ("type2_zero_error: zero (the old lock)", sets_for(["AdpWA2", "AdpWA4"],
-                                                           "type2_zero_error", "zero")),
+        ("type2_zero_error: zero (the lock)", sets_for(["AdpWA2", "AdpWA4"],
+                                                      "type2_zero_error", "zero")),
+        ("AFL defuzzify: area_weighted_sum (the code)", sets_for(["AFL"], "defuzzify",
+                                                                 "area_weighted_sum")),
         ("sonar cones ±12.5° (a real Polaroid beam)", SONAR_12),
     ],
     "extended_framework": [
-        ("shipped", []),
-        ("smoothing: two_point (prose)", sets_for(["AFL"], "smoothing", "two_point")),
-        ("smoothing: exponential (code)", sets_for(["AFL"], "smoothing", "exponential")),
+        ("shipped: AFL with exponential smoothing", []),
+        ("AFL smoothing: two_point (the prose)", sets_for(["AFL"], "smoothing", "two_point")),
+        ("AFL defuzzify: area_weighted_sum (the code)", sets_for(["AFL"], "defuzzify",
+                                                                 "area_weighted_sum")),
         ("sonar cones ±12.5° (a real Polaroid beam)", SONAR_12),
     ],
 }
@@ -191,6 +187,20 @@ def evidence_table(design, thesis, runs):
     return "\n".join(lines)
 
 
+def knife_edge_table(thesis, runs):
+    """AdpWA1 in the experiments with a full laser, by first-cycle rule."""
+    lines = ["| AdpWA1 | " + " | ".join(f"exp {e} {m}" for e in ("1", "2") for m in ("OO", "EE"))
+             + " |", "|---|---|---|---|---|",
+             "| thesis (Appendix XII) | " +
+             " | ".join(fmt(thesis[(e, "AdpWA1", m)]) for e in ("1", "2") for m in ("OO", "EE")) +
+             " |"]
+    for label, r in runs:
+        if label.startswith("shipped") or label.startswith("first_cycle"):
+            lines.append(f"| {label} | " + " | ".join(
+                fmt(r["means"][(e, "AdpWA1", m)]) for e in ("1", "2") for m in ("OO", "EE")) + " |")
+    return "\n".join(lines)
+
+
 def repetitions_table(ours, more, reps):
     s = ours["stats"]
     lines = ["| measure | largest SD | Δ | repetitions needed | enough with " +
@@ -206,6 +216,51 @@ def repetitions_table(ours, more, reps):
                   f"{t['ties']} cases, p = {t['p_value']:.3g} (with {s['repetitions']}: "
                   f"{o['best']} vs {o['second']}, {o['wins']} / {o['losses']} / {o['ties']}, "
                   f"p = {o['p_value']:.3g})."]
+    return "\n".join(lines)
+
+
+def sonar_table(cli, work):
+    """How often the two sonar tables (US1, US2) disagree in the thesis session, per cone."""
+    lines = ["| sonar logical sensors' cone | cycles | cells marked by US1 per cycle | "
+             "cells where US1 and US2 differ per cycle | in the global maps |",
+             "|---|---|---|---|---|"]
+    for cone in ("5", "12.5"):
+        out = os.path.join(work, f"sonar-{cone}")
+        run([cli, "run", "configs/thesis_lab.yaml", "--out", out, "--save-cycles",
+             "--set", f"logical_sensors[US1].params.cone_half_width_deg={cone}",
+             "--set", f"logical_sensors[US2].params.cone_half_width_deg={cone}"])
+        def grid(p):
+            with open(p) as f:
+                return [[int(x) > 0 for x in row] for row in csv.reader(f)]
+        cycles = sorted(os.listdir(os.path.join(out, "cycles")))
+        diff = marked = 0
+        for c in cycles:
+            a = grid(os.path.join(out, "cycles", c, "ls_US1.csv"))
+            b = grid(os.path.join(out, "cycles", c, "ls_US2.csv"))
+            diff += sum(x != y for ra, rb in zip(a, b) for x, y in zip(ra, rb))
+            marked += sum(x for r in a for x in r)
+        ga = grid(os.path.join(out, "ls", "US1.csv"))
+        gb = grid(os.path.join(out, "ls", "US2.csv"))
+        gdiff = sum(x != y for ra, rb in zip(ga, gb) for x, y in zip(ra, rb))
+        label = "±5° (the thesis's)" if cone == "5" else "±12.5°"
+        lines.append(f"| {label} | {len(cycles)} | {marked / len(cycles):.1f} | "
+                     f"{diff / len(cycles):.1f} | {gdiff} |")
+    return "\n".join(lines)
+
+
+def beyond_table(r):
+    s = r["stats"]
+    algs, exps = s["algorithms"], s["experiments"]
+    lines = ["| algorithm | in the top subgroup (of " + str(len(exps) * len(MEASURES)) +
+             " cases) | " + " | ".join(f"mean {m}" for m in MEASURES) + " |",
+             "|---|---|" + "---|" * len(MEASURES)]
+    for a in algs:
+        means = [sum(r["means"][(e, a, m)] for e in exps) / len(exps) for m in MEASURES]
+        lines.append(f"| {a} | {s['top_subgroup_counts'][a]} | " +
+                     " | ".join(fmt(x) for x in means) + " |")
+    t = s["sign_test"]
+    lines += ["", f"Sign test {t['best']} vs {t['second']}: {t['wins']} / {t['losses']} / "
+              f"{t['ties']} cases, p = {t['p_value']:.3g}."]
     return "\n".join(lines)
 
 
@@ -249,6 +304,8 @@ def main():
                           [x for s in sets for x in ("--set", s)]))
                 for i, (label, sets) in enumerate(EVIDENCE[design])]
         blocks[f"evidence-{design}"] = evidence_table(design, thesis, runs)
+        if design == "adpwa":
+            blocks["knife-edge"] = knife_edge_table(thesis, runs)
         need = max(r["needed"] for r in ours["stats"]["repetitions_needed"].values())
         reps = min(max(need, ours["stats"]["repetitions"]), args.max_repetitions)
         more = None
@@ -256,6 +313,10 @@ def main():
             more = evaluate(cli, design, os.path.join(work, f"{design}-r{reps}"), args.jobs,
                             ["--repetitions", str(reps)])
         blocks[f"repetitions-{design}"] = repetitions_table(ours, more, reps)
+    if not args.check:
+        blocks["sonar-us1-us2"] = sonar_table(cli, work)
+        beyond = evaluate(cli, "beyond", os.path.join(work, "beyond"), args.jobs)
+        blocks["beyond"] = beyond_table(beyond)
     path = os.path.join(ROOT, "docs", "results.md")
     with open(path) as f:
         text = f.read()

@@ -44,3 +44,17 @@ foreach(d ${_designs})
   get_filename_component(_n ${d} NAME_WE)
   add_test(NAME design_validates.${_n} COMMAND gridfuse evaluate ${d} --check)
 endforeach()
+
+# docs/results.md: the tables of the shipped thesis designs and of the thesis's own raw data must
+# equal a regeneration from the runs (scripts/results.py --check).
+find_program(GRIDFUSE_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT GRIDFUSE_PYTHON3)
+  find_program(GRIDFUSE_PYTHON3 NAMES python3)
+endif()
+if(GRIDFUSE_PYTHON3)
+  add_test(NAME results_tables_match
+           COMMAND ${GRIDFUSE_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/results.py --check
+                   --build ${CMAKE_BINARY_DIR} --work ${CMAKE_BINARY_DIR}/results-check --jobs 1
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(results_tables_match PROPERTIES TIMEOUT 600)
+endif()

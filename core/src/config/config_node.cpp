@@ -30,6 +30,16 @@ ConfigNode::ConfigNode(const YAML::Node& node, std::string path, std::shared_ptr
                        YAML::Mark mark)
     : node_(node), path_(std::move(path)), source_(std::move(source)), mark_(mark) {}
 
+ConfigNode& ConfigNode::operator=(const ConfigNode& other) {
+  if (this != &other) {
+    node_.reset(other.node_);
+    path_ = other.path_;
+    source_ = other.source_;
+    mark_ = other.mark_;
+  }
+  return *this;
+}
+
 ConfigNode ConfigNode::loadFile(const std::filesystem::path& file) {
   auto source = std::make_shared<Source>(Source{file, {}});
   try {
@@ -268,7 +278,7 @@ void ConfigNode::override(const std::string& key_path, const YAML::Node& parsed)
       if (!cur.IsSequence() || step.index >= static_cast<long>(cur.size())) {
         bad("no list element [" + std::to_string(step.index) + "]");
       }
-      resolved += "[" + std::to_string(step.index) + "]";
+      resolved.append("[").append(std::to_string(step.index)).append("]");
       if (last) {
         cur[static_cast<std::size_t>(step.index)] = parsed;
       } else {

@@ -74,7 +74,8 @@ Design privateCopy(const Design& design, std::mutex& yaml_lock) {
   Design d = design;
   d.base = parseSession(design.base.root.clone());
   for (Experiment& e : d.experiments) {
-    for (auto& [key, value] : e.sets) value = YAML::Clone(value);
+    // reset, not assignment: assigning a yaml-cpp node merges the two documents' memory.
+    for (auto& [key, value] : e.sets) value.reset(YAML::Clone(value));
   }
   return d;
 }

@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <random>
+
 #include "afl.hpp"
 #include "fusion_test_support.hpp"
 #include "plugin_test_support.hpp"
@@ -97,6 +100,26 @@ TEST(Rules, AreaWeightedSumIsTheUnnormalisedSumOfMoments) {
 
 const char* kInit3 =
     "{initial: {A: {tt: 0.9, ff: 0.9}, B: {tt: 0.2, ff: 0.2}, C: {tt: 0.2, ff: 0.2}}}";
+
+TEST(Rules, OccupyEqualsEmptyWheneverTheRatesAreNormalised) {
+  // Type I rates always satisfy TF = 1 − FF and FT = 1 − TT, and the Low and High sets mirror each
+  // other about 0.5 (Average is symmetric): then the Occupy rules on (TT, TF) and the Empty rules
+  // on (FF, FT) aggregate the same clipped sets, and Occupy = Empty for every sensor. AFL's
+  // decision is then a weighted vote (docs/results.md). Random rates, fixed seed.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0, 1);
+  const FuzzySets sets;
+  for (int k = 0; k < 500; ++k) {
+    const double tt = u(rng), ff = u(rng);
+    for (const Defuzzify how : {Defuzzify::kCentroid, Defuzzify::kAreaWeightedSum}) {
+      const AflCrisp c = aflInfer(sets, {tt, ff, 1 - ff, 1 - tt}, how);
+      ASSERT_NEAR(c.occupy, c.empty, 1e-12) << "tt " << tt << " ff " << ff << " seed 7";
+    }
+  }
+  // With rates that break the normalisation the two differ: the property is not vacuous.
+  const AflCrisp c = aflInfer(sets, {0.9, 0.9, 0.9, 0.1}, Defuzzify::kCentroid);
+  EXPECT_GT(std::abs(c.occupy - c.empty), 0.1);
+}
 
 TEST(Afl, DecisionOnThreeByThreeWithThreeSensors) {
   // Crisp values: A → Occupy = Empty = 0.81; B, C → 0.19 each.

@@ -24,6 +24,10 @@ namespace gridfuse {
 class GRIDFUSE_API ConfigNode {
  public:
   ConfigNode() = default;
+  ConfigNode(const ConfigNode&) = default;
+  /// Rebinds this handle to `other`'s node. (Assigning yaml-cpp nodes would merge the memory of
+  /// the two documents, which also makes two threads working on separate copies share state.)
+  ConfigNode& operator=(const ConfigNode& other);
 
   /// Parses a YAML file. @throws ConfigError on unreadable or malformed YAML (with location).
   static ConfigNode loadFile(const std::filesystem::path& file);
