@@ -2,10 +2,10 @@
 // that analyses GridFuse's runs must reproduce the thesis's published tests.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 #include <set>
 
 #include "gridfuse/eval/analysis.hpp"
@@ -58,9 +58,8 @@ TEST(ThesisRawData, ExtendedFrameworkSignTestIsTable20) {
   // The thesis's table: experiments 1, 4, 6 tied on every measure; 2, 3 and 7 AFL on every
   // measure; 5 MOST on every measure.
   for (const SignTestCase& c : a.sign.cases) {
-    const std::string& e = readEvaluationMeasures(d, kRaw / "extended_framework.csv")
-                               .experiments[c.experiment]
-                               ->name;
+    const std::string& e =
+        readEvaluationMeasures(d, kRaw / "extended_framework.csv").experiments[c.experiment]->name;
     const int afl_wins = best == "AFL" ? c.winner() : -c.winner();
     if (e == "1" || e == "4" || e == "6") EXPECT_EQ(afl_wins, 0) << e << " " << c.measure;
     if (e == "2" || e == "3" || e == "7") EXPECT_EQ(afl_wins, 1) << e << " " << c.measure;

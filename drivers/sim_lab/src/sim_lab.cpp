@@ -218,8 +218,8 @@ PluginInfo simLabInfo() {
                           "file's setting"}}};
 }
 
-std::optional<RayHit> rayCastHit(const std::vector<Cylinder>& cylinders,
-                                 const Eigen::Vector2d& o, const Eigen::Vector2d& d) {
+std::optional<RayHit> rayCastHit(const std::vector<Cylinder>& cylinders, const Eigen::Vector2d& o,
+                                 const Eigen::Vector2d& d) {
   std::optional<RayHit> best;
   for (const Cylinder& c : cylinders) {
     const Eigen::Vector2d centre(c.x_cm, c.y_cm);
@@ -494,7 +494,9 @@ SonarRanges SimLab::sonar(const Pose2D& truth, const Pose2D& odom) {
     // Crosstalk: the transducer hears the echo of a neighbour's ping (the ring fires in
     // sequence), and reports half that ping's round trip from the neighbour.
     if (count > 1 && u(rng_sonar_) < o_.sonar_crosstalk_prob) {
-      const std::size_t j = i == 0 ? 1 : i + 1 == count ? i - 1 : (u(rng_sonar_) < 0.5 ? i - 1 : i + 1);
+      const std::size_t j = i == 0           ? 1
+                            : i + 1 == count ? i - 1
+                                             : (u(rng_sonar_) < 0.5 ? i - 1 : i + 1);
       if (echo[j] && (!best || *echo[j] < *best)) best = echo[j];
     }
     const double noise = n(rng_sonar_);

@@ -85,8 +85,9 @@ TEST(AdpWa, KnifeEdgeOfAFullSensorWithWeightOneInTheFirstCycle) {
       << "W = 1 / 1.3 < 1";
   // The divisor is the first cycle's only: afterwards D = 1 again (two sensors, each weight 1,
   // both marking with 1: W = 2 ≥ 1).
-  AdpWa later = make(g, {"A", "B"}, "{initial_weights: {A: 1.0, B: 1.0}, first_cycle: "
-                                    "weight_sum_divisor}");
+  AdpWa later = make(g, {"A", "B"},
+                     "{initial_weights: {A: 1.0, B: 1.0}, first_cycle: "
+                     "weight_sum_divisor}");
   const std::vector<Grid> both{Grid(g, 1), Grid(g, 1)};
   EXPECT_EQ(later.fuse({0, both, {}}).fused, Grid(g, 1));  // W = 2 / 2 = 1 ≥ 1
   EXPECT_DOUBLE_EQ(later.fuse({1, both, {}}).sensors[0].weight, 1.0);
