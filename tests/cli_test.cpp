@@ -146,7 +146,7 @@ TEST_F(ThesisLab, LightsOffStopsTheCameraMarks) {
                 .code,
             0);
   for (const char* cam : {"CAM1", "CAM2", "CAM3"}) {
-    EXPECT_EQ(map(std::string("ls/") + cam + ".csv", "dark").sum(), 0) << cam;
+    EXPECT_EQ(map(std::string("ls/") + cam + ".csv", "dark").max(0).sum(), 0) << cam;
   }
   ASSERT_EQ(gridfuse("run " + kLab + " --set drivers[0].params.lights_off_from_cycle=15 --out " +
                      (*dir_ / "dusk").string())
@@ -154,9 +154,9 @@ TEST_F(ThesisLab, LightsOffStopsTheCameraMarks) {
             0);
   // Cycle 15 happens at x ≈ 155 cm; the camera sees at most 140 cm ahead of the robot.
   const Grid::Array c = map("ls/CAM2.csv", "dusk");
-  EXPECT_GT(c.sum(), 0);
-  EXPECT_EQ(c.bottomRows(c.rows() - 62).sum(), 0);
-  EXPECT_EQ(map("ls/LASER1.csv", "dusk").sum(), map("ls/LASER1.csv").sum());
+  EXPECT_GT(c.max(0).sum(), 0);
+  EXPECT_EQ(c.bottomRows(c.rows() - 62).max(0).sum(), 0);
+  EXPECT_EQ(map("ls/LASER1.csv", "dusk").max(0).sum(), map("ls/LASER1.csv").max(0).sum());
 }
 
 TEST(Cli, ConfigErrorsNameFileLineColumn) {

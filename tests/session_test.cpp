@@ -124,16 +124,17 @@ TEST_F(SessionTest, FaultsReplaceTheLocalGridInTheirCycles) {
                            "  - {sensor: LB, mode: empty}\n"
                            "  - {sensor: LA, mode: shift, dx_cm: 10, dy_cm: -20, from_cycle: 5}\n";
   auto s = open(yaml);
-  std::vector<long> la_sum, lb_sum;
+  std::vector<long> la_sum;
+  std::vector<bool> lb_free;
   std::vector<std::pair<int, int>> la_mark;
   s->addObserver([&](const CycleView& v) {
-    la_sum.push_back(v.inputs[0].data().sum());
-    lb_sum.push_back(v.inputs[1].data().sum());
+    la_sum.push_back(v.inputs[0].data().max(0).sum());
+    lb_free.push_back((v.inputs[1].data() == kFree).all());  // `empty`: seen free everywhere
     const Grid& g = v.inputs[0];
     std::pair<int, int> at{-1, -1};
     for (int i = 0; i < g.rows(); ++i)
       for (int j = 0; j < g.cols(); ++j)
-        if (g(i, j)) at = {i, j};
+        if (g(i, j) > 0) at = {i, j};
     la_mark.push_back(at);
   });
   s->run({});
@@ -141,7 +142,7 @@ TEST_F(SessionTest, FaultsReplaceTheLocalGridInTheirCycles) {
   EXPECT_EQ(la_sum[2], 28 * 48);
   EXPECT_EQ(la_sum[3], 28 * 48);
   EXPECT_EQ(la_sum[4], 1);
-  for (const long v : lb_sum) EXPECT_EQ(v, 0);
+  for (const bool v : lb_free) EXPECT_TRUE(v);
   EXPECT_EQ(la_mark[4], (std::pair<int, int>{2, 10}));
   EXPECT_EQ(la_mark[5], (std::pair<int, int>{4, 6}));  // +2 rows, −4 columns
 }

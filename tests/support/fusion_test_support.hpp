@@ -25,7 +25,11 @@ void expectFusionIndependentOfCellPosition(InfoFn info, const std::vector<std::s
   std::vector<Grid> in, rotated;
   for (std::size_t k = 0; k < sensors.size(); ++k) {
     Grid x(g), y(g);
-    for (int c = 0; c < g.cols(); ++c) x(0, c) = rng() % 3 == 0 ? static_cast<int>(rng() % 30) : 0;
+    // Occupied counts, free and unknown cells.
+    for (int c = 0; c < g.cols(); ++c) {
+      const unsigned r = rng() % 3;
+      x(0, c) = r == 0 ? static_cast<int>(rng() % 30) : (r == 1 ? kFree : kUnknown);
+    }
     for (int c = 0; c < g.cols(); ++c) y(0, (c + shift) % g.cols()) = x(0, c);
     in.push_back(x);
     rotated.push_back(y);
@@ -36,7 +40,7 @@ void expectFusionIndependentOfCellPosition(InfoFn info, const std::vector<std::s
     return p.fuse({0, grids, {}}).fused;
   };
   const Grid a = fuse(in), b = fuse(rotated);
-  ASSERT_GT(a.data().sum(), 0) << "the inputs should fuse to something";
+  ASSERT_GT((a.data() > 0).count(), 0) << "the inputs should fuse to something";
   for (int c = 0; c < g.cols(); ++c)
     EXPECT_EQ(a(0, c), b(0, (c + shift) % g.cols())) << "cell " << c << ", seed 2024";
 }

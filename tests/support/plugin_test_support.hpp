@@ -1,5 +1,6 @@
 #pragma once
 
+#include <algorithm>
 // Helpers for plugin unit tests: parameters from an inline YAML string, contexts, small grids.
 
 #include <initializer_list>
@@ -63,15 +64,16 @@ inline Grid gridOf(int rows, int cols, std::initializer_list<int> values) {
   return g;
 }
 
-/// Count-weighted centre [cm] of a grid's cells (far away if the grid is empty), e.g. where a
-/// stamped disc lies.
+/// Count-weighted centre [cm] of a grid's occupied cells (far away if none is), e.g. where a
+/// stamped disc lies. Free and unknown cells weigh nothing.
 inline Eigen::Vector2d massCentre(const Grid& g) {
   Eigen::Vector2d s(0, 0);
   double m = 0;
   for (int i = 0; i < g.rows(); ++i)
     for (int j = 0; j < g.cols(); ++j) {
-      s += g(i, j) * g.geometry().cellCenter({i, j});
-      m += g(i, j);
+      const int v = std::max(g(i, j), 0);
+      s += v * g.geometry().cellCenter({i, j});
+      m += v;
     }
   return m > 0 ? Eigen::Vector2d(s / m) : Eigen::Vector2d(1e9, 1e9);
 }

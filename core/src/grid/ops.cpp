@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "gridfuse/error.hpp"
+#include "gridfuse/grid/paste.hpp"
 
 namespace gridfuse {
 
@@ -13,6 +14,7 @@ std::optional<PasteRule> parsePasteRule(std::string_view text) {
   if (text == "overwrite_nonzero") return PasteRule::kOverwriteNonzero;
   if (text == "max") return PasteRule::kMax;
   if (text == "overwrite") return PasteRule::kOverwrite;
+  if (text == "overwrite_observed") return PasteRule::kOverwriteObserved;
   return std::nullopt;
 }
 
@@ -24,6 +26,8 @@ std::string_view toString(PasteRule rule) {
       return "max";
     case PasteRule::kOverwrite:
       return "overwrite";
+    case PasteRule::kOverwriteObserved:
+      return "overwrite_observed";
   }
   return "?";
 }
@@ -64,8 +68,6 @@ bool noRotation(double yaw) { return std::abs(Pose2D::normalizeAngle(yaw)) < 1e-
 // pose arithmetic (9.999999999 cm must count as two 5 cm cells).
 constexpr double kCellEps = 1e-9;
 double truncCells(double v) { return std::trunc(v + (v > 0 ? kCellEps : -kCellEps)); }
-// Nearest whole cell (halves away from zero).
-double roundCells(double v) { return std::round(v); }
 
 }  // namespace
 
@@ -94,102 +96,88 @@ Grid rigidShift(const Grid& grid, const Pose2D& from, const Pose2D& to) {
 
 namespace {
 
+// The rules on evidence cells (n > 0 occupied, kFree, kUnknown). Each keeps the count view
+// max(cell, 0) exactly what the rule makes of binary counts, and free evidence fills in only what
+// the count view leaves empty.
 template <PasteRule kRule>
-void apply(std::int32_t& dst, std::int32_t v) {
+std::int32_t apply(std::int32_t global, std::int32_t local) {
   if constexpr (kRule == PasteRule::kOverwriteNonzero) {
-    dst = v != 0 ? v : dst;
+    // Occupied overwrites; free fills cells never observed; unknown leaves the cell as it is.
+    return (local > 0 || global == kUnknown) ? local : global;
   } else if constexpr (kRule == PasteRule::kMax) {
-    dst = std::max(dst, v);
+    // The larger count; where neither is occupied, free wins over unknown.
+    const std::int32_t m = std::max(global, local);
+    return m > 0 ? m : std::min(global, local);
+  } else if constexpr (kRule == PasteRule::kOverwriteObserved) {
+    // The latest observation wins, free included (stale marks are cleared); unknown leaves it.
+    return local != kUnknown ? local : global;
   } else {
-    dst = v;
-  }
-}
-
-// For global rows r0..r1 and columns c0..c1: each cell takes the local cell containing its centre
-// mapped back by `inv` (robot ← global), if that is inside the local grid. The inverse transform
-// is affine, so the local position is stepped along a row in local cell units: no trigonometry or
-// division per cell.
-template <PasteRule kRule>
-void pull(Grid& global, const Grid& local, const Pose2D& inv, int r0, int r1, int c0, int c1) {
-  const GridGeometry& gg = global.geometry();
-  const GridGeometry& lg = local.geometry();
-  const double lc = lg.cellCm(), rows = lg.rows(), cols = lg.cols();
-  const double ci = std::cos(inv.yaw), si = std::sin(inv.yaw);
-  // One global column further, in local cells.
-  const Eigen::Vector2d step = Eigen::Vector2d(-si, ci) * (gg.cellCm() / lc);
-  const std::int32_t* const src = local.data().data();
-  const long src_cols = lg.cols();
-  for (int i = r0; i <= r1; ++i) {
-    Eigen::Vector2d p = (inv.apply(gg.cellCenter({i, c0})) - lg.origin()) / lc;
-    std::int32_t* const dst = global.data().data() + static_cast<long>(i) * gg.cols();
-    for (int j = c0; j <= c1; ++j, p += step) {
-      if (p.x() >= 0 && p.y() >= 0 && p.x() < rows && p.y() < cols) {
-        apply<kRule>(dst[j], src[static_cast<long>(p.x()) * src_cols + static_cast<long>(p.y())]);
-      }
-    }
-  }
-}
-
-// Calls f(std::integral_constant<PasteRule, rule>{}), so each rule gets its own loops.
-template <typename F>
-void withRule(PasteRule rule, F&& f) {
-  switch (rule) {
-    case PasteRule::kOverwriteNonzero:
-      return f(std::integral_constant<PasteRule, PasteRule::kOverwriteNonzero>{});
-    case PasteRule::kMax:
-      return f(std::integral_constant<PasteRule, PasteRule::kMax>{});
-    case PasteRule::kOverwrite:
-      return f(std::integral_constant<PasteRule, PasteRule::kOverwrite>{});
+    return local;
   }
 }
 
 }  // namespace
 
 void paste(Grid& global, const Grid& local, const Pose2D& pose, PasteRule rule) {
-  const GridGeometry& gg = global.geometry();
-  const GridGeometry& lg = local.geometry();
-  const double c = gg.cellCm();
-  // The robot position is rounded to the nearest whole global cell. The thesis floors it, so an
-  // odometry error of −0.01 cm across the path would move the whole fused map by one column.
-  Pose2D q = pose;
-  q.x = gg.origin().x() + c * roundCells((pose.x - gg.origin().x()) / c);
-  q.y = gg.origin().y() + c * roundCells((pose.y - gg.origin().y()) / c);
-
-  if (noRotation(pose.yaw) && lg.cellCm() == c) {
-    // Fast path: a whole-cell block copy.
-    const Eigen::Vector2d corner = q.apply(lg.origin()) - gg.origin();
-    const int r_off = static_cast<int>(std::lround(corner.x() / c));
-    const int c_off = static_cast<int>(std::lround(corner.y() / c));
-    const int r0 = std::max(0, r_off), r1 = std::min(gg.rows(), r_off + lg.rows());
-    const int c0 = std::max(0, c_off), c1 = std::min(gg.cols(), c_off + lg.cols());
-    withRule(rule, [&](auto r) {
-      for (int i = r0; i < r1; ++i) {
-        for (int j = c0; j < c1; ++j)
-          apply<decltype(r)::value>(global(i, j), local(i - r_off, j - c_off));
-      }
-    });
-    return;
+  std::int32_t* const dst = global.data().data();
+  const std::int32_t* const src = local.data().data();
+  const auto with = [&](auto rule_constant) {
+    constexpr PasteRule kRule = decltype(rule_constant)::value;
+    forEachPastedCell(global.geometry(), local.geometry(), pose,
+                      [&](long g, long l) { dst[g] = apply<kRule>(dst[g], src[l]); });
+  };
+  switch (rule) {
+    case PasteRule::kOverwriteNonzero:
+      return with(std::integral_constant<PasteRule, PasteRule::kOverwriteNonzero>{});
+    case PasteRule::kMax:
+      return with(std::integral_constant<PasteRule, PasteRule::kMax>{});
+    case PasteRule::kOverwrite:
+      return with(std::integral_constant<PasteRule, PasteRule::kOverwrite>{});
+    case PasteRule::kOverwriteObserved:
+      return with(std::integral_constant<PasteRule, PasteRule::kOverwriteObserved>{});
   }
-
-  // General SE(2): bounding box of the transformed local extent, then pull per global cell.
-  const Eigen::Vector2d o = lg.origin();
-  const Eigen::Vector2d corners[4] = {q.apply(o), q.apply(o + Eigen::Vector2d(lg.sizeXCm(), 0)),
-                                      q.apply(o + Eigen::Vector2d(0, lg.sizeYCm())),
-                                      q.apply(o + Eigen::Vector2d(lg.sizeXCm(), lg.sizeYCm()))};
-  Eigen::Vector2d lo = corners[0], hi = corners[0];
-  for (const auto& p : corners) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
-  const Index a = gg.unboundedIndexOf(lo), b = gg.unboundedIndexOf(hi);
-  const int r0 = std::max(0, a.row), r1 = std::min(gg.rows() - 1, b.row);
-  const int c0 = std::max(0, a.col), c1 = std::min(gg.cols() - 1, b.col);
-  // Pull: every global cell centre in the box, mapped back into the local frame.
-  withRule(rule,
-           [&](auto r) { pull<decltype(r)::value>(global, local, q.inverse(), r0, r1, c0, c1); });
 }
 
-Grid growToInclude(const Grid& grid, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {
+void pasteWithLayers(Grid& global, std::span<WeightGrid* const> global_layers, const Grid& local,
+                     std::span<const WeightGrid* const> local_layers, const Pose2D& pose,
+                     PasteRule rule) {
+  if (global_layers.size() != local_layers.size())
+    throw Error("pasteWithLayers: " + std::to_string(local_layers.size()) + " local layers for " +
+                std::to_string(global_layers.size()) + " global ones");
+  std::int32_t* const dst = global.data().data();
+  const std::int32_t* const src = local.data().data();
+  std::vector<float*> gl;
+  std::vector<const float*> ll;
+  for (WeightGrid* g : global_layers) gl.push_back(g->data().data());
+  for (const WeightGrid* l : local_layers) ll.push_back(l->data().data());
+  const std::size_t n = gl.size();
+  const auto with = [&](auto rule_constant) {
+    constexpr PasteRule kRule = decltype(rule_constant)::value;
+    forEachPastedCell(global.geometry(), local.geometry(), pose, [&](long g, long l) {
+      const std::int32_t v = src[l];
+      dst[g] = apply<kRule>(dst[g], v);
+      if (v != kUnknown && dst[g] == v) {
+        for (std::size_t k = 0; k < n; ++k) gl[k][g] = ll[k][l];
+      }
+    });
+  };
+  switch (rule) {
+    case PasteRule::kOverwriteNonzero:
+      return with(std::integral_constant<PasteRule, PasteRule::kOverwriteNonzero>{});
+    case PasteRule::kMax:
+      return with(std::integral_constant<PasteRule, PasteRule::kMax>{});
+    case PasteRule::kOverwrite:
+      return with(std::integral_constant<PasteRule, PasteRule::kOverwrite>{});
+    case PasteRule::kOverwriteObserved:
+      return with(std::integral_constant<PasteRule, PasteRule::kOverwriteObserved>{});
+  }
+}
+
+namespace {
+
+template <typename T>
+BasicGrid<T> grow(const BasicGrid<T>& grid, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi,
+                  T fill) {
   const GridGeometry& g = grid.geometry();
   const double c = g.cellCm();
   const Eigen::Vector2d& o = g.origin();
@@ -202,9 +190,20 @@ Grid growToInclude(const Grid& grid, const Eigen::Vector2d& lo, const Eigen::Vec
   const int grow_hi_c = std::max(0, static_cast<int>(std::ceil((hi.y() - end.y()) / c)));
   const GridGeometry ng(g.rows() + grow_lo_r + grow_hi_r, g.cols() + grow_lo_c + grow_hi_c, c,
                         o - c * Eigen::Vector2d(grow_lo_r, grow_lo_c));
-  Grid out(ng);
+  BasicGrid<T> out(ng, fill);
   out.data().block(grow_lo_r, grow_lo_c, g.rows(), g.cols()) = grid.data();
   return out;
+}
+
+}  // namespace
+
+Grid growToInclude(const Grid& grid, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {
+  return grow(grid, lo, hi, kUnknown);
+}
+
+WeightGrid growToInclude(const WeightGrid& grid, const Eigen::Vector2d& lo,
+                         const Eigen::Vector2d& hi, float fill) {
+  return grow(grid, lo, hi, fill);
 }
 
 std::pair<Eigen::Vector2d, Eigen::Vector2d> footprint(const GridGeometry& local,

@@ -1,3 +1,4 @@
+#include "gridfuse/error.hpp"
 #include "gridfuse/plugin/driver.hpp"
 #include "gridfuse/plugin/fusion_algorithm.hpp"
 #include "gridfuse/plugin/logical_sensor.hpp"
@@ -10,6 +11,11 @@ Driver::~Driver() = default;
 DriverOutput::~DriverOutput() = default;
 LogicalSensor::~LogicalSensor() = default;
 FusionAlgorithm::~FusionAlgorithm() = default;
+
+void FusionAlgorithm::accumulate(const FusionInput& /*input*/, const FusionOutput& /*local*/,
+                                 GlobalMap& /*global*/) {
+  throw PluginError("this fusion algorithm cannot accumulate a global map");
+}
 
 const char* toString(PluginKind kind) {
   switch (kind) {

@@ -2,7 +2,9 @@
 // fuse with every algorithm, grow the global maps, paste, measure every sensor against every
 // fused map, publish the fused grids, tell the observers.
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 
 #include "gridfuse/grid/ops.hpp"
 #include "session_impl.hpp"
@@ -14,7 +16,7 @@ namespace {
 Grid applyFault(const Grid& g, const FaultConfig& f) {
   switch (f.mode) {
     case FaultConfig::Mode::kEmpty:
-      return Grid(g.geometry(), 0);
+      return Grid(g.geometry(), kFree);  // a sensor that sees nothing anywhere
     case FaultConfig::Mode::kFull:
       return Grid(g.geometry(), 1);
     case FaultConfig::Mode::kShift: {
@@ -28,25 +30,46 @@ Grid applyFault(const Grid& g, const FaultConfig& f) {
 
 }  // namespace
 
+// The layers of `global` named as `local`'s, created (filled with the neutral value) when missing.
+std::vector<WeightGrid*> layersLike(GlobalMap& global, const std::vector<Layer>& local) {
+  std::vector<WeightGrid*> out;
+  for (const Layer& l : local) {
+    auto it = std::find_if(global.layers.begin(), global.layers.end(),
+                           [&](const Layer& g) { return g.name == l.name; });
+    if (it == global.layers.end()) {
+      global.layers.push_back(
+          {l.name, l.kind, l.neutral, WeightGrid(global.decision.geometry(), l.neutral)});
+      it = std::prev(global.layers.end());
+    }
+    out.push_back(&it->grid);
+  }
+  return out;
+}
+
 void Session::Impl::runCycle(const SessionConfig& config, detail::RunState& st) {
-  shiftInputs(config.local_grid, st.pose, st.inputs);
+  shiftInputs(config.local_grid, st.pose, st);
   applyFaults(config, st.cycle, st.inputs);
-  std::vector<FusionOutput> fused =
-      fuseAll(config.local_grid, FusionInput{st.cycle, st.inputs, st.pose});
+  const FusionInput input{st.cycle, st.inputs, st.pose, st.fresh};
+  std::vector<FusionOutput> fused = fuseAll(config.local_grid, input);
+  markFree(st, fused);
   if (config.global_auto) growGlobals(config, st.pose, st.cycle == 0);
-  pasteAll(config, st.inputs, fused, st.pose);
+  pasteAll(config, input, fused);
   measure(st.cycle, st.inputs, fused);
   publishFused(std::move(fused), st.pose, st.result.sim_time_s);
   notify(st.cycle, st.pose, st.inputs);
 }
 
 void Session::Impl::shiftInputs(const GridGeometry& local, const Pose2D& pose,
-                                std::vector<Grid>& inputs) const {
+                                detail::RunState& st) {
   // Every sensor's latest local grid, re-expressed at the current pose (a sensor that has not
-  // mapped anything yet contributes an empty grid).
+  // mapped anything yet contributes an all-unknown grid); fresh if it is new since last cycle.
   for (std::size_t k = 0; k < sensors.size(); ++k) {
-    const LocalGrid* latest = board.latestAs<LocalGrid>(sensors[k].channel);
-    inputs[k] = latest ? rigidShift(latest->grid, latest->pose, pose) : Grid(local);
+    detail::SensorSlot& s = sensors[k];
+    const LocalGrid* latest = board.latestAs<LocalGrid>(s.channel);
+    st.inputs[k] = latest ? rigidShift(latest->grid, latest->pose, pose) : Grid(local);
+    const std::uint64_t seq = board.stamp(s.channel).seq;
+    st.fresh[k] = seq > s.fused ? 1 : 0;
+    s.fused = seq;
   }
 }
 
@@ -81,6 +104,25 @@ std::vector<FusionOutput> Session::Impl::fuseAll(const GridGeometry& local,
   return out;
 }
 
+void Session::Impl::markFree(detail::RunState& st, std::vector<FusionOutput>& fused) const {
+  // Algorithms that decide only "occupied or not" leave free and unknown to the host: a cell they
+  // do not occupy is free where some input observed it (occupied or free there), else unknown.
+  if (std::all_of(fused.begin(), fused.end(), [](const FusionOutput& f) { return f.evidence; }))
+    return;
+  const long cells = st.inputs.front().data().size();
+  st.observed.assign(static_cast<std::size_t>(cells), 0);
+  std::uint8_t* const seen = st.observed.data();
+  for (const Grid& g : st.inputs) {
+    const std::int32_t* const p = g.data().data();
+    for (long c = 0; c < cells; ++c) seen[c] |= p[c] != kUnknown ? 1 : 0;
+  }
+  for (FusionOutput& f : fused) {
+    if (f.evidence) continue;
+    std::int32_t* const p = f.fused.data().data();
+    for (long c = 0; c < cells; ++c) p[c] = p[c] > 0 ? p[c] : (seen[c] != 0 ? kFree : kUnknown);
+  }
+}
+
 void Session::Impl::growGlobals(const SessionConfig& config, const Pose2D& pose, bool first) {
   // `size: auto`: every global map grows to cover this cycle's footprint, in steps of at least
   // 5 m so that a building-sized map is reallocated only a few times.
@@ -98,18 +140,55 @@ void Session::Impl::growGlobals(const SessionConfig& config, const Pose2D& pose,
     lo = (lo / c).array().floor().matrix() * c;
     const GridGeometry g0(1, 1, c, lo);
     for (auto& s : sensors) s.global = Grid(g0);
-    for (auto& f : fusions) f.global = Grid(g0);
+    for (auto& f : fusions) {
+      f.global.decision = Grid(g0);
+      for (Layer& l : f.global.layers) l.grid = WeightGrid(g0, l.neutral);
+    }
   }
-  for (auto& s : sensors) s.global = growToInclude(s.global, lo - margin, hi + margin);
-  for (auto& f : fusions) f.global = growToInclude(f.global, lo - margin, hi + margin);
+  lo -= margin;
+  hi += margin;
+  for (auto& s : sensors) s.global = growToInclude(s.global, lo, hi);
+  for (auto& f : fusions) {
+    f.global.decision = growToInclude(f.global.decision, lo, hi);
+    for (Layer& l : f.global.layers) l.grid = growToInclude(l.grid, lo, hi, l.neutral);
+  }
 }
 
-void Session::Impl::pasteAll(const SessionConfig& config, const std::vector<Grid>& inputs,
-                             const std::vector<FusionOutput>& fused, const Pose2D& pose) {
+void Session::Impl::pasteAll(const SessionConfig& config, const FusionInput& input,
+                             const std::vector<FusionOutput>& fused) {
   for (std::size_t k = 0; k < sensors.size(); ++k)
-    paste(sensors[k].global, inputs[k], pose, config.global_update);
-  for (std::size_t f = 0; f < fusions.size(); ++f)
-    paste(fusions[f].global, fused[f].fused, pose, config.global_update);
+    paste(sensors[k].global, input.grids[k], input.pose, config.global_update);
+  for (std::size_t f = 0; f < fusions.size(); ++f) {
+    detail::FusionSlot& slot = fusions[f];
+    const FusionOutput& fo = fused[f];
+    if (slot.update.accumulate) {
+      const GridGeometry before = slot.global.decision.geometry();
+      const std::size_t layers = slot.global.layers.size();
+      slot.inst.call("accumulate",
+                     [&](FusionAlgorithm& p) { p.accumulate(input, fo, slot.global); });
+      bool same = slot.global.decision.geometry() == before && slot.global.layers.size() == layers;
+      for (const Layer& l : slot.global.layers) same = same && l.grid.geometry() == before;
+      if (!same) {
+        throw PluginError("instance '" + slot.inst.cfg.name + "' (plugin '" + slot.inst.cfg.plugin +
+                          "') changed the shape of its global map");
+      }
+    } else if (fo.layers.empty()) {
+      paste(slot.global.decision, fo.fused, input.pose, slot.update.paste);
+    } else {
+      const std::vector<WeightGrid*> global_layers = layersLike(slot.global, fo.layers);
+      std::vector<const WeightGrid*> local_layers;
+      for (const Layer& l : fo.layers) {
+        if (!(l.grid.geometry() == fo.fused.geometry())) {
+          throw PluginError("instance '" + slot.inst.cfg.name + "' (plugin '" +
+                            slot.inst.cfg.plugin + "') returned layer '" + l.name +
+                            "' that does not match the local grid");
+        }
+        local_layers.push_back(&l.grid);
+      }
+      pasteWithLayers(slot.global.decision, global_layers, fo.fused, local_layers, input.pose,
+                      slot.update.paste);
+    }
+  }
 }
 
 void Session::Impl::measure(int cycle, const std::vector<Grid>& inputs,

@@ -47,10 +47,20 @@ std::string Session::manifest(const RunResult& result) const {
       counters[name] = value;
     sensors.push_back({{"name", s.inst.cfg.name}, {"counters", counters}});
   }
-  for (const auto& f : im.fusions) addPlugin(f.inst);
+  Json fusions = Json::array();
+  for (const auto& f : im.fusions) {
+    addPlugin(f.inst);
+    Json layers = Json::array();
+    for (const Layer& l : f.global.layers) layers.push_back(l.name);
+    fusions.push_back(
+        {{"name", f.inst.cfg.name},
+         {"update", f.update.accumulate ? "accumulate" : std::string(toString(f.update.paste))},
+         {"layers", layers}});
+  }
   m["plugins"] = plugins;
   m["drivers"] = drivers;
   m["logical_sensors"] = sensors;
+  m["fusion"] = fusions;
   m["config"] = detail::yamlToJson(config_.root.yaml());
   // Wall times and memory are the only non-deterministic fields; they are kept apart so tests can
   // ignore them.

@@ -114,6 +114,7 @@ RunResult Session::run(const RunOptions& options) {
   Impl& im = *impl_;
   detail::RunState st;
   st.inputs.assign(im.sensors.size(), Grid(config_.local_grid));
+  st.fresh.assign(im.sensors.size(), 0);
   RunResult& result = st.result;
   Progress progress(options.progress);
   while (true) {
@@ -167,25 +168,36 @@ std::vector<std::string> Session::fusionNames() const {
   return out;
 }
 
-const Grid& Session::fusedGlobal(const std::string& fusion) const {
-  for (const auto& f : impl_->fusions) {
-    if (f.inst.cfg.name == fusion) return f.global;
+namespace {
+
+template <typename Slots>
+const auto& slotNamed(const Slots& slots, const std::string& name, const char* what) {
+  for (const auto& s : slots) {
+    if (s.inst.cfg.name == name) return s;
   }
-  throw Error("no fusion instance '" + fusion + "'");
+  throw Error(std::string("no ") + what + " '" + name + "'");
+}
+
+}  // namespace
+
+const Grid& Session::fusedGlobal(const std::string& fusion) const {
+  return slotNamed(impl_->fusions, fusion, "fusion instance").global.decision;
+}
+
+const std::vector<Layer>& Session::fusedLayers(const std::string& fusion) const {
+  return slotNamed(impl_->fusions, fusion, "fusion instance").global.layers;
+}
+
+UpdateRule Session::fusionUpdate(const std::string& fusion) const {
+  return slotNamed(impl_->fusions, fusion, "fusion instance").update;
 }
 
 const Grid& Session::sensorGlobal(const std::string& sensor) const {
-  for (const auto& s : impl_->sensors) {
-    if (s.inst.cfg.name == sensor) return s.global;
-  }
-  throw Error("no logical sensor '" + sensor + "'");
+  return slotNamed(impl_->sensors, sensor, "logical sensor").global;
 }
 
 const std::vector<MeasureRow>& Session::measures(const std::string& fusion) const {
-  for (const auto& f : impl_->fusions) {
-    if (f.inst.cfg.name == fusion) return f.rows;
-  }
-  throw Error("no fusion instance '" + fusion + "'");
+  return slotNamed(impl_->fusions, fusion, "fusion instance").rows;
 }
 
 const Blackboard& Session::blackboard() const { return impl_->board; }

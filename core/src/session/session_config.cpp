@@ -17,14 +17,33 @@ bool validName(const std::string& s) {
   return true;
 }
 
-std::vector<InstanceConfig> parseInstances(const ConfigNode& list, bool with_input,
+// `update:` of global_grid or of a fusion entry.
+UpdateRule parseUpdate(const ConfigNode& n) {
+  const std::string text = n.as<std::string>();
+  if (text == "accumulate") return {true, PasteRule::kOverwriteNonzero};
+  const auto rule = parsePasteRule(text);
+  if (!rule) {
+    n.fail(
+        "expected 'overwrite_nonzero', 'max', 'overwrite', 'overwrite_observed' or "
+        "'accumulate', got '" +
+        text + "'");
+  }
+  return {false, *rule};
+}
+
+enum class EntryKind { kDriver, kSensor, kFusion };
+
+std::vector<InstanceConfig> parseInstances(const ConfigNode& list, EntryKind kind,
                                            std::set<std::string>& names) {
+  const bool with_input = kind == EntryKind::kSensor;
   list.expectSequence();
   std::vector<InstanceConfig> out;
   for (std::size_t i = 0; i < list.size(); ++i) {
     const ConfigNode e = list[i];
-    if (with_input) {
+    if (kind == EntryKind::kSensor) {
       e.expectMap({"name", "plugin", "input", "params"});
+    } else if (kind == EntryKind::kFusion) {
+      e.expectMap({"name", "plugin", "params", "update"});
     } else {
       e.expectMap({"name", "plugin", "params"});
     }
@@ -44,6 +63,7 @@ std::vector<InstanceConfig> parseInstances(const ConfigNode& list, bool with_inp
     }
     c.params = e["params"];
     if (c.params.defined() && !c.params.isMap()) c.params.fail("expected a map of parameters");
+    if (kind == EntryKind::kFusion && e["update"].defined()) c.update = parseUpdate(e["update"]);
     out.push_back(std::move(c));
   }
   return out;
@@ -107,9 +127,9 @@ void parseGlobalGrid(const ConfigNode& gg, SessionConfig& cfg) {
     cfg.global_grid = parseGrid(gg, true, cfg.local_grid.cellCm());
   }
   if (gg["update"].defined()) {
-    const auto rule = parsePasteRule(gg["update"].as<std::string>());
-    if (!rule) gg["update"].fail("expected 'overwrite_nonzero', 'max' or 'overwrite'");
-    cfg.global_update = *rule;
+    const UpdateRule u = parseUpdate(gg["update"]);
+    cfg.global_update = u.paste;
+    cfg.global_accumulate = u.accumulate;
   }
 }
 
@@ -195,13 +215,14 @@ SessionConfig parseSession(const ConfigNode& root) {
   }
 
   std::set<std::string> names;
-  cfg.drivers = parseInstances(root.requireChild("drivers"), false, names);
+  cfg.drivers = parseInstances(root.requireChild("drivers"), EntryKind::kDriver, names);
   if (cfg.drivers.empty()) root["drivers"].fail("a session needs at least one driver");
-  cfg.logical_sensors = parseInstances(root.requireChild("logical_sensors"), true, names);
+  cfg.logical_sensors =
+      parseInstances(root.requireChild("logical_sensors"), EntryKind::kSensor, names);
   if (cfg.logical_sensors.empty()) {
     root["logical_sensors"].fail("a session needs at least one logical sensor");
   }
-  cfg.fusion = parseInstances(root["fusion"], false, names);
+  cfg.fusion = parseInstances(root["fusion"], EntryKind::kFusion, names);
 
   const ConfigNode faults = root["faults"];
   faults.expectSequence();

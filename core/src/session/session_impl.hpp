@@ -84,15 +84,17 @@ struct DriverSlot {
 
 struct SensorSlot {
   Instance<LogicalSensor> inst;
-  std::string channel;     ///< `ls/<name>`: where its local grids go
-  std::uint64_t seen = 0;  ///< sequence number of the input reading last mapped
+  std::string channel;      ///< `ls/<name>`: where its local grids go
+  std::uint64_t seen = 0;   ///< sequence number of the input reading last mapped
+  std::uint64_t fused = 0;  ///< sequence number of the local grid the last cycle fused
   Grid global;
 };
 
 struct FusionSlot {
   Instance<FusionAlgorithm> inst;
   std::string channel;  ///< `fusion/<name>`: where its fused grids go
-  Grid global;
+  UpdateRule update;    ///< resolved: the entry's own, else global_grid's
+  GlobalMap global;     ///< decision grid and layers
   std::vector<MeasureRow> rows;
 };
 
@@ -103,7 +105,9 @@ struct RunState {
   bool have_pose = false;
   std::uint64_t pose_seen = 0;
   int cycle = 0;
-  std::vector<Grid> inputs;  ///< this cycle's local grids, shifted and faulted
+  std::vector<Grid> inputs;            ///< this cycle's local grids, shifted and faulted
+  std::vector<std::uint8_t> fresh;     ///< per sensor: a new local grid since the last cycle
+  std::vector<std::uint8_t> observed;  ///< per local cell: some input is not unknown there
 };
 
 /// Resolved parameters as JSON (for the manifest): every schema entry with its configured value
@@ -142,13 +146,14 @@ struct Session::Impl {
 
   // One fusion cycle (cycle.cpp): shift → faults → fuse → grow → paste → measures.
   void runCycle(const SessionConfig& config, detail::RunState& state);
-  void shiftInputs(const GridGeometry& local, const Pose2D& pose, std::vector<Grid>& inputs) const;
+  void shiftInputs(const GridGeometry& local, const Pose2D& pose, detail::RunState& state);
   void applyFaults(const SessionConfig& config, int cycle, std::vector<Grid>& inputs) const;
   [[nodiscard]] std::vector<FusionOutput> fuseAll(const GridGeometry& local,
                                                   const FusionInput& input);
+  void markFree(detail::RunState& state, std::vector<FusionOutput>& fused) const;
   void growGlobals(const SessionConfig& config, const Pose2D& pose, bool first);
-  void pasteAll(const SessionConfig& config, const std::vector<Grid>& inputs,
-                const std::vector<FusionOutput>& fused, const Pose2D& pose);
+  void pasteAll(const SessionConfig& config, const FusionInput& input,
+                const std::vector<FusionOutput>& fused);
   void measure(int cycle, const std::vector<Grid>& inputs, const std::vector<FusionOutput>& fused);
   void publishFused(std::vector<FusionOutput> fused, const Pose2D& pose, double time);
   void notify(int cycle, const Pose2D& pose, const std::vector<Grid>& inputs) const;

@@ -136,7 +136,7 @@ void Session::Impl::wireSensors(const SessionConfig& config, PluginRegistry& reg
   for (const InstanceConfig& cfg : config.logical_sensors) {
     PluginContext ctx = base;
     ctx.seed = instanceSeed(config.seed, cfg.name);
-    detail::SensorSlot s{makeInstance<LogicalSensor>(registry, cfg, ctx), "ls/" + cfg.name, 0,
+    detail::SensorSlot s{makeInstance<LogicalSensor>(registry, cfg, ctx), "ls/" + cfg.name, 0, 0,
                          Grid(config.global_grid)};
     const ReadingType wants =
         s.inst.call("inputType", [](LogicalSensor& p) { return p.inputType(); });
@@ -165,10 +165,27 @@ void Session::Impl::wireFusions(const SessionConfig& config, PluginRegistry& reg
   for (const InstanceConfig& cfg : config.fusion) {
     PluginContext ctx = base;
     ctx.seed = instanceSeed(config.seed, cfg.name);
-    detail::FusionSlot f{makeInstance<FusionAlgorithm>(registry, cfg, ctx),
-                         "fusion/" + cfg.name,
-                         Grid(config.global_grid),
-                         {}};
+    detail::FusionSlot f{
+        makeInstance<FusionAlgorithm>(registry, cfg, ctx),
+        "fusion/" + cfg.name,
+        cfg.update.value_or(UpdateRule{config.global_accumulate, config.global_update}),
+        {Grid(config.global_grid), {}},
+        {}};
+    if (f.update.accumulate) {
+      const bool can =
+          f.inst.call("canAccumulate", [](FusionAlgorithm& p) { return p.canAccumulate(); });
+      if (!can && cfg.update) {
+        cfg.node["update"].fail("plugin '" + cfg.plugin +
+                                "' cannot accumulate a global map; expected 'overwrite_nonzero', "
+                                "'max', 'overwrite' or 'overwrite_observed'");
+      }
+      f.update.accumulate = can;  // global_grid.update: accumulate → overwrite_nonzero otherwise
+    }
+    if (f.update.accumulate) {
+      f.global.layers =
+          f.inst.call("globalLayers", [](FusionAlgorithm& p) { return p.globalLayers(); });
+      for (Layer& l : f.global.layers) l.grid = WeightGrid(config.global_grid, l.neutral);
+    }
     board.declare(f.channel, readingType<LocalGrid>());
     fusions.push_back(std::move(f));
   }

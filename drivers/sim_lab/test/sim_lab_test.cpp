@@ -92,7 +92,7 @@ TEST(SimCamera, RenderedObjectsAreDetectedWithin5cmForAllFourPans) {
         << "decoy, pan " << pan_deg;
     // Lights off: nothing is bright enough any more.
     const Image dark = cam.render(w, {}, robot, pan, true, 9);
-    EXPECT_EQ(cam1.update(ImageSet{{dark}})->grid.data().sum(), 0) << pan_deg;
+    EXPECT_EQ(cam1.update(ImageSet{{dark}})->grid.data().max(0).sum(), 0) << pan_deg;
   }
 }
 

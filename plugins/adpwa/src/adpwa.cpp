@@ -164,9 +164,10 @@ T laneSum(const V& v) {
   return s;
 }
 
-GRIDFUSE_KERNEL void accumulate(const std::int32_t* __restrict__ p, long m, float wi,
-                                std::int32_t* __restrict__ sum, std::int32_t* __restrict__ count,
-                                float* __restrict__ weighted) {
+GRIDFUSE_KERNEL void accumulateCells(const std::int32_t* __restrict__ p, long m, float wi,
+                                     std::int32_t* __restrict__ sum,
+                                     std::int32_t* __restrict__ count,
+                                     float* __restrict__ weighted) {
   for (long c = 0; c < m; ++c) {
     const std::int32_t x = p[c];
     const std::int32_t v = x > 0 ? x : 0;
@@ -456,7 +457,7 @@ FusionOutput AdpWa::fuse(const FusionInput& input) {
       alignas(64) std::int32_t sum[kTileCells] = {}, count[kTileCells] = {};
       alignas(64) float weighted[kTileCells] = {};
       for (std::size_t i = 0; i < n; ++i)
-        accumulate(u[i].data().data() + base, m, scaled[i], sum, count, weighted);
+        accumulateCells(u[i].data().data() + base, m, scaled[i], sum, count, weighted);
       fused_occupied += decide(sum, count, weighted, m, rule, out + base);
     }
     if (measure == Measure::kType2) fusedAndInverse(out + base, m, fused_f, inv_f);

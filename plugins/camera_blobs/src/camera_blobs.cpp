@@ -79,7 +79,13 @@ PluginInfo cameraBlobsInfo() {
           {.name = "motion_compensation",
            .type = ParamType::kBool,
            .default_value = "true",
-           .description = "re-express detections in the pose of the cycle's last image"}}};
+           .description = "re-express detections in the pose of the cycle's last image"},
+          {.name = "free_space",
+           .type = ParamType::kChoice,
+           .default_value = "floor",
+           .choices = {"floor", "none"},
+           .description = "'floor': the calibrated floor seen inside border_px is observed free "
+                          "(-1) where no detection is stamped; 'none': detections only"}}};
 }
 
 std::vector<Blob> BlobDetector::detect(const Image& image) const {
@@ -154,6 +160,7 @@ CameraBlobsOptions parseCameraBlobsOptions(const Params& params) {
   o.stamp_radii_cm = params.numbers("stamp_radii_cm");
   o.stamp_angle_step_deg = params.number("stamp_angle_step_deg");
   o.motion_compensation = params.boolean("motion_compensation");
+  o.free_floor = params.text("free_space") == "floor";
   return o;
 }
 
@@ -161,6 +168,34 @@ void CameraBlobs::setOptions(CameraBlobsOptions options) {
   options_ = std::move(options);
   stamp_ = discStamp(options_.stamp_radii_cm, options_.stamp_angle_step_deg);
 }
+
+namespace {
+
+// Marks the floor an image sees as free where the grid knows nothing yet: every image row of the
+// border window is a straight floor segment (constant forward distance, lateral distance linear
+// in the column), and `to_grid` is rigid, so each row is sampled along a straight line at half a
+// cell.
+void markFloor(Grid& out, const CameraCalibration& cal, const std::array<double, 4>& border,
+               const Pose2D& to_grid) {
+  const GridGeometry& g = out.geometry();
+  const double inv_cell = 1.0 / g.cellCm(), rows = g.rows(), cols = g.cols();
+  std::int32_t* const cells = out.data().data();
+  for (double row = std::ceil(border[0]); row <= border[1]; row += 1.0) {
+    const Eigen::Vector2d a = (to_grid.apply(cal.ground(row, border[2])) - g.origin()) * inv_cell;
+    const Eigen::Vector2d b = (to_grid.apply(cal.ground(row, border[3])) - g.origin()) * inv_cell;
+    const int n = static_cast<int>(std::ceil(2.0 * (b - a).norm())) + 1;
+    const Eigen::Vector2d step = (b - a) / n;
+    Eigen::Vector2d p = a;
+    for (int k = 0; k <= n; ++k, p += step) {
+      if (p.x() >= 0 && p.y() >= 0 && p.x() < rows && p.y() < cols) {
+        std::int32_t& cell = cells[static_cast<long>(p.x()) * g.cols() + static_cast<long>(p.y())];
+        if (cell == kUnknown) cell = kFree;
+      }
+    }
+  }
+}
+
+}  // namespace
 
 std::optional<LocalGrid> CameraBlobs::update(const Reading& reading) {
   const auto& set = reading.as<ImageSet>();
@@ -172,12 +207,17 @@ std::optional<LocalGrid> CameraBlobs::update(const Reading& reading) {
     ++images_;
     const Pose2D to_last = options_.motion_compensation ? last.between(img.pose) : Pose2D{};
     const Pose2D pan{options_.pivot.x(), options_.pivot.y(), img.pan};
+    if (options_.free_floor)
+      markFloor(out, options_.calibration, options_.detector.border, to_last.compose(pan));
     for (const Blob& b : options_.detector.detect(img)) {
       ++detections_;
       const Eigen::Vector2d p = to_last.apply(pan.apply(options_.calibration.ground(b.row, b.col)));
       if (!g.indexOf(p)) ++outside_;
       for (const Eigen::Vector2d& off : stamp_) {
-        if (const auto idx = g.indexOf(p + off)) ++out.at(*idx);
+        if (const auto idx = g.indexOf(p + off)) {
+          std::int32_t& cell = out.at(*idx);
+          cell = std::max(cell, 0) + 1;  // a stamp lifts free floor to its count
+        }
       }
     }
   }

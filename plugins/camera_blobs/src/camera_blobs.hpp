@@ -33,6 +33,7 @@ struct CameraBlobsOptions {
   std::vector<double> stamp_radii_cm{0, 2, 4, 6, 8, 10, 12, 14};
   double stamp_angle_step_deg = 30;
   bool motion_compensation = true;  ///< re-express detections in the cycle's last image pose
+  bool free_floor = true;           ///< the calibrated floor inside `border_px` is observed free
 };
 
 /// @throws ConfigError located at the offending parameter.

@@ -64,7 +64,7 @@ TEST(CameraBlobs, DiscCentroidMapsToTheCalibratedGroundPointForEveryPan) {
     const Eigen::Vector2d expected = specGround(300, 420, pan);
     EXPECT_LT((massCentre(out->grid) - expected).norm(), 2.5)
         << pan << ": " << expected.transpose();
-    EXPECT_EQ(out->grid.data().sum(), 8 * 12);  // every stamp point inside the grid
+    EXPECT_EQ(out->grid.data().max(0).sum(), 8 * 12);  // every stamp point inside the grid
   }
 }
 

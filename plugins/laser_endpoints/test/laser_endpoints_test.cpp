@@ -41,8 +41,8 @@ TEST(LaserEndpoints, OneBeamStampsTwelvePerRadiusAroundTheEndpoint) {
   EXPECT_EQ(g(10, 25), 3);
   EXPECT_EQ(g(9, 24), 3);
   EXPECT_EQ(g(10, 23), 3);
-  EXPECT_EQ(g.data().sum(), 36);
-  EXPECT_EQ((g.data() != 0).count(), 5);
+  EXPECT_EQ(g.data().max(0).sum(), 36);
+  EXPECT_EQ((g.data() > 0).count(), 5);
 }
 
 TEST(LaserEndpoints, ThesisScanGeometryAndStride) {
@@ -52,8 +52,8 @@ TEST(LaserEndpoints, ThesisScanGeometryAndStride) {
   LaserEndpoints l1 = make("{stride: 1, stamp_radii_cm: [0]}"),
                  l2 = make("{stride: 3, stamp_radii_cm: [0]}");
   const Grid g1 = l1.update(scan(-90, 1, r))->grid, g2 = l2.update(scan(-90, 1, r))->grid;
-  EXPECT_EQ(g1.data().sum(), 13 * 12);
-  EXPECT_EQ(g2.data().sum(), 5 * 12);  // beams 84, 87, 90, 93, 96
+  EXPECT_EQ(g1.data().max(0).sum(), 13 * 12);
+  EXPECT_EQ(g2.data().max(0).sum(), 5 * 12);  // beams 84, 87, 90, 93, 96
   // Beam 90: endpoint (−60 + 150, 0) = (90, 0) → row 18, column 24.
   EXPECT_GE(g1(18, 24), 12);
   EXPECT_EQ(l1.counters()[1].second, 13u);
@@ -71,7 +71,7 @@ TEST(LaserEndpoints, AngleConventionsDoNotMatter) {
   const Grid gc = make("{}").update(scan(90, -1, c))->grid;
   EXPECT_EQ(ga, gb);
   EXPECT_EQ(ga, gc);
-  EXPECT_EQ(ga.data().sum(), 36);
+  EXPECT_EQ(ga.data().max(0).sum(), 36);
 }
 
 TEST(LaserEndpoints, OneInstanceFollowsChangingLayoutsAndMounts) {
@@ -96,13 +96,13 @@ TEST(LaserEndpoints, OneInstanceFollowsChangingLayoutsAndMounts) {
 TEST(LaserEndpoints, InvalidReadingsAreSkippedAndCounted) {
   LaserEndpoints l = make("{}");
   const Grid g = l.update(scan(-1, 1, {std::nanf(""), -5.0f, 800.0f, 900.0f}))->grid;
-  EXPECT_EQ(g.data().sum(), 0);
+  EXPECT_EQ(g.data().max(0).sum(), 0);
   const auto c = l.counters();
   EXPECT_EQ(c[1].second, 0u);
   EXPECT_EQ(c[2].second, 2u);
   EXPECT_EQ(c[3].second, 2u);
   // An explicit max_range_cm overrides the scan's.
-  EXPECT_EQ(make("{max_range_cm: 100}").update(scan(0, 1, {150.0f}))->grid.data().sum(), 0);
+  EXPECT_EQ(make("{max_range_cm: 100}").update(scan(0, 1, {150.0f}))->grid.data().max(0).sum(), 0);
 }
 
 std::vector<Index> bruteForce(const GridGeometry& g, const Eigen::Vector2d& a,
@@ -181,6 +181,35 @@ TEST(LaserEndpoints, RayFreeSpaceMarksTheBeamPath) {
   const Grid h = make("{mount: [0, 2.5, 0], free_space: ray}").update(scan(0, 1, {800.0f}))->grid;
   EXPECT_EQ((h.data() == -1).count(), 28);
   EXPECT_EQ((h.data() > 0).count(), 0);
+}
+
+TEST(LaserEndpoints, FanEvidenceByHand) {
+  // Laser at (2.5, 2.5), the centre of cell (0, 24); beams to the right (−90°, 20 cm), ahead
+  // (0°, 50 cm) and to the left (+90°, no return).
+  LaserEndpoints l = make("{mount: [2.5, 2.5, 0], stamp_radii_cm: [0]}");
+  const Grid g = l.update(scan(-90, 90, {20.0f, 50.0f, 800.0f}))->grid;
+  // Occupied: the two endpoints, (2.5, −17.5) → cell (0, 20) and (52.5, 2.5) → cell (10, 24).
+  EXPECT_EQ(g(0, 20), 12);
+  EXPECT_EQ(g(10, 24), 12);
+  EXPECT_EQ((g.data() > 0).count(), 2);
+  // Free: row 0 from column 21 (next to the right endpoint) to the grid's left edge (column 47,
+  // the no-return beam), and column 24 from row 1 up to the cell before the forward endpoint.
+  Grid expected(kLocal, kUnknown);
+  for (int col = 21; col <= 47; ++col) expected(0, col) = kFree;
+  for (int row = 1; row <= 9; ++row) expected(row, 24) = kFree;
+  expected(0, 20) = 12;
+  expected(10, 24) = 12;
+  EXPECT_EQ(g, expected);
+  // Unknown: behind the endpoints and everywhere the beams did not go.
+  EXPECT_EQ(g(11, 24), kUnknown);
+  EXPECT_EQ(g(0, 19), kUnknown);
+  EXPECT_EQ((g.data() == kUnknown).count(), kLocal.cells() - 2 - 27 - 9);
+  // Without rays: the endpoints only.
+  const Grid e = make("{mount: [2.5, 2.5, 0], stamp_radii_cm: [0], free_space: none}")
+                     .update(scan(-90, 90, {20.0f, 50.0f, 800.0f}))
+                     ->grid;
+  EXPECT_EQ((e.data() == kFree).count(), 0);
+  EXPECT_EQ((e.data() > 0).count(), 2);
 }
 
 }  // namespace

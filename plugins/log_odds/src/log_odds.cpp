@@ -1,6 +1,7 @@
 #include "log_odds.hpp"
 
 #include <cstring>
+#include <gridfuse/grid/paste.hpp>
 #include <gridfuse/kernels/fuse_tiles.hpp>
 #include <gridfuse/kernels/simd.hpp>
 #include <gridfuse/plugin/api.hpp>
@@ -19,15 +20,16 @@ PluginInfo logOddsInfo() {
                .default_value = "0.7",
                .min = 0.5 + kEps,
                .max = 1 - kEps,
-               .description = "P(occupied) when a sensor marks a cell (default for every sensor)"},
+               .description = "P(occupied) where a sensor marks a cell occupied (default for every "
+                              "sensor)"},
               {.name = "p_miss",
                .type = ParamType::kNumber,
                .unit = "probability",
                .default_value = "0.4",
                .min = kEps,
                .max = 0.5,
-               .description =
-                   "P(occupied) when a sensor leaves a cell empty (default for every sensor)"},
+               .description = "P(occupied) where a sensor observed a cell free (default for every "
+                              "sensor)"},
               {.name = "clamp_min",
                .type = ParamType::kNumber,
                .unit = "probability",
@@ -49,6 +51,20 @@ PluginInfo logOddsInfo() {
                .min = kEps,
                .max = 1 - kEps,
                .description = "a fused cell is occupied when its probability exceeds this"},
+              {.name = "free_threshold",
+               .type = ParamType::kNumber,
+               .unit = "probability",
+               .default_value = "0.5",
+               .min = kEps,
+               .max = 1 - kEps,
+               .description = "a fused cell is free when its probability is below this (cells in "
+                              "between, and cells without evidence, are unknown)"},
+              {.name = "unknown_as",
+               .type = ParamType::kChoice,
+               .default_value = "nothing",
+               .choices = {"nothing", "miss"},
+               .description = "what a cell a sensor did not observe contributes: nothing, or a "
+                              "miss as if it had been seen free (binary-grid practice)"},
               {.name = "sensors",
                .type = ParamType::kTable,
                .default_value = "{}",
@@ -67,6 +83,10 @@ LogOddsOptions parseLogOddsOptions(const Params& params, const PluginContext& co
   o.lmin = static_cast<float>(logit(params.number("clamp_min")));
   o.lmax = static_cast<float>(logit(params.number("clamp_max")));
   o.lthreshold = static_cast<float>(logit(params.number("threshold")));
+  o.lfree_threshold = static_cast<float>(logit(params.number("free_threshold")));
+  if (params.number("free_threshold") > params.number("threshold"))
+    params.fail("free_threshold", "must not exceed threshold");
+  o.unknown_is_miss = params.text("unknown_as") == "miss";
   o.online = params.text("reliability") == "type1_um";
   const ConfigNode table = params.node("sensors");
   table.expectMap(context.sensors);
@@ -95,18 +115,21 @@ void LogOdds::setOptions(LogOddsOptions options) {
 
 namespace {
 
-// One tile: per cell, the sensors' log-odds added in order with clamping after each (prior 0.5),
-// then the threshold; 8 cells at a time with the sum in a register. Per cell the same float
-// operations in the same order as one sensor after another, so the result does not depend on the
-// lane count or the clone. Returns the number of occupied cells.
+// One tile: per cell, the sensors' log-odds added in order with clamping after each (prior 0.5):
+// `hit` where a sensor marks the cell occupied, `miss` where it observed it free, `unknown` (0, or
+// the miss) where it did not observe it. Then the thresholds: occupied, free or unknown. 8 cells
+// at a time with the sum in a register; per cell the same float operations in the same order as
+// one sensor after another, so the result does not depend on the lane count or the clone. Writes
+// the log-odds to `layer`; returns the number of occupied cells.
 GRIDFUSE_SIMD_CLONES __attribute__((noinline)) long logOddsTile(
     const std::int32_t* const* __restrict__ grids, int n, long base, long m,
-    const float* __restrict__ hit, const float* __restrict__ miss, float lmin, float lmax,
-    float threshold, std::int32_t* __restrict__ out) {
+    const float* __restrict__ hit, const float* __restrict__ miss,
+    const float* __restrict__ unknown, const Thresholds t, std::int32_t* __restrict__ out,
+    float* __restrict__ layer) {
   using simd::F8;
   using simd::I8;
-  const I8 zero = {};
-  const F8 lo = F8{} + lmin, hi = F8{} + lmax, thr = F8{} + threshold;
+  const I8 zero = {}, one = zero + 1, free = zero + kFree;
+  const F8 lo = F8{} + t.lmin, hi = F8{} + t.lmax, thr = F8{} + t.occupied, fthr = F8{} + t.free;
   I8 occupied = zero;
   long c = 0;
   for (; c + simd::kLanes <= m; c += simd::kLanes) {
@@ -114,22 +137,29 @@ GRIDFUSE_SIMD_CLONES __attribute__((noinline)) long logOddsTile(
     for (int k = 0; k < n; ++k) {
       I8 x;
       std::memcpy(&x, grids[k] + base + c, sizeof x);
-      const F8 v = l + (x > zero ? F8{} + hit[k] : F8{} + miss[k]);
+      const F8 d = x > zero ? F8{} + hit[k] : (x < zero ? F8{} + miss[k] : F8{} + unknown[k]);
+      const F8 v = l + d;
       const F8 clamped_low = v < lo ? lo : v;   // std::max(v, lmin)
       l = hi < clamped_low ? hi : clamped_low;  // std::min(…, lmax)
     }
-    const I8 o = -(l > thr);
+    const I8 occ = l > thr;
+    const I8 o = (occ & one) | ((l < fthr) & free);
     std::memcpy(out + c, &o, sizeof o);
-    occupied += o;
+    std::memcpy(layer + c, &l, sizeof l);
+    occupied -= occ;
   }
   long total = 0;
   for (int i = 0; i < simd::kLanes; ++i) total += occupied[i];
   for (; c < m; ++c) {
     float l = 0;
-    for (int k = 0; k < n; ++k)
-      l = std::min(std::max(l + (grids[k][base + c] > 0 ? hit[k] : miss[k]), lmin), lmax);
-    out[c] = l > threshold ? 1 : 0;
-    total += out[c];
+    for (int k = 0; k < n; ++k) {
+      const std::int32_t x = grids[k][base + c];
+      const float d = x > 0 ? hit[k] : (x < 0 ? miss[k] : unknown[k]);
+      l = std::min(std::max(l + d, t.lmin), t.lmax);
+    }
+    out[c] = l > t.occupied ? 1 : (l < t.free ? kFree : kUnknown);
+    layer[c] = l;
+    total += out[c] > 0 ? 1 : 0;
   }
   return total;
 }
@@ -140,23 +170,60 @@ FusionOutput LogOdds::fuse(const FusionInput& input) {
   const std::span<const Grid> grids = input.grids;
   const std::size_t n = grids.size();
   std::vector<SensorReport> reports(n);
-  std::vector<float> hit(n), miss(n);
+  hit_.resize(n);
+  miss_.resize(n);
+  unknown_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const float w = static_cast<float>(std::clamp(reliability_[i].value(), 0.0, 1.0));
-    hit[i] = w * options_.sensors[i].hit;
-    miss[i] = w * options_.sensors[i].miss;
+    hit_[i] = w * options_.sensors[i].hit;
+    miss_[i] = w * options_.sensors[i].miss;
+    unknown_[i] = options_.unknown_is_miss ? miss_[i] : 0.0f;
     reports[i].weight = w;
   }
+  const Thresholds t = thresholds();
   Grid fused(context().local_grid);
+  Layer layer{"log_odds", Layer::Kind::kLogOdds, 0.0f, WeightGrid(context().local_grid, 0.0f)};
+  float* const l = layer.grid.data().data();
   const std::vector<TypeICounts> counts =
       fuseTiles(grids, fused, options_.online,
                 [&](const std::int32_t* const* in, long base, long m, std::int32_t* out) {
-                  return logOddsTile(in, static_cast<int>(n), base, m, hit.data(), miss.data(),
-                                     options_.lmin, options_.lmax, options_.lthreshold, out);
+                  return logOddsTile(in, static_cast<int>(n), base, m, hit_.data(), miss_.data(),
+                                     unknown_.data(), t, out, l + base);
                 });
   for (std::size_t i = 0; i < counts.size(); ++i)
     reliability_[i].push(typeIFromCounts(counts[i]).um());
-  return {std::move(fused), std::move(reports)};
+  FusionOutput out{std::move(fused), std::move(reports), {}, true};
+  out.layers.push_back(std::move(layer));
+  return out;
+}
+
+std::vector<Layer> LogOdds::globalLayers() const {
+  return {{"log_odds", Layer::Kind::kLogOdds, 0.0f, WeightGrid(GridGeometry(1, 1, 1.0, {0, 0}))}};
+}
+
+void LogOdds::accumulate(const FusionInput& input, const FusionOutput& /*local*/,
+                         GlobalMap& global) {
+  // OctoMap / MRPT practice: one persistent log-odds map; every fresh observation is added once,
+  // sensor after sensor, with clamping after each addition.
+  const GridGeometry& gg = global.decision.geometry();
+  const GridGeometry& lg = context().local_grid;
+  float* const l = global.layers.at(0).grid.data().data();
+  const float lmin = options_.lmin, lmax = options_.lmax;
+  for (std::size_t k = 0; k < input.grids.size(); ++k) {
+    if (!input.isFresh(k)) continue;
+    const std::int32_t* const s = input.grids[k].data().data();
+    const float hit = hit_[k], miss = miss_[k], unknown = unknown_[k];
+    forEachPastedCell(gg, lg, input.pose, [&](long g, long c) {
+      const std::int32_t x = s[c];
+      const float d = x > 0 ? hit : (x < 0 ? miss : unknown);
+      if (d != 0.0f) l[g] = std::min(std::max(l[g] + d, lmin), lmax);
+    });
+  }
+  const Thresholds t = thresholds();
+  std::int32_t* const out = global.decision.data().data();
+  forEachPastedCell(gg, lg, input.pose, [&](long g, long /*c*/) {
+    out[g] = l[g] > t.occupied ? 1 : (l[g] < t.free ? kFree : kUnknown);
+  });
 }
 
 }  // namespace gridfuse::plugins

@@ -5,12 +5,15 @@
 
 namespace gridfuse::plugins {
 
-/// Bayesian log-odds fusion (SPEC 6.5; beyond the thesis): the field-standard baseline.
+/// Bayesian log-odds fusion (beyond the thesis): the field-standard baseline.
 ///
 /// Per cell, starting from the prior 0.5 (log-odds 0), each sensor in session order adds
-/// w_i · logit(p_hit_i) where it marks the cell and w_i · logit(p_miss_i) where it does not; the
-/// sum is clamped to [logit(clamp_min), logit(clamp_max)] after every addition (OctoMap's
-/// update order). The fused cell is 1 when the result exceeds logit(threshold).
+/// w_i · logit(p_hit_i) where it marks the cell occupied, w_i · logit(p_miss_i) where it observed
+/// it free, and nothing where it did not observe it (or the miss, with `unknown_as: miss`); the
+/// sum is clamped to [logit(clamp_min), logit(clamp_max)] after every addition (OctoMap's update
+/// order). The fused cell is occupied above logit(threshold), free below logit(free_threshold),
+/// unknown otherwise. With `update: accumulate` the same additions go into one persistent global
+/// log-odds map, once per fresh local grid.
 /// The inverse sensor models and the update rule, in log-odds (converted once from the
 /// probabilities of the session file).
 struct LogOddsOptions {
@@ -19,8 +22,14 @@ struct LogOddsOptions {
     double weight = 1.0;      ///< initial reliability in [0, 1]
   };
   std::vector<Sensor> sensors;  ///< per logical sensor, session order
-  float lmin = 0, lmax = 0, lthreshold = 0;
-  bool online = false;  ///< reliability learnt from the Type I UM against the fused map
+  float lmin = 0, lmax = 0, lthreshold = 0, lfree_threshold = 0;
+  bool unknown_is_miss = false;  ///< unobserved cells count as misses (binary-grid practice)
+  bool online = false;           ///< reliability learnt from the Type I UM against the fused map
+};
+
+/// Clamping bounds and decision thresholds, in log-odds.
+struct Thresholds {
+  float lmin, lmax, occupied, free;
 };
 
 /// @throws ConfigError located at the offending parameter.
@@ -35,6 +44,9 @@ class LogOdds final : public FusionAlgorithm {
   }
 
   FusionOutput fuse(const FusionInput& input) override;
+  [[nodiscard]] bool canAccumulate() const override { return true; }
+  [[nodiscard]] std::vector<Layer> globalLayers() const override;
+  void accumulate(const FusionInput& input, const FusionOutput& local, GlobalMap& global) override;
 
  protected:
   void onConfigure(const Params& params) override {
@@ -43,9 +55,13 @@ class LogOdds final : public FusionAlgorithm {
 
  private:
   void setOptions(LogOddsOptions options);
+  [[nodiscard]] Thresholds thresholds() const {
+    return {options_.lmin, options_.lmax, options_.lthreshold, options_.lfree_threshold};
+  }
 
   LogOddsOptions options_;
   std::vector<SmoothedMeasure> reliability_;  // per sensor
+  std::vector<float> hit_, miss_, unknown_;   // this cycle's weighted contributions, per sensor
 };
 
 PluginInfo logOddsInfo();

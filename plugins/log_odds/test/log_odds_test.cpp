@@ -21,24 +21,90 @@ LogOdds make(int n, const std::string& yaml, const GridGeometry& g) {
   return lo;
 }
 
+constexpr int F = kFree, U = kUnknown;
+
 TEST(LogOdds, SymmetricModelCancels) {
-  // p_hit = 0.7, p_miss = 0.3: one hit and one miss give log-odds 0 = the threshold → empty.
-  const std::vector<Grid> in{gridOf(1, 3, {1, 1, 0}), gridOf(1, 3, {0, 4, 0})};
+  // p_hit = 0.7, p_miss = 0.3: one hit and one miss give log-odds 0, neither above the threshold
+  // nor below the free threshold → unknown; two hits occupied, two misses free.
+  const std::vector<Grid> in{gridOf(1, 3, {1, 1, F}), gridOf(1, 3, {F, 4, F})};
   LogOdds lo = make(2, "{p_hit: 0.7, p_miss: 0.3}", in[0].geometry());
-  EXPECT_EQ(lo.fuse({0, in, {}}).fused, gridOf(1, 3, {0, 1, 0}));
+  const FusionOutput out = lo.fuse({0, in, {}});
+  EXPECT_EQ(out.fused, gridOf(1, 3, {U, 1, F}));
+  EXPECT_TRUE(out.evidence);
+  ASSERT_EQ(out.layers.size(), 1u);
+  EXPECT_EQ(out.layers[0].name, "log_odds");
+  const float l = static_cast<float>(logit(0.7));
+  EXPECT_FLOAT_EQ(out.layers[0].grid(0, 0), 0.0f);
+  EXPECT_FLOAT_EQ(out.layers[0].grid(0, 1), 2 * l);
+  EXPECT_FLOAT_EQ(out.layers[0].grid(0, 2), -2 * l);
+}
+
+TEST(LogOdds, UnknownCellsContributeNothing) {
+  // S0 marks cell 0 and saw cell 1 free; S1 observed nothing. Only S0's evidence counts: cell 0
+  // occupied, cell 1 free, cell 2 (nobody saw it) unknown with log-odds exactly 0.
+  const std::vector<Grid> in{gridOf(1, 3, {1, F, U}), gridOf(1, 3, {U, U, U})};
+  const FusionOutput out = make(2, "{}", in[0].geometry()).fuse({0, in, {}});
+  EXPECT_EQ(out.fused, gridOf(1, 3, {1, F, U}));
+  EXPECT_FLOAT_EQ(out.layers[0].grid(0, 0), static_cast<float>(logit(0.7)));
+  EXPECT_FLOAT_EQ(out.layers[0].grid(0, 1), static_cast<float>(logit(0.4)));
+  EXPECT_FLOAT_EQ(out.layers[0].grid(0, 2), 0.0f);
+  // `unknown_as: miss` is the binary-grid practice: every unmarked cell is a miss, so one hit
+  // against one unobserved cell cancels to 0.7·0.4 odds < 1 → free, and cell 2 is free too.
+  const FusionOutput old = make(2, "{unknown_as: miss}", in[0].geometry()).fuse({0, in, {}});
+  EXPECT_EQ(old.fused, gridOf(1, 3, {1, F, F}));
+}
+
+TEST(LogOdds, FreeThresholdLeavesWeakEvidenceUnknown) {
+  // One miss: P = 0.4. With free_threshold 0.3 that is not free enough → unknown.
+  const std::vector<Grid> in{gridOf(1, 2, {F, 1})};
+  EXPECT_EQ(make(1, "{free_threshold: 0.3}", in[0].geometry()).fuse({0, in, {}}).fused,
+            gridOf(1, 2, {U, 1}));
+  const auto ctx = contextFor(in[0].geometry(), {"S0"});
+  EXPECT_EQ(testing::configureError<LogOdds>(logOddsInfo, ctx, "{free_threshold: 0.6}"),
+            "test.yaml:1:26: params.free_threshold: must not exceed threshold");
+}
+
+TEST(LogOdds, AccumulatesFreshGridsIntoOneGlobalMap) {
+  // A 1 × 2 local grid pasted at the origin of a 1 × 4 global map. Cycle 0: S0 hits cell 0 and
+  // sees cell 1 free. Cycle 1: the same grid again but not fresh (the sensor published nothing
+  // new) → no change. Cycle 2: fresh again → the log-odds double, up to the clamp.
+  const GridGeometry local(1, 2, 5, {0, 0});
+  LogOdds lo = make(1, "{clamp_max: 0.9}", local);
+  ASSERT_TRUE(lo.canAccumulate());
+  GlobalMap global{Grid(GridGeometry(1, 4, 5, {0, 0})), lo.globalLayers()};
+  ASSERT_EQ(global.layers.size(), 1u);
+  global.layers[0].grid = WeightGrid(global.decision.geometry(), global.layers[0].neutral);
+  const std::vector<Grid> in{gridOf(1, 2, {3, F})};
+  const std::vector<std::uint8_t> fresh{1}, stale{0};
+  const auto step = [&](int cycle, const std::vector<std::uint8_t>& f) {
+    const FusionInput input{cycle, in, {}, f};
+    lo.accumulate(input, lo.fuse(input), global);
+  };
+  const float hit = static_cast<float>(logit(0.7)), miss = static_cast<float>(logit(0.4));
+  step(0, fresh);
+  EXPECT_EQ(global.decision, gridOf(1, 4, {1, F, U, U}));
+  EXPECT_FLOAT_EQ(global.layers[0].grid(0, 0), hit);
+  step(1, stale);
+  EXPECT_FLOAT_EQ(global.layers[0].grid(0, 0), hit);
+  EXPECT_FLOAT_EQ(global.layers[0].grid(0, 1), miss);
+  step(2, fresh);
+  EXPECT_FLOAT_EQ(global.layers[0].grid(0, 0), std::min(2 * hit, static_cast<float>(logit(0.9))));
+  EXPECT_FLOAT_EQ(global.layers[0].grid(0, 1), 2 * miss);
+  EXPECT_FLOAT_EQ(global.layers[0].grid(0, 2), 0.0f);
+  EXPECT_EQ(global.decision, gridOf(1, 4, {1, F, U, U}));
 }
 
 TEST(LogOdds, ClampingBoundsTheEvidence) {
   // Five misses then two hits: without clamping −5·0.847 + 2·0.847 < 0 (empty); with the lower
   // bound logit(0.3) = −0.847 the misses saturate and two hits win (−0.847 + 1.695 > 0).
-  std::vector<Grid> in(5, gridOf(1, 1, {0}));
+  std::vector<Grid> in(5, gridOf(1, 1, {F}));
   in.push_back(gridOf(1, 1, {1}));
   in.push_back(gridOf(1, 1, {1}));
   const GridGeometry g = in[0].geometry();
   EXPECT_EQ(make(7, "{p_hit: 0.7, p_miss: 0.3, clamp_min: 0.3}", g).fuse({0, in, {}}).fused,
             gridOf(1, 1, {1}));
   EXPECT_EQ(make(7, "{p_hit: 0.7, p_miss: 0.3, clamp_min: 0.01}", g).fuse({0, in, {}}).fused,
-            gridOf(1, 1, {0}));
+            gridOf(1, 1, {F}));
 }
 
 TEST(LogOdds, MonotoneInTheVotes) {
@@ -49,24 +115,25 @@ TEST(LogOdds, MonotoneInTheVotes) {
     std::vector<Grid> in;
     for (int k = 0; k < 5; ++k) {
       Grid x(g);
-      for (long c = 0; c < g.cells(); ++c) x.data()(c) = static_cast<int>(rng() % 2);
+      for (long c = 0; c < g.cells(); ++c) x.data()(c) = static_cast<int>(rng() % 3) - 1;
       in.push_back(x);
     }
     const std::string yaml = "{p_hit: 0.8, p_miss: 0.35, threshold: 0.6}";
     const Grid before = make(5, yaml, g).fuse({0, in, {}}).fused;
     const int k = static_cast<int>(rng() % 5);
     in[static_cast<std::size_t>(k)].fill(1);  // one sensor now marks every cell
+    // Decisions are ordered free < unknown < occupied, and more evidence never moves one down.
     const Grid after = make(5, yaml, g).fuse({0, in, {}}).fused;
     ASSERT_TRUE((after.data() >= before.data()).all()) << "seed " << seed << " trial " << trial;
   }
 }
 
 TEST(LogOdds, PerSensorWeightsAndOnlineReliability) {
-  const std::vector<Grid> in{gridOf(1, 2, {1, 0}), gridOf(1, 2, {1, 1})};
+  const std::vector<Grid> in{gridOf(1, 2, {1, F}), gridOf(1, 2, {1, 1})};
   const GridGeometry g = in[0].geometry();
-  // S1 weighted 0: only S0 counts → (1, 0).
+  // S1 weighted 0: only S0 counts → (occupied, free).
   EXPECT_EQ(make(2, "{sensors: {S1: {weight: 0}}}", g).fuse({0, in, {}}).fused,
-            gridOf(1, 2, {1, 0}));
+            gridOf(1, 2, {1, F}));
   // Online: S0 agrees with the fused map (UM = 1), S1 does not (UM = 0) → S1's weight drops.
   LogOdds lo = make(2, "{reliability: type1_um, sensors: {S1: {weight: 0.2}}}", g);
   (void)lo.fuse({0, in, {}});

@@ -69,10 +69,10 @@ PluginInfo sonarGridInfo() {
 }
 
 std::int32_t combineCells(std::int32_t i, std::int32_t j, SonarCombine rule) {
-  const bool iu = i == kUnknown, ju = j == kUnknown;
+  const bool iu = i == kSonarUnknown, ju = j == kSonarUnknown;
   const bool io = i > 0, jo = j > 0;
   const bool ie = i == 0, je = j == 0;
-  if (iu && ju) return kUnknown;
+  if (iu && ju) return kSonarUnknown;
   if (rule == SonarCombine::kOr) {
     // Any occupied → the larger count; otherwise empty wins over unknown.
     if (io || jo) return std::max(io ? i : 0, jo ? j : 0);
@@ -85,7 +85,7 @@ std::int32_t combineCells(std::int32_t i, std::int32_t j, SonarCombine rule) {
 
 Grid::Array sonarMap(const GridGeometry& logm, const Pose2D& mount, double range_cm,
                      const SonarModel& m, bool arc) {
-  Grid::Array map = Grid::Array::Constant(logm.rows(), logm.cols(), kUnknown);
+  Grid::Array map = Grid::Array::Constant(logm.rows(), logm.cols(), kSonarUnknown);
   const int n_angles = static_cast<int>(std::floor(2 * m.half_width_deg / m.angle_step_deg + 1e-9));
   const double reach = range_cm + (arc ? m.arc_cm : 0.0);
   const int n_steps = static_cast<int>(std::floor(reach / m.distance_step_cm + 1e-9));
@@ -98,9 +98,9 @@ Grid::Array sonarMap(const GridGeometry& logm, const Pose2D& mount, double range
       if (!idx) continue;
       std::int32_t& cell = map(idx->row, idx->col);
       if (d <= range_cm + 1e-9) {
-        cell = cell == kUnknown ? 0 : std::max(0, cell - 1);  // inside the arc: empty evidence
+        cell = cell == kSonarUnknown ? 0 : std::max(0, cell - 1);  // inside the arc: empty evidence
       } else {
-        cell = cell == kUnknown ? 1 : cell + 1;  // the arc: occupied evidence
+        cell = cell == kSonarUnknown ? 1 : cell + 1;  // the arc: occupied evidence
       }
     }
   }
@@ -147,7 +147,7 @@ std::optional<LocalGrid> SonarGrid::update(const Reading& reading) {
                     std::to_string(mounts.size()));
   }
   ++readings_;
-  Grid::Array combined = Grid::Array::Constant(logm_->rows(), logm_->cols(), kUnknown);
+  Grid::Array combined = Grid::Array::Constant(logm_->rows(), logm_->cols(), kSonarUnknown);
   for (std::size_t t = 0; t < mounts.size(); ++t) {
     const double r = sonar.transducers[t].range_cm;
     if (!std::isfinite(r) || r < 0) {
@@ -164,7 +164,11 @@ std::optional<LocalGrid> SonarGrid::update(const Reading& reading) {
       return combineCells(a, b, rule);
     });
   }
-  const Grid logm(*logm_, (combined == kUnknown).select(0, combined));  // UNKNOWN → 0
+  // Into the host's evidence encoding: the cone interior (empty evidence) is free, UNKNOWN stays
+  // unknown; the count view (max(cell, 0)) is the thesis's "UNKNOWN → 0".
+  const Grid logm(
+      *logm_,
+      (combined == kSonarUnknown).select(kUnknown, (combined == 0).select(kFree, combined)));
   return LocalGrid{resample(logm, context().local_grid), sonar.pose};
 }
 

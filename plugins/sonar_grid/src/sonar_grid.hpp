@@ -4,9 +4,10 @@
 
 namespace gridfuse::plugins {
 
-/// Three-valued cell of one transducer's map (SPEC 4.1). Counts are ≥ 0; `kUnknown` is a
-/// separate state that never leaves this plugin (no magic 500 in any output).
-inline constexpr std::int32_t kUnknown = -1;
+/// Three-valued cell of one transducer's map (SPEC 4.1). Counts are ≥ 0 (0 = empty evidence);
+/// `kSonarUnknown` is a separate state. The local grid the plugin publishes uses the host's
+/// evidence encoding instead: empty → `kFree`, UNKNOWN → `kUnknown`, counts as they are.
+inline constexpr std::int32_t kSonarUnknown = -1;
 
 enum class SonarCombine { kOr, kProbabilistic };
 

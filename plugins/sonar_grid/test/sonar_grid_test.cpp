@@ -21,21 +21,21 @@ TEST(SonarMap, SingleBearingHandComputed) {
   EXPECT_EQ(m(2, 12), 0);
   EXPECT_EQ(m(3, 12), 9);  // d = 30 empty (UNKNOWN → 0), then d = 31..39: +1 each
   EXPECT_EQ(m(4, 12), 1);  // d = 40: UNKNOWN → 1
-  EXPECT_EQ((m != kUnknown).count(), 5);
+  EXPECT_EQ((m != kSonarUnknown).count(), 5);
 }
 
 TEST(SonarMap, ThreeBearingsShareColumnsAndCounts) {
   // Bearings −1°, 0°, +1°: x = d·cos(1°) puts d = 10, 20, 30, 40 just below the row boundaries.
   const Grid::Array m = sonarMap(kLogm, {0, 0, 0}, 30, {1, 1, 1, 10}, true);
   EXPECT_EQ(m(3, 11), 10);  // −1°: d = 31..40 all in row 3
-  EXPECT_EQ(m(4, 11), kUnknown);
+  EXPECT_EQ(m(4, 11), kSonarUnknown);
   EXPECT_EQ(m(3, 12), 19);  // 0°: 9 (d = 31..39); +1°: 10 more (d = 31..40)
   EXPECT_EQ(m(4, 12), 1);   // 0°: d = 40
   for (int row = 0; row < 3; ++row) {
     EXPECT_EQ(m(row, 11), 0);
     EXPECT_EQ(m(row, 12), 0);
   }
-  EXPECT_EQ((m != kUnknown).count(), 9);
+  EXPECT_EQ((m != kSonarUnknown).count(), 9);
 }
 
 TEST(SonarMap, EmptyEvidenceDecrementsButNotBelowZero) {
@@ -46,18 +46,18 @@ TEST(SonarMap, EmptyEvidenceDecrementsButNotBelowZero) {
   const Grid::Array m = sonarMap(kLogm, {0, -0.3, 0}, 5, {1, 1, 1, 10}, true);
   EXPECT_EQ(m(0, 11), 5);
   EXPECT_EQ(m(1, 11), 16);
-  EXPECT_EQ((m != kUnknown).count(), 2);
+  EXPECT_EQ((m != kSonarUnknown).count(), 2);
 }
 
 TEST(SonarMap, ZeroRangeIsAnArcAtTheTransducer) {
   const Grid::Array m = sonarMap(kLogm, {0, 0, 0}, 0, {0, 1, 1, 10}, true);
   EXPECT_EQ(m(0, 12), 9);  // d = 1..9
   EXPECT_EQ(m(1, 12), 1);  // d = 10
-  EXPECT_EQ((m != kUnknown).count(), 2);
+  EXPECT_EQ((m != kSonarUnknown).count(), 2);
 }
 
 TEST(CombineCells, TablesExhaustively) {
-  const std::int32_t E = 0, A = 3, B = 5, U = kUnknown;
+  const std::int32_t E = 0, A = 3, B = 5, U = kSonarUnknown;
   const std::vector<std::int32_t> states{E, A, B, U};
   // Expected results, rows i = E, A, B, U; columns j = E, A, B, U (SPEC 4.1 tables, Max = larger
   // count).
@@ -91,8 +91,14 @@ TEST(SonarGrid, ResamplesTenToFiveAndNeverLeaksUnknown) {
     for (const int j : {24, 25}) EXPECT_EQ(g(i, j), 9) << i << "," << j;  // LOGM (3, 12) → 2 × 2
   for (const int i : {8, 9})
     for (const int j : {24, 25}) EXPECT_EQ(g(i, j), 1);
-  EXPECT_EQ(g.data().sum(), 4 * 10);
-  EXPECT_GE(g.data().minCoeff(), 0);
+  EXPECT_EQ(g.data().max(0).sum(), 4 * 10);
+  // Evidence: the cone's interior up to the range is free, everything outside the cone unknown.
+  EXPECT_EQ(g.data().minCoeff(), kFree);
+  for (const int i : {0, 1, 2, 3, 4, 5})
+    for (const int j : {24, 25}) EXPECT_EQ(g(i, j), kFree) << i << "," << j;
+  EXPECT_EQ((g.data() == kFree).count(), 12);
+  EXPECT_EQ(g(0, 0), kUnknown);
+  EXPECT_EQ((g.data() == kUnknown).count(), g.geometry().cells() - 12 - 8);
 }
 
 TEST(SonarGrid, ThesisRingOrVersusProbabilistic) {
@@ -116,7 +122,8 @@ TEST(SonarGrid, ReadingBeyondTheGridMarksNothingOccupied) {
   SonarGrid us;
   us.configure(contextFor(kLocal), paramsFrom(sonarGridInfo().params, "{}"));
   const Grid g = us.update(ringReading({450, 450, 450, 450, 450, 450}))->grid;
-  EXPECT_EQ(g.data().sum(), 0);
+  EXPECT_EQ(g.data().max(0).sum(), 0);
+  EXPECT_GT((g.data() == kFree).count(), 0);  // the cones are seen free as far as they reach
 }
 
 TEST(SonarGrid, InvalidAndMaxRangeReadingsAreCounted) {

@@ -53,8 +53,21 @@ class BasicGrid {
   Array data_;
 };
 
-/// Non-binary occupancy grid: 0 = empty, n > 0 = times a sensor declared the cell occupied.
+/// Evidence grid: one 32-bit cell per grid cell, in three states.
+///
+/// - n > 0: occupied, with the thesis's count (how many times a sensor declared the cell occupied);
+/// - `kFree` (−1): observed free (a laser beam crossed it, a sonar cone's interior, the camera's
+///   floor without a blob);
+/// - `kUnknown` (0): never observed.
+///
+/// The thesis's algorithms read the *count view* max(cell, 0): free and unknown are both its
+/// "empty", so they see exactly the binary counts they were written for (`cell > 0` is the only
+/// test they make). Evidence-aware algorithms (log-odds, evidential) tell free from unknown.
 using Grid = BasicGrid<std::int32_t>;
+/// A cell seen free.
+inline constexpr std::int32_t kFree = -1;
+/// A cell never observed.
+inline constexpr std::int32_t kUnknown = 0;
 /// Real-valued grid (weights, probabilities, log-odds).
 using WeightGrid = BasicGrid<float>;
 

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <optional>
+#include <span>
 #include <string_view>
 #include <utility>
 
@@ -9,18 +11,22 @@
 
 namespace gridfuse {
 
-/// How a local grid updates the cells of a global grid it is pasted into.
+/// How a local grid updates the cells of a global grid it is pasted into. On the count view
+/// (max(cell, 0)) the first three are the thesis's rules on binary counts (free evidence only
+/// fills what the count view leaves empty); `kOverwriteObserved` lets free evidence clear marks.
 enum class PasteRule {
-  kOverwriteNonzero,  ///< SPEC 2.2 (thesis): non-zero local cells overwrite, zeros leave it
-  kMax,               ///< keep the larger of global and local value
-  kOverwrite,         ///< every covered cell takes the local value, zeros included
+  kOverwriteNonzero,   ///< thesis: occupied local cells overwrite; free fills unknown cells
+  kMax,                ///< the larger count; where neither is occupied, free over unknown
+  kOverwrite,          ///< every covered cell takes the local value, unknown included
+  kOverwriteObserved,  ///< occupied and free local cells overwrite; unknown leaves the cell
 };
 
-/// Parses `overwrite_nonzero`, `max` or `overwrite`; `std::nullopt` otherwise.
+/// Parses `overwrite_nonzero`, `max`, `overwrite` or `overwrite_observed`; `std::nullopt`
+/// otherwise.
 GRIDFUSE_API std::optional<PasteRule> parsePasteRule(std::string_view text);
 GRIDFUSE_API std::string_view toString(PasteRule rule);
 
-/// Cells > 0 become 1, all others 0.
+/// Occupied cells (> 0) become 1, free and unknown 0.
 GRIDFUSE_API Grid binarize(const Grid& grid);
 
 /// Resamples `src` onto `dst`: each destination cell takes the value of the source cell that
@@ -31,11 +37,12 @@ GRIDFUSE_API Grid resample(const Grid& src, const GridGeometry& dst);
 /// Re-expresses a robot-frame grid made at pose `from` in the robot frame at pose `to`
 /// (SPEC 2.3 staleness shift). The translation is first truncated toward zero to whole cells,
 /// so for straight forward motion this is exactly "new row = old row − trunc(ΔX / cell)"; any
-/// rotation is then applied with nearest-cell (containing-cell) resampling. Uncovered cells are 0.
+/// rotation is then applied with nearest-cell (containing-cell) resampling. Uncovered cells are
+/// unknown (0).
 GRIDFUSE_API Grid rigidShift(const Grid& grid, const Pose2D& from, const Pose2D& to);
 
 /// Moves the content of `grid` by whole cells: `d_rows` along X, `d_cols` along Y (positive =
-/// forward / to the left). Vacated cells become 0; content leaving the grid is dropped.
+/// forward / to the left). Vacated cells become unknown (0); content leaving the grid is dropped.
 GRIDFUSE_API Grid translateCells(const Grid& grid, int d_rows, int d_cols);
 
 /// Pastes a robot-frame `local` grid into `global` with the robot at `pose` (global frame).
@@ -43,14 +50,28 @@ GRIDFUSE_API Grid translateCells(const Grid& grid, int d_rows, int d_cols);
 /// The robot translation is rounded to the nearest whole global cell, so for yaw = 0 local cell
 /// (i, j) lands exactly on global cell (i + round(x_r / c), j + offset); the thesis floors, which
 /// lets a −0.01 cm odometry error move a whole map by one cell. For a rotated pose each global
-/// cell in the footprint pulls the local cell containing its centre (no holes, no double writes).
-/// Cells outside the global grid are dropped.
+/// cell in the footprint pulls the local cell containing its centre (no holes, no double writes;
+/// `forEachPastedCell` in grid/paste.hpp is that correspondence). Cells outside the global grid
+/// are dropped.
 GRIDFUSE_API void paste(Grid& global, const Grid& local, const Pose2D& pose, PasteRule rule);
 
+/// `paste()` that also carries real-valued layers (probability, conflict): wherever a pasted
+/// decision cell takes the value of an observed (not unknown) local cell, global layer k takes
+/// local layer k's value there, so a layer always describes the decision it sits under. The spans
+/// have the same length; every layer has the geometry of its decision grid.
+GRIDFUSE_API void pasteWithLayers(Grid& global, std::span<WeightGrid* const> global_layers,
+                                  const Grid& local,
+                                  std::span<const WeightGrid* const> local_layers,
+                                  const Pose2D& pose, PasteRule rule);
+
 /// A copy of `grid` enlarged (never shrunk) so that it covers the box [lo, hi] [cm]; the new
-/// origin stays on the old cell lattice and existing cells keep their values.
+/// origin stays on the old cell lattice, existing cells keep their values and new cells are
+/// unknown.
 GRIDFUSE_API Grid growToInclude(const Grid& grid, const Eigen::Vector2d& lo,
                                 const Eigen::Vector2d& hi);
+/// The same for a real-valued layer; new cells take `fill` (the layer's "no evidence" value).
+GRIDFUSE_API WeightGrid growToInclude(const WeightGrid& grid, const Eigen::Vector2d& lo,
+                                      const Eigen::Vector2d& hi, float fill);
 
 /// Axis-aligned box [cm] covered by a robot-frame grid placed at `pose`.
 GRIDFUSE_API std::pair<Eigen::Vector2d, Eigen::Vector2d> footprint(const GridGeometry& local,

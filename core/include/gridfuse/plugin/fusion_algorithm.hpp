@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <limits>
 #include <span>
 #include <string>
@@ -16,10 +17,36 @@ namespace gridfuse {
 
 /// The local grids of one cycle, one per logical sensor in `context().sensors` order,
 /// already shifted to the current pose and with faults applied.
+///
+/// Each grid is an evidence grid (grid/grid.hpp): n > 0 occupied with the thesis's count, `kFree`
+/// seen free, `kUnknown` never observed. Algorithms written for binary counts read `cell > 0`.
 struct FusionInput {
   int cycle = 0;
   std::span<const Grid> grids;
   Pose2D pose;  ///< robot pose of this cycle
+  /// Per sensor, 1 when its grid is new since the previous cycle (0 when the sensor has not
+  /// mapped anything new and its old grid was only shifted to the current pose). Accumulating
+  /// algorithms fold only fresh grids into their global map, so no observation counts twice.
+  /// Empty means "every grid is fresh" (unit tests, embedding).
+  std::span<const std::uint8_t> fresh;
+
+  [[nodiscard]] bool isFresh(std::size_t sensor) const {
+    return fresh.empty() || fresh[sensor] != 0;
+  }
+};
+
+/// A real-valued layer that an algorithm keeps next to its decision grid, on the same geometry.
+struct Layer {
+  enum class Kind {
+    kProbability,  ///< P(occupied) in [0, 1]; written as CSV and as a map_server `scale` pgm
+    kLogOdds,      ///< log(p / (1 − p)); written as the probability it stands for
+    kFraction,     ///< a mass in [0, 1] such as the conflict; written as CSV and a grey PNG
+    kState,        ///< internal state of an accumulating algorithm; not written
+  };
+  std::string name;  ///< file-name part: `global/<fusion>.<name>.csv`
+  Kind kind = Kind::kProbability;
+  float neutral = 0.5f;  ///< the value of a cell without evidence (new cells of a growing map)
+  WeightGrid grid{GridGeometry(1, 1, 1.0, {0.0, 0.0})};
 };
 
 /// What an algorithm reports about one logical sensor in one cycle (for `measures/<fusion>.csv`).
@@ -32,6 +59,21 @@ struct SensorReport {
 struct FusionOutput {
   Grid fused;
   std::vector<SensorReport> sensors;
+  /// Layers on the local grid's geometry (probability, conflict, ...), pasted into the global
+  /// map's layers of the same name wherever the pasted decision took this grid's value.
+  std::vector<Layer> layers;
+  /// True when `fused` already tells free (`kFree`) from unknown. When false (the thesis's
+  /// algorithms, which decide occupied or not), the host marks every cell that is not occupied
+  /// but was observed (occupied or free) by at least one input as free, the rest unknown.
+  bool evidence = false;
+};
+
+/// The global map of an accumulating algorithm, on the global grid's geometry: the decision grid
+/// and the layers `FusionAlgorithm::globalLayers()` declared, in that order. The host creates and
+/// grows it (new cells: `kUnknown` and each layer's `neutral`).
+struct GlobalMap {
+  Grid decision{GridGeometry(1, 1, 1.0, {0.0, 0.0})};
+  std::vector<Layer> layers;
 };
 
 /// A fusion algorithm: N local grids in, one fused grid out. Keeps its own state (performance
@@ -51,6 +93,17 @@ class GRIDFUSE_API FusionAlgorithm {
 
   /// Fuses one cycle's local grids (and updates the algorithm's own feedback state).
   [[nodiscard]] virtual FusionOutput fuse(const FusionInput& input) = 0;
+
+  /// Whether the algorithm can keep a persistent global map itself (`update: accumulate`)
+  /// instead of having its local decisions pasted by the host.
+  [[nodiscard]] virtual bool canAccumulate() const { return false; }
+  /// The layers of the persistent global map (names, kinds, neutral values; grids left empty).
+  [[nodiscard]] virtual std::vector<Layer> globalLayers() const { return {}; }
+  /// Folds this cycle's fresh local grids into `global` (already grown to cover the local grid
+  /// at `input.pose`), after `fuse(input)` returned `local`. Use `forEachPastedCell`
+  /// (grid/paste.hpp) for the cell correspondence, so that accumulated maps line up with pasted
+  /// ones. Called only when `canAccumulate()`.
+  virtual void accumulate(const FusionInput& input, const FusionOutput& local, GlobalMap& global);
 
  protected:
   /// For plugins configured from Options directly (unit tests, embedding).

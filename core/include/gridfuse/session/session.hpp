@@ -81,6 +81,11 @@ class GRIDFUSE_API Session {
   /// Global map of a fusion instance / of a logical sensor. @throws Error for unknown names.
   [[nodiscard]] const Grid& fusedGlobal(const std::string& fusion) const;
   [[nodiscard]] const Grid& sensorGlobal(const std::string& sensor) const;
+  /// The layers of a fusion instance's global map (probability, conflict, internal state), in
+  /// the order the algorithm made them; empty for algorithms without layers.
+  [[nodiscard]] const std::vector<Layer>& fusedLayers(const std::string& fusion) const;
+  /// How a fusion instance's global map is updated (its own `update:` or global_grid's).
+  [[nodiscard]] UpdateRule fusionUpdate(const std::string& fusion) const;
   [[nodiscard]] const std::vector<MeasureRow>& measures(const std::string& fusion) const;
   [[nodiscard]] const std::string& poseChannel() const { return pose_channel_; }
   [[nodiscard]] const Blackboard& blackboard() const;

@@ -20,13 +20,21 @@ struct EndCondition {
   std::optional<double> time_s;       ///< simulated time [s]
 };
 
+/// How a fusion instance's global map is updated each cycle: the host pastes the local decision
+/// with a rule, or the algorithm accumulates its own persistent map (log-odds, masses).
+struct UpdateRule {
+  bool accumulate = false;
+  PasteRule paste = PasteRule::kOverwriteNonzero;  ///< when not accumulating
+};
+
 /// One `drivers:` / `logical_sensors:` / `fusion:` entry.
 struct InstanceConfig {
   std::string name;
   std::string plugin;
-  std::string input;  ///< logical sensors: `<driver>/<channel>`
-  ConfigNode params;  ///< the `params:` map (may be undefined)
-  ConfigNode node;    ///< the whole entry (for error locations)
+  std::string input;                 ///< logical sensors: `<driver>/<channel>`
+  ConfigNode params;                 ///< the `params:` map (may be undefined)
+  ConfigNode node;                   ///< the whole entry (for error locations)
+  std::optional<UpdateRule> update;  ///< fusion: the entry's own `update:` (else global_grid's)
 };
 
 /// Fault injection on one logical sensor's LGM (SPEC 9.1).
@@ -54,7 +62,12 @@ struct SessionConfig {
   GridGeometry local_grid{1, 1, 1.0, {0.0, 0.0}};
   GridGeometry global_grid{1, 1, 1.0, {0.0, 0.0}};
   bool global_auto = false;  ///< `size: auto`: the global grid grows to the data's bounding box
+  /// `global_grid.update`: the paste rule of the per-sensor maps and of every fusion instance
+  /// without its own `update:`.
   PasteRule global_update = PasteRule::kOverwriteNonzero;
+  /// `global_grid.update: accumulate`: fusion instances whose algorithm can accumulate do;
+  /// the others (and the per-sensor maps) paste with `overwrite_nonzero`.
+  bool global_accumulate = false;
   std::vector<std::filesystem::path> plugin_paths;  ///< resolved against the file's folder
   std::vector<InstanceConfig> drivers;
   std::vector<InstanceConfig> logical_sensors;
