@@ -2,10 +2,11 @@
 # same run; see docs/performance.md.
 add_executable(gridfuse_fusion_bench fusion_bench.cpp)
 target_link_libraries(gridfuse_fusion_bench PRIVATE benchmark::benchmark gridfuse_vote_obj gridfuse_afl_obj
-                      gridfuse_adpwa_obj gridfuse_log_odds_obj)
+                      gridfuse_adpwa_obj gridfuse_log_odds_obj gridfuse_evidential_obj)
 target_include_directories(gridfuse_fusion_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/support
   ${PROJECT_SOURCE_DIR}/plugins/vote/src ${PROJECT_SOURCE_DIR}/plugins/afl/src
-  ${PROJECT_SOURCE_DIR}/plugins/adpwa/src ${PROJECT_SOURCE_DIR}/plugins/log_odds/src)
+  ${PROJECT_SOURCE_DIR}/plugins/adpwa/src ${PROJECT_SOURCE_DIR}/plugins/log_odds/src
+  ${PROJECT_SOURCE_DIR}/plugins/evidential/src)
 
 find_package(mrpt-maps QUIET)
 find_package(mrpt-obs QUIET)

@@ -6,6 +6,7 @@
 
 #include "adpwa.hpp"
 #include "afl.hpp"
+#include "evidential.hpp"
 #include "log_odds.hpp"
 #include "plugin_test_support.hpp"
 #include "ratio_reporter.hpp"
@@ -26,7 +27,9 @@ std::vector<Grid> inputs(const GridGeometry& g) {
   for (std::size_t k = 0; k < kSensors.size(); ++k) {
     Grid x(g);
     for (long c = 0; c < g.cells(); ++c)
-      x.data()(c) = rng() % 5 == 0 ? static_cast<int>(rng() % 40) : 0;
+      // Evidence grids like the lab's: a fifth occupied (counts up to 39), the rest half free
+      // (beams, cone interiors, floor) and half unknown.
+      x.data()(c) = rng() % 5 == 0 ? static_cast<int>(rng() % 40) : (rng() % 2 ? kFree : kUnknown);
     in.push_back(x);
   }
   return in;
@@ -88,6 +91,12 @@ void AdpWA3(benchmark::State& s) {
   fuseBench<plugins::AdpWa>(s, plugins::adpwaInfo, "{enhancement: true, " + kW + "}");
 }
 void LogOdds(benchmark::State& s) { fuseBench<plugins::LogOdds>(s, plugins::logOddsInfo, "{}"); }
+void Evidential(benchmark::State& s) {
+  fuseBench<plugins::Evidential>(s, plugins::evidentialInfo, "{rule: dempster}");
+}
+void EvidentialPcr6(benchmark::State& s) {
+  fuseBench<plugins::Evidential>(s, plugins::evidentialInfo, "{rule: pcr6}");
+}
 
 BENCHMARK(Copy)->Arg(28)->Arg(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(Or)->Arg(28)->Arg(1000)->Unit(benchmark::kMicrosecond);
@@ -97,6 +106,8 @@ BENCHMARK(AdpWA1)->Arg(28)->Arg(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(AdpWA2)->Arg(28)->Arg(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(AdpWA3)->Arg(28)->Arg(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(LogOdds)->Arg(28)->Arg(1000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(Evidential)->Arg(28)->Arg(1000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(EvidentialPcr6)->Arg(28)->Arg(1000)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace gridfuse::bench
@@ -104,7 +115,8 @@ BENCHMARK(LogOdds)->Arg(28)->Arg(1000)->Unit(benchmark::kMicrosecond);
 int main(int argc, char** argv) {
   using P = gridfuse::bench::RatioReporter::Pair;
   std::vector<P> pairs;
-  for (const char* name : {"Or", "Most", "Afl", "AdpWA1", "AdpWA2", "AdpWA3", "LogOdds"}) {
+  for (const char* name : {"Or", "Most", "Afl", "AdpWA1", "AdpWA2", "AdpWA3", "LogOdds",
+                           "Evidential", "EvidentialPcr6"}) {
     const bool target = std::string(name) == "Or" || std::string(name) == "Most" ||
                         std::string(name) == "AdpWA1" || std::string(name) == "AdpWA2";
     pairs.push_back(

@@ -1,5 +1,7 @@
 # Real data: the Intel Research Lab (Seattle) CARMEN log with SLAM-corrected poses, replayed
-# through two laser logical sensors and fused by OR and log-odds into a building-sized map.
+# through two laser logical sensors into building-sized evidence maps (occupied / free / unknown):
+# OR, a persistent log-odds map, a persistent Dempster-Shafer map with its conflict layer, and
+# AdpWA1.
 #   gridfuse run configs/intel_lab.yaml --out out/intel-lab
 session: {name: intel-lab, seed: 1}                    # runs to the end of the log
 local_grid: {size_x_cm: 2000, size_y_cm: 2000, cell_cm: 5}
@@ -20,5 +22,7 @@ logical_sensors:
     params: {stride: 3, mount_from_reading: true, free_space: ray}
 fusion:
   - {name: OR, plugin: vote, params: {min_votes: 1}}
-  - {name: LogOdds, plugin: log_odds, params: {p_hit: 0.7, p_miss: 0.4}}
+  - {name: LogOdds, plugin: log_odds, update: accumulate, params: {p_hit: 0.7, p_miss: 0.4}}
+  - {name: Evidential, plugin: evidential, update: accumulate, params: {rule: dempster, parameterisation: matched}}
+  - {name: AdpWA1, plugin: adpwa, params: {performance_measure: type1, smoothing: exponential, first_cycle: weight_sum_divisor, initial_weights: {LASER1: 1.0, LASER2: 1.0}}}
 outputs: {formats: [csv, pgm, png]}

@@ -65,8 +65,12 @@ fusion:
   - {name: AdpWA2, plugin: adpwa, params: {performance_measure: type2, enhancement: false, smoothing: exponential, first_cycle: weight_sum_divisor, initial_weights: *adpwa_initial}}
   - {name: AdpWA3, plugin: adpwa, params: {performance_measure: type1, enhancement: true, smoothing: exponential, first_cycle: weight_sum_divisor, initial_weights: *adpwa_initial}}
   - {name: AdpWA4, plugin: adpwa, params: {performance_measure: type2, enhancement: true, smoothing: exponential, first_cycle: weight_sum_divisor, initial_weights: *adpwa_initial}}
-  # Beyond the thesis: the field-standard Bayesian baseline and AdpWA with the agreement measure.
+  # Beyond the thesis: the field-standard Bayesian baseline, AdpWA with the agreement measure, and
+  # Dempster-Shafer evidence grids with fixed and with learnt (Type I UM) reliability discounting.
+  # These read the sensors' free / unknown evidence; the thesis's algorithms above read counts only.
   - {name: LogOdds, plugin: log_odds, params: {p_hit: 0.7, p_miss: 0.4}}
   - {name: AdpWA-agreement, plugin: adpwa, params: {performance_measure: agreement, initial_weights: *adpwa_initial}}
+  - {name: Evidential, plugin: evidential, params: {rule: dempster, parameterisation: matched}}
+  - {name: Evidential-learnt, plugin: evidential, params: {rule: dempster, parameterisation: matched, discounting: type1_um, sensors: {US1: {reliability: 0.3}, US2: {reliability: 0.3}, CAM1: {reliability: 0.1}, CAM2: {reliability: 0.1}, CAM3: {reliability: 0.1}}}}
 
 outputs: {formats: [csv, pgm, png]}

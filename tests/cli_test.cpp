@@ -69,14 +69,27 @@ TEST_F(ThesisLab, RunsTo400cmWithAboutThirtyEightCycles) {
   EXPECT_GE(m["distance_cm"].get<double>(), 400);
   EXPECT_LT(m["distance_cm"].get<double>(), 410);
   EXPECT_EQ(m["end_reason"], "distance");
-  EXPECT_EQ(m["plugins"].size(), 18u);  // 1 driver, 7 logical sensors, 10 fusion instances
+  EXPECT_EQ(m["plugins"].size(), 20u);  // 1 driver, 7 logical sensors, 12 fusion instances
   for (const char* f : {"OR", "AND", "MOST", "AFL", "AdpWA1", "AdpWA2", "AdpWA3", "AdpWA4",
-                        "LogOdds", "AdpWA-agreement"}) {
+                        "LogOdds", "AdpWA-agreement", "Evidential", "Evidential-learnt"}) {
     for (const char* ext : {".csv", ".pgm", ".yaml", ".png"}) {
       EXPECT_TRUE(fs::exists(*dir_ / "a" / "global" / (std::string(f) + ext))) << f << ext;
     }
     EXPECT_TRUE(fs::exists(*dir_ / "a" / "measures" / (std::string(f) + ".csv"))) << f;
   }
+  // Probabilistic and evidential algorithms also write their layers.
+  for (const char* f : {"global/LogOdds.probability.csv", "global/LogOdds.probability.pgm",
+                        "global/LogOdds.probability.yaml", "global/Evidential.probability.pgm",
+                        "global/Evidential.conflict.csv", "global/Evidential.conflict.png",
+                        "ls/LASER1.pgm", "ls/LASER1.yaml"}) {
+    EXPECT_TRUE(fs::exists(*dir_ / "a" / f)) << f;
+  }
+  EXPECT_FALSE(fs::exists(*dir_ / "a" / "global" / "LogOdds.log_odds.csv"));  // internal name
+  // The maps are trinary: the lab's evidence has free and unknown cells in every global map.
+  const Grid::Array or_map = map("global/OR.csv");
+  EXPECT_GT((or_map > 0).count(), 0);
+  EXPECT_GT((or_map == kFree).count(), 0);
+  EXPECT_GT((or_map == kUnknown).count(), 0);
   const std::string summary = slurp(*dir_ / "a" / "summary.md");
   EXPECT_NE(summary.find("| AdpWA1 |"), std::string::npos);
   EXPECT_NE(summary.find("| LASER1 |"), std::string::npos);
@@ -138,6 +151,36 @@ TEST_F(ThesisLab, CamerasSeeCylindersAndDecoys) {
     }
   EXPECT_GT(near_cylinder, 10);
   EXPECT_GT(away, 10);
+}
+
+TEST_F(ThesisLab, ScoreAndTruthReadMapServerPairs) {
+  // A run's own map_server pair read back as a truth map has the CSV's classes, and scores
+  // perfectly against itself; the AND map against the OR map's known cells misses occupied.
+  const fs::path g = *dir_ / "a" / "global";
+  const Result t = gridfuse("truth " + (g / "OR.yaml").string() + " --json");
+  ASSERT_EQ(t.code, 0) << t.out;
+  const auto j = nlohmann::json::parse(t.out);
+  const Grid::Array or_map = map("global/OR.csv");
+  EXPECT_EQ(j["occupied"], (or_map > 0).count());
+  EXPECT_EQ(j["free"], (or_map == kFree).count());
+  EXPECT_EQ(j["unknown"], (or_map == kUnknown).count());
+  const auto score = [&](const std::string& m, const std::string& truth) {
+    const Result r =
+        gridfuse("score " + (g / m).string() + " --truth " + (g / truth).string() + " --json");
+    EXPECT_EQ(r.code, 0) << r.out;
+    return nlohmann::json::parse(r.out);
+  };
+  const auto self = score("OR.yaml", "OR.yaml");
+  EXPECT_DOUBLE_EQ(self["OO"].template get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(self["EE"].get<double>(), 1.0);
+  const auto a = score("AND.yaml", "OR.yaml");
+  EXPECT_LT(a["OO"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(a["OE"].get<double>(), 0.0);  // AND never marks what OR leaves free
+  // A CSV map cannot be aligned with a map_server reference.
+  const Result bad =
+      gridfuse("score " + (g / "OR.csv").string() + " --truth " + (g / "OR.yaml").string());
+  EXPECT_NE(bad.code, 0);
+  EXPECT_NE(bad.out.find("has no origin or resolution"), std::string::npos) << bad.out;
 }
 
 TEST_F(ThesisLab, LightsOffStopsTheCameraMarks) {
@@ -216,8 +259,8 @@ TEST(Cli, PluginsListsEveryShippedPlugin) {
   std::vector<std::string> names;
   for (const auto& p : j["plugins"]) names.push_back(p["name"]);
   std::sort(names.begin(), names.end());
-  for (const char* n : {"adpwa", "afl", "camera_blobs", "carmen_log", "laser_endpoints", "log_odds",
-                        "sim_lab", "sonar_grid", "vote"}) {
+  for (const char* n : {"adpwa", "afl", "camera_blobs", "carmen_log", "evidential",
+                        "laser_endpoints", "log_odds", "sim_lab", "sonar_grid", "vote"}) {
     EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
   }
   EXPECT_EQ(j["rejected"].size(), 0u);

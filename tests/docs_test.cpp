@@ -23,6 +23,7 @@ TEST(Docs, PluginReadmesListEveryParameterWithItsDefault) {
                                                   {"afl", "plugins/afl"},
                                                   {"adpwa", "plugins/adpwa"},
                                                   {"log_odds", "plugins/log_odds"},
+                                                  {"evidential", "plugins/evidential"},
                                                   {"sonar_grid", "plugins/sonar_grid"},
                                                   {"laser_endpoints", "plugins/laser_endpoints"},
                                                   {"camera_blobs", "plugins/camera_blobs"},

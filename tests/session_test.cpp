@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "gridfuse/error.hpp"
@@ -228,6 +229,28 @@ TEST_F(SessionTest, WiringErrorsAreConfigurationErrors) {
       "s.yaml:1:35: session.pose: 'a/scan' is not a Pose2D channel; pose channels: a/pose, b/pose");
   EXPECT_EQ(errorOf(replace(kBase, "{name: t, seed: 7, pose: a/pose}", "{name: t}")),
             "s.yaml:1:10: session: several pose channels (a/pose, b/pose); set session.pose");
+  // update: accumulate needs an algorithm that keeps its own map; a rule must be known.
+  EXPECT_EQ(errorOf(replace(kBase, "plugin: test_fake_fusion}",
+                            "plugin: test_fake_fusion, update: accumulate}")),
+            "s.yaml:12:49: fusion[0].update: plugin 'test_fake_fusion' cannot accumulate a global "
+            "map; expected 'overwrite_nonzero', 'max', 'overwrite' or 'overwrite_observed'");
+  EXPECT_EQ(errorOf(replace(kBase, "plugin: test_fake_fusion}",
+                            "plugin: test_fake_fusion, update: newest}")),
+            "s.yaml:12:49: fusion[0].update: expected 'overwrite_nonzero', 'max', 'overwrite', "
+            "'overwrite_observed' or 'accumulate', got 'newest'");
+}
+
+TEST_F(SessionTest, GlobalAccumulateFallsBackToPastingForOtherAlgorithms) {
+  // global_grid.update: accumulate applies to algorithms that can accumulate; the others (and
+  // the per-sensor maps) paste with overwrite_nonzero, and the manifest says which.
+  auto s = open(replace(kBase, "global_grid: {size_x_cm: 800, size_y_cm: 240}",
+                        "global_grid: {size_x_cm: 800, size_y_cm: 240, update: accumulate}"));
+  EXPECT_FALSE(s->fusionUpdate("F").accumulate);
+  EXPECT_EQ(s->fusionUpdate("F").paste, PasteRule::kOverwriteNonzero);
+  const RunResult r = s->run({});
+  const auto m = nlohmann::json::parse(s->manifest(r));
+  EXPECT_EQ(m["fusion"][0]["name"], "F");
+  EXPECT_EQ(m["fusion"][0]["update"], "overwrite_nonzero");
 }
 
 TEST_F(SessionTest, EndConditions) {

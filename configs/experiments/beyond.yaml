@@ -1,10 +1,11 @@
-# Beyond the thesis: the thesis's best algorithms against the field-standard Bayesian baseline and
-# AdpWA with GridFuse's agreement measure, on the conditions of the AdpWA set (SPEC 9.1).
+# Beyond the thesis: the thesis's best algorithms against the field-standard Bayesian baseline,
+# AdpWA with GridFuse's agreement measure and Dempster-Shafer evidence grids (fixed and learnt
+# reliability discounting), on the conditions of the AdpWA set.
 #   gridfuse evaluate configs/experiments/beyond.yaml --out out/beyond
 design:
   name: beyond
   base_session: ../thesis_lab.yaml
-  algorithms: [AdpWA1, AFL, LogOdds, AdpWA-agreement]
+  algorithms: [AdpWA1, AFL, LogOdds, AdpWA-agreement, Evidential, Evidential-learnt]
   measures: [OO, EE, OE, EO]
   repetitions: 6
   alpha: 0.05

@@ -169,6 +169,67 @@ TEST(Paste, Rules) {
   EXPECT_TRUE((c.data() == l.data()).all());
 }
 
+TEST(Paste, EvidenceRulesOnEveryPairOfStates) {
+  // Global cells (row) × local cells (column) over the three states U (unknown), F (free) and
+  // counts 4 / 2: every combination once, as a 3 × 4 global grid with a 3 × 4 local grid.
+  constexpr int U = kUnknown, F = kFree;
+  const auto grid = [](std::initializer_list<int> v) {
+    Grid out(GridGeometry(1, 12, 5, {0, 0}));
+    int j = 0;
+    for (const int x : v) out(0, j++) = x;
+    return out;
+  };
+  //                      global: U  U  U  U  F  F  F  F  4  4  4  4
+  const Grid global = grid({U, U, U, U, F, F, F, F, 4, 4, 4, 4});
+  const Grid local = grid({U, F, 2, 9, U, F, 2, 9, U, F, 2, 9});
+  const auto pasted = [&](PasteRule rule) {
+    Grid g = global;
+    paste(g, local, {}, rule);
+    return g;
+  };
+  // Thesis rule: occupied overwrites, free fills only unknown, unknown leaves the cell.
+  EXPECT_EQ(pasted(PasteRule::kOverwriteNonzero), grid({U, F, 2, 9, F, F, 2, 9, 4, 4, 2, 9}));
+  // The larger count; with neither occupied, free over unknown.
+  EXPECT_EQ(pasted(PasteRule::kMax), grid({U, F, 2, 9, F, F, 2, 9, 4, 4, 4, 9}));
+  EXPECT_EQ(pasted(PasteRule::kOverwrite), local);
+  // The latest observation wins, free clears a mark; unknown leaves the cell.
+  EXPECT_EQ(pasted(PasteRule::kOverwriteObserved), grid({U, F, 2, 9, F, F, 2, 9, 4, F, 2, 9}));
+  // The count view (max(cell, 0)) of the first three is the thesis's rule on binary counts.
+  const auto counts = [](const Grid& g) { return Grid(g.geometry(), g.data().max(0)); };
+  Grid thesis = counts(global);
+  const Grid lc = counts(local);
+  for (int j = 0; j < 12; ++j) thesis(0, j) = lc(0, j) != 0 ? lc(0, j) : thesis(0, j);
+  EXPECT_EQ(counts(pasted(PasteRule::kOverwriteNonzero)), thesis);
+}
+
+TEST(Paste, LayersFollowTheDecision) {
+  // Layer values are copied where the decision took the local (observed) value: not where the
+  // local cell is unknown, and not where the global count stayed (free under an occupied cell).
+  Grid g(GridGeometry(1, 4, 5, {0, 0}));
+  g.data() << kUnknown, 3, 3, kFree;
+  Grid l(GridGeometry(1, 4, 5, {0, 0}));
+  l.data() << kFree, kFree, 7, kUnknown;
+  WeightGrid gl(g.geometry(), 0.5f), ll(l.geometry(), 0.0f);
+  ll.data() << 0.1f, 0.2f, 0.9f, 0.4f;
+  WeightGrid* const global_layers[] = {&gl};
+  const WeightGrid* const local_layers[] = {&ll};
+  pasteWithLayers(g, global_layers, l, local_layers, {}, PasteRule::kOverwriteNonzero);
+  EXPECT_EQ(g, (Grid(g.geometry(), (Grid::Array(1, 4) << kFree, 3, 7, kFree).finished())));
+  EXPECT_EQ(gl, (WeightGrid(g.geometry(),
+                            (WeightGrid::Array(1, 4) << 0.1f, 0.5f, 0.9f, 0.5f).finished())));
+}
+
+TEST(GrowToInclude, NewCellsAreUnknownOrTheLayersNeutralValue) {
+  Grid g(GridGeometry(1, 1, 5, {0, 0}), 3);
+  const Grid big = growToInclude(g, {-5, 0}, {4, 9});
+  EXPECT_EQ(big.geometry(), GridGeometry(2, 2, 5, {-5, 0}));
+  EXPECT_EQ(big, (Grid(big.geometry(),
+                       (Grid::Array(2, 2) << kUnknown, kUnknown, 3, kUnknown).finished())));
+  const WeightGrid w = growToInclude(WeightGrid(g.geometry(), 0.9f), {-5, 0}, {4, 9}, 0.5f);
+  EXPECT_EQ(w, (WeightGrid(big.geometry(),
+                           (WeightGrid::Array(2, 2) << 0.5f, 0.5f, 0.9f, 0.5f).finished())));
+}
+
 TEST(Paste, QuarterTurnMapsEveryCellExactlyOnce) {
   // Global 5 m square centred on the origin; robot at the origin facing +Y (90°).
   Grid g(GridGeometry(100, 100, 5, {-250, -250}));

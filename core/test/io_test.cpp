@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include <unistd.h>
 #include <sstream>
 
 #include "gridfuse/error.hpp"
@@ -13,16 +14,92 @@
 namespace gridfuse {
 namespace {
 
-TEST(Pgm, MapServerOrientation) {
-  Grid g(GridGeometry(3, 2, 5, {0, -5}));
-  g(2, 1) = 4;  // far forward, left column → top-right pixel
+TEST(Pgm, MapServerOrientationAndTrinaryValues) {
+  Grid g(GridGeometry(3, 2, 5, {0, -5}), kUnknown);
+  g(2, 1) = 4;      // far forward, left column → top-right pixel
+  g(0, 1) = kFree;  // top-left pixel
   const std::string pgm = encodeMapPgm(g);
   EXPECT_EQ(pgm.substr(0, 11), "P5\n3 2\n255\n");
-  EXPECT_EQ(static_cast<std::uint8_t>(pgm[11 + 2]), 0);
-  EXPECT_EQ(static_cast<std::uint8_t>(pgm[11 + 0]), 254);
-  EXPECT_EQ(mapServerYaml(g, "m.pgm"),
+  EXPECT_EQ(static_cast<std::uint8_t>(pgm[11 + 2]), kPgmOccupied);
+  EXPECT_EQ(static_cast<std::uint8_t>(pgm[11 + 0]), kPgmFree);
+  EXPECT_EQ(static_cast<std::uint8_t>(pgm[11 + 1]), kPgmUnknown);
+  EXPECT_EQ(static_cast<std::uint8_t>(pgm[11 + 3]), kPgmUnknown);
+  EXPECT_EQ(mapServerYaml(g.geometry(), "m.pgm"),
             "image: m.pgm\nresolution: 0.05\norigin: [0, -0.05, 0.0]\nnegate: 0\n"
             "occupied_thresh: 0.65\nfree_thresh: 0.196\nmode: trinary\n");
+}
+
+class MapServerRead : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("gridfuse_map_server_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::filesystem::path write(const std::string& name, const std::string& text) {
+    writeFileAtomic(dir_ / name, text);
+    return dir_ / name;
+  }
+  // A 4 × 1 map (one picture row) with the given pixel values, the YAML with `extra` keys.
+  std::filesystem::path map(const std::string& pixels, const std::string& extra) {
+    write("m.pgm", "P5\n# a comment\n4 1\n255\n" + pixels);
+    return write("m.yaml", "image: m.pgm\nresolution: 0.1\norigin: [-1.0, 2.0, 0.0]\n" + extra);
+  }
+  std::filesystem::path dir_;
+};
+
+TEST_F(MapServerRead, TrinaryRoundTripsTheWrittenMap) {
+  Grid g(GridGeometry(4, 3, 5, {-20, 10}), kUnknown);
+  g(0, 0) = 7;
+  g(3, 2) = kFree;
+  g(1, 2) = 1;
+  g(2, 0) = kFree;
+  write("w.pgm", encodeMapPgm(g));
+  const Grid back = readMapServer(write("w.yaml", mapServerYaml(g.geometry(), "w.pgm")));
+  EXPECT_EQ(back.geometry(), g.geometry());
+  Grid expected = g;
+  expected(0, 0) = 1;  // counts become "occupied"
+  EXPECT_EQ(back, expected);
+}
+
+TEST_F(MapServerRead, EveryMode) {
+  // p = (255 − v) / 255: 0 → 1 occupied, 254 → 0.004 free, 205 → 0.196 (not < 0.196) unknown,
+  // 100 → 0.61 unknown.
+  const std::string px{'\x00', '\xfe', '\xcd', '\x64'};
+  const Grid t = readMapServer(map(px, "occupied_thresh: 0.65\nfree_thresh: 0.196\n"));
+  EXPECT_EQ(t.geometry(), GridGeometry(4, 1, 10, {-100, 200}));
+  EXPECT_EQ(t, (Grid(t.geometry(), Grid::Array{{1}, {kFree}, {kUnknown}, {kUnknown}})));
+  // scale reads the same classes (a decision grid has no in-between).
+  EXPECT_EQ(readMapServer(map(px, "mode: scale\n")), t);
+  // negate: p = v / 255 → 0 free, 254 occupied, 205 (0.80) occupied, 100 (0.39) unknown.
+  const auto grid = [&](Grid::Array a) { return Grid(t.geometry(), std::move(a)); };
+  EXPECT_EQ(readMapServer(map(px, "negate: 1\n")), grid({{kFree}, {1}, {1}, {kUnknown}}));
+  // raw: occupancy in percent; 0 free, 254 and 205 (> 100) unknown, 100 occupied.
+  EXPECT_EQ(readMapServer(map(px, "mode: raw\n")), grid({{kFree}, {kUnknown}, {kUnknown}, {1}}));
+  // Thresholds are the YAML's: with free_thresh 0.7, 100 (0.61) is free.
+  EXPECT_EQ(readMapServer(map(px, "occupied_thresh: 0.9\nfree_thresh: 0.7\n"))(3, 0), kFree);
+}
+
+TEST_F(MapServerRead, ErrorsNameTheFileAndKey) {
+  const auto msg = [](const std::filesystem::path& p) {
+    try {
+      (void)readMapServer(p);
+    } catch (const DataError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(
+      msg(map("\x00\x00\x00\x00", "mode: bayes\n")),
+      (dir_ / "m.yaml").string() + ": mode: expected 'trinary', 'scale' or 'raw', got 'bayes'");
+  write("m.yaml", "image: m.pgm\norigin: [0, 0, 0]\n");
+  EXPECT_EQ(msg(dir_ / "m.yaml"),
+            (dir_ / "m.yaml").string() + ": resolution: missing (a map_server map needs it)");
+  write("m.pgm", "P5\n4 1\n255\n\x01\x01");
+  write("m.yaml", "image: m.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n");
+  EXPECT_EQ(msg(dir_ / "m.yaml"),
+            (dir_ / "m.pgm").string() + ": truncated: 4 pixels expected, the file holds 2");
 }
 
 TEST(AtomicWrite, LeavesOnlyTheFinalFile) {

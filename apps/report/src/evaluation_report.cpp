@@ -32,7 +32,8 @@ std::string plotPath(const Experiment& e, const std::string& algorithm) {
 std::map<std::string, std::string> mapPictures(const Design& design, const EvaluationRuns& runs) {
   const auto picture = [](const Grid& g) { return encodeCountPng(g, defaultPngScale(g)); };
   std::map<std::string, std::string> pngs;
-  pngs["maps/truth.png"] = picture(runs.truth);
+  pngs["maps/truth.png"] =
+      encodeCountPng(runs.truth, defaultPngScale(runs.truth), Background::kKnown);
   for (std::size_t e = 0; e < runs.experiments.size(); ++e) {
     const Experiment& x = *runs.experiments[e];
     const RunOutcome& o = runs.at(e, 0);

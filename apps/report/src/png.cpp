@@ -90,18 +90,44 @@ int defaultPngScale(const Grid& grid) {
   return std::clamp(800 / std::max(1, longest), 1, 8);
 }
 
-std::string encodeCountPng(const Grid& grid, int scale) {
+namespace {
+
+// Fills cell (i, j) of a grid with `rows` × `cols` cells, drawn X right and +Y up.
+void fillCell(std::vector<std::uint8_t>& rgb, int w, int cols, int scale, int i, int j,
+              const std::array<std::uint8_t, 3>& c) {
+  const int col = cols - 1 - j;
+  for (int dy = 0; dy < scale; ++dy) {
+    for (int dx = 0; dx < scale; ++dx) {
+      const std::size_t p =
+          (static_cast<std::size_t>(col * scale + dy) * static_cast<std::size_t>(w) +
+           static_cast<std::size_t>(i * scale + dx)) *
+          3;
+      rgb[p] = c[0];
+      rgb[p + 1] = c[1];
+      rgb[p + 2] = c[2];
+    }
+  }
+}
+
+}  // namespace
+
+std::string encodeCountPng(const Grid& grid, int scale, Background background) {
   scale = std::max(1, scale);
   // A perceptually ordered scale from pale yellow through orange and red to near black.
   constexpr std::array<std::array<double, 3>, 5> kStops{
       {{255, 237, 160}, {254, 178, 76}, {240, 59, 32}, {150, 0, 40}, {30, 0, 20}}};
+  constexpr std::array<std::uint8_t, 3> kUnknownGrey{205, 205, 205};  // map_server's unknown
   const int w = grid.rows() * scale, h = grid.cols() * scale;
   const double mx = std::max(1, grid.data().maxCoeff());
   std::vector<std::uint8_t> rgb(static_cast<std::size_t>(w) * h * 3, 255);
   for (int i = 0; i < grid.rows(); ++i) {
     for (int j = 0; j < grid.cols(); ++j) {
       const int v = grid(i, j);
-      if (v <= 0) continue;
+      if (v <= 0) {
+        if (v == kUnknown && background == Background::kEvidence)
+          fillCell(rgb, w, grid.cols(), scale, i, j, kUnknownGrey);
+        continue;  // free (and, for known maps, empty) stays white
+      }
       const double t = mx <= 1 ? 1.0 : std::log1p(v) / std::log1p(mx);
       const double pos = t * (kStops.size() - 1);
       const auto k = std::min<std::size_t>(static_cast<std::size_t>(pos), kStops.size() - 2);
@@ -111,18 +137,22 @@ std::string encodeCountPng(const Grid& grid, int scale) {
         c[ch] =
             static_cast<std::uint8_t>(std::lround(kStops[k][ch] * (1 - f) + kStops[k + 1][ch] * f));
       }
-      const int col = grid.cols() - 1 - j;
-      for (int dy = 0; dy < scale; ++dy) {
-        for (int dx = 0; dx < scale; ++dx) {
-          const std::size_t p =
-              (static_cast<std::size_t>(col * scale + dy) * static_cast<std::size_t>(w) +
-               static_cast<std::size_t>(i * scale + dx)) *
-              3;
-          rgb[p] = c[0];
-          rgb[p + 1] = c[1];
-          rgb[p + 2] = c[2];
-        }
-      }
+      fillCell(rgb, w, grid.cols(), scale, i, j, c);
+    }
+  }
+  return encodePng(w, h, rgb);
+}
+
+std::string encodeFractionPng(const WeightGrid& grid, int scale) {
+  scale = std::max(1, scale);
+  const int w = grid.rows() * scale, h = grid.cols() * scale;
+  std::vector<std::uint8_t> rgb(static_cast<std::size_t>(w) * h * 3, 255);
+  for (int i = 0; i < grid.rows(); ++i) {
+    for (int j = 0; j < grid.cols(); ++j) {
+      const double v = std::clamp(static_cast<double>(grid(i, j)), 0.0, 1.0);
+      if (v <= 0) continue;
+      const auto g = static_cast<std::uint8_t>(std::lround(255.0 * (1.0 - v)));
+      fillCell(rgb, w, grid.cols(), scale, i, j, {g, g, g});
     }
   }
   return encodePng(w, h, rgb);

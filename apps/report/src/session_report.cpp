@@ -74,14 +74,23 @@ std::string sessionSummary(const Session& session, const RunResult& result) {
 void writeSessionPictures(const Session& session, const fs::path& out) {
   const auto picture = [](const Grid& g) { return encodeCountPng(g, defaultPngScale(g)); };
   if (hasFormat(session.config(), "png")) {
-    for (const std::string& f : session.fusionNames())
-      writeFileAtomic(out / "global" / (f + ".png"), picture(session.fusedGlobal(f)));
+    for (const std::string& f : session.fusionNames()) {
+      const Grid& g = session.fusedGlobal(f);
+      writeFileAtomic(out / "global" / (f + ".png"), picture(g));
+      for (const Layer& l : session.fusedLayers(f)) {
+        if (l.kind != Layer::Kind::kFraction) continue;
+        writeFileAtomic(out / "global" / (f + "." + l.name + ".png"),
+                        encodeFractionPng(l.grid, defaultPngScale(g)));
+      }
+    }
     for (const std::string& s : session.sensorNames())
       writeFileAtomic(out / "ls" / (s + ".png"), picture(session.sensorGlobal(s)));
   }
   // The truth map goes with summary.md whatever the formats.
-  if (const auto truth = evaluationTruth(session.config()))
-    writeFileAtomic(out / "truth.png", picture(*truth));
+  if (const auto truth = evaluationTruth(session.config())) {
+    writeFileAtomic(out / "truth.png",
+                    encodeCountPng(*truth, defaultPngScale(*truth), Background::kKnown));
+  }
 }
 
 void writeSessionOutputs(const Session& session, RunResult& result, const fs::path& out) {

@@ -26,6 +26,20 @@ void writeCsv(std::ostream& out, const Grid& grid) {
   }
 }
 
+std::string weightCsv(const WeightGrid& grid) {
+  std::string out;
+  char buf[32];
+  for (int i = 0; i < grid.rows(); ++i) {
+    for (int j = 0; j < grid.cols(); ++j) {
+      if (j) out.push_back(',');
+      const auto res = std::to_chars(buf, buf + sizeof buf, grid(i, j));
+      out.append(buf, res.ptr);
+    }
+    out.push_back('\n');
+  }
+  return out;
+}
+
 Grid::Array readCsvArray(std::istream& in, const std::string& source) {
   std::vector<std::int32_t> values;
   long cols = -1, rows = 0, line_no = 0;

@@ -1,32 +1,201 @@
 #include "gridfuse/io/map_server.hpp"
 
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
 #include <sstream>
+#include <vector>
+
+#include "gridfuse/error.hpp"
 
 namespace gridfuse {
 
-std::string encodeMapPgm(const Grid& grid) {
-  const int w = grid.rows(), h = grid.cols();
+namespace {
+
+// Rows of the picture run down +Y: pixel (x, y) shows grid cell (x, cols − 1 − y).
+template <typename F>
+std::string encodePgm(int rows, int cols, F&& pixel) {
+  const int w = rows, h = cols;
   std::string out = "P5\n" + std::to_string(w) + " " + std::to_string(h) + "\n255\n";
   const std::size_t header = out.size();
   out.resize(header + static_cast<std::size_t>(w) * h);
   for (int y = 0; y < h; ++y) {
     const int col = h - 1 - y;
-    for (int x = 0; x < w; ++x) {
-      out[header + static_cast<std::size_t>(y) * w + x] =
-          static_cast<char>(grid(x, col) > 0 ? 0 : 254);
-    }
+    for (int x = 0; x < w; ++x)
+      out[header + static_cast<std::size_t>(y) * w + x] = static_cast<char>(pixel(x, col));
   }
   return out;
 }
 
-std::string mapServerYaml(const Grid& grid, const std::string& image) {
-  const auto& g = grid.geometry();
+const char* modeName(MapMode mode) {
+  switch (mode) {
+    case MapMode::kTrinary:
+      return "trinary";
+    case MapMode::kScale:
+      return "scale";
+    case MapMode::kRaw:
+      return "raw";
+  }
+  return "trinary";
+}
+
+struct Pgm {
+  int width = 0, height = 0, maxval = 255;
+  std::vector<int> pixels;  // row-major from the top
+};
+
+// P5 (binary, 8 or 16 bit) or P2 (ASCII) with '#' comments in the header.
+Pgm readPgm(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw DataError("cannot open map image " + file.string());
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::size_t pos = 0;
+  const auto fail = [&](const std::string& what) -> void {
+    throw DataError(file.string() + ": " + what);
+  };
+  const auto skipSpace = [&] {
+    while (pos < bytes.size()) {
+      if (bytes[pos] == '#') {
+        while (pos < bytes.size() && bytes[pos] != '\n') ++pos;
+      } else if (std::isspace(static_cast<unsigned char>(bytes[pos]))) {
+        ++pos;
+      } else {
+        break;
+      }
+    }
+  };
+  const auto number = [&](const char* what) {
+    skipSpace();
+    long v = 0;
+    const std::size_t start = pos;
+    while (pos < bytes.size() && std::isdigit(static_cast<unsigned char>(bytes[pos])) &&
+           v <= 1'000'000'000L) {
+      v = v * 10 + (bytes[pos++] - '0');
+    }
+    if (pos == start || v > 1'000'000'000L)
+      fail(std::string("expected the ") + what + " at byte " + std::to_string(start));
+    return v;
+  };
+  if (bytes.size() < 2 || bytes[0] != 'P' || (bytes[1] != '5' && bytes[1] != '2'))
+    fail(
+        "not a PGM image (expected P5 or P2; convert PNG maps with e.g. `convert map.png "
+        "map.pgm`)");
+  const bool ascii = bytes[1] == '2';
+  pos = 2;
+  Pgm p;
+  const long w = number("width"), h = number("height"), mx = number("maximum value");
+  if (w <= 0 || h <= 0 || w * h > 400'000'000L)
+    fail("implausible size " + std::to_string(w) + " x " + std::to_string(h));
+  if (mx <= 0 || mx > 65535) fail("maximum value must be 1..65535, got " + std::to_string(mx));
+  p.width = static_cast<int>(w);
+  p.height = static_cast<int>(h);
+  p.maxval = static_cast<int>(mx);
+  const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  p.pixels.resize(n);
+  if (ascii) {
+    for (std::size_t i = 0; i < n; ++i) p.pixels[i] = static_cast<int>(number("pixel value"));
+  } else {
+    ++pos;  // the single whitespace after the maximum value
+    const std::size_t bpp = mx > 255 ? 2 : 1;
+    if (bytes.size() < pos + n * bpp)
+      fail("truncated: " + std::to_string(n) + " pixels expected, the file holds " +
+           std::to_string((bytes.size() - std::min(pos, bytes.size())) / bpp));
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto b0 = static_cast<unsigned char>(bytes[pos + i * bpp]);
+      p.pixels[i] =
+          bpp == 1 ? b0 : (b0 << 8) | static_cast<unsigned char>(bytes[pos + i * bpp + 1]);
+    }
+  }
+  for (int& v : p.pixels) v = static_cast<int>(std::lround(255.0 * v / p.maxval));
+  return p;
+}
+
+}  // namespace
+
+std::string encodeMapPgm(const Grid& grid) {
+  return encodePgm(grid.rows(), grid.cols(), [&](int x, int col) {
+    const std::int32_t v = grid(x, col);
+    return v > 0 ? kPgmOccupied : (v == kFree ? kPgmFree : kPgmUnknown);
+  });
+}
+
+std::string encodeProbabilityPgm(const WeightGrid& probability) {
+  return encodePgm(probability.rows(), probability.cols(), [&](int x, int col) {
+    const double p = std::clamp(static_cast<double>(probability(x, col)), 0.0, 1.0);
+    return static_cast<int>(std::lround(255.0 * (1.0 - p)));
+  });
+}
+
+std::string mapServerYaml(const GridGeometry& g, const std::string& image, MapMode mode) {
   std::ostringstream y;
   y << "image: " << image << "\n"
     << "resolution: " << g.cellCm() / 100.0 << "\n"
     << "origin: [" << g.origin().x() / 100.0 << ", " << g.origin().y() / 100.0 << ", 0.0]\n"
-    << "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\nmode: trinary\n";
+    << "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\nmode: " << modeName(mode) << "\n";
   return y.str();
+}
+
+Grid readMapServer(const std::filesystem::path& yaml) {
+  YAML::Node doc;
+  try {
+    doc = YAML::LoadFile(yaml.string());
+  } catch (const YAML::Exception& e) {
+    throw DataError(yaml.string() + ": " + e.what());
+  }
+  const auto where = [&](const char* key) { return yaml.string() + ": " + key + ": "; };
+  const auto get = [&](const char* key, auto fallback, bool required) {
+    using T = decltype(fallback);
+    const YAML::Node n = doc[key];
+    if (!n) {
+      if (required) throw DataError(where(key) + "missing (a map_server map needs it)");
+      return fallback;
+    }
+    try {
+      return n.as<T>();
+    } catch (const YAML::Exception&) {
+      throw DataError(where(key) + "cannot read '" + YAML::Dump(n) + "'");
+    }
+  };
+  if (!doc.IsMap()) throw DataError(yaml.string() + ": expected a map_server YAML map");
+  const std::string image = get("image", std::string(), true);
+  const double resolution = get("resolution", 0.0, true);
+  if (!(resolution > 0) || !std::isfinite(resolution))
+    throw DataError(where("resolution") + "must be a positive number of metres");
+  std::vector<double> origin = get("origin", std::vector<double>{}, true);
+  if (origin.size() < 2 || !std::isfinite(origin[0]) || !std::isfinite(origin[1]))
+    throw DataError(where("origin") + "expected [x, y, yaw] in metres");
+  if (origin.size() > 2 && origin[2] != 0.0)
+    throw DataError(where("origin") + "rotated maps (yaw != 0) are not supported");
+  const bool negate = get("negate", 0, false) != 0;
+  const double occ = get("occupied_thresh", 0.65, false);
+  const double fre = get("free_thresh", 0.196, false);
+  const std::string mode = get("mode", std::string("trinary"), false);
+  if (mode != "trinary" && mode != "scale" && mode != "raw")
+    throw DataError(where("mode") + "expected 'trinary', 'scale' or 'raw', got '" + mode + "'");
+  const std::filesystem::path img = std::filesystem::path(image).is_absolute()
+                                        ? std::filesystem::path(image)
+                                        : yaml.parent_path() / image;
+  const Pgm p = readPgm(img);
+  const GridGeometry g(p.width, p.height, resolution * 100.0,
+                       {origin[0] * 100.0, origin[1] * 100.0});
+  Grid out(g, kUnknown);
+  for (int y = 0; y < p.height; ++y) {
+    for (int x = 0; x < p.width; ++x) {
+      const int v = p.pixels[static_cast<std::size_t>(y) * p.width + x];
+      double prob;
+      if (mode == "raw") {
+        if (v > 100) continue;  // unknown
+        prob = v / 100.0;
+      } else {
+        prob = negate ? v / 255.0 : (255.0 - v) / 255.0;
+      }
+      std::int32_t& cell = out(x, p.height - 1 - y);
+      cell = prob > occ ? 1 : (prob < fre ? kFree : kUnknown);
+    }
+  }
+  return out;
 }
 
 }  // namespace gridfuse

@@ -1,28 +1,27 @@
 #include "gridfuse/measures/map_quality.hpp"
 
 #include "gridfuse/error.hpp"
+#include "gridfuse/grid/ops.hpp"
 
 namespace gridfuse {
 
-MapQuality mapQuality(const Grid::Array& map, const Grid::Array& truth) {
-  if (map.rows() < truth.rows() || map.cols() < truth.cols()) {
-    throw DataError("map of " + std::to_string(map.rows()) + " x " + std::to_string(map.cols()) +
-                    " cells is smaller than the truth map (" + std::to_string(truth.rows()) +
-                    " x " + std::to_string(truth.cols()) + ")");
-  }
-  const auto g = (map.topLeftCorner(truth.rows(), truth.cols()) > 0).cast<double>();
-  const auto t = (truth > 0).cast<double>();
-  const double s = static_cast<double>(truth.size());
-  const double o_t = t.sum(), e_t = s - o_t;
-  const double o_g = g.sum(), e_g = s - o_g;
+namespace {
+
+using Mask = Eigen::Array<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// SPEC 8 on binarised maps `g` (map) and `t` (truth), over the cells where `w` is 1.
+MapQuality qualityOver(const Mask& g, const Mask& t, const Mask& w) {
+  const double s = w.sum();
+  const double o_t = (t * w).sum(), e_t = s - o_t;
+  const double o_g = (g * w).sum(), e_g = s - o_g;
   double oo = 0, ee = 0, oe = 0, eo = 0;
   if (o_t > 0) {
-    oo = (g * t).sum() / o_t;
-    eo = ((1 - g) * t).sum() / o_t;
+    oo = (g * t * w).sum() / o_t;
+    eo = ((1 - g) * t * w).sum() / o_t;
   }
   if (e_t > 0) {
-    ee = ((1 - g) * (1 - t)).sum() / e_t;
-    oe = (g * (1 - t)).sum() / e_t;
+    ee = ((1 - g) * (1 - t) * w).sum() / e_t;
+    oe = (g * (1 - t) * w).sum() / e_t;
   }
   if (o_t == 0) {
     oo = ee;
@@ -42,6 +41,27 @@ MapQuality mapQuality(const Grid::Array& map, const Grid::Array& truth) {
     c_e = (e_t > 0 && e_g / e_t <= 1) ? e_g / e_t : (e_g > 0 ? e_t / e_g : 0.0);
   }
   return {c_o * oo, c_e * ee, (1 - c_e) * oe, (1 - c_o) * eo};
+}
+
+}  // namespace
+
+MapQuality mapQuality(const Grid::Array& map, const Grid::Array& truth) {
+  if (map.rows() < truth.rows() || map.cols() < truth.cols()) {
+    throw DataError("map of " + std::to_string(map.rows()) + " x " + std::to_string(map.cols()) +
+                    " cells is smaller than the truth map (" + std::to_string(truth.rows()) +
+                    " x " + std::to_string(truth.cols()) + ")");
+  }
+  const Mask g = (map.topLeftCorner(truth.rows(), truth.cols()) > 0).cast<double>();
+  const Mask t = (truth > 0).cast<double>();
+  return qualityOver(g, t, Mask::Ones(truth.rows(), truth.cols()));
+}
+
+MapQuality mapQualityOverKnown(const Grid& map, const Grid& reference) {
+  const Grid m = resample(map, reference.geometry());
+  const Mask g = (m.data() > 0).cast<double>();
+  const Mask t = (reference.data() > 0).cast<double>();
+  const Mask w = (reference.data() != kUnknown).cast<double>();
+  return qualityOver(g, t, w);
 }
 
 }  // namespace gridfuse

@@ -66,24 +66,55 @@ std::string measuresCsv(const std::vector<MeasureRow>& rows,
   return out;
 }
 
+namespace {
+
+// A decision map's map_server pair (trinary) and CSV, as `base`.{pgm,yaml,csv}.
+void writeMap(const Grid& g, const fs::path& base, bool csv, bool pgm) {
+  if (csv) writeFileAtomic(base.string() + ".csv", gridCsv(g));
+  if (pgm) {
+    writeFileAtomic(base.string() + ".pgm", encodeMapPgm(g));
+    writeFileAtomic(base.string() + ".yaml",
+                    mapServerYaml(g.geometry(), base.filename().string() + ".pgm"));
+  }
+}
+
+}  // namespace
+
+WeightGrid layerProbability(const Layer& layer) {
+  if (layer.kind != Layer::Kind::kLogOdds) return layer.grid;
+  WeightGrid p(layer.grid.geometry());
+  p.data() = 1.0f / (1.0f + (-layer.grid.data()).exp());
+  return p;
+}
+
+std::string layerFileName(const Layer& layer) {
+  return layer.kind == Layer::Kind::kLogOdds ? "probability" : layer.name;
+}
+
 void writeSessionData(const Session& session, const fs::path& out) {
   const SessionConfig& c = session.config();
   const bool csv = hasFormat(c, "csv"), pgm = hasFormat(c, "pgm");
   for (const std::string& f : session.fusionNames()) {
-    const Grid& g = session.fusedGlobal(f);
-    const fs::path base = out / "global" / f;
-    if (csv) writeFileAtomic(base.string() + ".csv", gridCsv(g));
-    if (pgm) {
-      writeFileAtomic(base.string() + ".pgm", encodeMapPgm(g));
-      writeFileAtomic(base.string() + ".yaml", mapServerYaml(g, f + ".pgm"));
+    writeMap(session.fusedGlobal(f), out / "global" / f, csv, pgm);
+    // Probability layers as CSV and map_server `scale` pairs; fractions (conflict) as CSV (their
+    // pictures are drawn by the report); internal state is not written.
+    for (const Layer& l : session.fusedLayers(f)) {
+      if (l.kind == Layer::Kind::kState) continue;
+      const std::string name = f + "." + layerFileName(l);
+      const fs::path base = out / "global" / name;
+      const WeightGrid values = layerProbability(l);
+      if (csv) writeFileAtomic(base.string() + ".csv", weightCsv(values));
+      if (pgm && l.kind != Layer::Kind::kFraction) {
+        writeFileAtomic(base.string() + ".pgm", encodeProbabilityPgm(values));
+        writeFileAtomic(base.string() + ".yaml",
+                        mapServerYaml(values.geometry(), name + ".pgm", MapMode::kScale));
+      }
     }
     writeFileAtomic(out / "measures" / (f + ".csv"),
                     measuresCsv(session.measures(f), session.sensorNames()));
   }
-  if (csv) {
-    for (const std::string& s : session.sensorNames())
-      writeFileAtomic(out / "ls" / (s + ".csv"), gridCsv(session.sensorGlobal(s)));
-  }
+  for (const std::string& s : session.sensorNames())
+    writeMap(session.sensorGlobal(s), out / "ls" / s, csv, pgm);
   if (const auto truth = evaluationTruth(c)) writeFileAtomic(out / "truth.csv", gridCsv(*truth));
 }
 

@@ -20,5 +20,8 @@ GRIDFUSE_API Grid::Array readCsvFile(const std::filesystem::path& path);
 
 /// The grid as CSV text (`writeCsv`).
 GRIDFUSE_API std::string gridCsv(const Grid& grid);
+/// A real-valued layer as CSV text: one line per row, the shortest decimal that reads back as
+/// the same float per cell.
+GRIDFUSE_API std::string weightCsv(const WeightGrid& grid);
 
 }  // namespace gridfuse

@@ -18,4 +18,10 @@ struct MapQuality {
 /// @throws DataError if the map is smaller than the truth map.
 GRIDFUSE_API MapQuality mapQuality(const Grid::Array& map, const Grid::Array& truth);
 
+/// The same measures of a map against a reference map with geometry (e.g. a map_server map such
+/// as a building's published floor plan): `map` is resampled onto the reference's cells (nearest
+/// cell; outside the map counts as not occupied) and only the reference's known cells (occupied
+/// or free, not `kUnknown`) are scored. A map's own free and unknown both count as empty.
+GRIDFUSE_API MapQuality mapQualityOverKnown(const Grid& map, const Grid& reference);
+
 }  // namespace gridfuse

@@ -15,10 +15,17 @@ namespace gridfuse {
 GRIDFUSE_API void prepareOutputDir(const std::filesystem::path& out);
 
 /// Writes a finished session's data files into `out`, each atomically, as the session's
-/// `outputs.formats` select: `global/<fusion>.csv` (and `.pgm` + `.yaml` for map_server),
-/// `ls/<sensor>.csv`, `measures/<fusion>.csv` and, with an evaluation world, `truth.csv`.
+/// `outputs.formats` select: the decision maps `global/<fusion>.csv` and `ls/<sensor>.csv`
+/// (evidence grids) with their trinary map_server pairs (`.pgm` + `.yaml`), every written layer
+/// as `global/<fusion>.<layer>.csv` (probability layers also as `scale` map_server pairs),
+/// `measures/<fusion>.csv` and, with an evaluation world, `truth.csv`.
 /// @throws Error on I/O failure.
 GRIDFUSE_API void writeSessionData(const Session& session, const std::filesystem::path& out);
+
+/// A layer's values as the probability or fraction they stand for (log-odds are converted).
+GRIDFUSE_API WeightGrid layerProbability(const Layer& layer);
+/// The file-name part of a written layer: `probability` for log-odds layers, else its name.
+GRIDFUSE_API std::string layerFileName(const Layer& layer);
 
 /// Writes `manifest.json` (atomically): call last, after every other file.
 GRIDFUSE_API void writeManifest(const Session& session, const RunResult& result,

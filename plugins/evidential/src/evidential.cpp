@@ -1,0 +1,278 @@
+#include "evidential.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <gridfuse/grid/paste.hpp>
+#include <gridfuse/kernels/fuse_tiles.hpp>
+#include <gridfuse/plugin/api.hpp>
+
+namespace gridfuse::plugins {
+
+PluginInfo evidentialInfo() {
+  constexpr double kEps = 1e-6;
+  return {
+      .name = "evidential",
+      .version = "1.0.0",
+      .summary =
+          "Dempster-Shafer evidence grids: Dempster, Yager or PCR6 combination, "
+          "reliability discounting fixed or learnt online (beyond the thesis)",
+      .params = {
+          {.name = "rule",
+           .type = ParamType::kChoice,
+           .default_value = "dempster",
+           .choices = {"dempster", "yager", "pcr6"},
+           .description = "combination rule: normalised (Dempster), conflict to ignorance "
+                          "(Yager), or proportional redistribution of each conflict (PCR6)"},
+          {.name = "parameterisation",
+           .type = ParamType::kChoice,
+           .default_value = "direct",
+           .choices = {"direct", "matched"},
+           .description = "masses given directly (m_occupied, m_free), or matched to a Bayesian "
+                          "model so that BetP equals its per-observation probability (l_hit, "
+                          "l_free)"},
+          {.name = "m_occupied",
+           .type = ParamType::kNumber,
+           .unit = "mass",
+           .default_value = "0.7616",
+           .min = 0,
+           .max = 1,
+           .description = "m(O) where a sensor marks a cell occupied (direct)"},
+          {.name = "m_free",
+           .type = ParamType::kNumber,
+           .unit = "mass",
+           .default_value = "0.2449",
+           .min = 0,
+           .max = 1,
+           .description = "m(F) where a sensor observed a cell free (direct)"},
+          {.name = "l_hit",
+           .type = ParamType::kNumber,
+           .unit = "log-odds",
+           .default_value = "2.0",
+           .min = 0,
+           .max = 20,
+           .description = "matched: log-odds of an occupied observation; m(O) = tanh(l_hit / 2)"},
+          {.name = "l_free",
+           .type = ParamType::kNumber,
+           .unit = "log-odds",
+           .default_value = "-0.5",
+           .min = -20,
+           .max = 0,
+           .description = "matched: log-odds of a free observation; m(F) = tanh(-l_free / 2)"},
+          {.name = "sensors",
+           .type = ParamType::kTable,
+           .default_value = "{}",
+           .description = "per logical sensor overrides: {NAME: {m_occupied, m_free, "
+                          "reliability}} (reliability 1 - alpha in [0, 1], default 1)"},
+          {.name = "discounting",
+           .type = ParamType::kChoice,
+           .default_value = "fixed",
+           .choices = {"fixed", "type1_um"},
+           .description = "reliabilities fixed, or learnt online from each sensor's smoothed "
+                          "Type I UM against the fused map"},
+          {.name = "decision",
+           .type = ParamType::kChoice,
+           .default_value = "betp",
+           .choices = {"betp", "max_plausibility"},
+           .description = "pignistic probability against the thresholds, or the larger "
+                          "plausibility (ties unknown)"},
+          {.name = "threshold",
+           .type = ParamType::kNumber,
+           .unit = "probability",
+           .default_value = "0.5",
+           .min = kEps,
+           .max = 1 - kEps,
+           .description = "betp: occupied when BetP(O) exceeds this"},
+          {.name = "free_threshold",
+           .type = ParamType::kNumber,
+           .unit = "probability",
+           .default_value = "0.5",
+           .min = kEps,
+           .max = 1 - kEps,
+           .description = "betp: free when BetP(O) is below this"},
+          {.name = "forgetting",
+           .type = ParamType::kNumber,
+           .unit = "fraction",
+           .default_value = "0.02",
+           .min = 0,
+           .max = 1 - kEps,
+           .description = "update: accumulate: the stored masses are discounted by this before "
+                          "each new observation is combined (lets the map change)"}}};
+}
+
+EvidentialOptions parseEvidentialOptions(const Params& params, const PluginContext& context) {
+  EvidentialOptions o;
+  const std::string rule = params.text("rule");
+  o.rule = rule == "yager"  ? CombinationRule::kYager
+           : rule == "pcr6" ? CombinationRule::kPcr6
+                            : CombinationRule::kDempster;
+  if (o.rule == CombinationRule::kPcr6 &&
+      context.sensors.size() > static_cast<std::size_t>(kMaxPcr6Sources)) {
+    params.fail("rule", "pcr6 combines at most " + std::to_string(kMaxPcr6Sources) +
+                            " logical sensors exactly; the session has " +
+                            std::to_string(context.sensors.size()));
+  }
+  double mo = params.number("m_occupied"), mf = params.number("m_free");
+  if (params.text("parameterisation") == "matched") {
+    mo = std::tanh(params.number("l_hit") / 2.0);
+    mf = std::tanh(-params.number("l_free") / 2.0);
+  }
+  o.learn_reliability = params.text("discounting") == "type1_um";
+  o.max_plausibility = params.text("decision") == "max_plausibility";
+  o.threshold = params.number("threshold");
+  o.free_threshold = params.number("free_threshold");
+  if (o.free_threshold > o.threshold) params.fail("free_threshold", "must not exceed threshold");
+  o.forgetting = params.number("forgetting");
+  const ConfigNode table = params.node("sensors");
+  table.expectMap(context.sensors);
+  for (const std::string& name : context.sensors) {
+    EvidentialOptions::Sensor s{mo, mf, 1.0};
+    const ConfigNode e = table[name];
+    if (e.defined()) {
+      e.expectMap({"m_occupied", "m_free", "reliability"});
+      s.m_occupied = e.get<double>("m_occupied", s.m_occupied);
+      s.m_free = e.get<double>("m_free", s.m_free);
+      s.reliability = e.get<double>("reliability", s.reliability);
+      if (s.m_occupied < 0 || s.m_occupied > 1) e["m_occupied"].fail("must be within [0, 1]");
+      if (s.m_free < 0 || s.m_free > 1) e["m_free"].fail("must be within [0, 1]");
+      if (s.reliability < 0 || s.reliability > 1) e["reliability"].fail("must be within [0, 1]");
+    }
+    o.sensors.push_back(s);
+  }
+  return o;
+}
+
+void Evidential::setOptions(EvidentialOptions options) {
+  options_ = std::move(options);
+  reliability_.clear();
+  for (const auto& s : options_.sensors) reliability_.emplace_back(s.reliability);
+  r_.assign(options_.sensors.size(), 1.0);
+}
+
+std::int32_t Evidential::decide(const Mass& m) const {
+  if (options_.max_plausibility) {
+    // Pl(O) = m(O) + m(Ω) against Pl(F) = m(F) + m(Ω).
+    return m.o > m.f ? 1 : (m.f > m.o ? kFree : kUnknown);
+  }
+  const double p = m.betP();
+  return p > options_.threshold ? 1 : (p < options_.free_threshold ? kFree : kUnknown);
+}
+
+Mass Evidential::cellMass(std::span<const Grid> grids, long c,
+                          const std::vector<std::uint8_t>& use) const {
+  // Dempster and Yager stream the sources through the conjunctive rule; PCR6 needs them all only
+  // where occupied and free sources meet.
+  Mass m;
+  bool any_o = false, any_f = false;
+  for (std::size_t i = 0; i < grids.size(); ++i) {
+    if (!use.empty() && use[i] == 0) continue;
+    const std::int32_t x = grids[i].data().data()[c];
+    if (x == kUnknown) continue;
+    const EvidentialOptions::Sensor& sensor = options_.sensors[i];
+    const double a = r_[i] * (x > 0 ? sensor.m_occupied : sensor.m_free);
+    if (a <= 0) continue;
+    conjoin(m, a, x > 0);
+    (x > 0 ? any_o : any_f) = true;
+  }
+  if (options_.rule != CombinationRule::kPcr6) return resolveConflict(m, options_.rule);
+  if (!(any_o && any_f)) return m;
+  std::vector<Source> sources;
+  for (std::size_t i = 0; i < grids.size(); ++i) {
+    if (!use.empty() && use[i] == 0) continue;
+    const std::int32_t x = grids[i].data().data()[c];
+    if (x == kUnknown) continue;
+    const EvidentialOptions::Sensor& sensor = options_.sensors[i];
+    const double a = r_[i] * (x > 0 ? sensor.m_occupied : sensor.m_free);
+    if (a > 0) sources.push_back({a, x > 0});
+  }
+  return combineSources(sources, options_.rule);
+}
+
+FusionOutput Evidential::fuse(const FusionInput& input) {
+  const std::span<const Grid> grids = input.grids;
+  const std::size_t n = grids.size();
+  std::vector<SensorReport> reports(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    r_[i] = std::clamp(reliability_[i].value(), 0.0, 1.0);
+    reports[i].weight = r_[i];
+  }
+  const GridGeometry& g = context().local_grid;
+  Grid fused(g);
+  Layer probability{"probability", Layer::Kind::kProbability, 0.5f, WeightGrid(g, 0.5f)};
+  Layer conflict{"conflict", Layer::Kind::kFraction, 0.0f, WeightGrid(g, 0.0f)};
+  float* const bet = probability.grid.data().data();
+  float* const con = conflict.grid.data().data();
+  const std::vector<std::uint8_t> all;
+  const std::vector<TypeICounts> counts =
+      fuseTiles(grids, fused, options_.learn_reliability,
+                [&](const std::int32_t* const* in, long base, long m, std::int32_t* out) {
+                  long occupied = 0;
+                  for (long c = 0; c < m; ++c) {
+                    bool observed = false;
+                    for (std::size_t i = 0; i < n && !observed; ++i)
+                      observed = in[i][base + c] != kUnknown;
+                    if (!observed) {
+                      out[c] = kUnknown;  // vacuous: BetP 0.5, no conflict (the layers' fill)
+                      continue;
+                    }
+                    const Mass mass = cellMass(grids, base + c, all);
+                    out[c] = decide(mass);
+                    bet[base + c] = static_cast<float>(mass.betP());
+                    con[base + c] = static_cast<float>(mass.k);
+                    occupied += out[c] > 0 ? 1 : 0;
+                  }
+                  return occupied;
+                });
+  for (std::size_t i = 0; i < counts.size(); ++i)
+    reliability_[i].push(typeIFromCounts(counts[i]).um());
+  FusionOutput out{std::move(fused), std::move(reports), {}, true};
+  out.layers.push_back(std::move(probability));
+  out.layers.push_back(std::move(conflict));
+  return out;
+}
+
+std::vector<Layer> Evidential::globalLayers() const {
+  const WeightGrid none(GridGeometry(1, 1, 1.0, {0, 0}));
+  return {{"m_occupied", Layer::Kind::kState, 0.0f, none},
+          {"m_free", Layer::Kind::kState, 0.0f, none},
+          {"probability", Layer::Kind::kProbability, 0.5f, none},
+          {"conflict", Layer::Kind::kFraction, 0.0f, none}};
+}
+
+void Evidential::accumulate(const FusionInput& input, const FusionOutput& /*local*/,
+                            GlobalMap& global) {
+  // One persistent mass map: each cycle the fresh sensors' combined evidence on a cell is
+  // combined with the stored masses, after those are discounted by `forgetting`.
+  const std::size_t n = input.grids.size();
+  std::vector<std::uint8_t> fresh(n);
+  bool any = false;
+  for (std::size_t i = 0; i < n; ++i) {
+    fresh[i] = input.isFresh(i) ? 1 : 0;
+    any = any || fresh[i] != 0;
+  }
+  if (!any) return;
+  float* const mo = global.layers.at(0).grid.data().data();
+  float* const mf = global.layers.at(1).grid.data().data();
+  float* const bet = global.layers.at(2).grid.data().data();
+  float* const con = global.layers.at(3).grid.data().data();
+  std::int32_t* const out = global.decision.data().data();
+  const double keep = 1.0 - options_.forgetting;
+  forEachPastedCell(global.decision.geometry(), context().local_grid, input.pose,
+                    [&](long g, long c) {
+                      bool observed = false;
+                      for (std::size_t i = 0; i < n && !observed; ++i)
+                        observed = fresh[i] != 0 && input.grids[i].data().data()[c] != kUnknown;
+                      if (!observed) return;
+                      const Mass now = cellMass(input.grids, c, fresh);
+                      const Mass stored = discount({mo[g], mf[g], 1.0 - mo[g] - mf[g], 0.0}, keep);
+                      const Mass m = combinePair(stored, now, options_.rule);
+                      mo[g] = static_cast<float>(m.o);
+                      mf[g] = static_cast<float>(m.f);
+                      bet[g] = static_cast<float>(m.betP());
+                      con[g] = static_cast<float>(m.k);
+                      out[g] = decide(m);
+                    });
+}
+
+}  // namespace gridfuse::plugins
+
+GRIDFUSE_PLUGIN(gridfuse::plugins::Evidential, gridfuse::plugins::evidentialInfo)

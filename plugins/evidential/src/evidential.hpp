@@ -1,0 +1,69 @@
+#pragma once
+
+#include <gridfuse/measures/performance.hpp>
+#include <gridfuse/plugin/fusion_algorithm.hpp>
+
+#include "masses.hpp"
+
+namespace gridfuse::plugins {
+
+/// What the evidential fusion needs, in the session file's units.
+struct EvidentialOptions {
+  struct Sensor {
+    double m_occupied = 0.0;   ///< m(O) where the sensor marks a cell occupied
+    double m_free = 0.0;       ///< m(F) where it observed the cell free
+    double reliability = 1.0;  ///< initial 1 − α of Shafer's discounting
+  };
+  std::vector<Sensor> sensors;  ///< per logical sensor, session order
+  CombinationRule rule = CombinationRule::kDempster;
+  bool learn_reliability = false;  ///< reliability from the smoothed Type I UM (the thesis's idea)
+  bool max_plausibility = false;   ///< decision by max plausibility instead of BetP thresholds
+  double threshold = 0.5;          ///< occupied when BetP exceeds it
+  double free_threshold = 0.5;     ///< free when BetP is below it
+  double forgetting = 0.02;        ///< accumulate: discount of the stored masses per update
+};
+
+/// @throws ConfigError located at the offending parameter.
+[[nodiscard]] EvidentialOptions parseEvidentialOptions(const Params& params,
+                                                       const PluginContext& context);
+
+/// Dempster–Shafer evidence grids (beyond the thesis): per cell, every sensor that observed it is
+/// a simple support function (mass on O where it marks the cell occupied, on F where it saw it
+/// free, the rest on Ω), discounted by the sensor's reliability; the sources are combined by
+/// Dempster's, Yager's or the PCR6 rule; the decision is by pignistic probability or maximum
+/// plausibility. Layers: BetP ("probability") and the conflict mass ("conflict").
+class Evidential final : public FusionAlgorithm {
+ public:
+  Evidential() = default;
+  Evidential(PluginContext context, EvidentialOptions options)
+      : FusionAlgorithm(std::move(context)) {
+    setOptions(std::move(options));
+  }
+
+  FusionOutput fuse(const FusionInput& input) override;
+  [[nodiscard]] bool canAccumulate() const override { return true; }
+  [[nodiscard]] std::vector<Layer> globalLayers() const override;
+  void accumulate(const FusionInput& input, const FusionOutput& local, GlobalMap& global) override;
+
+  /// The decision for a combined mass: 1 occupied, `kFree`, `kUnknown`.
+  [[nodiscard]] std::int32_t decide(const Mass& m) const;
+
+ protected:
+  void onConfigure(const Params& params) override {
+    setOptions(parseEvidentialOptions(params, context()));
+  }
+
+ private:
+  void setOptions(EvidentialOptions options);
+  // The combined mass of the sensors in `use` (all when empty) on cell `c`.
+  [[nodiscard]] Mass cellMass(std::span<const Grid> grids, long c,
+                              const std::vector<std::uint8_t>& use) const;
+
+  EvidentialOptions options_;
+  std::vector<SmoothedMeasure> reliability_;  // per sensor
+  std::vector<double> r_;                     // this cycle's reliabilities
+};
+
+PluginInfo evidentialInfo();
+
+}  // namespace gridfuse::plugins

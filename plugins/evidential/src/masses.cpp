@@ -1,0 +1,100 @@
+#include "masses.hpp"
+
+#include <algorithm>
+
+namespace gridfuse::plugins {
+
+namespace {
+
+// Below this the remaining mass is taken as zero (total conflict).
+constexpr double kTotalConflict = 1e-12;
+
+}  // namespace
+
+Mass resolveConflict(const Mass& in, CombinationRule rule) {
+  Mass m = in;
+  if (rule == CombinationRule::kPcr6) return m;
+  if (rule == CombinationRule::kYager) {
+    m.u += m.k;
+    return m;
+  }
+  // Dempster.
+  const double rest = 1.0 - m.k;
+  if (rest <= kTotalConflict) return {0.0, 0.0, 1.0, 1.0};  // nothing left to normalise
+  return {m.o / rest, m.f / rest, m.u / rest, m.k};
+}
+
+Mass combineSources(std::span<const Source> sources, CombinationRule rule) {
+  // Conjunctive combination, one simple support source after the other.
+  Mass m;
+  bool any_o = false, any_f = false;
+  for (const Source& s : sources) {
+    conjoin(m, s.a, s.occupied);
+    (s.occupied ? any_o : any_f) |= s.a > 0;
+  }
+  if (rule != CombinationRule::kPcr6) return resolveConflict(m, rule);
+  if (!(any_o && any_f)) return m;  // no conflict: PCR6 is the conjunctive rule
+
+  // PCR6: every product of one focal element per source (the source's A or Ω). Products whose
+  // intersection is empty (some O and some F committed) go back to the elements in them, each in
+  // proportion to its mass in the product.
+  Mass p{0.0, 0.0, 0.0, 0.0};
+  const auto n = static_cast<int>(sources.size());
+  for (std::uint32_t mask = 0; mask < (1u << n); ++mask) {
+    double prod = 1.0, denom = 0.0;
+    bool has_o = false, has_f = false;
+    for (int i = 0; i < n; ++i) {
+      const bool committed = (mask >> i) & 1u;
+      const double v = committed ? sources[i].a : 1.0 - sources[i].a;
+      prod *= v;
+      denom += v;
+      if (committed) (sources[i].occupied ? has_o : has_f) = true;
+    }
+    if (prod == 0.0) continue;
+    if (!(has_o && has_f)) {
+      (has_o ? p.o : (has_f ? p.f : p.u)) += prod;
+      continue;
+    }
+    p.k += prod;
+    for (int i = 0; i < n; ++i) {
+      const bool committed = (mask >> i) & 1u;
+      const double v = committed ? sources[i].a : 1.0 - sources[i].a;
+      const double share = prod * v / denom;
+      if (!committed) {
+        p.u += share;
+      } else if (sources[i].occupied) {
+        p.o += share;
+      } else {
+        p.f += share;
+      }
+    }
+  }
+  return p;
+}
+
+Mass combinePair(const Mass& a, const Mass& b, CombinationRule rule) {
+  Mass m;
+  m.o = a.o * b.o + a.o * b.u + a.u * b.o;
+  m.f = a.f * b.f + a.f * b.u + a.u * b.f;
+  m.u = a.u * b.u;
+  const double of = a.o * b.f, fo = a.f * b.o;
+  m.k = of + fo;
+  if (rule != CombinationRule::kPcr6) return resolveConflict(m, rule);
+  // PCR5 = PCR6 for two sources: each partial conflict back to its two elements.
+  if (of > 0) {
+    m.o += a.o * of / (a.o + b.f);
+    m.f += b.f * of / (a.o + b.f);
+  }
+  if (fo > 0) {
+    m.f += a.f * fo / (a.f + b.o);
+    m.o += b.o * fo / (a.f + b.o);
+  }
+  return m;
+}
+
+Mass discount(const Mass& m, double reliability) {
+  const double r = std::clamp(reliability, 0.0, 1.0);
+  return {r * m.o, r * m.f, 1.0 - r * (m.o + m.f), m.k};
+}
+
+}  // namespace gridfuse::plugins
