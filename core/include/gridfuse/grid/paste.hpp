@@ -55,7 +55,7 @@ void forEachPastedCell(const GridGeometry& global, const GridGeometry& local, co
   // centre in it is mapped back into the local frame. The inverse transform is affine, so the
   // local position is stepped along a row in local cell units: no trigonometry or division per
   // cell.
-  const Eigen::Vector2d o = lg.origin();
+  const Eigen::Vector2d& o = lg.origin();
   const Eigen::Vector2d corners[4] = {q.apply(o), q.apply(o + Eigen::Vector2d(lg.sizeXCm(), 0)),
                                       q.apply(o + Eigen::Vector2d(0, lg.sizeYCm())),
                                       q.apply(o + Eigen::Vector2d(lg.sizeXCm(), lg.sizeYCm()))};

@@ -31,6 +31,8 @@ class GRIDFUSE_API LogicalSensor {
   [[nodiscard]] virtual ReadingType inputType() const = 0;
   /// Maps one reading (of `inputType()`) to a local grid over `context().local_grid`, expressed
   /// in the robot frame of the returned pose; `std::nullopt` if this reading yields no new map.
+  /// The grid is an evidence grid (grid/grid.hpp): counts > 0 where the sensor saw an obstacle,
+  /// `kFree` where it saw empty space, `kUnknown` everywhere it could not see.
   [[nodiscard]] virtual std::optional<LocalGrid> update(const Reading& reading) = 0;
   /// Named counters for the manifest, e.g. readings skipped as invalid (optional).
   [[nodiscard]] virtual std::vector<std::pair<std::string, std::uint64_t>> counters() const {
