@@ -36,14 +36,15 @@ std::vector<Grid> inputs(const GridGeometry& g) {
 }
 
 template <typename Plugin, typename InfoFn>
-void fuseBench(benchmark::State& state, InfoFn info, const std::string& params) {
+void fuseBench(benchmark::State& state, InfoFn info, const std::string& params,
+               bool layers = true) {
   const GridGeometry g = geometry(static_cast<int>(state.range(0)));
   const std::vector<Grid> in = inputs(g);
   Plugin p;
   p.configure(testing::contextFor(g, kSensors), testing::paramsFrom(info().params, params));
   int cycle = 0;
   for (auto _ : state) {
-    FusionOutput out = p.fuse({cycle++, in, {}});
+    FusionOutput out = p.fuse({cycle++, in, {}, {}, layers});
     benchmark::DoNotOptimize(out.fused.data().data());
   }
   state.SetBytesProcessed(state.iterations() * static_cast<std::int64_t>(kSensors.size()) *
@@ -91,6 +92,10 @@ void AdpWA3(benchmark::State& s) {
   fuseBench<plugins::AdpWa>(s, plugins::adpwaInfo, "{enhancement: true, " + kW + "}");
 }
 void LogOdds(benchmark::State& s) { fuseBench<plugins::LogOdds>(s, plugins::logOddsInfo, "{}"); }
+// The decision alone, as an accumulating instance computes it (no local layer).
+void LogOddsNoLayer(benchmark::State& s) {
+  fuseBench<plugins::LogOdds>(s, plugins::logOddsInfo, "{}", false);
+}
 void Evidential(benchmark::State& s) {
   fuseBench<plugins::Evidential>(s, plugins::evidentialInfo, "{rule: dempster}");
 }
@@ -106,6 +111,7 @@ BENCHMARK(AdpWA1)->Arg(28)->Arg(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(AdpWA2)->Arg(28)->Arg(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(AdpWA3)->Arg(28)->Arg(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(LogOdds)->Arg(28)->Arg(1000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(LogOddsNoLayer)->Arg(28)->Arg(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(Evidential)->Arg(28)->Arg(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(EvidentialPcr6)->Arg(28)->Arg(1000)->Unit(benchmark::kMicrosecond);
 
@@ -116,7 +122,7 @@ int main(int argc, char** argv) {
   using P = gridfuse::bench::RatioReporter::Pair;
   std::vector<P> pairs;
   for (const char* name : {"Or", "Most", "Afl", "AdpWA1", "AdpWA2", "AdpWA3", "LogOdds",
-                           "Evidential", "EvidentialPcr6"}) {
+                           "LogOddsNoLayer", "Evidential", "EvidentialPcr6"}) {
     const bool target = std::string(name) == "Or" || std::string(name) == "Most" ||
                         std::string(name) == "AdpWA1" || std::string(name) == "AdpWA2";
     pairs.push_back(

@@ -88,7 +88,9 @@ std::vector<FusionOutput> Session::Impl::fuseAll(const GridGeometry& local,
   std::vector<FusionOutput> out;
   out.reserve(fusions.size());
   for (detail::FusionSlot& f : fusions) {
-    FusionOutput fo = f.inst.call("fuse", [&](FusionAlgorithm& p) { return p.fuse(input); });
+    FusionInput in = input;
+    in.layers = !f.update.accumulate;
+    FusionOutput fo = f.inst.call("fuse", [&](FusionAlgorithm& p) { return p.fuse(in); });
     const InstanceConfig& c = f.inst.cfg;
     if (!(fo.fused.geometry() == local)) {
       throw PluginError("instance '" + c.name + "' (plugin '" + c.plugin +

@@ -197,10 +197,12 @@ FusionOutput Evidential::fuse(const FusionInput& input) {
   }
   const GridGeometry& g = context().local_grid;
   Grid fused(g);
-  Layer probability{"probability", Layer::Kind::kProbability, 0.5f, WeightGrid(g, 0.5f)};
-  Layer conflict{"conflict", Layer::Kind::kFraction, 0.0f, WeightGrid(g, 0.0f)};
-  float* const bet = probability.grid.data().data();
-  float* const con = conflict.grid.data().data();
+  // The local layers only when the host pastes them (not for an accumulating instance).
+  const GridGeometry& lg = input.layers ? g : GridGeometry(1, 1, 1.0, {0, 0});
+  Layer probability{"probability", Layer::Kind::kProbability, 0.5f, WeightGrid(lg, 0.5f)};
+  Layer conflict{"conflict", Layer::Kind::kFraction, 0.0f, WeightGrid(lg, 0.0f)};
+  float* const bet = input.layers ? probability.grid.data().data() : nullptr;
+  float* const con = input.layers ? conflict.grid.data().data() : nullptr;
   const std::vector<std::uint8_t> all;
   const std::vector<TypeICounts> counts =
       fuseTiles(grids, fused, options_.learn_reliability,
@@ -216,8 +218,10 @@ FusionOutput Evidential::fuse(const FusionInput& input) {
                     }
                     const Mass mass = cellMass(grids, base + c, all);
                     out[c] = decide(mass);
-                    bet[base + c] = static_cast<float>(mass.betP());
-                    con[base + c] = static_cast<float>(mass.k);
+                    if (bet != nullptr) {
+                      bet[base + c] = static_cast<float>(mass.betP());
+                      con[base + c] = static_cast<float>(mass.k);
+                    }
                     occupied += out[c] > 0 ? 1 : 0;
                   }
                   return occupied;
@@ -225,8 +229,10 @@ FusionOutput Evidential::fuse(const FusionInput& input) {
   for (std::size_t i = 0; i < counts.size(); ++i)
     reliability_[i].push(typeIFromCounts(counts[i]).um());
   FusionOutput out{std::move(fused), std::move(reports), {}, true};
-  out.layers.push_back(std::move(probability));
-  out.layers.push_back(std::move(conflict));
+  if (input.layers) {
+    out.layers.push_back(std::move(probability));
+    out.layers.push_back(std::move(conflict));
+  }
   return out;
 }
 

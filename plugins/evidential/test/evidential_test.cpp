@@ -108,6 +108,11 @@ TEST(Evidential, FusesEvidenceGridsWithEachRule) {
   EXPECT_FLOAT_EQ(d.layers[0].grid(0, 0), static_cast<float>(0.3 / 0.7 + 0.1 / 0.7));
   EXPECT_FLOAT_EQ(y.layers[0].grid(0, 0), 0.55f);
   EXPECT_FLOAT_EQ(p.layers[0].grid(0, 0), static_cast<float>(0.3 + 0.18 / 1.1 + 0.1));
+  // Without layers (an accumulating instance) the same decision and no layer.
+  const FusionOutput bare =
+      make(2, "{m_occupied: 0.6, m_free: 0.5}", g).fuse({0, in, {}, {}, false});
+  EXPECT_EQ(bare.fused, d.fused);
+  EXPECT_TRUE(bare.layers.empty());
   // A stricter threshold leaves the conflicting cell unknown (BetP 0.57 < 0.6).
   EXPECT_EQ(make(2, "{m_occupied: 0.6, m_free: 0.5, threshold: 0.6}", g).fuse({0, in, {}}).fused,
             gridOf(1, 4, {U, F, U, 1}));

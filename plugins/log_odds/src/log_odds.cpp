@@ -120,7 +120,7 @@ namespace {
 // the miss) where it did not observe it. Then the thresholds: occupied, free or unknown. 8 cells
 // at a time with the sum in a register; per cell the same float operations in the same order as
 // one sensor after another, so the result does not depend on the lane count or the clone. Writes
-// the log-odds to `layer`; returns the number of occupied cells.
+// the log-odds to `layer` unless it is null; returns the number of occupied cells.
 GRIDFUSE_SIMD_CLONES __attribute__((noinline)) long logOddsTile(
     const std::int32_t* const* __restrict__ grids, int n, long base, long m,
     const float* __restrict__ hit, const float* __restrict__ miss,
@@ -145,7 +145,7 @@ GRIDFUSE_SIMD_CLONES __attribute__((noinline)) long logOddsTile(
     const I8 occ = l > thr;
     const I8 o = (occ & one) | ((l < fthr) & free);
     std::memcpy(out + c, &o, sizeof o);
-    std::memcpy(layer + c, &l, sizeof l);
+    if (layer != nullptr) std::memcpy(layer + c, &l, sizeof l);
     occupied -= occ;
   }
   long total = 0;
@@ -158,7 +158,7 @@ GRIDFUSE_SIMD_CLONES __attribute__((noinline)) long logOddsTile(
       l = std::min(std::max(l + d, t.lmin), t.lmax);
     }
     out[c] = l > t.occupied ? 1 : (l < t.free ? kFree : kUnknown);
-    layer[c] = l;
+    if (layer != nullptr) layer[c] = l;
     total += out[c] > 0 ? 1 : 0;
   }
   return total;
@@ -182,18 +182,20 @@ FusionOutput LogOdds::fuse(const FusionInput& input) {
   }
   const Thresholds t = thresholds();
   Grid fused(context().local_grid);
-  Layer layer{"log_odds", Layer::Kind::kLogOdds, 0.0f, WeightGrid(context().local_grid, 0.0f)};
-  float* const l = layer.grid.data().data();
+  // The local log-odds layer only when the host pastes it (not for an accumulating instance).
+  Layer layer{"log_odds", Layer::Kind::kLogOdds, 0.0f,
+              WeightGrid(input.layers ? context().local_grid : GridGeometry(1, 1, 1.0, {0, 0}))};
+  float* const l = input.layers ? layer.grid.data().data() : nullptr;
   const std::vector<TypeICounts> counts =
       fuseTiles(grids, fused, options_.online,
                 [&](const std::int32_t* const* in, long base, long m, std::int32_t* out) {
                   return logOddsTile(in, static_cast<int>(n), base, m, hit_.data(), miss_.data(),
-                                     unknown_.data(), t, out, l + base);
+                                     unknown_.data(), t, out, l ? l + base : nullptr);
                 });
   for (std::size_t i = 0; i < counts.size(); ++i)
     reliability_[i].push(typeIFromCounts(counts[i]).um());
   FusionOutput out{std::move(fused), std::move(reports), {}, true};
-  out.layers.push_back(std::move(layer));
+  if (input.layers) out.layers.push_back(std::move(layer));
   return out;
 }
 

@@ -37,6 +37,10 @@ TEST(LogOdds, SymmetricModelCancels) {
   EXPECT_FLOAT_EQ(out.layers[0].grid(0, 0), 0.0f);
   EXPECT_FLOAT_EQ(out.layers[0].grid(0, 1), 2 * l);
   EXPECT_FLOAT_EQ(out.layers[0].grid(0, 2), -2 * l);
+  // Without layers (an accumulating instance) the same decision and no layer.
+  const FusionOutput bare = lo.fuse({1, in, {}, {}, false});
+  EXPECT_EQ(bare.fused, out.fused);
+  EXPECT_TRUE(bare.layers.empty());
 }
 
 TEST(LogOdds, UnknownCellsContributeNothing) {

@@ -29,6 +29,9 @@ struct FusionInput {
   /// algorithms fold only fresh grids into their global map, so no observation counts twice.
   /// Empty means "every grid is fresh" (unit tests, embedding).
   std::span<const std::uint8_t> fresh;
+  /// Whether the host uses the local layers of the output (false for an instance that
+  /// accumulates its own global map: it may then skip computing them).
+  bool layers = true;
 
   [[nodiscard]] bool isFresh(std::size_t sensor) const {
     return fresh.empty() || fresh[sensor] != 0;
