@@ -1,8 +1,12 @@
 #include "gridfuse/report/png.hpp"
 
+#include <zlib.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
+
+#include "gridfuse/error.hpp"
 
 namespace gridfuse::report {
 
@@ -51,28 +55,16 @@ std::string encodePng(int width, int height, const std::vector<std::uint8_t>& rg
     raw.append(reinterpret_cast<const char*>(rgb.data()) + static_cast<std::size_t>(y) * stride,
                stride);
   }
-  // zlib stream of stored (uncompressed) deflate blocks: simple, exact and fast.
-  std::string z;
-  z.push_back(static_cast<char>(0x78));
-  z.push_back(static_cast<char>(0x01));
-  std::size_t pos = 0;
-  do {
-    const std::size_t n = std::min<std::size_t>(65535, raw.size() - pos);
-    const bool last = pos + n == raw.size();
-    z.push_back(static_cast<char>(last ? 1 : 0));
-    z.push_back(static_cast<char>(n & 0xFFU));
-    z.push_back(static_cast<char>((n >> 8) & 0xFFU));
-    z.push_back(static_cast<char>(~n & 0xFFU));
-    z.push_back(static_cast<char>((~n >> 8) & 0xFFU));
-    z.append(raw, pos, n);
-    pos += n;
-  } while (pos < raw.size());
-  std::uint32_t a = 1, b = 0;
-  for (const char ch : raw) {
-    a = (a + static_cast<std::uint8_t>(ch)) % 65521U;
-    b = (b + a) % 65521U;
+  // zlib at level 6: maps are mostly runs of one colour and shrink by two orders of magnitude;
+  // the output is a function of the input and zlib's version, so runs stay byte-identical.
+  uLongf size = compressBound(static_cast<uLong>(raw.size()));
+  std::string z(size, '\0');
+  if (compress2(reinterpret_cast<Bytef*>(z.data()), &size,
+                reinterpret_cast<const Bytef*>(raw.data()), static_cast<uLong>(raw.size()),
+                6) != Z_OK) {
+    throw Error("PNG: zlib could not compress " + std::to_string(raw.size()) + " bytes");
   }
-  put32(z, (b << 16) | a);
+  z.resize(size);
 
   std::string png("\x89PNG\r\n\x1a\n", 8);
   std::string ihdr;

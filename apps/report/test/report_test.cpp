@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <zlib.h>
 
 #include "gridfuse/report/html.hpp"
 #include "gridfuse/report/png.hpp"
@@ -14,7 +15,7 @@ std::uint32_t be32(const std::string& s, std::size_t at) {
          static_cast<std::uint8_t>(s[at + 3]);
 }
 
-TEST(Png, HeaderAndStoredPixels) {
+TEST(Png, HeaderAndCompressedPixels) {
   const std::vector<std::uint8_t> rgb{1, 2, 3, 4, 5, 6};  // 2 x 1
   const std::string png = encodePng(2, 1, rgb);
   EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
@@ -22,13 +23,25 @@ TEST(Png, HeaderAndStoredPixels) {
   EXPECT_EQ(be32(png, 16), 2u);
   EXPECT_EQ(be32(png, 20), 1u);
   EXPECT_EQ(be32(png, 29), 0x7B40E8DDu) << "CRC of IHDR 2x1 RGB8";
-  // IDAT holds zlib header, one final stored block of 7 bytes (filter + 6), adler32.
+  // IDAT is a zlib stream of the scanlines: filter byte 0, then the pixels.
   const std::size_t idat = 33;
   EXPECT_EQ(png.substr(idat + 4, 4), "IDAT");
   const std::string z = png.substr(idat + 8, be32(png, idat));
-  EXPECT_EQ(z.substr(0, 3), std::string("\x78\x01\x01", 3));
-  EXPECT_EQ(z.substr(7, 7), std::string("\0\1\2\3\4\5\6", 7));
+  std::string raw(7, '\xff');
+  uLongf n = raw.size();
+  ASSERT_EQ(uncompress(reinterpret_cast<Bytef*>(raw.data()), &n,
+                       reinterpret_cast<const Bytef*>(z.data()), z.size()),
+            Z_OK);
+  EXPECT_EQ(n, 7u);
+  EXPECT_EQ(raw, std::string("\0\1\2\3\4\5\6", 7));
   EXPECT_EQ(png.substr(png.size() - 8, 4), "IEND");
+}
+
+TEST(Png, AMapCompresses) {
+  // A 400 x 400 picture of one colour with a line: far below the raw 480 kB.
+  std::vector<std::uint8_t> rgb(400 * 400 * 3, 255);
+  for (int x = 0; x < 400; ++x) rgb[(200 * 400 + x) * 3] = 0;
+  EXPECT_LT(encodePng(400, 400, rgb).size(), 5000u);
 }
 TEST(Base64, Rfc4648Vectors) {
   EXPECT_EQ(base64(""), "");
