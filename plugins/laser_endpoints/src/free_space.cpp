@@ -33,6 +33,9 @@ std::optional<Walk> plan(Grid& grid, const Eigen::Vector2d& a, const Eigen::Vect
   const GridGeometry& g = grid.geometry();
   const double inv_cell = 1.0 / g.cellCm();
   const Eigen::Vector2d p = (a - g.origin()) * inv_cell, q = (b - g.origin()) * inv_cell;
+  // Non-finite ends cannot be clipped (and would index outside the grid); far finite ends are
+  // clipped below, so every coordinate that reaches the fixed-point walk is inside the grid.
+  if (!p.allFinite() || !q.allFinite()) return std::nullopt;
   const double lim[2] = {static_cast<double>(g.rows()), static_cast<double>(g.cols())};
   const auto inside = [&](const Eigen::Vector2d& x) {
     return x.x() >= 0 && x.x() < lim[0] && x.y() >= 0 && x.y() < lim[1];

@@ -123,20 +123,34 @@ std::optional<LocalGrid> LaserEndpoints::update(const Reading& reading) {
   const std::vector<Eigen::Vector2d>& dirs = directions(scan, mount.yaw);
   hits_.clear();
   ray_ends_.clear();
+  // A beam whose geometry is not finite (a NaN or infinite mount, start angle or increment, or a
+  // range that overflows) is invalid: it must never reach the grid traversal or the stamps.
+  const bool mount_ok = origin.allFinite() && std::isfinite(mount.yaw);
   for (std::size_t k = 0; k < dirs.size(); ++k) {
     const double r = scan.ranges_cm[k * static_cast<std::size_t>(options_.stride)];
-    if (!std::isfinite(r) || r < 0 || r < options_.min_range_cm) {
+    if (!mount_ok || !dirs[k].allFinite() || !std::isfinite(r) || r < 0 ||
+        r < options_.min_range_cm) {
       ++invalid_;
       continue;
     }
     if (max_range > 0 && r >= max_range) {
+      const Eigen::Vector2d end = origin + max_range * dirs[k];
+      if (!end.allFinite()) {
+        ++invalid_;
+        continue;
+      }
       ++max_range_;  // no obstacle (SPEC 4.2); with rays the beam still saw free space
-      if (options_.ray) ray_ends_.push_back(origin + max_range * dirs[k]);
+      if (options_.ray) ray_ends_.push_back(end);
+      continue;
+    }
+    const Eigen::Vector2d end = origin + r * dirs[k];
+    if (!end.allFinite()) {
+      ++invalid_;
       continue;
     }
     ++used_;
-    hits_.push_back(origin + r * dirs[k]);
-    if (options_.ray) ray_ends_.push_back(hits_.back());
+    hits_.push_back(end);
+    if (options_.ray) ray_ends_.push_back(end);
   }
   Grid out(g);
   // Free space first, stamps after: a stamp lifts a free cell (−1) to its count as if it had been

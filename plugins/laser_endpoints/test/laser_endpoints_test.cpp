@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 #include <set>
 
@@ -181,6 +182,37 @@ TEST(LaserEndpoints, RayFreeSpaceMarksTheBeamPath) {
   const Grid h = make("{mount: [0, 2.5, 0], free_space: ray}").update(scan(0, 1, {800.0f}))->grid;
   EXPECT_EQ((h.data() == -1).count(), 28);
   EXPECT_EQ((h.data() > 0).count(), 0);
+}
+
+TEST(LaserEndpoints, NonFiniteGeometryIsInvalidNotAWriteOutsideTheGrid) {
+  // Regression: a NaN / infinite mount, angle or an overflowing range used to be cast to a cell
+  // index by the ray traversal and written outside the grid.
+  const double inf = std::numeric_limits<double>::infinity();
+  // (The session file refuses non-finite numbers; a log's PARAM or a bag's tf can carry them.)
+  const double nan = std::nan("");
+  for (const Pose2D mount : {Pose2D{nan, 0, 0}, Pose2D{0, inf, 0}, Pose2D{0, 0, nan}}) {
+    LaserEndpoints l = make("{mount_from_reading: true}");
+    RangeScan s = scan(-90, 1, {100.0f, 800.0f});
+    s.mount = mount;
+    const Grid g = l.update(s)->grid;
+    EXPECT_EQ((g.data() != kUnknown).count(), 0);
+    EXPECT_EQ(l.counters()[3].second, 2u);  // beams_invalid
+  }
+  // An infinite increment makes every bearing NaN (0 · inf): both beams invalid.
+  LaserEndpoints l = make("{}");
+  EXPECT_EQ((l.update(scan(0, inf, {100.0f, 100.0f}))->grid.data() != kUnknown).count(), 0);
+  EXPECT_EQ(l.counters()[3].second, 2u);
+  // A finite but absurd range (no maximum range known): the ray is clipped to the grid, the
+  // stamp falls outside it.
+  RangeScan far = scan(0, 1, {std::numeric_limits<float>::max()}, 0);
+  const Grid f = make("{}").update(far)->grid;
+  EXPECT_EQ((f.data() > 0).count(), 0);
+  EXPECT_EQ((f.data() == kFree).count(), 28);
+  Grid grid(kLocal);
+  markFree(grid, {10, 0}, {std::nan(""), 5});
+  markFree(grid, {10, 0}, {inf, -inf});
+  markFree(grid, {10, 0}, {1e300, 1e300});  // finite and far: clipped
+  EXPECT_EQ((grid.data() != kUnknown && grid.data() != kFree).count(), 0);
 }
 
 TEST(LaserEndpoints, FanEvidenceByHand) {
