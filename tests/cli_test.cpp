@@ -153,6 +153,47 @@ TEST_F(ThesisLab, CamerasSeeCylindersAndDecoys) {
   EXPECT_GT(away, 10);
 }
 
+// FNV-1a 64-bit hash, as tests/data/thesis_lab_count_view.txt was made.
+std::string fnv1a(const std::string& bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (const char c : bytes) {
+    h ^= static_cast<std::uint8_t>(c);
+    h *= 0x100000001b3ULL;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+TEST_F(ThesisLab, ThesisAlgorithmsSeeTheCountsTheyWereWrittenFor) {
+  // Golden hashes from the run before evidence grids: every thesis algorithm's global map on the
+  // count view and its measures byte for byte, and every per-sensor map on the count view.
+  std::ifstream golden(GRIDFUSE_SOURCE_DIR "/tests/data/thesis_lab_count_view.txt");
+  ASSERT_TRUE(golden);
+  std::string line;
+  int checked = 0;
+  while (std::getline(golden, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    const std::string rel = line.substr(0, line.find(' ')), want = line.substr(line.find(' ') + 1);
+    std::string text;
+    if (rel.starts_with("measures/")) {
+      text = slurp(*dir_ / "a" / rel);
+    } else {
+      const Grid::Array a = map(rel);
+      for (int i = 0; i < a.rows(); ++i) {
+        for (int j = 0; j < a.cols(); ++j) {
+          if (j) text += ',';
+          text += std::to_string(std::max(a(i, j), 0));
+        }
+        text += '\n';
+      }
+    }
+    EXPECT_EQ(fnv1a(text), want) << rel;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 25);
+}
+
 TEST_F(ThesisLab, ScoreAndTruthReadMapServerPairs) {
   // A run's own map_server pair read back as a truth map has the CSV's classes, and scores
   // perfectly against itself; the AND map against the OR map's known cells misses occupied.
