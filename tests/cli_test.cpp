@@ -243,6 +243,27 @@ TEST_F(ThesisLab, LightsOffStopsTheCameraMarks) {
   EXPECT_EQ(map("ls/LASER1.csv", "dusk").max(0).sum(), map("ls/LASER1.csv").max(0).sum());
 }
 
+TEST(Cli, UnknownCommandsGetASuggestion) {
+  const Result r = gridfuse("rnu configs/thesis_lab.yaml");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("error: unknown command 'rnu'; did you mean 'run'?"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("commands: run validate plugins evaluate"), std::string::npos) << r.out;
+  const Result far = gridfuse("frobnicate");
+  EXPECT_EQ(far.code, 2);
+  EXPECT_EQ(far.out.find("did you mean"), std::string::npos) << far.out;
+}
+
+TEST(Cli, ShortFlags) {
+  // -s is --set, -o is --out: a two-cycle lab run through them.
+  const fs::path out = fs::temp_directory_path() / ("gridfuse_short_" + std::to_string(::getpid()));
+  const Result r = gridfuse("run " + kLab + " -s session.end.cycles=2 -o " + out.string());
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("session thesis-lab: 2 cycles, "), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(out / "manifest.json"));
+  fs::remove_all(out);
+}
+
 TEST(Cli, ConfigErrorsNameFileLineColumn) {
   const fs::path dir =
       fs::temp_directory_path() / ("gridfuse_cli_err_" + std::to_string(::getpid()));

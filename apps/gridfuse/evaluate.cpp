@@ -22,14 +22,14 @@ class EvaluateCommand final : public Command {
     app_->add_option("design", design_file_, "Design file (YAML)")
         ->required()
         ->check(CLI::ExistingFile);
-    app_->add_option("--out", out_dir_, "Output folder (default: out/<design name>)");
-    app_->add_option("--jobs", jobs_,
+    app_->add_option("-o,--out", out_dir_, "Output folder (default: out/<design name>)");
+    app_->add_option("-j,--jobs", jobs_,
                      "Parallel sessions (default: all cores); results do not depend on it");
     app_->add_option("--experiments", experiments_,
                      "Comma-separated experiment names to run (default: all)");
     app_->add_option("--repetitions", repetitions_, "Override the design's repetitions");
     app_->add_option("--plugin-path", plugin_paths_, "Extra plugin folder (repeatable)");
-    app_->add_option("--set", overrides_,
+    app_->add_option("-s,--set", overrides_,
                      "Override a value of the base session: key.path=value (repeatable), e.g. "
                      "'fusion[AdpWA1].params.smoothing=exponential'");
     app_->add_flag("--check", check_,

@@ -3,6 +3,8 @@
 #include <iostream>
 #include <optional>
 
+#include <cstdio>
+
 #include "cli.hpp"
 #include "gridfuse/report/session_report.hpp"
 #include "gridfuse/session/outputs.hpp"
@@ -22,11 +24,11 @@ class RunCommand final : public Command {
     app_->add_option("session", session_file_, "Session file (YAML)")
         ->required()
         ->check(CLI::ExistingFile);
-    app_->add_option("--out", out_dir_, "Output folder (default: out/<session name>)");
+    app_->add_option("-o,--out", out_dir_, "Output folder (default: out/<session name>)");
     app_->add_option("--seed", seed_, "Override session.seed");
     app_->add_option("--plugin-path", plugin_paths_,
                      "Extra plugin folder (searched first; repeatable)");
-    app_->add_option("--set", overrides_,
+    app_->add_option("-s,--set", overrides_,
                      "Override a value: key.path=value (repeatable), e.g. session.end.cycles=5");
     app_->add_flag("--strict", strict_,
                    "Turn recoverable input problems (bad log lines) into errors");
@@ -49,8 +51,12 @@ class RunCommand final : public Command {
     options.realtime = realtime_;
     RunResult r = session.run(options);
     report::writeSessionOutputs(session, r, out);
-    std::cout << "session " << cfg.name << ": " << r.cycles << " cycles, " << r.distance_cm
-              << " cm, ended by " << r.end_reason << ", " << r.wall_s + r.output_s << " s\n"
+    char figures[96];
+    std::snprintf(figures, sizeof figures, "%d cycles, %.1f m, ended by ", r.cycles,
+                  r.distance_cm / 100.0);
+    char wall[32];
+    std::snprintf(wall, sizeof wall, ", %.2f s\n", r.wall_s + r.output_s);
+    std::cout << "session " << cfg.name << ": " << figures << r.end_reason << wall
               << "maps:     " << (out / "global").string() << "/\n"
               << "sensors:  " << (out / "ls").string() << "/\n"
               << "measures: " << (out / "measures").string() << "/\n"

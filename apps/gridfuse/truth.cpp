@@ -23,7 +23,7 @@ class TruthCommand final : public Command {
     app_->add_option("world", world_file_, "World file, or a map_server .yaml")
         ->required()
         ->check(CLI::ExistingFile);
-    app_->add_option("--out", out_file_,
+    app_->add_option("-o,--out", out_file_,
                      "Write the truth map here: CSV, or a map_server pair when it ends in .yaml");
     app_->add_flag("--json", json_, "Machine-readable output");
   }

@@ -17,7 +17,7 @@ class ValidateCommand final : public Command {
         ->required()
         ->check(CLI::ExistingFile);
     app_->add_option("--plugin-path", plugin_paths_, "Extra plugin folder (repeatable)");
-    app_->add_option("--set", overrides_, "Override a value: key.path=value (repeatable)");
+    app_->add_option("-s,--set", overrides_, "Override a value: key.path=value (repeatable)");
   }
   CLI::App* app() const override { return app_; }
 

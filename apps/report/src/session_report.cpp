@@ -21,9 +21,10 @@ bool hasFormat(const SessionConfig& c, const char* format) {
   return std::find(c.formats.begin(), c.formats.end(), format) != c.formats.end();
 }
 
-std::string shortest(double v) {
+// One decimal: distances in cm to the millimetre.
+std::string fixed1(double v) {
   char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, 1);
   return std::string(buf, r.ptr);
 }
 
@@ -34,7 +35,7 @@ std::string sessionSummary(const Session& session, const RunResult& result) {
   const std::optional<Grid> truth = evaluationTruth(c);
   std::ostringstream md;
   md << "# Session " << c.name << "\n\n"
-     << "- cycles: " << result.cycles << "\n- distance: " << shortest(result.distance_cm) << " cm\n"
+     << "- cycles: " << result.cycles << "\n- distance: " << fixed1(result.distance_cm) << " cm\n"
      << "- ended by: " << result.end_reason << "\n- seed: " << c.seed << "\n"
      << "- logical sensors: " << session.sensorNames().size()
      << ", fusion algorithms: " << session.fusionNames().size() << "\n\n";

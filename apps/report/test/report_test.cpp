@@ -39,8 +39,9 @@ TEST(Png, HeaderAndCompressedPixels) {
 
 TEST(Png, AMapCompresses) {
   // A 400 x 400 picture of one colour with a line: far below the raw 480 kB.
-  std::vector<std::uint8_t> rgb(400 * 400 * 3, 255);
-  for (int x = 0; x < 400; ++x) rgb[(200 * 400 + x) * 3] = 0;
+  constexpr std::size_t kSide = 400;
+  std::vector<std::uint8_t> rgb(kSide * kSide * 3, 255);
+  for (std::size_t x = 0; x < kSide; ++x) rgb[(200 * kSide + x) * 3] = 0;
   EXPECT_LT(encodePng(400, 400, rgb).size(), 5000u);
 }
 TEST(Base64, Rfc4648Vectors) {

@@ -51,8 +51,9 @@ void checkRange(const ParamSpec& spec, const ConfigNode& at, double v) {
 
 }  // namespace
 
-Params::Params(ConfigNode node, std::vector<ParamSpec> specs, std::filesystem::path path_base)
-    : node_(std::move(node)), specs_(std::move(specs)), path_base_(std::move(path_base)) {
+Params::Params(const ConfigNode& node, std::vector<ParamSpec> specs,
+               std::filesystem::path path_base)
+    : node_(node), specs_(std::move(specs)), path_base_(std::move(path_base)) {
   defaults_.reserve(specs_.size());
   for (const ParamSpec& s : specs_) {
     defaults_.push_back(s.default_value.empty()

@@ -65,7 +65,8 @@ class GRIDFUSE_API Params {
   /// `path_base` is the folder relative `kPath` parameters are resolved against (the session
   /// file's folder; empty = the current directory).
   /// @throws ConfigError with `file:line:col: key.path: ...` for any violation of `specs`.
-  Params(ConfigNode node, std::vector<ParamSpec> specs, std::filesystem::path path_base = {});
+  Params(const ConfigNode& node, std::vector<ParamSpec> specs,
+         std::filesystem::path path_base = {});
 
   [[nodiscard]] bool boolean(const std::string& name) const;
   [[nodiscard]] long integer(const std::string& name) const;
