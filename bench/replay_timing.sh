@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Replay rate of the full Intel Research Lab log (910 scans; two laser logical sensors with ray
-# free space; vote + log-odds fusion; building-sized global maps), end to end through the CLI,
+# free space; configs/intel_lab.yaml's fusion; building-sized global maps), end to end through the CLI,
 # median of R runs, with peak memory, next to `gridfuse validate` of the same session (which
 # parses the whole log) as the same-run baseline.  Usage: bench/replay_timing.sh [build-dir] [runs]
 set -euo pipefail
