@@ -79,7 +79,7 @@ BagScan decodeLaserScan(const std::uint8_t* data, std::size_t size) {
   (void)r.get<float>();  // scan_time
   const float range_min = r.get<float>(), range_max = r.get<float>();
   s.max_range_cm = range_max * 100.0;
-  const auto n = r.get<std::uint32_t>();
+  const std::uint32_t n = r.count(sizeof(float));
   s.ranges_cm.resize(n);
   for (std::uint32_t i = 0; i < n; ++i) {
     const float v = r.get<float>();
@@ -118,7 +118,8 @@ PlanarTransform readStampedPose(RosReader& r) {
 
 std::vector<PlanarTransform> decodeTf(const std::uint8_t* data, std::size_t size) {
   RosReader r(data, size);
-  const auto n = r.get<std::uint32_t>();
+  // geometry_msgs/TransformStamped: header (4 + 8 + 4), child frame (4), 7 doubles at least.
+  const std::uint32_t n = r.count(4 + 8 + 4 + 4 + 7 * 8);
   std::vector<PlanarTransform> out;
   for (std::uint32_t i = 0; i < n; ++i) out.push_back(readStampedPose(r));
   return out;

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
+#include <gridfuse/error.hpp>
 #include <gridfuse/plugin/driver.hpp>
 #include <string>
 #include <vector>
@@ -20,6 +21,19 @@ class RosReader {
     std::memcpy(&v, p_, sizeof(T));
     p_ += sizeof(T);
     return v;
+  }
+  /// An array length followed by its elements of at least `element_size` bytes each: refused
+  /// before anything is allocated when the elements cannot fit the rest of the message (a
+  /// corrupted count would otherwise ask for gigabytes).
+  std::uint32_t count(std::size_t element_size) {
+    const auto n = get<std::uint32_t>();
+    const auto left = static_cast<std::size_t>(end_ - p_);
+    if (static_cast<std::uint64_t>(n) * element_size > left) {
+      throw DataError("corrupt ROS message: an array of " + std::to_string(n) +
+                      " elements does not fit the " + std::to_string(left) +
+                      " bytes left in the message");
+    }
+    return n;
   }
   std::string string() {
     const auto n = get<std::uint32_t>();

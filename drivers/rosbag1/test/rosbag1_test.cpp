@@ -48,6 +48,29 @@ TEST(RosDecode, LaserScanGolden) {
   EXPECT_THROW(decodeLaserScan(w.b.data(), 10), DataError);
 }
 
+TEST(RosDecode, CorruptCountsAreRefusedBeforeAllocating) {
+  // Regression: the decoder resized to a message's own array count first (n = 1e9 → 3.9 GB).
+  for (const std::uint32_t n : {1'000'000'000u, 0xFFFFFFFFu, 3u}) {
+    Writer w;
+    w.header(1, 0, "laser");
+    for (int k = 0; k < 7; ++k) w.put(1.0f);
+    w.put<std::uint32_t>(n);
+    w.put(1.0f);
+    w.put(2.0f);  // two ranges present
+    try {
+      (void)decodeLaserScan(w.b.data(), w.b.size());
+      ADD_FAILURE() << n;
+    } catch (const DataError& e) {
+      EXPECT_EQ(std::string(e.what()),
+                "corrupt ROS message: an array of " + std::to_string(n) +
+                    " elements does not fit the 8 bytes left in the message");
+    }
+  }
+  Writer tf;
+  tf.put<std::uint32_t>(0xFFFFFFFFu);
+  EXPECT_THROW((void)decodeTf(tf.b.data(), tf.b.size()), DataError);
+}
+
 TEST(RosDecode, TfAndOdometryGolden) {
   Writer w;
   w.put<std::uint32_t>(1);
