@@ -12,6 +12,7 @@ gridfuse_embed_files(${CMAKE_CURRENT_BINARY_DIR}/templates.cpp NAMESPACE gridfus
 add_executable(gridfuse main.cpp common.cpp run.cpp validate.cpp plugins.cpp evaluate.cpp
                truth.cpp score.cpp stats.cpp new_plugin.cpp ${CMAKE_CURRENT_BINARY_DIR}/templates.cpp)
 target_include_directories(gridfuse PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(gridfuse PRIVATE GRIDFUSE_INSTALL_PREFIX="${CMAKE_INSTALL_PREFIX}")
 target_link_libraries(gridfuse PRIVATE gridfuse::core gridfuse::report CLI11::CLI11
                                        nlohmann_json::nlohmann_json)
 gridfuse_set_warnings(gridfuse)

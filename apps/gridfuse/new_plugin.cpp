@@ -57,18 +57,23 @@ std::string fill(std::string text, const std::vector<std::pair<std::string, std:
 }
 
 // The install prefix of the running `gridfuse` when it is installed (bin/ next to the CMake
-// package), else a placeholder for the user to fill in.
-std::string installPrefix() {
+// package); for a build-tree binary, the prefix the build installs to, and whether it is there.
+struct Prefix {
+  std::string path;
+  bool installed = false;
+};
+
+Prefix installPrefix() {
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) {
     const fs::path prefix = exe.parent_path().parent_path();
     for (const char* lib : {"lib", "lib64", "lib/x86_64-linux-gnu"}) {
       if (fs::exists(prefix / lib / "cmake" / "GridFuse" / "GridFuseConfig.cmake", ec))
-        return prefix.string();
+        return {prefix.string(), true};
     }
   }
-  return "<GridFuse install prefix>";
+  return {GRIDFUSE_INSTALL_PREFIX, false};
 }
 
 // Writes the skeleton of `kind` named `name` into `dir / name` and returns the folder.
@@ -115,11 +120,16 @@ class NewPluginCommand final : public Command {
   CLI::App* app() const override { return app_; }
 
   int run() override {
-    const std::string prefix = installPrefix();
-    const fs::path root = writeSkeleton(kind_, name_, dir_, prefix);
-    std::cout << "wrote " << root.string() << "/ (CMakeLists.txt, src/, test/, README.md)\n"
-              << "build: cmake -S " << root.string() << " -B " << (root / "build").string()
-              << " -DCMAKE_PREFIX_PATH=" << prefix << " && cmake --build "
+    const Prefix prefix = installPrefix();
+    const fs::path root = writeSkeleton(kind_, name_, dir_, prefix.path);
+    std::cout << "wrote " << root.string() << "/ (CMakeLists.txt, src/, test/, README.md)\n";
+    if (!prefix.installed) {
+      std::cout << "first install GridFuse (this gridfuse runs from its build tree): "
+                   "cmake --install <build folder>  (installs to "
+                << prefix.path << ")\n";
+    }
+    std::cout << "build: cmake -S " << root.string() << " -B " << (root / "build").string()
+              << " -DCMAKE_PREFIX_PATH=" << prefix.path << " && cmake --build "
               << (root / "build").string() << "\n";
     return kOk;
   }
