@@ -28,12 +28,12 @@ Grid applyFault(const Grid& g, const FaultConfig& f) {
   return g;
 }
 
-}  // namespace
-
 // The layers of `global` named as `local`'s, created (filled with the neutral value) when missing.
-std::vector<WeightGrid*> layersLike(GlobalMap& global, const std::vector<Layer>& local) {
+std::vector<WeightGrid*> layersLike(const InstanceConfig& inst, GlobalMap& global,
+                                    const std::vector<Layer>& local) {
   std::vector<WeightGrid*> out;
   for (const Layer& l : local) {
+    detail::checkLayerName(inst, l.name);
     auto it = std::find_if(global.layers.begin(), global.layers.end(),
                            [&](const Layer& g) { return g.name == l.name; });
     if (it == global.layers.end()) {
@@ -45,6 +45,8 @@ std::vector<WeightGrid*> layersLike(GlobalMap& global, const std::vector<Layer>&
   }
   return out;
 }
+
+}  // namespace
 
 void Session::Impl::runCycle(const SessionConfig& config, detail::RunState& st) {
   shiftInputs(config.local_grid, st.pose, st);
@@ -177,7 +179,8 @@ void Session::Impl::pasteAll(const SessionConfig& config, const FusionInput& inp
     } else if (fo.layers.empty()) {
       paste(slot.global.decision, fo.fused, input.pose, slot.update.paste);
     } else {
-      const std::vector<WeightGrid*> global_layers = layersLike(slot.global, fo.layers);
+      const std::vector<WeightGrid*> global_layers =
+          layersLike(slot.inst.cfg, slot.global, fo.layers);
       std::vector<const WeightGrid*> local_layers;
       for (const Layer& l : fo.layers) {
         if (!(l.grid.geometry() == fo.fused.geometry())) {

@@ -110,6 +110,21 @@ struct RunState {
   std::vector<std::uint8_t> observed;  ///< per local cell: some input is not unknown there
 };
 
+/// A layer name becomes part of a file name (`global/<fusion>.<layer>.csv`): letters, digits, '_'
+/// and '-' only. @throws PluginError naming the instance otherwise.
+inline void checkLayerName(const InstanceConfig& inst, const std::string& name) {
+  const bool ok = !name.empty() && name.find_first_not_of(
+                                       "abcdefghijklmnopqrstuvwxyz"
+                                       "ABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                       "0123456789_-") == std::string::npos;
+  if (!ok) {
+    throw PluginError("instance '" + inst.name + "' (plugin '" + inst.plugin +
+                      "') named a layer '" + name +
+                      "'; layer names use letters, digits, '_' "
+                      "and '-' only");
+  }
+}
+
 /// Resolved parameters as JSON (for the manifest): every schema entry with its configured value
 /// or default; paths absolute.
 Json resolvedParams(const Params& params);

@@ -184,7 +184,10 @@ void Session::Impl::wireFusions(const SessionConfig& config, PluginRegistry& reg
     if (f.update.accumulate) {
       f.global.layers =
           f.inst.call("globalLayers", [](FusionAlgorithm& p) { return p.globalLayers(); });
-      for (Layer& l : f.global.layers) l.grid = WeightGrid(config.global_grid, l.neutral);
+      for (Layer& l : f.global.layers) {
+        detail::checkLayerName(cfg, l.name);
+        l.grid = WeightGrid(config.global_grid, l.neutral);
+      }
     }
     board.declare(f.channel, readingType<LocalGrid>());
     fusions.push_back(std::move(f));
