@@ -131,13 +131,25 @@ GRIDFUSE_SIMD_CLONES __attribute__((noinline)) long logOddsTile(
   const I8 zero = {}, one = zero + 1, free = zero + kFree;
   const F8 lo = F8{} + t.lmin, hi = F8{} + t.lmax, thr = F8{} + t.occupied, fthr = F8{} + t.free;
   I8 occupied = zero;
+  // Per sensor the three contributions in one vector, indexed by min(cell, 1) + 1: free 0,
+  // unknown 1, occupied 2 (one permute instead of two compares and two blends).
+  constexpr int kMaxTable = 16;
+  F8 table[kMaxTable];
+  const bool by_table = n <= kMaxTable;
+  for (int k = 0; by_table && k < n; ++k) table[k] = F8{miss[k], unknown[k], hit[k], 0, 0, 0, 0, 0};
   long c = 0;
   for (; c + simd::kLanes <= m; c += simd::kLanes) {
     F8 l = {};
     for (int k = 0; k < n; ++k) {
       I8 x;
       std::memcpy(&x, grids[k] + base + c, sizeof x);
+#if defined(__clang__)  // no variable-index shuffle: compares and blends (clang-tidy, clang builds)
       const F8 d = x > zero ? F8{} + hit[k] : (x < zero ? F8{} + miss[k] : F8{} + unknown[k]);
+#else
+      const F8 d =
+          by_table ? __builtin_shuffle(table[k], (x > one ? one : x) + one)
+                   : (x > zero ? F8{} + hit[k] : (x < zero ? F8{} + miss[k] : F8{} + unknown[k]));
+#endif
       const F8 v = l + d;
       const F8 clamped_low = v < lo ? lo : v;   // std::max(v, lmin)
       l = hi < clamped_low ? hi : clamped_low;  // std::min(…, lmax)
