@@ -29,20 +29,22 @@ Grid applyFault(const Grid& g, const FaultConfig& f) {
 }
 
 // The layers of `global` named as `local`'s, created (filled with the neutral value) when missing.
+// All are created before any pointer is taken: growing the vector moves its elements.
 std::vector<WeightGrid*> layersLike(const InstanceConfig& inst, GlobalMap& global,
                                     const std::vector<Layer>& local) {
-  std::vector<WeightGrid*> out;
+  const auto find = [&](const std::string& name) {
+    return std::find_if(global.layers.begin(), global.layers.end(),
+                        [&](const Layer& g) { return g.name == name; });
+  };
   for (const Layer& l : local) {
     detail::checkLayerName(inst, l.name);
-    auto it = std::find_if(global.layers.begin(), global.layers.end(),
-                           [&](const Layer& g) { return g.name == l.name; });
-    if (it == global.layers.end()) {
+    if (find(l.name) == global.layers.end()) {
       global.layers.push_back(
           {l.name, l.kind, l.neutral, WeightGrid(global.decision.geometry(), l.neutral)});
-      it = std::prev(global.layers.end());
     }
-    out.push_back(&it->grid);
   }
+  std::vector<WeightGrid*> out;
+  for (const Layer& l : local) out.push_back(&find(l.name)->grid);
   return out;
 }
 
