@@ -44,6 +44,7 @@ std::vector<WeightGrid*> layersLike(const InstanceConfig& inst, GlobalMap& globa
     }
   }
   std::vector<WeightGrid*> out;
+  out.reserve(local.size());
   for (const Layer& l : local) out.push_back(&find(l.name)->grid);
   return out;
 }
