@@ -159,7 +159,7 @@ void checksSection(std::ostringstream& md, const Design& design, const Analysis&
   md << "Top-subgroup memberships:";
   for (std::size_t k = 0; k < algs.size(); ++k)
     md << " " << algs[k] << " " << a.top_count[k] << ";";
-  md << "\n\n## Are experiments different and repetitions similar? (SPEC 9.2)\n\n";
+  md << "\n\n## Are experiments different and repetitions similar?\n\n";
   const OverlapCheck& o = a.overlap;
   if (o.available) {
     md << "Per-pair maximum over logical sensors of differing cells: between experiments "
@@ -172,7 +172,7 @@ void checksSection(std::ostringstream& md, const Design& design, const Analysis&
   } else {
     md << "Needs at least two experiments.\n\n";
   }
-  md << "## Repetitions needed (SPEC 9.3, α = " << num(design.alpha) << ", β = " << num(design.beta)
+  md << "## Repetitions needed (α = " << num(design.alpha) << ", β = " << num(design.beta)
      << ", Δ = " << num(design.delta)
      << " × largest mean)\n\n| measure | largest SD | Δ | R needed | enough? "
         "|\n|---|---|---|---|---|\n";
@@ -209,9 +209,9 @@ std::string markdown(const Design& design, const EvaluationRuns& runs, const Ana
      << runs.experiments.size() << " experiments × " << R << " repetitions (seeds " << design.seed
      << "…" << design.seed + static_cast<std::uint64_t>(R) - 1 << "), algorithms";
   for (const auto& alg : design.algorithms) md << " " << alg;
-  md << ". Map measures against the truth map (SPEC 8); Friedman tests and multiple comparisons at "
+  md << ". Map measures against the truth map; Friedman tests and multiple comparisons at "
         "α = "
-     << num(design.comparison_alpha) << " (SPEC 9.4).\n\n## Verdict\n\n"
+     << num(design.comparison_alpha) << ".\n\n## Verdict\n\n"
      << a.verdict << "\n\n";
   designSection(md, runs);
   comparisonsSection(md, design, runs, a);
