@@ -6,6 +6,7 @@ add_library(gridfuse_core SHARED
   src/grid/geometry.cpp
   src/grid/ops.cpp
   src/io/atomic_file.cpp
+  src/io/output_dir.cpp
   src/io/grid_csv.cpp
   src/io/map_server.cpp
   src/config/config_node.cpp

@@ -50,7 +50,7 @@ TEST(Registry, WrongApiVersionIsRefusedNamingFileAndVersions) {
   ASSERT_NE(it, reg.rejected().end());
   EXPECT_EQ(it->reason, RejectReason::kApiVersion);
   EXPECT_TRUE(it->isAbiMismatch());
-  EXPECT_EQ(it->detail, "was built for plugin API version 999, this host uses version 3");
+  EXPECT_EQ(it->detail, "was built for plugin API version 999, this host uses version 4");
   PluginRegistry r2 = testRegistry();
   try {
     r2.find(PluginKind::kFusion, GRIDFUSE_BAD_VERSION_PLUGIN);
@@ -58,7 +58,7 @@ TEST(Registry, WrongApiVersionIsRefusedNamingFileAndVersions) {
   } catch (const ApiVersionMismatch& e) {
     EXPECT_EQ(std::string(e.what()),
               std::string("plugin file ") + GRIDFUSE_BAD_VERSION_PLUGIN +
-                  " was built for plugin API version 999, this host uses version 3");
+                  " was built for plugin API version 999, this host uses version 4");
   }
 }
 

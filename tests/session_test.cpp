@@ -7,6 +7,7 @@
 
 #include "gridfuse/error.hpp"
 #include "gridfuse/io/grid_csv.hpp"
+#include "gridfuse/io/output_dir.hpp"
 #include "gridfuse/report/session_report.hpp"
 #include "gridfuse/session/outputs.hpp"
 #include "gridfuse/session/session.hpp"
@@ -151,9 +152,10 @@ TEST_F(SessionTest, FaultsReplaceTheLocalGridInTheirCycles) {
 TEST_F(SessionTest, OutputsAreCompleteAndDeterministic) {
   auto run = [&](const std::string& out) {
     auto s = open(kBase);
-    prepareOutputDir(dir_ / out);
+    OutputDir o(dir_ / out, "run");
     RunResult r = s->run({});
-    report::writeSessionOutputs(*s, r, dir_ / out);
+    report::writeSessionOutputs(*s, r, o.staging());
+    o.commit();
     return r;
   };
   run("o1");
@@ -192,23 +194,27 @@ TEST_F(SessionTest, PluginThrowingInConfigureNamesTheInstance) {
             "configure");
 }
 
-TEST_F(SessionTest, PluginThrowingMidSessionLeavesNoManifest) {
+TEST_F(SessionTest, PluginThrowingMidSessionLeavesTheEarlierRunIntact) {
   auto s = open(replace(kBase, "plugin: test_fake_fusion}",
                         "plugin: test_fake_fusion, params: {throw_at_cycle: 3}}"));
   const fs::path out = dir_ / "out";
   fs::create_directories(out);
   std::ofstream(out / "manifest.json") << "{\"status\": \"ok\"}";  // from an earlier run
   try {
-    prepareOutputDir(out);
+    OutputDir o(out, "run");
     RunResult r = s->run({});
-    report::writeSessionOutputs(*s, r, out);
+    report::writeSessionOutputs(*s, r, o.staging());
+    o.commit();
     ADD_FAILURE();
   } catch (const PluginError& e) {
     EXPECT_STREQ(
         e.what(),
         "instance 'F' (plugin 'test_fake_fusion') failed in fuse: deliberate failure at cycle 3");
   }
-  EXPECT_FALSE(fs::exists(out / "manifest.json"));
+  // Nothing of the failed run: the earlier run's files as they were, no staging folder beside.
+  EXPECT_EQ(slurp(out / "manifest.json"), "{\"status\": \"ok\"}");
+  EXPECT_EQ(std::distance(fs::directory_iterator(out), fs::directory_iterator()), 1);
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 2);  // s.yaml
 }
 
 TEST_F(SessionTest, WiringErrorsAreConfigurationErrors) {

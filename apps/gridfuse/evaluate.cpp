@@ -4,8 +4,10 @@
 #include <sstream>
 
 #include "cli.hpp"
+#include "output.hpp"
 #include "gridfuse/eval/analysis.hpp"
 #include "gridfuse/eval/outputs.hpp"
+#include "gridfuse/io/atomic_file.hpp"
 #include "gridfuse/report/evaluation_report.hpp"
 
 namespace gridfuse::cli {
@@ -32,6 +34,8 @@ class EvaluateCommand final : public Command {
     app_->add_option("-s,--set", overrides_,
                      "Override a value of the base session: key.path=value (repeatable), e.g. "
                      "'fusion[AdpWA1].params.smoothing=exponential'");
+    app_->add_flag("--force", force_,
+                   "Replace the output folder even if it is not empty and holds no GridFuse run");
     app_->add_flag("--check", check_,
                    "Load and validate the design and its base session, run nothing");
     app_->add_option("--from-measures", from_measures_,
@@ -57,10 +61,15 @@ class EvaluateCommand final : public Command {
     const EvaluationRuns runs =
         from_measures_.empty() ? runDesign(d, eo) : readEvaluationMeasures(d, from_measures_);
     const Analysis analysis = analyse(d, runs);
-    prepareEvaluationDir(out);
-    if (from_measures_.empty()) writeEvaluationData(d, runs, out);
-    report::writeEvaluationReport(d, runs, analysis, out);
-    writeStats(d, runs, analysis, out);
+    const auto dir = openOutput(out, "evaluate", force_);
+    if (from_measures_.empty()) {
+      writeEvaluationData(d, runs, dir->staging());
+    } else {
+      copyFileAtomic(from_measures_, dir->staging() / "measures.csv");
+    }
+    report::writeEvaluationReport(d, runs, analysis, dir->staging());
+    writeStats(d, runs, analysis, dir->staging());
+    dir->commit();
     std::cout << "design " << d.name << ": " << runs.runs.size() << " sessions in " << runs.wall_s
               << " s\n"
               << analysis.verdict << "\n"
@@ -84,7 +93,7 @@ class EvaluateCommand final : public Command {
   std::string design_file_, out_dir_, experiments_, from_measures_;
   std::vector<std::string> plugin_paths_, overrides_;
   int jobs_ = 0, repetitions_ = 0;
-  bool check_ = false;
+  bool check_ = false, force_ = false;
 };
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <string_view>
 
 #include "cli.hpp"
+#include "output.hpp"
 #include "gridfuse/error.hpp"
 #include "gridfuse/version.hpp"
 
@@ -57,6 +58,7 @@ bool unknownCommand(const CLI::App& app, int argc, char** argv) {
 
 int main(int argc, char** argv) {
   using namespace gridfuse::cli;
+  handleInterrupts();
   CLI::App app{"GridFuse: multi-sensor occupancy-grid mapping and fusion-algorithm evaluation"};
   app.set_version_flag("--version", std::string(gridfuse::version()));
   app.require_subcommand(1);

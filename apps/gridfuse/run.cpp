@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "cli.hpp"
+#include "output.hpp"
 #include "gridfuse/report/session_report.hpp"
 #include "gridfuse/session/outputs.hpp"
 #include "gridfuse/session/session.hpp"
@@ -35,6 +36,8 @@ class RunCommand final : public Command {
     app_->add_flag("--save-cycles", save_cycles_,
                    "Also write every local and fused grid of every cycle");
     app_->add_flag("--realtime", realtime_, "Pace simulated time with the wall clock");
+    app_->add_flag("--force", force_,
+                   "Replace the output folder even if it is not empty and holds no GridFuse run");
   }
   CLI::App* app() const override { return app_; }
 
@@ -44,13 +47,14 @@ class RunCommand final : public Command {
     PluginRegistry registry(searchPath(plugin_paths_, &cfg).resolve());
     Session session(cfg, registry, strict_);
     const fs::path out = out_dir_.empty() ? fs::path("out") / cfg.name : fs::path(out_dir_);
-    prepareOutputDir(out);
-    if (save_cycles_) session.addObserver(cycleWriter(out, session.sensorNames()));
+    const auto dir = openOutput(out, "run", force_);
+    if (save_cycles_) session.addObserver(cycleWriter(dir->staging(), session.sensorNames()));
     RunOptions options;
     options.progress = true;
     options.realtime = realtime_;
     RunResult r = session.run(options);
-    report::writeSessionOutputs(session, r, out);
+    report::writeSessionOutputs(session, r, dir->staging());
+    dir->commit();
     char figures[96];
     std::snprintf(figures, sizeof figures, "%d cycles, %.1f m, ended by ", r.cycles,
                   r.distance_cm / 100.0);
@@ -71,7 +75,7 @@ class RunCommand final : public Command {
   std::string session_file_, out_dir_;
   std::vector<std::string> plugin_paths_, overrides_;
   std::optional<std::uint64_t> seed_;
-  bool strict_ = false, save_cycles_ = false, realtime_ = false;
+  bool strict_ = false, save_cycles_ = false, realtime_ = false, force_ = false;
 };
 
 }  // namespace

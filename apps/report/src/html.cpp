@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <sstream>
+#include <string_view>
 
 namespace gridfuse::report {
 
@@ -29,32 +30,66 @@ std::string base64(const std::string& in) {
 
 namespace {
 
-// Inline Markdown of one line: images → inline SVG / data URI, **bold** → <b>, `code` → <code>.
+// Text as HTML: the characters that could open a tag, an entity or end an attribute escaped.
+std::string escape(std::string_view s) {
+  std::string o;
+  o.reserve(s.size());
+  for (const char c : s) {
+    switch (c) {
+      case '&':
+        o += "&amp;";
+        break;
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      default:
+        o += c;
+    }
+  }
+  return o;
+}
+
+// Inline Markdown of one line: images → inline SVG / data URI, **bold** → <b>, `code` → <code>;
+// everything else is escaped text (an unclosed marker is text too).
 std::string inlineMarkdown(const std::string& s, const std::map<std::string, std::string>& svgs,
                            const std::map<std::string, std::string>& pngs) {
   std::string o;
   for (std::size_t i = 0; i < s.size();) {
     if (s.compare(i, 2, "![") == 0) {
-      const auto close = s.find("](", i), end = s.find(')', close);
-      const std::string alt = s.substr(i + 2, close - i - 2),
-                        src = s.substr(close + 2, end - close - 2);
-      if (const auto svg = svgs.find(src); svg != svgs.end()) {
-        o += svg->second;
-      } else if (const auto png = pngs.find(src); png != pngs.end()) {
-        o += "<img alt=\"" + alt + "\" src=\"data:image/png;base64," + base64(png->second) + "\">";
+      const auto close = s.find("](", i);
+      const auto end = close == std::string::npos ? close : s.find(')', close);
+      if (end != std::string::npos) {
+        const std::string alt = s.substr(i + 2, close - i - 2),
+                          src = s.substr(close + 2, end - close - 2);
+        if (const auto svg = svgs.find(src); svg != svgs.end()) {
+          o += svg->second;
+        } else if (const auto png = pngs.find(src); png != pngs.end()) {
+          o += "<img alt=\"" + escape(alt) + "\" src=\"data:image/png;base64," +
+               base64(png->second) + "\">";
+        }
+        i = end + 1;
+        continue;
       }
-      i = end + 1;
     } else if (s.compare(i, 2, "**") == 0) {
-      const auto end = s.find("**", i + 2);
-      o += "<b>" + s.substr(i + 2, end - i - 2) + "</b>";
-      i = end + 2;
+      if (const auto end = s.find("**", i + 2); end != std::string::npos) {
+        o += "<b>" + escape(std::string_view(s).substr(i + 2, end - i - 2)) + "</b>";
+        i = end + 2;
+        continue;
+      }
     } else if (s[i] == '`') {
-      const auto end = s.find('`', i + 1);
-      o += "<code>" + s.substr(i + 1, end - i - 1) + "</code>";
-      i = end + 1;
-    } else {
-      o += s[i++];
+      if (const auto end = s.find('`', i + 1); end != std::string::npos) {
+        o += "<code>" + escape(std::string_view(s).substr(i + 1, end - i - 1)) + "</code>";
+        i = end + 1;
+        continue;
+      }
     }
+    o += escape(std::string_view(s).substr(i++, 1));
   }
   return o;
 }
@@ -65,7 +100,7 @@ std::string markdownToHtml(const std::string& markdown, const std::string& title
                            const std::map<std::string, std::string>& svgs,
                            const std::map<std::string, std::string>& pngs) {
   std::ostringstream html;
-  html << "<!doctype html><html><head><meta charset=\"utf-8\"><title>" << title
+  html << "<!doctype html><html><head><meta charset=\"utf-8\"><title>" << escape(title)
        << "</title><style>body{font-family:sans-serif;max-width:1100px;margin:2em "
           "auto}table{border-collapse:collapse}"
           "td,th{border:1px solid #ccc;padding:2px "

@@ -3,6 +3,9 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <utility>
+
+#include "gridfuse/io/atomic_file.hpp"
 
 namespace gridfuse {
 
@@ -40,28 +43,70 @@ ConfigNode& ConfigNode::operator=(const ConfigNode& other) {
   return *this;
 }
 
+namespace {
+
+std::string at(const std::string& source, const YAML::Mark& m) {
+  return source + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
+}
+
+// yaml-cpp accepts a map with a key twice and keeps the first; refuse it. Also bounds the nesting
+// that later code walks recursively.
+void checkKeys(const YAML::Node& n, const std::string& source, int depth) {
+  constexpr int kMaxDepth = 64;
+  if (depth > kMaxDepth) {
+    throw ConfigError(at(source, n.Mark()) + ": nested deeper than " + std::to_string(kMaxDepth) +
+                      " levels");
+  }
+  if (n.IsSequence()) {
+    for (const auto& e : n) checkKeys(e, source, depth + 1);
+  } else if (n.IsMap()) {
+    std::vector<std::pair<std::string, YAML::Mark>> seen;
+    for (const auto& kv : n) {
+      if (kv.first.IsScalar()) {
+        const std::string& k = kv.first.Scalar();
+        for (const auto& [name, mark] : seen) {
+          if (name == k) {
+            throw ConfigError(at(source, kv.first.Mark()) + ": duplicate key '" + k +
+                              "' (first given at line " + std::to_string(mark.line + 1) + ")");
+          }
+        }
+        seen.emplace_back(k, kv.first.Mark());
+      }
+      checkKeys(kv.second, source, depth + 1);
+    }
+  }
+}
+
+YAML::Node parse(const std::string& text, const std::string& source) {
+  try {
+    YAML::Node root = YAML::Load(text);
+    checkKeys(root, source, 0);
+    return root;
+  } catch (const YAML::ParserException& e) {
+    // yaml-cpp 0.7 reports its recursion limit as "bad file".
+    const std::string what = e.msg == "bad file" ? "nested too deeply" : e.msg;
+    throw ConfigError(at(source, e.mark) + ": malformed YAML: " + what);
+  }
+}
+
+}  // namespace
+
 ConfigNode ConfigNode::loadFile(const std::filesystem::path& file) {
   auto source = std::make_shared<Source>(Source{file, {}});
+  std::string text;
   try {
-    YAML::Node root = YAML::LoadFile(file.string());
-    return ConfigNode(root, "", source, root.Mark());
-  } catch (const YAML::BadFile&) {
-    throw ConfigError(file.string() + ": cannot open file");
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError(file.string() + ":" + std::to_string(e.mark.line + 1) + ":" +
-                      std::to_string(e.mark.column + 1) + ": malformed YAML: " + e.msg);
+    text = readWholeFile(file, "YAML file");
+  } catch (const DataError& e) {
+    throw ConfigError(e.what());
   }
+  const YAML::Node root = parse(text, file.string());
+  return ConfigNode(root, "", source, root.Mark());
 }
 
 ConfigNode ConfigNode::loadString(const std::string& text, const std::string& source_name) {
   auto source = std::make_shared<Source>(Source{source_name, {}});
-  try {
-    YAML::Node root = YAML::Load(text);
-    return ConfigNode(root, "", source, root.Mark());
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError(source_name + ":" + std::to_string(e.mark.line + 1) + ":" +
-                      std::to_string(e.mark.column + 1) + ": malformed YAML: " + e.msg);
-  }
+  const YAML::Node root = parse(text, source_name);
+  return ConfigNode(root, "", source, root.Mark());
 }
 
 std::filesystem::path ConfigNode::file() const { return source_ ? source_->file : ""; }

@@ -5,6 +5,8 @@
 #include <optional>
 #include <sstream>
 
+#include "gridfuse/io/output_dir.hpp"
+
 namespace gridfuse {
 
 namespace {
@@ -61,6 +63,7 @@ Experiment parseExperiment(const ConfigNode& e, std::size_t index, const Session
   e.expectMap({"name", "sensors", "environment"});
   Experiment x;
   x.name = e.get<std::string>("name", std::to_string(index + 1));
+  if (!isPortableName(x.name)) e["name"].fail("'" + x.name + "': " + kPortableNameRule);
   const ConfigNode s = e["sensors"];
   if (s.defined()) {
     std::vector<std::string> names;
@@ -86,6 +89,7 @@ Design loadDesign(const std::filesystem::path& file,
   h.expectMap({"name", "base_session", "algorithms", "measures", "repetitions", "alpha",
                "comparison_alpha", "sign_test_pair", "beta", "delta", "seed"});
   d.name = h.require<std::string>("name");
+  if (!isPortableName(d.name)) h["name"].fail("'" + d.name + "': " + kPortableNameRule);
   std::filesystem::path base = h.require<std::string>("base_session");
   d.base_session = base.is_absolute() ? base : file.parent_path() / base;
   if (!std::filesystem::exists(d.base_session)) {
@@ -124,6 +128,9 @@ Design loadDesign(const std::filesystem::path& file,
   }
   d.repetitions = h.get<int>("repetitions", d.repetitions);
   if (d.repetitions < 2) h["repetitions"].fail("at least 2 repetitions are needed");
+  if (d.repetitions > kMaxRepetitions) {
+    h["repetitions"].fail("at most " + std::to_string(kMaxRepetitions) + " repetitions");
+  }
   d.alpha = h.get<double>("alpha", d.alpha);
   d.beta = h.get<double>("beta", d.beta);
   d.delta = h.get<double>("delta", d.delta);

@@ -26,13 +26,6 @@ std::string num17(double v) {
 
 }  // namespace
 
-void prepareEvaluationDir(const fs::path& out) {
-  std::error_code ec;
-  fs::create_directories(out, ec);
-  if (ec) throw Error("cannot create output folder " + out.string() + ": " + ec.message());
-  fs::remove(out / "stats.json", ec);
-}
-
 std::string evaluationMeasuresCsv(const Design& design, const EvaluationRuns& runs) {
   std::string csv = "experiment,repetition,algorithm,OO,EE,OE,EO\n";
   for (std::size_t e = 0; e < runs.experiments.size(); ++e)

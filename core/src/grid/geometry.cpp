@@ -1,5 +1,6 @@
 #include "gridfuse/grid/geometry.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -30,6 +31,13 @@ int wholeCells(double size_cm, double cell_cm, const char* axis) {
         << " cm cells";
     throw ConfigError(msg.str());
   }
+  constexpr double kMaxSide = 1 << 30;
+  if (rounded > kMaxSide) {
+    std::ostringstream msg;
+    msg << axis << " extent " << size_cm << " cm is " << rounded << " cells of " << cell_cm
+        << " cm; at most " << kMaxSide << " per side";
+    throw ConfigError(msg.str());
+  }
   return static_cast<int>(rounded);
 }
 }  // namespace
@@ -49,8 +57,13 @@ GridGeometry GridGeometry::centred(double size_x_cm, double size_y_cm, double ce
 }
 
 Index GridGeometry::unboundedIndexOf(const Eigen::Vector2d& p) const {
+  // Saturated, so that a far or non-finite point gives an index outside every grid, never UB.
+  const auto cell = [](double v) {
+    constexpr double kLimit = 1 << 30;
+    return static_cast<int>(std::isnan(v) ? -kLimit : std::clamp(std::floor(v), -kLimit, kLimit));
+  };
   const Eigen::Vector2d q = (p - origin_) / cell_cm_;
-  return {static_cast<int>(std::floor(q.x())), static_cast<int>(std::floor(q.y()))};
+  return {cell(q.x()), cell(q.y())};
 }
 
 }  // namespace gridfuse

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <string>
 #include <type_traits>
 #include <vector>
 
@@ -175,19 +177,33 @@ void pasteWithLayers(Grid& global, std::span<WeightGrid* const> global_layers, c
 
 namespace {
 
+// Whole cells of the old lattice to add on each side: {low rows, low cols, high rows, high cols}
+// (doubles, so that a far box cannot overflow).
+Eigen::Vector4d growth(const GridGeometry& g, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {
+  const double c = g.cellCm();
+  const Eigen::Vector2d& o = g.origin();
+  const Eigen::Vector2d end = o + Eigen::Vector2d(g.sizeXCm(), g.sizeYCm());
+  return {std::max(0.0, std::ceil((o.x() - lo.x()) / c)),
+          std::max(0.0, std::ceil((o.y() - lo.y()) / c)),
+          std::max(0.0, std::ceil((hi.x() - end.x()) / c)),
+          std::max(0.0, std::ceil((hi.y() - end.y()) / c))};
+}
+
 template <typename T>
 BasicGrid<T> grow(const BasicGrid<T>& grid, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi,
                   T fill) {
   const GridGeometry& g = grid.geometry();
   const double c = g.cellCm();
   const Eigen::Vector2d& o = g.origin();
-  const Eigen::Vector2d end = o + Eigen::Vector2d(g.sizeXCm(), g.sizeYCm());
-  if (lo.x() >= o.x() && lo.y() >= o.y() && hi.x() <= end.x() && hi.y() <= end.y()) return grid;
-  // Whole cells of the old lattice on each side.
-  const int grow_lo_r = std::max(0, static_cast<int>(std::ceil((o.x() - lo.x()) / c)));
-  const int grow_lo_c = std::max(0, static_cast<int>(std::ceil((o.y() - lo.y()) / c)));
-  const int grow_hi_r = std::max(0, static_cast<int>(std::ceil((hi.x() - end.x()) / c)));
-  const int grow_hi_c = std::max(0, static_cast<int>(std::ceil((hi.y() - end.y()) / c)));
+  const Eigen::Vector4d add = growth(g, lo, hi);
+  if ((add.array() == 0).all()) return grid;
+  const Eigen::Vector2d cells = grownCells(g, lo, hi);
+  if (!(cells.x() * cells.y() <= double{std::numeric_limits<int>::max()})) {
+    throw Error("growing a " + std::to_string(g.rows()) + " x " + std::to_string(g.cols()) +
+                " grid to cover a far box would exceed 2^31 cells");
+  }
+  const int grow_lo_r = static_cast<int>(add[0]), grow_lo_c = static_cast<int>(add[1]);
+  const int grow_hi_r = static_cast<int>(add[2]), grow_hi_c = static_cast<int>(add[3]);
   const GridGeometry ng(g.rows() + grow_lo_r + grow_hi_r, g.cols() + grow_lo_c + grow_hi_c, c,
                         o - c * Eigen::Vector2d(grow_lo_r, grow_lo_c));
   BasicGrid<T> out(ng, fill);
@@ -196,6 +212,13 @@ BasicGrid<T> grow(const BasicGrid<T>& grid, const Eigen::Vector2d& lo, const Eig
 }
 
 }  // namespace
+
+Eigen::Vector2d grownCells(const GridGeometry& g, const Eigen::Vector2d& lo,
+                           const Eigen::Vector2d& hi) {
+  if (!lo.allFinite() || !hi.allFinite()) return {HUGE_VAL, HUGE_VAL};
+  const Eigen::Vector4d add = growth(g, lo, hi);
+  return {g.rows() + add[0] + add[2], g.cols() + add[1] + add[3]};
+}
 
 Grid growToInclude(const Grid& grid, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {
   return grow(grid, lo, hi, kUnknown);

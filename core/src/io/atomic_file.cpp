@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <fstream>
+#include <iterator>
 #include <system_error>
 
 #include "gridfuse/error.hpp"
@@ -33,6 +34,29 @@ void writeFileAtomic(const fs::path& path, const std::string& content) {
     fs::remove(tmp, ec);
     throw Error("cannot rename " + tmp.string() + " to " + path.string());
   }
+}
+
+void checkReadableFile(const fs::path& path, const std::string& what) {
+  std::error_code ec;
+  const auto st = fs::status(path, ec);
+  if (!fs::exists(st)) throw DataError(path.string() + ": " + what + " not found");
+  if (fs::is_directory(st)) throw DataError(path.string() + ": expected a " + what + ", found a folder");
+  if (!fs::is_regular_file(st)) {
+    throw DataError(path.string() + ": expected a " + what + ", found a special file");
+  }
+}
+
+std::string readWholeFile(const fs::path& path, const std::string& what) {
+  checkReadableFile(path, what);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw DataError(path.string() + ": cannot open " + what);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw DataError(path.string() + ": cannot read " + what);
+  return text;
+}
+
+void copyFileAtomic(const fs::path& from, const fs::path& to) {
+  writeFileAtomic(to, readWholeFile(from));
 }
 
 }  // namespace gridfuse

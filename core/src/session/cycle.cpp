@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <iterator>
 
 #include "gridfuse/grid/ops.hpp"
@@ -57,7 +58,7 @@ void Session::Impl::runCycle(const SessionConfig& config, detail::RunState& st) 
   const FusionInput input{st.cycle, st.inputs, st.pose, st.fresh};
   std::vector<FusionOutput> fused = fuseAll(config.local_grid, input);
   markFree(st, fused);
-  if (config.global_auto) growGlobals(config, st.pose, st.cycle == 0);
+  if (config.global_auto) growGlobals(config, st);
   pasteAll(config, input, fused);
   measure(st.cycle, st.inputs, fused);
   publishFused(std::move(fused), st.pose, st.result.sim_time_s);
@@ -130,9 +131,11 @@ void Session::Impl::markFree(detail::RunState& st, std::vector<FusionOutput>& fu
   }
 }
 
-void Session::Impl::growGlobals(const SessionConfig& config, const Pose2D& pose, bool first) {
+void Session::Impl::growGlobals(const SessionConfig& config, const detail::RunState& st) {
   // `size: auto`: every global map grows to cover this cycle's footprint, in steps of at least
   // 5 m so that a building-sized map is reallocated only a few times.
+  const Pose2D& pose = st.pose;
+  const bool first = st.cycle == 0;
   const GridGeometry& lg = config.local_grid;
   auto [lo, hi] = footprint(lg, pose);
   const GridGeometry& cur = sensors.front().global.geometry();
@@ -154,6 +157,16 @@ void Session::Impl::growGlobals(const SessionConfig& config, const Pose2D& pose,
   }
   lo -= margin;
   hi += margin;
+  const Eigen::Vector2d cells = grownCells(sensors.front().global.geometry(), lo, hi);
+  if (!(cells.x() * cells.y() <= static_cast<double>(config.limits.max_map_cells))) {
+    char text[160];
+    std::snprintf(text, sizeof text,
+                  "cycle %d: the robot at (%.0f cm, %.0f cm) would grow the global maps to %.0f x "
+                  "%.0f cells, more than session.limits.max_map_cells (%lld)",
+                  st.cycle, pose.x, pose.y, cells.x(), cells.y(),
+                  static_cast<long long>(config.limits.max_map_cells));
+    throw DataError(text + (st.pose_where.empty() ? "" : "; " + st.pose_where));
+  }
   for (auto& s : sensors) s.global = growToInclude(s.global, lo, hi);
   for (auto& f : fusions) {
     f.global.decision = growToInclude(f.global.decision, lo, hi);

@@ -29,13 +29,6 @@ bool hasFormat(const SessionConfig& c, const char* format) {
 
 }  // namespace
 
-void prepareOutputDir(const fs::path& out) {
-  std::error_code ec;
-  fs::create_directories(out, ec);
-  if (ec) throw Error("cannot create output folder " + out.string() + ": " + ec.message());
-  fs::remove(out / "manifest.json", ec);
-}
-
 std::string measuresCsv(const std::vector<MeasureRow>& rows,
                         const std::vector<std::string>& sensors) {
   std::vector<std::string> extra;

@@ -79,10 +79,18 @@ void Session::Impl::stepDriver(std::size_t driver, double time, RunResult& resul
   d.inst.call("step", [&](Driver& p) { p.step(*d.out); });
 }
 
-void Session::Impl::updatePose(const std::string& pose_channel, detail::RunState& st) const {
+void Session::Impl::updatePose(const std::string& pose_channel, std::size_t driver,
+                               detail::RunState& st) const {
   if (!board.newerThan(pose_channel, st.pose_seen)) return;
   st.pose_seen = board.stamp(pose_channel).seq;
   const Pose2D pose = *board.latestAs<Pose2D>(pose_channel);
+  const std::string where = drivers[driver].inst.call("where", [](Driver& p) { return p.where(); });
+  st.pose_where = "the pose on '" + pose_channel + "'" + (where.empty() ? "" : " from " + where);
+  if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.yaw)) {
+    char text[96];
+    std::snprintf(text, sizeof text, "(%g cm, %g cm, %g rad)", pose.x, pose.y, pose.yaw);
+    throw DataError(st.pose_where + " is not finite: " + text);
+  }
   if (st.have_pose) st.result.distance_cm += std::hypot(pose.x - st.pose.x, pose.y - st.pose.y);
   st.pose = pose;
   st.have_pose = true;
@@ -133,7 +141,7 @@ RunResult Session::run(const RunOptions& options) {
     im.stepDriver(driver, t, result);
     const auto t1 = Clock::now();
     result.drivers_s += seconds(t0, t1);
-    im.updatePose(pose_channel_, st);
+    im.updatePose(pose_channel_, driver, st);
     if (config_.end.distance_cm && result.distance_cm >= *config_.end.distance_cm) {
       result.end_reason = "distance";
       break;

@@ -1,20 +1,21 @@
 #include "gridfuse/session/session_config.hpp"
 
-#include <cctype>
 #include <set>
+#include <utility>
+
+#include "gridfuse/io/output_dir.hpp"
 
 namespace gridfuse {
 
 namespace {
 
-bool validName(const std::string& s) {
-  if (s.empty()) return false;
-  for (const char c : s) {
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) {
-      return false;
-    }
+void checkCells(const ConfigNode& n, const GridGeometry& g, std::int64_t max, const char* limit) {
+  const std::int64_t cells = std::int64_t{g.rows()} * g.cols();
+  if (cells > max) {
+    n.fail(std::to_string(g.rows()) + " x " + std::to_string(g.cols()) + " = " +
+           std::to_string(cells) + " cells is more than session.limits." + limit + " (" +
+           std::to_string(max) + ")");
   }
-  return true;
 }
 
 // `update:` of global_grid or of a fusion entry.
@@ -33,8 +34,17 @@ UpdateRule parseUpdate(const ConfigNode& n) {
 
 enum class EntryKind { kDriver, kSensor, kFusion };
 
+// `plugins: dir/x.so` names a library relative to the session file's folder.
+std::string resolvePlugin(const std::string& plugin, const std::filesystem::path& dir) {
+  const bool is_path = plugin.find('/') != std::string::npos || plugin.ends_with(".so");
+  const std::filesystem::path p(plugin);
+  if (!is_path || p.is_absolute()) return plugin;
+  return (dir / p).lexically_normal().string();
+}
+
 std::vector<InstanceConfig> parseInstances(const ConfigNode& list, EntryKind kind,
-                                           std::set<std::string>& names) {
+                                           std::set<std::string>& names,
+                                           const std::filesystem::path& dir) {
   const bool with_input = kind == EntryKind::kSensor;
   list.expectSequence();
   std::vector<InstanceConfig> out;
@@ -50,11 +60,9 @@ std::vector<InstanceConfig> parseInstances(const ConfigNode& list, EntryKind kin
     InstanceConfig c;
     c.node = e;
     c.name = e.require<std::string>("name");
-    if (!validName(c.name)) {
-      e["name"].fail("instance names use letters, digits, '_', '-' and '.' only");
-    }
+    if (!isPortableName(c.name)) e["name"].fail(std::string("'") + c.name + "': " + kPortableNameRule);
     if (!names.insert(c.name).second) e["name"].fail("duplicate instance name '" + c.name + "'");
-    c.plugin = e.require<std::string>("plugin");
+    c.plugin = resolvePlugin(e.require<std::string>("plugin"), dir);
     if (with_input) {
       c.input = e.require<std::string>("input");
       if (c.input.find('/') == std::string::npos) {
@@ -89,8 +97,20 @@ GridGeometry parseGrid(const ConfigNode& n, bool global, double local_cell) {
 
 // session: {name, seed, end, pose}
 void parseHeader(const ConfigNode& s, SessionConfig& cfg) {
-  s.expectMap({"name", "seed", "end", "pose"});
+  s.expectMap({"name", "seed", "end", "pose", "limits"});
   cfg.name = s.require<std::string>("name");
+  if (!isPortableName(cfg.name)) s["name"].fail("'" + cfg.name + "': " + kPortableNameRule);
+  const ConfigNode lim = s["limits"];
+  if (lim.defined()) {
+    lim.expectMap({"max_grid_cells", "max_map_cells"});
+    for (const auto& [key, field] : {std::pair{"max_grid_cells", &SizeLimits::max_grid_cells},
+                                     std::pair{"max_map_cells", &SizeLimits::max_map_cells}}) {
+      if (!lim[key].defined()) continue;
+      const long v = lim[key].as<long>();
+      if (v <= 0) lim[key].fail("must be positive");
+      cfg.limits.*field = v;
+    }
+  }
   cfg.seed = s.get<unsigned long>("seed", 1);
   cfg.pose_channel = s.get<std::string>("pose", "");
   const ConfigNode end = s["end"];
@@ -205,7 +225,9 @@ SessionConfig parseSession(const ConfigNode& root) {
                   "logical_sensors", "fusion", "faults", "outputs", "evaluation"});
   parseHeader(root.requireChild("session"), cfg);
   cfg.local_grid = parseGrid(root.requireChild("local_grid"), false, 0.0);
+  checkCells(root["local_grid"], cfg.local_grid, cfg.limits.max_grid_cells, "max_grid_cells");
   parseGlobalGrid(root.requireChild("global_grid"), cfg);
+  checkCells(root["global_grid"], cfg.global_grid, cfg.limits.max_map_cells, "max_map_cells");
 
   const ConfigNode pp = root["plugin_paths"];
   pp.expectSequence();
@@ -215,14 +237,14 @@ SessionConfig parseSession(const ConfigNode& root) {
   }
 
   std::set<std::string> names;
-  cfg.drivers = parseInstances(root.requireChild("drivers"), EntryKind::kDriver, names);
+  cfg.drivers = parseInstances(root.requireChild("drivers"), EntryKind::kDriver, names, cfg.dir());
   if (cfg.drivers.empty()) root["drivers"].fail("a session needs at least one driver");
   cfg.logical_sensors =
-      parseInstances(root.requireChild("logical_sensors"), EntryKind::kSensor, names);
+      parseInstances(root.requireChild("logical_sensors"), EntryKind::kSensor, names, cfg.dir());
   if (cfg.logical_sensors.empty()) {
     root["logical_sensors"].fail("a session needs at least one logical sensor");
   }
-  cfg.fusion = parseInstances(root["fusion"], EntryKind::kFusion, names);
+  cfg.fusion = parseInstances(root["fusion"], EntryKind::kFusion, names, cfg.dir());
 
   const ConfigNode faults = root["faults"];
   faults.expectSequence();

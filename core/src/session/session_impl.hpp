@@ -105,6 +105,7 @@ struct RunState {
   bool have_pose = false;
   std::uint64_t pose_seen = 0;
   int cycle = 0;
+  std::string pose_where;  ///< where the latest pose came from, for error messages
   std::vector<Grid> inputs;            ///< this cycle's local grids, shifted and faulted
   std::vector<std::uint8_t> fresh;     ///< per sensor: a new local grid since the last cycle
   std::vector<std::uint8_t> observed;  ///< per local cell: some input is not unknown there
@@ -156,7 +157,8 @@ struct Session::Impl {
   // The run (session.cpp): the next reading, the pose, the logical sensors.
   [[nodiscard]] std::optional<std::pair<std::size_t, double>> nextDriver() const;
   void stepDriver(std::size_t driver, double time, RunResult& result);
-  void updatePose(const std::string& pose_channel, detail::RunState& state) const;
+  void updatePose(const std::string& pose_channel, std::size_t driver,
+                  detail::RunState& state) const;
   [[nodiscard]] bool updateSensors(const GridGeometry& local, double time);
 
   // One fusion cycle (cycle.cpp): shift → faults → fuse → grow → paste → measures.
@@ -166,7 +168,7 @@ struct Session::Impl {
   [[nodiscard]] std::vector<FusionOutput> fuseAll(const GridGeometry& local,
                                                   const FusionInput& input);
   void markFree(detail::RunState& state, std::vector<FusionOutput>& fused) const;
-  void growGlobals(const SessionConfig& config, const Pose2D& pose, bool first);
+  void growGlobals(const SessionConfig& config, const detail::RunState& state);
   void pasteAll(const SessionConfig& config, const FusionInput& input,
                 const std::vector<FusionOutput>& fused);
   void measure(int cycle, const std::vector<Grid>& inputs, const std::vector<FusionOutput>& fused);

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <fstream>
 #include <gridfuse/error.hpp>
+#include <gridfuse/io/atomic_file.hpp>
 #include <gridfuse/plugin/api.hpp>
 #include <sstream>
 
@@ -118,8 +119,18 @@ void ranges(const std::vector<std::string_view>& f, std::size_t first, int n, Ca
   }
 }
 
+// A coordinate [m] in centimetres; beyond 1000 km it is taken for a corrupt field.
+double metres(const std::vector<std::string_view>& f, std::size_t i, const char* what) {
+  const double v = num(f, i, what);
+  if (std::abs(v) > 1e6) {
+    throw LineError{"field " + std::to_string(i + 1) + " ('" + what + "') is out of range: '" +
+                    std::string(f[i]) + "' m"};
+  }
+  return v * 100.0;
+}
+
 Pose2D pose(const std::vector<std::string_view>& f, std::size_t i) {
-  return {num(f, i, "x") * 100.0, num(f, i + 1, "y") * 100.0, num(f, i + 2, "theta")};
+  return {metres(f, i, "x"), metres(f, i + 1, "y"), num(f, i + 2, "theta")};
 }
 
 // The part ROBOTLASER1 and RAWLASERn share: type start_angle fov resolution max_range accuracy
@@ -154,9 +165,12 @@ double timestamp(const std::vector<std::string_view>& f, std::size_t i) {
 
 CarmenLog parseCarmenLog(const std::string& path, const std::vector<std::string>& types,
                          bool strict, double fov_deg) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw DriverError(path + ": cannot open log file");
-  std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string content;
+  try {
+    content = readWholeFile(path, "log file");
+  } catch (const DataError& e) {
+    throw DriverError(e.what());
+  }
   CarmenLog log;
   auto wanted = [&](std::string_view t) {
     return std::find(types.begin(), types.end(), t) != types.end();
@@ -290,8 +304,12 @@ void CarmenLogDriver::load(CarmenLogOptions options) {
   if (log_.crlf > 0)
     std::fprintf(stderr, "warning: %s: %llu lines end in CRLF (accepted)\n", file.c_str(),
                  static_cast<unsigned long long>(log_.crlf));
-  if (log_.scans.empty())
-    throw ParamError("file", "the log has no usable laser messages of the selected types");
+  if (log_.scans.empty()) {
+    std::string types;
+    for (const std::string& t : options_.laser_types) types += (types.empty() ? "" : ", ") + t;
+    throw DataError(file.string() + ": no usable laser messages of the selected types (" + types +
+                    "; " + std::to_string(log_.skipped) + " malformed lines skipped)");
+  }
   if (options_.pose == CarmenPoseSource::kOdom && log_.odom.empty())
     throw ParamError("pose", "the log has no ODOM messages");
   if (options_.pose == CarmenPoseSource::kTruePos && log_.truepos.empty())
@@ -360,6 +378,7 @@ void CarmenLogDriver::step(DriverOutput& out) {
   const double max_range = options_.max_range_cm;
   scan.max_range_cm = s.max_range_cm > 0 ? std::min(s.max_range_cm, max_range) : max_range;
   scan.ranges_cm = s.ranges_cm;
+  where_ = s.line;
   out.publish("pose", robot);
   out.publish("laser", std::move(scan));
   ++published_;

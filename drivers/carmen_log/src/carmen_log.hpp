@@ -82,6 +82,9 @@ class CarmenLogDriver final : public Driver {
   std::optional<double> nextTime() const override;
   void step(DriverOutput& out) override;
   DriverStats stats() const override { return {published_, log_.skipped, log_.ignored}; }
+  std::string where() const override {
+    return options_.file.string() + ":" + std::to_string(where_);
+  }
 
  protected:
   void onConfigure(const Params& params) override { load(parseCarmenLogOptions(params)); }
@@ -94,6 +97,7 @@ class CarmenLogDriver final : public Driver {
   double laser_offset_cm_ = 0, t0_ = 0;
   std::size_t next_ = 0;
   std::uint64_t published_ = 0;
+  long where_ = 0;  ///< line of the last published scan
 };
 
 PluginInfo carmenLogInfo();

@@ -111,6 +111,10 @@ PlanarTransform readStampedPose(RosReader& r) {
   const double qx = r.get<double>(), qy = r.get<double>(), qz = r.get<double>(),
                qw = r.get<double>();
   t.pose = planar(x, y, qx, qy, qz, qw);
+  if (!std::isfinite(t.pose.x) || !std::isfinite(t.pose.y) || !std::isfinite(t.pose.yaw) ||
+      std::abs(x) > 1e6 || std::abs(y) > 1e6) {
+    throw DataError("pose is not finite or beyond 1000 km");
+  }
   return t;
 }
 

@@ -101,6 +101,10 @@ class RosBag1Driver final : public Driver {
   std::optional<double> nextTime() const override;
   void step(DriverOutput& out) override;
   DriverStats stats() const override { return {published_, skipped_, ignored_}; }
+  std::string where() const override {
+    return options_.file.string() + ": scan " + std::to_string(next_) + " on " +
+           options_.scan_topic;
+  }
 
  protected:
   void onConfigure(const Params& params) override { load(parseRosBag1Options(params)); }

@@ -23,6 +23,9 @@ struct Experiment {
   std::string environment;  ///< human-readable, for the report
 };
 
+/// Most repetitions of one experiment a design (or `--repetitions`) may ask for.
+inline constexpr int kMaxRepetitions = 100000;
+
 /// An experiment design: what to compare, how often, and under which conditions.
 struct Design {
   std::string name;
@@ -30,7 +33,7 @@ struct Design {
   std::filesystem::path base_session;
   std::vector<std::string> algorithms;  ///< fusion instances of the base session
   std::vector<std::string> measures;    ///< subset of OO, EE, OE, EO
-  int repetitions = 7;
+  int repetitions = 7;  ///< 2 to kMaxRepetitions
   /// Significance level of the sign test and of the repetitions check; power 1 − β; smallest
   /// difference to detect, as a fraction Δ of the largest mean.
   double alpha = 0.05, beta = 0.2, delta = 0.15;

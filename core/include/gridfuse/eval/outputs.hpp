@@ -8,10 +8,6 @@
 
 namespace gridfuse {
 
-/// Creates `out` and removes a stats.json left by an earlier evaluation, so one that fails cannot
-/// look complete. @throws Error if the folder cannot be created.
-GRIDFUSE_API void prepareEvaluationDir(const std::filesystem::path& out);
-
 /// measures.csv: one row per experiment, repetition and algorithm with OO, EE, OE, EO.
 GRIDFUSE_API std::string evaluationMeasuresCsv(const Design& design, const EvaluationRuns& runs);
 

@@ -64,6 +64,12 @@ GRIDFUSE_API void pasteWithLayers(Grid& global, std::span<WeightGrid* const> glo
                                   std::span<const WeightGrid* const> local_layers,
                                   const Pose2D& pose, PasteRule rule);
 
+/// Rows and columns (as doubles: a far or non-finite box cannot overflow) that `growToInclude`
+/// gives a grid of geometry `g` for the box [lo, hi]; infinite when the box is not finite.
+[[nodiscard]] GRIDFUSE_API Eigen::Vector2d grownCells(const GridGeometry& g,
+                                                      const Eigen::Vector2d& lo,
+                                                      const Eigen::Vector2d& hi);
+
 /// A copy of `grid` enlarged (never shrunk) so that it covers the box [lo, hi] [cm]; the new
 /// origin stays on the old cell lattice, existing cells keep their values and new cells are
 /// unknown.

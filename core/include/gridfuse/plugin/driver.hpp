@@ -64,6 +64,9 @@ class GRIDFUSE_API Driver {
   virtual void step(DriverOutput& out) = 0;
   /// Counters for the manifest (optional).
   [[nodiscard]] virtual DriverStats stats() const { return {}; }
+  /// Where the last `step()`'s readings came from (e.g. `intel.clf:1234`), for the host's error
+  /// messages about them; empty when the driver cannot say (optional).
+  [[nodiscard]] virtual std::string where() const { return {}; }
 
  protected:
   /// For plugins configured from Options directly (unit tests, embedding).

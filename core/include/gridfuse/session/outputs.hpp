@@ -10,10 +10,6 @@
 
 namespace gridfuse {
 
-/// Creates `out` and removes a manifest left by an earlier run, so a run that fails cannot look
-/// complete. Call before `Session::run`. @throws Error if the folder cannot be created.
-GRIDFUSE_API void prepareOutputDir(const std::filesystem::path& out);
-
 /// Writes a finished session's data files into `out`, each atomically, as the session's
 /// `outputs.formats` select: the decision maps `global/<fusion>.csv` and `ls/<sensor>.csv`
 /// (evidence grids) with their trinary map_server pairs (`.pgm` + `.yaml`), every written layer

@@ -53,12 +53,22 @@ struct FaultConfig {
   }
 };
 
+/// `session.limits`: sizes checked before anything is allocated.
+struct SizeLimits {
+  /// Cells of one local grid (and of the evaluation truth map): 4096 x 4096 by default.
+  std::int64_t max_grid_cells = std::int64_t{1} << 24;
+  /// Cells of one global map, fixed or grown by `size: auto`: 8192 x 8192 by default (a 400 m
+  /// square at 5 cm cells; 256 MiB per map).
+  std::int64_t max_map_cells = std::int64_t{1} << 26;
+};
+
 /// A parsed, validated session file (structure only; plugins are resolved by `Session`).
 struct SessionConfig {
   std::string name;
   std::uint64_t seed = 1;
   EndCondition end;
   std::string pose_channel;  ///< `<driver>/<channel>` with the robot pose; empty = auto
+  SizeLimits limits;
   GridGeometry local_grid{1, 1, 1.0, {0.0, 0.0}};
   GridGeometry global_grid{1, 1, 1.0, {0.0, 0.0}};
   bool global_auto = false;  ///< `size: auto`: the global grid grows to the data's bounding box
