@@ -51,7 +51,7 @@ class StatsCommand final : public Command {
     if (sign_->parsed())
       return emit({{"wins", wins_}, {"losses", losses_}, {"p_value", signTestP(wins_, losses_)}},
                   json_);
-    const double v = volr(exp_min_, exp_max_, rep_min_, rep_max_);
+    const double v = volr(exp_min_, exp_max_, rep_min_, rep_max_);  // refuses NaN and inf
     return emit({{"volr", v}, {"experiments_differ", v < 0}}, json_);
   }
 

@@ -1,5 +1,6 @@
 #include "gridfuse/eval/outputs.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -114,8 +115,7 @@ std::string statsJson(const Design& design, const EvaluationRuns& runs, const An
 
 EvaluationRuns readEvaluationMeasures(const Design& design, const fs::path& csv) {
   const std::string file = csv.string();
-  std::ifstream in(csv);
-  if (!in) throw DataError(file + ": cannot open file");
+  std::istringstream in(readWholeFile(csv, "measures CSV"));
   std::string line;
   if (!std::getline(in, line) || line.rfind("experiment,repetition,algorithm,OO,EE,OE,EO", 0) != 0)
     throw DataError(file + ":1: expected the header experiment,repetition,algorithm,OO,EE,OE,EO");
@@ -135,14 +135,24 @@ EvaluationRuns readEvaluationMeasures(const Design& design, const fs::path& csv)
     double v[4];
     int rep = -1;
     try {
-      rep = std::stoi(f[1]);
-      for (int k = 0; k < 4; ++k) v[k] = std::stod(f[3 + static_cast<std::size_t>(k)]);
+      std::size_t used = 0;
+      rep = std::stoi(f[1], &used);
+      if (used != f[1].size()) throw std::invalid_argument(f[1]);
+      for (int k = 0; k < 4; ++k) {
+        const std::string& x = f[3 + static_cast<std::size_t>(k)];
+        v[k] = std::stod(x, &used);
+        if (used != x.size() || !std::isfinite(v[k])) throw std::invalid_argument(x);
+      }
     } catch (const std::exception&) {
-      bad("repetition and scores must be numbers");
+      bad("repetition and scores must be finite numbers");
     }
-    if (rep < 0) bad("negative repetition");
+    if (rep < 0 || rep >= kMaxRepetitions) {
+      bad("repetition must be within 0 to " + std::to_string(kMaxRepetitions - 1));
+    }
     max_rep = std::max(max_rep, rep);
-    scores[{f[0], rep, f[2]}] = {v[0], v[1], v[2], v[3]};
+    if (!scores.emplace(std::tuple{f[0], rep, f[2]}, MapQuality{v[0], v[1], v[2], v[3]}).second) {
+      bad("a second row for experiment " + f[0] + ", repetition " + f[1] + ", algorithm " + f[2]);
+    }
   }
   EvaluationRuns runs;
   for (const Experiment& e : design.experiments) {

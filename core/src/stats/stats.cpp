@@ -4,6 +4,7 @@
 #include <array>
 #include <boost/math/distributions/chi_squared.hpp>
 #include <boost/math/distributions/students_t.hpp>
+#include <boost/math/special_functions/beta.hpp>
 #include <cmath>
 #include <numeric>
 
@@ -14,7 +15,7 @@ namespace gridfuse {
 FriedmanResult friedman(const std::vector<std::vector<double>>& scores, bool lower_is_better) {
   FriedmanResult r;
   r.blocks = static_cast<int>(scores.size());
-  if (r.blocks < 1) throw DataError("Friedman test needs at least one block");
+  if (r.blocks < 1) throw DataError("Friedman test needs at least one block (row of scores)");
   r.treatments = static_cast<int>(scores.front().size());
   const int k = r.treatments, n = r.blocks;
   if (k < 2) throw DataError("Friedman test needs at least two treatments");
@@ -181,7 +182,8 @@ CriticalValue criticalValue(int k, int n, double alpha, bool allow_exact) {
     }
   }
   const double q = studentizedRangeQuantileInf(alpha, k);
-  return {q * std::sqrt(n * k * (k + 1) / 12.0), alpha, "large-sample"};
+  const double kd = k;
+  return {q * std::sqrt(n * kd * (kd + 1) / 12.0), alpha, "large-sample"};
 }
 
 std::vector<std::string> subgroupLetters(const std::vector<double>& rank_sums, double critical) {
@@ -206,20 +208,28 @@ std::vector<std::string> subgroupLetters(const std::vector<double>& rank_sums, d
 }
 
 double signTestP(long wins, long losses) {
-  const long n = wins + losses;
+  if (wins < 0 || losses < 0) throw DataError("sign test needs non-negative counts");
+  // Doubles, so that the sum of two huge counts cannot overflow.
+  const double m = static_cast<double>(std::min(wins, losses));
+  const double n = static_cast<double>(wins) + static_cast<double>(losses);
   if (n == 0) return 1.0;
-  const long m = std::min(wins, losses);
-  // P(X ≤ m) for X ~ Bin(n, 1/2), summed in log space for large n.
-  double p = 0;
-  for (long i = 0; i <= m; ++i) {
-    const auto N = static_cast<double>(n), I = static_cast<double>(i);
-    p += std::exp(std::lgamma(N + 1.0) - std::lgamma(I + 1.0) - std::lgamma(N - I + 1.0) -
-                  N * std::log(2.0));
+  double tail = 0;  // P(X <= m) for X ~ Bin(n, 1/2)
+  if (m <= 100000) {
+    // Term by term in log space (the values every evaluation prints).
+    for (double i = 0; i <= m; ++i) {
+      tail += std::exp(std::lgamma(n + 1.0) - std::lgamma(i + 1.0) - std::lgamma(n - i + 1.0) -
+                       n * std::log(2.0));
+    }
+  } else {
+    tail = boost::math::ibeta(n - m, m + 1, 0.5);  // the same tail without a loop over m
   }
-  return std::min(1.0, 2 * p);
+  return std::min(1.0, 2 * tail);
 }
 
 double volr(double exp_min, double exp_max, double rep_min, double rep_max) {
+  for (const double v : {exp_min, exp_max, rep_min, rep_max}) {
+    if (!std::isfinite(v)) throw DataError("VOLR needs finite differences");
+  }
   const double den = std::max(exp_max, rep_max) - std::min(exp_min, rep_min);
   if (den == 0) return 0;
   return (std::min(exp_max, rep_max) - std::max(exp_min, rep_min)) / den;

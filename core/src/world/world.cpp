@@ -1,7 +1,10 @@
 #include "gridfuse/world/world.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <random>
+#include <string>
 
 namespace gridfuse {
 
@@ -31,6 +34,10 @@ long roundAway(double v) {
 }
 
 }  // namespace
+
+constexpr int kMaxDecoys = 100000;                       // per population
+constexpr std::int64_t kMaxTruthCells = std::int64_t{1} << 24;  // 4096 x 4096
+constexpr double kMaxTruthSamples = 1e8;                 // about a second of truthMap
 
 World parseWorld(const ConfigNode& root) {
   World w;
@@ -69,7 +76,9 @@ World parseWorld(const ConfigNode& root) {
     DecoyPopulation p;
     p.name = d.require<std::string>("name");
     p.count = d.require<int>("count");
-    if (p.count < 0) d["count"].fail("must be >= 0");
+    if (p.count < 0 || p.count > kMaxDecoys) {
+      d["count"].fail("must be within 0 to " + std::to_string(kMaxDecoys));
+    }
     p.size_cm = parseRange(d.requireChild("size_cm"));
     if (p.size_cm[0] <= 0) d["size_cm"].fail("sizes must be positive");
     if (d["colour"].defined()) p.colour = parseRgb(d["colour"]);
@@ -93,6 +102,17 @@ World parseWorld(const ConfigNode& root) {
     if (w.truth.rows <= 0 || w.truth.cols <= 0) t.fail("rows and cols must be positive");
     if (w.truth.cell_cm <= 0 || w.truth.radius_step_cm <= 0 || w.truth.angle_step_deg <= 0) {
       t.fail("cell_cm, radius_step_cm and angle_step_deg must be positive");
+    }
+    if (w.truth.radius_cm < 0) t["radius_cm"].fail("must be >= 0");
+    if (std::int64_t{w.truth.rows} * w.truth.cols > kMaxTruthCells) {
+      t.fail("rows x cols is more than " + std::to_string(kMaxTruthCells) + " cells");
+    }
+    const double samples = (w.truth.radius_cm / w.truth.radius_step_cm + 1) *
+                           (360.0 / w.truth.angle_step_deg + 1) * std::max<std::size_t>(1, w.cylinders.size());
+    if (!(samples <= kMaxTruthSamples)) {
+      t.fail("radius_cm / radius_step_cm x 360 / angle_step_deg x cylinders asks for " +
+             std::to_string(samples) + " samples; at most " +
+             std::to_string(static_cast<long>(kMaxTruthSamples)));
     }
   }
   const ConfigNode l = root["lighting"];
