@@ -13,6 +13,7 @@ add_library(gridfuse_core SHARED
   src/plugin/interfaces.cpp
   src/plugin/params.cpp
   src/registry/registry.cpp
+  src/registry/elf_check.cpp
   src/blackboard/blackboard.cpp
   src/measures/performance.cpp
   src/measures/map_quality.cpp

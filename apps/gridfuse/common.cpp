@@ -13,7 +13,7 @@ SearchPath searchPath(const std::vector<std::string>& plugin_paths, const Sessio
 
 int emit(const nlohmann::ordered_json& fields, bool json) {
   if (json) {
-    std::cout << fields.dump(2) << "\n";
+    std::cout << fields.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   } else {
     for (const auto& [k, v] : fields.items())
       std::cout << k << ": " << (v.is_string() ? v.get<std::string>() : v.dump()) << "\n";

@@ -40,7 +40,7 @@ void printJson(const PluginRegistry& reg) {
   out["rejected"] = Json::array();
   for (const auto& r : reg.rejected())
     out["rejected"].push_back({{"file", r.file.string()}, {"reason", r.detail}});
-  std::cout << out.dump(2) << "\n";
+  std::cout << out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
 }
 
 void printParam(const ParamSpec& s) {

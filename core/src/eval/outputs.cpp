@@ -110,7 +110,7 @@ std::string statsJson(const Design& design, const EvaluationRuns& runs, const An
   }
   stats["repetitions_needed"] = reps;
   stats["verdict"] = a.verdict;
-  return stats.dump(2) + "\n";
+  return stats.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 EvaluationRuns readEvaluationMeasures(const Design& design, const fs::path& csv) {

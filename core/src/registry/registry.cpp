@@ -1,7 +1,6 @@
 #include "gridfuse/registry/registry.hpp"
 
 #include <algorithm>
-#include <boost/dll/library_info.hpp>
 #include <boost/dll/shared_library.hpp>
 #include <cstdlib>
 #include <sstream>
@@ -9,6 +8,7 @@
 
 #include "gridfuse/error.hpp"
 #include "gridfuse/plugin/api.hpp"
+#include "elf_check.hpp"
 
 namespace gridfuse {
 
@@ -62,14 +62,16 @@ bool looksLikeLibrary(const fs::path& p) {
 
 PluginRegistry::Probe PluginRegistry::probe(const fs::path& file) {
   Probe result;
-  // 1. Is it ours? Read the symbol table without loading (no code of the file runs).
-  try {
-    dll::library_info info(file, /*throw_if_not_native=*/true);
-    const std::vector<std::string> syms = info.symbols(kSection);
-    if (std::find(syms.begin(), syms.end(), kApiVersionSymbol) == syms.end()) return result;
-  } catch (const std::exception&) {
-    return result;  // not an ELF shared object of this platform
+  // 1. Is it ours? Read the symbol tables without loading (no code of the file runs), every
+  // offset checked against the file: a damaged file is refused by name, never read out of bounds.
+  const detail::ElfCheck elf = detail::checkElf(file, kApiVersionSymbol, kSection);
+  if (elf.verdict == detail::ElfVerdict::kNotElf) return result;  // not a shared object at all
+  if (elf.verdict == detail::ElfVerdict::kCorrupt) {
+    result.rejection =
+        RejectedPlugin{file, RejectReason::kNotLoadable, "is a damaged ELF file: " + elf.why};
+    return result;
   }
+  if (!elf.has_symbol) return result;  // another library
   // 2. Load it, resolving every symbol now so a plugin with missing symbols fails here.
   auto lib = std::make_shared<dll::shared_library>();
   try {

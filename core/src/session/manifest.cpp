@@ -72,7 +72,7 @@ std::string Session::manifest(const RunResult& result) const {
                    {"logical_sensors", result.sensors_s},
                    {"fusion", result.fusion_s},
                    {"outputs", result.output_s}};
-  return m.dump(2) + "\n";
+  return m.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 }  // namespace gridfuse
