@@ -13,7 +13,8 @@ target_compile_definitions(gridfuse_integration_tests PRIVATE
 gtest_discover_tests(gridfuse_integration_tests)
 
 # End-to-end tests through the real CLI and the shipped plugins and configs.
-add_executable(gridfuse_cli_tests cli_test.cpp evaluate_test.cpp replay_test.cpp docs_test.cpp)
+add_executable(gridfuse_cli_tests cli_test.cpp evaluate_test.cpp replay_test.cpp docs_test.cpp
+                                  bad_input_test.cpp)
 target_link_libraries(gridfuse_cli_tests PRIVATE gridfuse::core GTest::gtest_main nlohmann_json::nlohmann_json)
 target_include_directories(gridfuse_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 add_dependencies(gridfuse_cli_tests gridfuse gridfuse_vote gridfuse_afl gridfuse_adpwa gridfuse_log_odds

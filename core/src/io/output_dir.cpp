@@ -89,9 +89,9 @@ OutputDir::OutputDir(fs::path target, std::string kind, bool force)
     throw Error("output folder " + target_.string() + " exists and is not a folder");
   }
   if (fs::is_directory(st) && !force && !fs::is_empty(target_, ec) && !holdsRun(target_)) {
-    throw Error("output folder " + target_.string() +
-                " is not empty and holds no GridFuse run; choose another folder or pass --force "
-                "to replace it");
+    throw ConfigError("output folder " + target_.string() +
+                      " is not empty and holds no GridFuse run; choose another folder or pass "
+                      "--force to replace it");
   }
   if (target_.has_parent_path()) {
     fs::create_directories(target_.parent_path(), ec);

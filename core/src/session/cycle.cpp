@@ -159,13 +159,23 @@ void Session::Impl::growGlobals(const SessionConfig& config, const detail::RunSt
   hi += margin;
   const Eigen::Vector2d cells = grownCells(sensors.front().global.geometry(), lo, hi);
   if (!(cells.x() * cells.y() <= static_cast<double>(config.limits.max_map_cells))) {
-    char text[160];
+    // Blame the axis along which the robot's poses spread most, naming both ends.
+    const std::array<double, 4>& e = st.pose_extent;
+    const std::size_t k = e[1] - e[0] >= e[3] - e[2] ? 0 : 2;
+    const auto end = [&](std::size_t i) {
+      char v[48];
+      std::snprintf(v, sizeof v, "%.0f cm", e[i]);
+      return std::string(v) +
+             (st.pose_extent_where[i].empty() ? "" : " (" + st.pose_extent_where[i] + ")");
+    };
+    char text[200];
     std::snprintf(text, sizeof text,
-                  "cycle %d: the robot at (%.0f cm, %.0f cm) would grow the global maps to %.0f x "
-                  "%.0f cells, more than session.limits.max_map_cells (%lld)",
-                  st.cycle, pose.x, pose.y, cells.x(), cells.y(),
+                  "cycle %d: the global maps would grow to %.0f x %.0f cells, more than "
+                  "session.limits.max_map_cells (%lld): the robot's poses span ",
+                  st.cycle, cells.x(), cells.y(),
                   static_cast<long long>(config.limits.max_map_cells));
-    throw DataError(text + (st.pose_where.empty() ? "" : "; " + st.pose_where));
+    throw DataError(text + std::string(k == 0 ? "x" : "y") + " from " + end(k) + " to " +
+                    end(k + 1));
   }
   for (auto& s : sensors) s.global = growToInclude(s.global, lo, hi);
   for (auto& f : fusions) {

@@ -85,11 +85,20 @@ void Session::Impl::updatePose(const std::string& pose_channel, std::size_t driv
   st.pose_seen = board.stamp(pose_channel).seq;
   const Pose2D pose = *board.latestAs<Pose2D>(pose_channel);
   const std::string where = drivers[driver].inst.call("where", [](Driver& p) { return p.where(); });
-  st.pose_where = "the pose on '" + pose_channel + "'" + (where.empty() ? "" : " from " + where);
+
   if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.yaw)) {
     char text[96];
     std::snprintf(text, sizeof text, "(%g cm, %g cm, %g rad)", pose.x, pose.y, pose.yaw);
-    throw DataError(st.pose_where + " is not finite: " + text);
+    throw DataError("the pose on '" + pose_channel + "'" + (where.empty() ? "" : " from " + where) +
+                    " is not finite: " + text);
+  }
+  const std::array<double, 4> v{pose.x, pose.x, pose.y, pose.y};
+  for (std::size_t k = 0; k < 4; ++k) {
+    const bool lower = k % 2 == 0;
+    if (!st.have_pose || (lower ? v[k] < st.pose_extent[k] : v[k] > st.pose_extent[k])) {
+      st.pose_extent[k] = v[k];
+      st.pose_extent_where[k] = where;
+    }
   }
   if (st.have_pose) st.result.distance_cm += std::hypot(pose.x - st.pose.x, pose.y - st.pose.y);
   st.pose = pose;

@@ -2,6 +2,7 @@
 
 // Internals of Session shared by its source files (wiring, cycle, manifest). Not installed.
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -105,7 +106,10 @@ struct RunState {
   bool have_pose = false;
   std::uint64_t pose_seen = 0;
   int cycle = 0;
-  std::string pose_where;  ///< where the latest pose came from, for error messages
+  /// The extreme poses so far (x min, x max, y min, y max) and where each came from: what a
+  /// map that grows too large is blamed on.
+  std::array<double, 4> pose_extent{};
+  std::array<std::string, 4> pose_extent_where;
   std::vector<Grid> inputs;            ///< this cycle's local grids, shifted and faulted
   std::vector<std::uint8_t> fresh;     ///< per sensor: a new local grid since the last cycle
   std::vector<std::uint8_t> observed;  ///< per local cell: some input is not unknown there

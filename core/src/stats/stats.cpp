@@ -220,8 +220,12 @@ double signTestP(long wins, long losses) {
       tail += std::exp(std::lgamma(n + 1.0) - std::lgamma(i + 1.0) - std::lgamma(n - i + 1.0) -
                        n * std::log(2.0));
     }
-  } else {
+  } else if (n < 1e15) {
     tail = boost::math::ibeta(n - m, m + 1, 0.5);  // the same tail without a loop over m
+  } else {
+    // Beyond, counts are not exact in doubles: the normal approximation (continuity-corrected)
+    // is as good as the data.
+    tail = 0.5 * std::erfc(-(m + 0.5 - n / 2) / std::sqrt(n / 2));
   }
   return std::min(1.0, 2 * tail);
 }

@@ -271,6 +271,7 @@ CarmenLogOptions parseCarmenLogOptions(const Params& p) {
                                   : CarmenPoseSource::kTruePos;
   const ConfigNode tn = p.node("laser_types");
   if (!tn.isSequence() || tn.size() == 0) tn.fail("expected a list of laser message types");
+  o.laser_types.clear();
   for (std::size_t i = 0; i < tn.size(); ++i) {
     const std::string t = tn[i].as<std::string>();
     const bool ok = t == "FLASER" || t == "RLASER" || t == "ROBOTLASER1" ||

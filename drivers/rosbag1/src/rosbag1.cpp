@@ -1,5 +1,7 @@
 #include "rosbag1.hpp"
 
+#include "bag_check.hpp"
+
 #include <ros/serialization.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
@@ -157,6 +159,7 @@ void RosBag1Driver::load(RosBag1Options options) {
   const std::string &odom_frame = options_.odom_frame, &base = options_.base_frame,
                     &laser = options_.laser_frame;
   bool have_mount = false;
+  checkBagStructure(file);  // librosbag trusts what it reads
   try {
     rosbag::Bag bag(file.string(), rosbag::bagmode::Read);
     rosbag::View view(bag);
