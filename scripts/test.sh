@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The whole test suite on a fresh Debian 12 machine: install packages, check formatting, build,
-# run clang-tidy, test the plugin SDK against an installed copy, then run every test of the build.
+# run clang-tidy, test the plugin SDK against an installed copy, run every test of the build, then
+# fuzz the CLI's inputs for ten minutes under the sanitizers.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
@@ -9,3 +10,4 @@ scripts/build.sh
 scripts/tidy.sh "${BUILD_DIR:-build}"
 scripts/sdk-test.sh "${BUILD_DIR:-build}"
 ctest --test-dir "${BUILD_DIR:-build}" --output-on-failure -j "$(nproc)"
+scripts/fuzz-sanitized.sh

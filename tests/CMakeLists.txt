@@ -59,3 +59,12 @@ if(GRIDFUSE_PYTHON3)
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(results_tables_match PROPERTIES TIMEOUT 600)
 endif()
+
+# A quick seeded fuzz run of every input the CLI reads (scripts/fuzz-sanitized.sh runs a longer
+# one under the sanitizers).
+if(GRIDFUSE_PYTHON3)
+  add_test(NAME fuzz_quick
+           COMMAND ${GRIDFUSE_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/fuzz.py --gridfuse $<TARGET_FILE:gridfuse>
+                   --seed 1 --cases 180 --time 150 --keep ${CMAKE_BINARY_DIR}/fuzz-failures)
+  set_tests_properties(fuzz_quick PROPERTIES TIMEOUT 400)
+endif()
