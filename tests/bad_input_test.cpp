@@ -154,14 +154,14 @@ TEST_F(BadInput, DuplicateKeysAreErrorsAtTheSecondKey) {
 }
 
 TEST_F(BadInput, DeepNestingIsAnErrorNotACrash) {
-  std::ofstream(dir_ / "deep.yaml") << "session: " << std::string(100000, '[')
-                                    << std::string(100000, ']') << "\n";
+  std::ofstream(dir_ / "deep.yaml")
+      << "session: " << std::string(100000, '[') << std::string(100000, ']') << "\n";
   Result r = gridfuse("validate " + (dir_ / "deep.yaml").string());
   EXPECT_EQ(r.code, 2) << r.out.substr(0, 300);
   EXPECT_NE(r.out.find("deep.yaml:1:"), std::string::npos) << r.out.substr(0, 300);
   EXPECT_NE(r.out.find("nested"), std::string::npos) << r.out.substr(0, 300);
-  std::ofstream(dir_ / "deep.yaml") << "session: " << std::string(100, '[')
-                                    << std::string(100, ']') << "\n";
+  std::ofstream(dir_ / "deep.yaml")
+      << "session: " << std::string(100, '[') << std::string(100, ']') << "\n";
   r = gridfuse("validate " + (dir_ / "deep.yaml").string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("nested deeper than 64 levels"), std::string::npos) << r.out;

@@ -4,11 +4,11 @@
 #include <sstream>
 
 #include "cli.hpp"
-#include "output.hpp"
 #include "gridfuse/eval/analysis.hpp"
 #include "gridfuse/eval/outputs.hpp"
 #include "gridfuse/io/atomic_file.hpp"
 #include "gridfuse/report/evaluation_report.hpp"
+#include "output.hpp"
 
 namespace gridfuse::cli {
 

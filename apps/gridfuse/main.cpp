@@ -6,9 +6,9 @@
 #include <string_view>
 
 #include "cli.hpp"
-#include "output.hpp"
 #include "gridfuse/error.hpp"
 #include "gridfuse/version.hpp"
+#include "output.hpp"
 
 namespace {
 

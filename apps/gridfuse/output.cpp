@@ -56,8 +56,7 @@ void handleInterrupts() {
   }).detach();
 }
 
-std::unique_ptr<OutputDir> openOutput(const fs::path& target, const std::string& kind,
-                                      bool force) {
+std::unique_ptr<OutputDir> openOutput(const fs::path& target, const std::string& kind, bool force) {
   auto dir = std::make_unique<OutputDir>(target, kind, force);
   const std::lock_guard lock(staging().mutex);
   staging().paths.push_back(dir->staging());

@@ -6,10 +6,10 @@
 #include <cstdio>
 
 #include "cli.hpp"
-#include "output.hpp"
 #include "gridfuse/report/session_report.hpp"
 #include "gridfuse/session/outputs.hpp"
 #include "gridfuse/session/session.hpp"
+#include "output.hpp"
 
 namespace gridfuse::cli {
 

@@ -45,8 +45,7 @@ class ScoreCommand final : public Command {
                       ": a CSV grid has no origin or resolution to align with the map_server "
                       "reference; score the map's .yaml (every run writes one) instead");
     } else {
-      const Grid::Array map =
-          map_yaml ? readMapServer(map_file_).data() : readCsvFile(map_file_);
+      const Grid::Array map = map_yaml ? readMapServer(map_file_).data() : readCsvFile(map_file_);
       try {
         q = mapQuality(map, readCsvFile(truth_file_));
       } catch (const DataError& e) {

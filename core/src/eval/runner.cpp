@@ -89,8 +89,7 @@ EvaluationRuns runDesign(const Design& design, const EvaluateOptions& options) {
   plan.repetitions = options.repetitions > 0 ? options.repetitions : design.repetitions;
   if (plan.repetitions < 2) throw ConfigError("--repetitions: at least 2 repetitions are needed");
   if (plan.repetitions > kMaxRepetitions) {
-    throw ConfigError("--repetitions: at most " + std::to_string(kMaxRepetitions) +
-                      " repetitions");
+    throw ConfigError("--repetitions: at most " + std::to_string(kMaxRepetitions) + " repetitions");
   }
   for (const auto& ls : design.base.logical_sensors) plan.sensors.push_back(ls.name);
   plan.truth = truthMap(loadWorld(design.base.evaluation_world));

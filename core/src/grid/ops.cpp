@@ -179,7 +179,8 @@ namespace {
 
 // Whole cells of the old lattice to add on each side: {low rows, low cols, high rows, high cols}
 // (doubles, so that a far box cannot overflow).
-Eigen::Vector4d growth(const GridGeometry& g, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {
+Eigen::Vector4d growth(const GridGeometry& g, const Eigen::Vector2d& lo,
+                       const Eigen::Vector2d& hi) {
   const double c = g.cellCm();
   const Eigen::Vector2d& o = g.origin();
   const Eigen::Vector2d end = o + Eigen::Vector2d(g.sizeXCm(), g.sizeYCm());

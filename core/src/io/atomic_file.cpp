@@ -40,7 +40,8 @@ void checkReadableFile(const fs::path& path, const std::string& what) {
   std::error_code ec;
   const auto st = fs::status(path, ec);
   if (!fs::exists(st)) throw DataError(path.string() + ": " + what + " not found");
-  if (fs::is_directory(st)) throw DataError(path.string() + ": expected a " + what + ", found a folder");
+  if (fs::is_directory(st))
+    throw DataError(path.string() + ": expected a " + what + ", found a folder");
   if (!fs::is_regular_file(st)) {
     throw DataError(path.string() + ": expected a " + what + ", found a special file");
   }

@@ -71,8 +71,8 @@ bool isPortableName(std::string_view name) {
 fs::path stagingPath(const fs::path& target, long pid) {
   fs::path t = target.lexically_normal();
   if (t.filename().empty()) t = t.parent_path();  // "out/" names the folder "out"
-  return t.parent_path() / ("." + t.filename().string() + std::string(kStagingTag) +
-                            std::to_string(pid));
+  return t.parent_path() /
+         ("." + t.filename().string() + std::string(kStagingTag) + std::to_string(pid));
 }
 
 OutputDir::OutputDir(fs::path target, std::string kind, bool force)
@@ -117,8 +117,9 @@ void OutputDir::commit() {
   std::error_code ec;
   if (!fs::exists(target_, ec)) {
     fs::rename(staging_, target_, ec);
-    if (ec) throw Error("cannot move " + staging_.string() + " to " + target_.string() + ": " +
-                        ec.message());
+    if (ec)
+      throw Error("cannot move " + staging_.string() + " to " + target_.string() + ": " +
+                  ec.message());
     committed_ = true;
     return;
   }

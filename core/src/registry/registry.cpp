@@ -6,9 +6,9 @@
 #include <sstream>
 #include <system_error>
 
+#include "elf_check.hpp"
 #include "gridfuse/error.hpp"
 #include "gridfuse/plugin/api.hpp"
-#include "elf_check.hpp"
 
 namespace gridfuse {
 

@@ -60,7 +60,8 @@ std::vector<InstanceConfig> parseInstances(const ConfigNode& list, EntryKind kin
     InstanceConfig c;
     c.node = e;
     c.name = e.require<std::string>("name");
-    if (!isPortableName(c.name)) e["name"].fail(std::string("'") + c.name + "': " + kPortableNameRule);
+    if (!isPortableName(c.name))
+      e["name"].fail(std::string("'") + c.name + "': " + kPortableNameRule);
     if (!names.insert(c.name).second) e["name"].fail("duplicate instance name '" + c.name + "'");
     c.plugin = resolvePlugin(e.require<std::string>("plugin"), dir);
     if (with_input) {

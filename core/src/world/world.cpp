@@ -35,9 +35,9 @@ long roundAway(double v) {
 
 }  // namespace
 
-constexpr int kMaxDecoys = 100000;                       // per population
+constexpr int kMaxDecoys = 100000;                              // per population
 constexpr std::int64_t kMaxTruthCells = std::int64_t{1} << 24;  // 4096 x 4096
-constexpr double kMaxTruthSamples = 1e8;                 // about a second of truthMap
+constexpr double kMaxTruthSamples = 1e8;                        // about a second of truthMap
 
 World parseWorld(const ConfigNode& root) {
   World w;
@@ -108,7 +108,8 @@ World parseWorld(const ConfigNode& root) {
       t.fail("rows x cols is more than " + std::to_string(kMaxTruthCells) + " cells");
     }
     const double samples = (w.truth.radius_cm / w.truth.radius_step_cm + 1) *
-                           (360.0 / w.truth.angle_step_deg + 1) * std::max<std::size_t>(1, w.cylinders.size());
+                           (360.0 / w.truth.angle_step_deg + 1) *
+                           std::max<std::size_t>(1, w.cylinders.size());
     if (!(samples <= kMaxTruthSamples)) {
       t.fail("radius_cm / radius_step_cm x 360 / angle_step_deg x cylinders asks for " +
              std::to_string(samples) + " samples; at most " +

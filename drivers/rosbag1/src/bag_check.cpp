@@ -126,16 +126,15 @@ class BagChecker {
     if (it == r.fields.end()) fail(r.at, std::string("missing header field '") + name + "'");
     if (size != 0 && it->second.size() != size) {
       fail(r.at, std::string("header field '") + name + "' has " +
-                     std::to_string(it->second.size()) + " bytes, expected " + std::to_string(size));
+                     std::to_string(it->second.size()) + " bytes, expected " +
+                     std::to_string(size));
     }
     return it->second;
   }
   std::uint8_t opOf(const Record& r) const {
     return static_cast<std::uint8_t>(field(r, "op", 1)[0]);
   }
-  std::uint32_t u32(const Record& r, const char* name) const {
-    return le32(field(r, name, 4), 0);
-  }
+  std::uint32_t u32(const Record& r, const char* name) const { return le32(field(r, name, 4), 0); }
   std::uint64_t u64(const Record& r, const char* name) const {
     std::uint64_t v = 0;
     std::memcpy(&v, field(r, name, 8).data(), 8);

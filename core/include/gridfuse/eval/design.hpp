@@ -33,7 +33,7 @@ struct Design {
   std::filesystem::path base_session;
   std::vector<std::string> algorithms;  ///< fusion instances of the base session
   std::vector<std::string> measures;    ///< subset of OO, EE, OE, EO
-  int repetitions = 7;  ///< 2 to kMaxRepetitions
+  int repetitions = 7;                  ///< 2 to kMaxRepetitions
   /// Significance level of the sign test and of the repetitions check; power 1 − β; smallest
   /// difference to detect, as a fraction Δ of the largest mean.
   double alpha = 0.05, beta = 0.2, delta = 0.15;

@@ -11,8 +11,10 @@ namespace gridfuse {
 /// never see a half-written file. Creates parent folders. @throws Error on I/O failure.
 GRIDFUSE_API void writeFileAtomic(const std::filesystem::path& path, const std::string& content);
 
-/// Copies `from` to `to` as writeFileAtomic does. @throws Error as readWholeFile and writeFileAtomic.
-GRIDFUSE_API void copyFileAtomic(const std::filesystem::path& from, const std::filesystem::path& to);
+/// Copies `from` to `to` as writeFileAtomic does. @throws Error as readWholeFile and
+/// writeFileAtomic.
+GRIDFUSE_API void copyFileAtomic(const std::filesystem::path& from,
+                                 const std::filesystem::path& to);
 
 /// The whole content of the regular file `path`. @throws DataError naming the file when it does not
 /// exist, is a folder or another non-regular file, or cannot be read; `what` says what the file was
