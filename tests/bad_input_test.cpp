@@ -175,6 +175,40 @@ TEST_F(BadInput, AFolderWhereAFileIsExpectedIsNamed) {
   EXPECT_EQ(r.out.find("underflow"), std::string::npos);
 }
 
+TEST_F(BadInput, MapImagesAndGridsThatAreFoldersOrHugeAreNamed) {
+  fs::create_directories(dir_ / "img.pgm");
+  std::ofstream(dir_ / "m.yaml") << "image: img.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n";
+  Result r = gridfuse("truth " + (dir_ / "m.yaml").string());
+  EXPECT_EQ(r.code, 4) << r.out;
+  EXPECT_NE(r.out.find("img.pgm: expected a map image, found a folder"), std::string::npos)
+      << r.out;
+  fs::remove(dir_ / "img.pgm");
+  std::ofstream(dir_ / "img.pgm") << "P2\n100000 100000\n255\n0 0 0\n";  // 10^10 pixels claimed
+  r = gridfuse("truth " + (dir_ / "m.yaml").string());
+  EXPECT_EQ(r.code, 4) << r.out;
+  EXPECT_NE(r.out.find("implausible size 100000 x 100000"), std::string::npos) << r.out;
+  std::ofstream(dir_ / "img.pgm") << "P2\n8000 8000\n255\n0 0 0\n";  // allowed size, 3 pixels
+  r = gridfuse("truth " + (dir_ / "m.yaml").string());
+  EXPECT_EQ(r.code, 4) << r.out;
+  EXPECT_NE(r.out.find("truncated: 64000000 pixels expected"), std::string::npos) << r.out;
+}
+
+TEST_F(BadInput, AGlobalGridSmallerThanTheTruthMapIsAConfigurationError) {
+  std::string lab = slurp(kLab);
+  const std::string from = "size_x_cm: 800";
+  ASSERT_NE(lab.find(from), std::string::npos);
+  lab.replace(lab.find(from), from.size(), "size_x_cm: 100");
+  const std::string worlds = GRIDFUSE_SOURCE_DIR "/configs/worlds/";
+  for (std::size_t at; (at = lab.find(" worlds/")) != std::string::npos;)
+    lab.replace(at, 8, " " + worlds);
+  std::ofstream(dir_ / "lab.yaml") << lab;
+  const Result r = gridfuse("validate " + (dir_ / "lab.yaml").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("evaluation.world: the truth map of"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("has 107 x 48 cells; global_grid has only 20 x 48"), std::string::npos)
+      << r.out;
+}
+
 // --- Sizes and poses -------------------------------------------------------------------------
 
 TEST_F(BadInput, HugeGridsAreRefusedBeforeAllocating) {

@@ -30,8 +30,8 @@ class TruthCommand final : public Command {
   CLI::App* app() const override { return app_; }
 
   int run() override {
-    const YAML::Node doc = YAML::LoadFile(world_file_);
-    const bool map_server = doc.IsMap() && doc["image"];
+    const ConfigNode doc = ConfigNode::loadFile(world_file_);
+    const bool map_server = doc.isMap() && doc["image"].defined();
     const Grid t = map_server ? readMapServer(world_file_) : truthMap(loadWorld(world_file_));
     if (!out_file_.empty()) {
       const std::filesystem::path out(out_file_);

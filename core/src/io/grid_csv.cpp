@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "gridfuse/error.hpp"
+#include "gridfuse/io/atomic_file.hpp"
 
 namespace gridfuse {
 
@@ -84,8 +85,7 @@ Grid::Array readCsvArray(std::istream& in, const std::string& source) {
 }
 
 Grid::Array readCsvFile(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw DataError(path.string() + ": cannot open file");
+  std::istringstream in(readWholeFile(path, "grid CSV"));
   return readCsvArray(in, path.string());
 }
 

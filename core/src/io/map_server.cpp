@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "gridfuse/error.hpp"
+#include "gridfuse/io/atomic_file.hpp"
 
 namespace gridfuse {
 
@@ -48,9 +49,7 @@ struct Pgm {
 
 // P5 (binary, 8 or 16 bit) or P2 (ASCII) with '#' comments in the header.
 Pgm readPgm(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw DataError("cannot open map image " + file.string());
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string bytes = readWholeFile(file, "map image");
   std::size_t pos = 0;
   const auto fail = [&](const std::string& what) -> void {
     throw DataError(file.string() + ": " + what);
@@ -86,13 +85,19 @@ Pgm readPgm(const std::filesystem::path& file) {
   pos = 2;
   Pgm p;
   const long w = number("width"), h = number("height"), mx = number("maximum value");
-  if (w <= 0 || h <= 0 || w * h > 400'000'000L)
-    fail("implausible size " + std::to_string(w) + " x " + std::to_string(h));
+  constexpr long kMaxPixels = 1L << 26;  // as a global map's default limit (8192 x 8192)
+  if (w <= 0 || h <= 0 || w * h > kMaxPixels) {
+    fail("implausible size " + std::to_string(w) + " x " + std::to_string(h) + " (at most " +
+         std::to_string(kMaxPixels) + " pixels)");
+  }
   if (mx <= 0 || mx > 65535) fail("maximum value must be 1..65535, got " + std::to_string(mx));
   p.width = static_cast<int>(w);
   p.height = static_cast<int>(h);
   p.maxval = static_cast<int>(mx);
   const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  if (ascii && (bytes.size() - pos) / 2 + 1 < n) {  // a digit and a separator per pixel at least
+    fail("truncated: " + std::to_string(n) + " pixels expected");
+  }
   p.pixels.resize(n);
   if (ascii) {
     for (std::size_t i = 0; i < n; ++i) p.pixels[i] = static_cast<int>(number("pixel value"));
@@ -140,7 +145,7 @@ std::string mapServerYaml(const GridGeometry& g, const std::string& image, MapMo
 Grid readMapServer(const std::filesystem::path& yaml) {
   YAML::Node doc;
   try {
-    doc = YAML::LoadFile(yaml.string());
+    doc = YAML::Load(readWholeFile(yaml, "map_server YAML"));
   } catch (const YAML::Exception& e) {
     throw DataError(yaml.string() + ": " + e.what());
   }

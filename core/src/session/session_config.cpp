@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "gridfuse/io/output_dir.hpp"
+#include "gridfuse/world/world.hpp"
 
 namespace gridfuse {
 
@@ -198,6 +199,14 @@ void parseEvaluationAndOutputs(const ConfigNode& root, SessionConfig& cfg) {
     cfg.evaluation_world = w.is_absolute() ? w : cfg.dir() / w;
     if (!std::filesystem::exists(cfg.evaluation_world)) {
       ev["world"].fail("world file " + cfg.evaluation_world.string() + " does not exist");
+    }
+    const TruthSpec t = loadWorld(cfg.evaluation_world).truth;
+    const GridGeometry& g = cfg.global_grid;
+    if (!cfg.global_auto && (g.rows() < t.rows || g.cols() < t.cols)) {
+      ev["world"].fail("the truth map of " + cfg.evaluation_world.string() + " has " +
+                       std::to_string(t.rows) + " x " + std::to_string(t.cols) +
+                       " cells; global_grid has only " + std::to_string(g.rows()) + " x " +
+                       std::to_string(g.cols()));
     }
   }
   const ConfigNode out = root["outputs"];
