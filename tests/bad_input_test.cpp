@@ -301,6 +301,8 @@ TEST_F(BadInput, ADamagedLibraryInAPluginFolderIsRefusedByName) {
   std::string b = good.substr(0, good.size() / 2);  // truncated
   std::ofstream(dir_ / "p" / "libdamaged_cut.so", std::ios::binary) << b;
   std::ofstream(dir_ / "p" / "libnot_elf.so") << "INPUT(-lfoo)\n";  // a linker script
+  // A refusal whose text (the file name) is not UTF-8 must not break the JSON listing.
+  std::ofstream(dir_ / "p" / "lib\xff\xfe.so", std::ios::binary) << b;
   const Result r = gridfuse("plugins --plugin-path " + (dir_ / "p").string());
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("libdamaged_shoff.so: it is a damaged ELF file: section header table "
@@ -312,7 +314,8 @@ TEST_F(BadInput, ADamagedLibraryInAPluginFolderIsRefusedByName) {
   EXPECT_NE(r.out.find("vote"), std::string::npos);  // the real plugins are still listed
   const Result j = gridfuse("plugins --json --plugin-path " + (dir_ / "p").string());
   EXPECT_EQ(j.code, 0);
-  EXPECT_NO_THROW((void)nlohmann::json::parse(j.out.substr(j.out.find('{'))));
+  const auto listing = nlohmann::json::parse(j.out.substr(j.out.find('{')));
+  EXPECT_EQ(listing["rejected"].size(), 3u) << j.out;
 }
 
 TEST_F(BadInput, ARelativePluginPathIsRelativeToTheSessionFile) {

@@ -1,9 +1,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <gridfuse/error.hpp>
+#include <iterator>
 
 #include "plugin_test_support.hpp"
+#include "bag_check.hpp"
 #include "rosbag1.hpp"
 
 namespace gridfuse::drivers {
@@ -112,6 +117,49 @@ TEST(RosBag1Driver, ReadsTheUobTrace) {
     EXPECT_NEAR(c.scans[0].mount.x, 13.5, 1e-6);  // base_link → laser
     EXPECT_NEAR(c.scans[0].start_angle, -2.35619, 1e-5);
   }
+}
+
+// Damaged copies of a real bag: each is refused with the offset of the damage, never handed to
+// librosbag (which aborted or read out of bounds on such files).
+TEST(BagStructure, DamagedBagsAreRefusedWithTheOffset) {
+  if (!std::filesystem::exists(kBag)) GTEST_SKIP() << kBag << " not present";
+  std::ifstream in(kBag, std::ios::binary);
+  const std::string good((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto tmp = std::filesystem::temp_directory_path() /
+                   ("gridfuse_bag_" + std::to_string(::getpid()) + ".bag");
+  const auto check = [&](const std::string& bytes) -> std::string {
+    std::ofstream(tmp, std::ios::binary | std::ios::trunc) << bytes;
+    try {
+      checkBagStructure(tmp);
+      return "accepted";
+    } catch (const DataError& e) {
+      return e.what();
+    }
+  };
+  EXPECT_EQ(check(good), "accepted");
+  const auto put32 = [](std::string s, std::size_t at, std::uint32_t v) {
+    std::memcpy(s.data() + at, &v, 4);
+    return s;
+  };
+  EXPECT_NE(check("#ROSBAG V1.2\n" + good.substr(13)).find("byte 0: damaged bag: not a ROS bag"),
+            std::string::npos);
+  EXPECT_NE(check(good.substr(0, good.size() - 5)).find("runs past the end"), std::string::npos);
+  // The bag header record's header length (right after the 13-byte version line).
+  EXPECT_NE(check(put32(good, 13, 0xFFFFFFF0u)).find("byte 13: damaged bag: record header runs"),
+            std::string::npos);
+  // Its first field's length.
+  EXPECT_NE(check(put32(good, 17, 0x7FFFFFFFu)).find("header field runs past the header"),
+            std::string::npos);
+  // index_pos pointing into the middle of a record.
+  std::string moved = good;
+  const auto at = moved.find("index_pos=");
+  ASSERT_NE(at, std::string::npos);
+  std::uint64_t pos = 0;
+  std::memcpy(&pos, moved.data() + at + 10, 8);
+  pos += 3;
+  std::memcpy(moved.data() + at + 10, &pos, 8);
+  EXPECT_NE(check(moved).find("is not a record"), std::string::npos) << check(moved);
+  std::filesystem::remove(tmp);
 }
 
 }  // namespace
