@@ -2,7 +2,7 @@
 """Seeded fuzzing of GridFuse's inputs through the real CLI.
 
 Each case takes a well-formed seed input (a session, a design, a world file, a CARMEN log, a ROS
-bag, a scores CSV, a grid CSV or a map_server image), applies a few seeded mutations, runs the
+bag, a scores CSV, a measures CSV, a grid CSV or a map_server image), applies a few seeded mutations, runs the
 `gridfuse` command that reads it in a fresh folder, and checks the answer:
 
   * the exit code is one of the documented ones (0 ok, 2 usage/configuration, 3 plugin load,
@@ -179,7 +179,8 @@ class Generator:
                     Path(f"{d}/t.csv").read_bytes())
 
     def kinds(self):
-        k = ["session", "lab", "design", "world", "carmen", "scores", "grid_csv", "map_server"]
+        k = ["session", "lab", "design", "world", "carmen", "scores", "measures", "grid_csv",
+             "map_server"]
         if self.bag is not None:
             k.append("bag")
         return k
@@ -252,6 +253,23 @@ class Generator:
         text = self._text("\n".join(rows) + "\n", rng)
         return Case("scores", {"s.csv": text.encode("utf-8", "surrogateescape")},
                     ["stats", "friedman", "{dir}/s.csv", "--json"])
+
+    def case_measures(self, rng):
+        # The analysis and report of a design from a measures CSV (no sessions run).
+        design = (ROOT / "configs/experiments/adpwa.yaml").read_text()
+        design = design.replace("../", str(ROOT / "configs") + "/")
+        rows = ["experiment,repetition,algorithm,OO,EE,OE,EO"]
+        for e in "1234":
+            for r in range(6):
+                for a in ["AdpWA1", "AdpWA2", "AdpWA3", "AdpWA4", "AFL"]:
+                    rows.append(f"{e},{r},{a}," + ",".join(f"{rng.random():.3f}" for _ in range(4)))
+        text = "\n".join(rows) + "\n"
+        if rng.random() < 0.8:
+            text = self._text(text, rng)
+        return Case("measures", {"d.yaml": design.encode(),
+                                 "m.csv": text.encode("utf-8", "surrogateescape")},
+                    ["evaluate", "{dir}/d.yaml", "--from-measures", "{dir}/m.csv", "--out",
+                     "{dir}/out"])
 
     def case_grid_csv(self, rng):
         csv = self.truth_pair[2].decode()
