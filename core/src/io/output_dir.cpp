@@ -30,10 +30,18 @@ bool holdsRun(const fs::path& dir) {
 
 bool processAlive(long pid) { return ::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM; }
 
+// `.<name>.staging-` (built by appending: GCC 12 warns wrongly about `"." + name + ...`).
+std::string stagingPrefix(const fs::path& folder) {
+  std::string s(1, '.');
+  s += folder.filename().string();
+  s += kStagingTag;
+  return s;
+}
+
 // Removes `.<name>.staging-<pid>` siblings of `target` whose process has gone.
 void removeStaleStaging(const fs::path& target) {
   const fs::path parent = target.parent_path().empty() ? fs::path(".") : target.parent_path();
-  const std::string prefix = "." + target.filename().string() + std::string(kStagingTag);
+  const std::string prefix = stagingPrefix(target);
   std::error_code ec;
   for (fs::directory_iterator it(parent, ec), end; !ec && it != end; it.increment(ec)) {
     const std::string n = it->path().filename().string();
@@ -71,8 +79,7 @@ bool isPortableName(std::string_view name) {
 fs::path stagingPath(const fs::path& target, long pid) {
   fs::path t = target.lexically_normal();
   if (t.filename().empty()) t = t.parent_path();  // "out/" names the folder "out"
-  return t.parent_path() /
-         ("." + t.filename().string() + std::string(kStagingTag) + std::to_string(pid));
+  return t.parent_path() / (stagingPrefix(t) + std::to_string(pid));
 }
 
 OutputDir::OutputDir(fs::path target, std::string kind, bool force)

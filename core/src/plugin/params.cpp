@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <sstream>
 
 namespace gridfuse {
 
@@ -143,10 +145,45 @@ std::string Params::text(const std::string& name) const {
   const ConfigNode n = node(name);
   return n.defined() ? n.as<std::string>() : std::string();
 }
+std::vector<std::filesystem::path> dataSearchPath() {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> dirs;
+  if (const char* env = std::getenv("GRIDFUSE_DATA_PATH")) {
+    std::stringstream ss(env);
+    for (std::string item; std::getline(ss, item, ':');) {
+      if (!item.empty()) dirs.emplace_back(item);
+    }
+  }
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  const fs::path installed = exe.parent_path().parent_path() / "share" / "gridfuse" / "data";
+  if (!ec &&
+      fs::is_directory(exe.parent_path().parent_path() / GRIDFUSE_INSTALLED_PLUGIN_DIR, ec)) {
+    dirs.push_back(installed);
+  } else {
+    dirs.emplace_back(GRIDFUSE_BUILD_DATA_DIR);
+  }
+  return dirs;
+}
+
+std::string Params::pathSearchNote() const {
+  std::string note = "searched: " + (path_base_.empty() ? std::string(".") : path_base_.string());
+  for (const auto& d : dataSearchPath()) note += ", " + d.string();
+  return note + " (set GRIDFUSE_DATA_PATH to the folder holding the data)";
+}
+
 std::filesystem::path Params::path(const std::string& name) const {
-  const std::filesystem::path p = text(name);
+  namespace fs = std::filesystem;
+  const fs::path p = text(name);
   if (p.empty() || p.is_absolute()) return p.lexically_normal();
-  return std::filesystem::absolute(path_base_ / p).lexically_normal();
+  const fs::path primary = fs::absolute(path_base_ / p).lexically_normal();
+  std::error_code ec;
+  if (fs::exists(primary, ec)) return primary;
+  for (const fs::path& dir : dataSearchPath()) {
+    const fs::path candidate = fs::absolute(dir / p).lexically_normal();
+    if (fs::exists(candidate, ec)) return candidate;
+  }
+  return primary;
 }
 
 std::vector<double> Params::numbers(const std::string& name) const {

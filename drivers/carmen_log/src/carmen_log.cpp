@@ -263,7 +263,7 @@ CarmenLogOptions parseCarmenLogOptions(const Params& p) {
   CarmenLogOptions o;
   o.file = p.path("file");
   if (!std::filesystem::exists(o.file))
-    p.fail("file", "log file " + o.file.string() + " does not exist");
+    p.fail("file", "log file " + p.text("file") + " not found; " + p.pathSearchNote());
   const std::string src = p.text("pose");
   o.pose = src == "laser"         ? CarmenPoseSource::kLaser
            : src == "odom_fields" ? CarmenPoseSource::kOdomFields

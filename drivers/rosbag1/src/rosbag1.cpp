@@ -140,7 +140,7 @@ RosBag1Options parseRosBag1Options(const Params& p) {
   RosBag1Options o;
   o.file = p.path("file");
   if (!std::filesystem::exists(o.file))
-    p.fail("file", "bag file " + o.file.string() + " does not exist");
+    p.fail("file", "bag file " + p.text("file") + " not found; " + p.pathSearchNote());
   o.scan_topic = p.text("scan_topic");
   o.odom_topic = p.text("odom_topic");
   o.tf_topic = p.text("tf_topic");

@@ -7,8 +7,8 @@
 #include <gridfuse/error.hpp>
 #include <iterator>
 
-#include "plugin_test_support.hpp"
 #include "bag_check.hpp"
+#include "plugin_test_support.hpp"
 #include "rosbag1.hpp"
 
 namespace gridfuse::drivers {

@@ -60,6 +60,12 @@ struct PluginInfo {
 /// Construction checks every key against the schema (unknown keys, types, ranges, choices,
 /// missing required values). Accessors return the configured value or the schema default. Plugins
 /// read them once, into their own Options struct.
+/// Where relative data files (logs, bags, calibrations) are looked for after the session file's
+/// folder: the folders of `GRIDFUSE_DATA_PATH` (colon-separated), then
+/// `<prefix>/share/gridfuse/data` of an installed GridFuse, or `datasets/` of the source tree for a
+/// build-tree binary.
+[[nodiscard]] GRIDFUSE_API std::vector<std::filesystem::path> dataSearchPath();
+
 class GRIDFUSE_API Params {
  public:
   /// `path_base` is the folder relative `kPath` parameters are resolved against (the session
@@ -73,9 +79,13 @@ class GRIDFUSE_API Params {
   [[nodiscard]] double number(const std::string& name) const;
   [[nodiscard]] std::string text(const std::string& name) const;
   [[nodiscard]] std::vector<double> numbers(const std::string& name) const;
-  /// A `kPath` parameter: absolute as given, relative ones resolved against the session file's
-  /// folder; empty if the parameter is unset and has no default.
+  /// A `kPath` parameter: absolute as given; a relative one is looked up in the session file's
+  /// folder, then in every folder of `dataSearchPath()`, and the first that exists is returned
+  /// (the session-relative path when none does); empty if the parameter is unset and has no
+  /// default.
   [[nodiscard]] std::filesystem::path path(const std::string& name) const;
+  /// "searched: A, B, C (...)": the folders `path()` looked in, for a "not found" message.
+  [[nodiscard]] std::string pathSearchNote() const;
   /// The configured node, or the parsed default, for kTable (and any other) parameters.
   [[nodiscard]] ConfigNode node(const std::string& name) const;
   /// True if the session file set this parameter explicitly.
