@@ -9,7 +9,7 @@ global_grid: {size: auto, cell_cm: 5, update: overwrite_nonzero}   # grows to th
 drivers:
   - name: log
     plugin: carmen_log
-    params: {file: ../../shared/datasets/carmen_gmapping_corrected/freiburg-079-corrected.log, pose: laser,
+    params: {file: carmen_gmapping_corrected/freiburg-079-corrected.log, pose: laser,
              laser_types: [FLASER], max_range_cm: 8000}
 logical_sensors:
   - name: LASER1

@@ -8,7 +8,7 @@ global_grid: {size: auto, cell_cm: 5, update: overwrite_nonzero}
 drivers:
   - name: bag
     plugin: rosbag1
-    params: {file: ../../shared/datasets/uob_pioneer3dx_lgfloor/lgfloor2.bag, scan_topic: /base_scan,
+    params: {file: uob_pioneer3dx_lgfloor/lgfloor2.bag, scan_topic: /base_scan,
              odom_topic: '', tf_topic: /tf, odom_frame: odom, base_frame: base_link, laser_frame: laser, pose: odom}
 logical_sensors:
   - {name: LASER1, plugin: laser_endpoints, input: bag/laser, params: {stride: 1, mount_from_reading: true, free_space: ray, stamp_radii_cm: [0]}}

@@ -29,7 +29,9 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-DATASETS = ROOT.parent / "shared" / "datasets"
+# The public logs: datasets/ (scripts/get-datasets.sh), else a copy beside the repository.
+DATASETS = next((d for d in (ROOT / "datasets", ROOT.parent / "shared" / "datasets") if d.is_dir()),
+                ROOT / "datasets")
 OK_CODES = {0, 2, 3, 4}
 BAD_TEXT = [
     re.compile(r"^error: std::bad_alloc$", re.M),

@@ -51,8 +51,20 @@ for kind in fusion logical-sensor driver; do
   grep -q "  $name " "$work/plugins.txt" || { echo "sdk-test: $name not found"; exit 1; }
 done
 
+# The installed real-data configs find their logs through the data path: refused without it (the
+# error lists the folders searched), valid with it.
+data=""
+for d in datasets ../shared/datasets; do [ -d "$d/carmen_gmapping_corrected" ] && data=$(cd "$d" && pwd) && break; done
+if [ -n "$data" ]; then
+  if GRIDFUSE_DATA_PATH= "$gf" validate "$prefix/share/gridfuse/configs/intel_lab.yaml" > "$work/nodata.log" 2>&1; then
+    echo "sdk-test: an installed real-data config validated without its data"; exit 1
+  fi
+  grep -q "share/gridfuse/data" "$work/nodata.log" || { echo "sdk-test: no search note:"; cat "$work/nodata.log"; exit 1; }
+  GRIDFUSE_DATA_PATH="$data" "$gf" validate "$prefix/share/gridfuse/configs/intel_lab.yaml" > /dev/null
+fi
+
 core_hashes > "$work/after.txt"
 if ! cmp -s "$work/before.txt" "$work/after.txt"; then
   echo "sdk-test: installed core files changed:"; diff "$work/before.txt" "$work/after.txt" || true; exit 1
 fi
-echo "sdk-test: ok (installed package, example plugin and session, a custom reading type, 3 new-plugin skeletons, installed core unchanged)"
+echo "sdk-test: ok (installed package, example plugin and session, a custom reading type, 3 new-plugin skeletons, installed real-data config${data:+ with GRIDFUSE_DATA_PATH}, installed core unchanged)"

@@ -28,16 +28,27 @@ target_compile_definitions(gridfuse_cli_tests PRIVATE GRIDFUSE_CLI="$<TARGET_FIL
 gtest_discover_tests(gridfuse_cli_tests)
 
 # Every example session and design in configs/ must validate, so examples cannot go stale.
-# Sessions on real data need ../shared/datasets beside the repository (as on CI).
+# Sessions on real data read their logs from the data path: datasets/ of the source tree
+# (scripts/get-datasets.sh), else ../shared/datasets beside the repository (as on CI).
+if(EXISTS ${PROJECT_SOURCE_DIR}/datasets)
+  set(GRIDFUSE_TEST_DATA ${PROJECT_SOURCE_DIR}/datasets)
+elseif(EXISTS ${PROJECT_SOURCE_DIR}/../shared/datasets)
+  get_filename_component(GRIDFUSE_TEST_DATA ${PROJECT_SOURCE_DIR}/../shared/datasets ABSOLUTE)
+endif()
 file(GLOB _sessions ${PROJECT_SOURCE_DIR}/configs/*.yaml)
 foreach(s ${_sessions})
   get_filename_component(_n ${s} NAME_WE)
   file(READ ${s} _text)
-  if(_text MATCHES "shared/datasets" AND NOT EXISTS ${PROJECT_SOURCE_DIR}/../shared/datasets)
-    message(STATUS "../shared/datasets not found: not validating configs/${_n}.yaml")
-    continue()
+  if(_text MATCHES "plugin: (carmen_log|rosbag1)")
+    if(NOT GRIDFUSE_TEST_DATA)
+      message(STATUS "no datasets (scripts/get-datasets.sh): not validating configs/${_n}.yaml")
+      continue()
+    endif()
+    add_test(NAME config_validates.${_n} COMMAND gridfuse validate ${s})
+    set_tests_properties(config_validates.${_n} PROPERTIES ENVIRONMENT GRIDFUSE_DATA_PATH=${GRIDFUSE_TEST_DATA})
+  else()
+    add_test(NAME config_validates.${_n} COMMAND gridfuse validate ${s})
   endif()
-  add_test(NAME config_validates.${_n} COMMAND gridfuse validate ${s})
 endforeach()
 
 file(GLOB _designs ${PROJECT_SOURCE_DIR}/configs/experiments/*.yaml)
