@@ -286,10 +286,10 @@ TEST(Cli, ConfigErrorsNameFileLineColumn) {
   std::ofstream(dir / "unknown.yaml") << unknown;
   r = gridfuse("validate " + (dir / "unknown.yaml").string());
   EXPECT_EQ(r.code, 3) << r.out;
-  EXPECT_NE(
-      r.out.find("unknown logical-sensor plugin 'sonar_gird'; available logical-sensor plugins: "
-                 "camera_blobs, laser_endpoints, sonar_grid"),
-      std::string::npos)
+  EXPECT_NE(r.out.find("unknown logical-sensor plugin 'sonar_gird' (did you mean 'sonar_grid'?); "
+                       "available logical-sensor plugins: "
+                       "camera_blobs, laser_endpoints, sonar_grid"),
+            std::string::npos)
       << r.out;
   r = gridfuse("run " + kLab + " --set session.end.cycles=oops --out " + (dir / "o").string());
   EXPECT_EQ(r.code, 2);

@@ -104,8 +104,8 @@ TEST_F(Evaluate, DesignErrorsAreLocated) {
       design("  algorithms: [OR, MOST]\nexperiments:\n  - {sensors: {US9: empty}}\n");
   const Result r2 = gridfuse("evaluate " + d2.string() + " --check");
   EXPECT_EQ(r2.code, 2);
-  EXPECT_NE(r2.out.find(
-                "d.yaml:6:16: experiments[0].sensors.US9: unknown key; allowed keys: 'US1', 'US2'"),
+  EXPECT_NE(r2.out.find("d.yaml:6:16: experiments[0].sensors.US9: unknown key (did you mean "
+                        "'US1'?); allowed keys: 'US1', 'US2'"),
             std::string::npos)
       << r2.out;
 }

@@ -6,27 +6,12 @@
 #include <string_view>
 
 #include "cli.hpp"
+#include "gridfuse/config/config_node.hpp"
 #include "gridfuse/error.hpp"
 #include "gridfuse/version.hpp"
 #include "output.hpp"
 
 namespace {
-
-// Edit distance (insertions, deletions, substitutions, adjacent swaps) between two short words.
-std::size_t editDistance(std::string_view a, std::string_view b) {
-  std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
-  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
-  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      d[i][j] = std::min(
-          {d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
-        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
-    }
-  }
-  return d[a.size()][b.size()];
-}
 
 // "unknown command 'rnu'; did you mean 'run'?" for a first word that names no subcommand.
 bool unknownCommand(const CLI::App& app, int argc, char** argv) {
@@ -37,15 +22,7 @@ bool unknownCommand(const CLI::App& app, int argc, char** argv) {
     if (sub->get_name() == word) return false;
     names.push_back(sub->get_name());
   }
-  std::string best;
-  std::size_t best_d = 3;  // suggest only close words
-  for (const std::string& n : names) {
-    const std::size_t d = n.starts_with(word) ? 1 : editDistance(word, n);
-    if (d < best_d) {
-      best_d = d;
-      best = n;
-    }
-  }
+  const std::string best = gridfuse::closestName(word, names);
   std::cerr << "error: unknown command '" << word << "'";
   if (!best.empty()) std::cerr << "; did you mean '" << best << "'?";
   std::cerr << "\ncommands:";

@@ -1,5 +1,6 @@
 // gridfuse plugins: every plugin found in the search path, with its parameters.
 
+#include <cstdio>
 #include <iostream>
 
 #include "cli.hpp"
@@ -52,8 +53,14 @@ void printParam(const ParamSpec& s) {
   else
     std::cout << " [required]";
   if (s.min || s.max) {
-    std::cout << " in [" << (s.min ? std::to_string(*s.min) : "-inf") << ", "
-              << (s.max ? std::to_string(*s.max) : "inf") << "]";
+    // Shortest form that reads back the same: 1, 0.5, 1e+30 (not 1.000000).
+    const auto num = [](double v) {
+      char b[32];
+      std::snprintf(b, sizeof b, "%.15g", v);
+      return std::string(b);
+    };
+    std::cout << " in [" << (s.min ? num(*s.min) : "-inf") << ", " << (s.max ? num(*s.max) : "inf")
+              << "]";
   }
   if (!s.choices.empty()) {
     std::cout << " one of {";

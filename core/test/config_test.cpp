@@ -58,7 +58,8 @@ TEST(SessionConfig, ParsesTheExampleSession) {
 
 TEST(SessionConfig, TypoKeyIsAnErrorAtItsPosition) {
   EXPECT_EQ(errorOf(replace(kSession, "    input: lab/sonar", "    inptu: lab/sonar")),
-            "s.yaml:9:5: logical_sensors[0].inptu: unknown key; allowed keys: 'name', 'plugin', "
+            "s.yaml:9:5: logical_sensors[0].inptu: unknown key (did you mean 'input'?); allowed "
+            "keys: 'name', 'plugin', "
             "'input', 'params'");
 }
 
@@ -170,7 +171,8 @@ TEST(Params, DefaultsAndValues) {
 
 TEST(Params, SchemaViolationsAreLocated) {
   EXPECT_EQ(paramError("params: {stride: 1, cel_cm: 5}"),
-            "p.yaml:1:21: params.cel_cm: unknown key; allowed keys: 'cell_cm', 'combine', "
+            "p.yaml:1:21: params.cel_cm: unknown key (did you mean 'cell_cm'?); allowed keys: "
+            "'cell_cm', 'combine', "
             "'stride', 'radii_cm'");
   EXPECT_EQ(paramError("params: {stride: 0}"),
             "p.yaml:1:18: params.stride: value 0 is outside the allowed range [1, inf]");

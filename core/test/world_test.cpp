@@ -64,10 +64,10 @@ TEST(World, ErrorsAreLocated) {
         "floor: {length_cm: 574, width_cm: 240}\ncylinders: [{x: 1}]\n", "w.yaml"));
     ADD_FAILURE();
   } catch (const ConfigError& e) {
-    EXPECT_STREQ(
-        e.what(),
-        "w.yaml:2:14: cylinders[0].x: unknown key; allowed keys: 'x_cm', 'y_from_right_cm', "
-        "'diameter_cm', 'height_cm', 'colour'");
+    EXPECT_STREQ(e.what(),
+                 "w.yaml:2:14: cylinders[0].x: unknown key (did you mean 'x_cm'?); allowed keys: "
+                 "'x_cm', 'y_from_right_cm', "
+                 "'diameter_cm', 'height_cm', 'colour'");
   }
 }
 

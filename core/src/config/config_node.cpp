@@ -1,5 +1,6 @@
 #include "gridfuse/config/config_node.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -28,6 +29,34 @@ const char* describeKind(const YAML::Node& n) {
 }
 
 }  // namespace
+
+std::string closestName(std::string_view word, const std::vector<std::string>& candidates,
+                        std::size_t max_distance) {
+  const auto distance = [](std::string_view a, std::string_view b) {
+    std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
+    for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+    for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+      for (std::size_t j = 1; j <= b.size(); ++j) {
+        d[i][j] = std::min(
+            {d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+        if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+          d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+      }
+    }
+    return d[a.size()][b.size()];
+  };
+  std::string best;
+  std::size_t best_d = max_distance + 1;
+  for (const std::string& c : candidates) {
+    const std::size_t d = !word.empty() && c.starts_with(word) ? 1 : distance(word, c);
+    if (d < best_d) {
+      best_d = d;
+      best = c;
+    }
+  }
+  return best;
+}
 
 ConfigNode::ConfigNode(const YAML::Node& node, std::string path, std::shared_ptr<Source> source,
                        YAML::Mark mark)
@@ -179,8 +208,10 @@ void ConfigNode::expectMap(const std::vector<std::string>& allowed) const {
     bool ok = false;
     for (const auto& a : allowed) ok = ok || a == key;
     if (!ok) {
+      const std::string hint = closestName(key, allowed);
       ConfigNode(kv.second, childPath(key), source_, kv.first.Mark())
-          .fail("unknown key; allowed keys: " + joinQuoted(allowed));
+          .fail("unknown key" + (hint.empty() ? "" : " (did you mean '" + hint + "'?)") +
+                "; allowed keys: " + joinQuoted(allowed));
     }
   }
 }

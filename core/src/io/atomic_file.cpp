@@ -42,7 +42,8 @@ void checkReadableFile(const fs::path& path, const std::string& what) {
   if (!fs::exists(st)) throw DataError(path.string() + ": " + what + " not found");
   if (fs::is_directory(st))
     throw DataError(path.string() + ": expected a " + what + ", found a folder");
-  if (!fs::is_regular_file(st)) {
+  // Pipes (`<(...)`, /dev/stdin) are read like files; block devices and sockets are not.
+  if (!fs::is_regular_file(st) && !fs::is_fifo(st) && !fs::is_character_file(st)) {
     throw DataError(path.string() + ": expected a " + what + ", found a special file");
   }
 }

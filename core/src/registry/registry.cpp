@@ -7,6 +7,7 @@
 #include <system_error>
 
 #include "elf_check.hpp"
+#include "gridfuse/config/config_node.hpp"
 #include "gridfuse/error.hpp"
 #include "gridfuse/plugin/api.hpp"
 
@@ -201,6 +202,8 @@ const PluginEntry& PluginRegistry::find(PluginKind kind, const std::string& name
     if (e.info.kind == kind) names.push_back(e.info.name);
   }
   std::sort(names.begin(), names.end());
+  if (const std::string hint = closestName(name, names); !hint.empty())
+    msg << " (did you mean '" << hint << "'?)";
   msg << "; available " << toString(kind) << " plugins: ";
   if (names.empty()) msg << "(none)";
   for (std::size_t i = 0; i < names.size(); ++i) msg << (i ? ", " : "") << names[i];

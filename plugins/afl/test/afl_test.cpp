@@ -174,7 +174,8 @@ TEST(Afl, MissingOrUnknownInitialEntriesAreErrors) {
             "(required)");
   EXPECT_EQ(testing::configureError<Afl>(
                 aflInfo, ctx, "{initial: {US1: {tt: 0.85, ff: 0.9}, US3: {tt: 1, ff: 1}}}"),
-            "test.yaml:1:46: params.initial.US3: unknown key; allowed keys: 'US1', 'US2'");
+            "test.yaml:1:46: params.initial.US3: unknown key (did you mean 'US1'?); allowed keys: "
+            "'US1', 'US2'");
   EXPECT_EQ(
       testing::configureError<Afl>(aflInfo, ctx, "{}"),
       "test.yaml:1:9: params.initial: required parameter is missing (initial rates per logical "

@@ -148,8 +148,9 @@ TEST(LogOdds, PerSensorWeightsAndOnlineReliability) {
 
 TEST(LogOdds, UnknownSensorIsAnError) {
   const auto ctx = contextFor(GridGeometry(1, 1, 5, {0, 0}), {"US1"});
-  EXPECT_EQ(testing::configureError<LogOdds>(logOddsInfo, ctx, "{sensors: {US9: {weight: 1}}}"),
-            "test.yaml:1:20: params.sensors.US9: unknown key; allowed keys: 'US1'");
+  EXPECT_EQ(
+      testing::configureError<LogOdds>(logOddsInfo, ctx, "{sensors: {US9: {weight: 1}}}"),
+      "test.yaml:1:20: params.sensors.US9: unknown key (did you mean 'US1'?); allowed keys: 'US1'");
 }
 
 TEST(LogOdds, VectorLanesAndTailDecideAlike) {

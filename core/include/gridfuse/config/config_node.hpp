@@ -16,6 +16,13 @@
 
 namespace gridfuse {
 
+/// The candidate closest to `word` by edit distance (insertions, deletions, substitutions and
+/// adjacent swaps; a candidate that starts with `word` counts as distance 1), if it is within
+/// `max_distance`; empty otherwise. For "did you mean ...?" hints.
+[[nodiscard]] GRIDFUSE_API std::string closestName(std::string_view word,
+                                                   const std::vector<std::string>& candidates,
+                                                   std::size_t max_distance = 2);
+
 /// A YAML node that knows where it came from, so every error can say
 /// `file:line:col: key.path: what is wrong`.
 ///

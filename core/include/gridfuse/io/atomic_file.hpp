@@ -16,8 +16,9 @@ GRIDFUSE_API void writeFileAtomic(const std::filesystem::path& path, const std::
 GRIDFUSE_API void copyFileAtomic(const std::filesystem::path& from,
                                  const std::filesystem::path& to);
 
-/// The whole content of the regular file `path`. @throws DataError naming the file when it does not
-/// exist, is a folder or another non-regular file, or cannot be read; `what` says what the file was
+/// The whole content of the file `path` (a regular file, a pipe or a character device). @throws
+/// DataError naming the file when it does not exist, is a folder, a block device or a socket, or
+/// cannot be read; `what` says what the file was
 /// meant to be ("session file", "log").
 [[nodiscard]] GRIDFUSE_API std::string readWholeFile(const std::filesystem::path& path,
                                                      const std::string& what = "file");
