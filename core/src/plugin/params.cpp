@@ -176,11 +176,11 @@ std::filesystem::path Params::path(const std::string& name) const {
   namespace fs = std::filesystem;
   const fs::path p = text(name);
   if (p.empty() || p.is_absolute()) return p.lexically_normal();
-  const fs::path primary = fs::absolute(path_base_ / p).lexically_normal();
+  fs::path primary = fs::absolute(path_base_ / p).lexically_normal();
   std::error_code ec;
   if (fs::exists(primary, ec)) return primary;
   for (const fs::path& dir : dataSearchPath()) {
-    const fs::path candidate = fs::absolute(dir / p).lexically_normal();
+    fs::path candidate = fs::absolute(dir / p).lexically_normal();
     if (fs::exists(candidate, ec)) return candidate;
   }
   return primary;
