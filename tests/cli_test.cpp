@@ -264,6 +264,30 @@ TEST(Cli, ShortFlags) {
   fs::remove_all(out);
 }
 
+TEST(Cli, RunAndValidateSpeakJson) {
+  const fs::path out = fs::temp_directory_path() / ("gridfuse_json_" + std::to_string(::getpid()));
+  const Result v = gridfuse("validate " + kLab + " --json");
+  ASSERT_EQ(v.code, 0) << v.out;
+  const auto vj = nlohmann::json::parse(v.out);
+  EXPECT_EQ(vj["status"], "ok");
+  EXPECT_EQ(vj["logical_sensors"].size(), 7u);
+  EXPECT_EQ(vj["fusion"][0]["name"], "OR");
+  EXPECT_EQ(vj["pose_channel"], "lab/pose");
+  // stdout is the JSON document alone (no progress lines).
+  const std::string cmd = std::string(GRIDFUSE_CLI) + " run " + kLab +
+                          " -s session.end.cycles=2 --json -o " + out.string() + " 2>/dev/null";
+  FILE* p = ::popen(cmd.c_str(), "r");
+  std::string text;
+  std::array<char, 4096> buf{};
+  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) text.append(buf.data(), n);
+  EXPECT_EQ(::pclose(p), 0);
+  const auto rj = nlohmann::json::parse(text);
+  EXPECT_EQ(rj["cycles"], 2);
+  EXPECT_EQ(rj["end_reason"], "cycles");
+  EXPECT_EQ(rj["out"], out.string());
+  fs::remove_all(out);
+}
+
 TEST(Cli, ConfigErrorsNameFileLineColumn) {
   const fs::path dir =
       fs::temp_directory_path() / ("gridfuse_cli_err_" + std::to_string(::getpid()));

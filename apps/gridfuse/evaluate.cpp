@@ -29,7 +29,9 @@ class EvaluateCommand final : public Command {
                      "Parallel sessions (default: all cores); results do not depend on it");
     app_->add_option("--experiments", experiments_,
                      "Comma-separated experiment names to run (default: all)");
-    app_->add_option("--repetitions", repetitions_, "Override the design's repetitions");
+    app_->add_option("--repetitions", repetitions_,
+                     "Override the design's repetitions (2 to 100000: the repetitions check and "
+                     "the Friedman test need at least two blocks)");
     app_->add_option("--plugin-path", plugin_paths_, "Extra plugin folder (repeatable)");
     app_->add_option("-s,--set", overrides_,
                      "Override a value of the base session: key.path=value (repeatable), e.g. "

@@ -36,6 +36,7 @@ class RunCommand final : public Command {
     app_->add_flag("--save-cycles", save_cycles_,
                    "Also write every local and fused grid of every cycle");
     app_->add_flag("--realtime", realtime_, "Pace simulated time with the wall clock");
+    app_->add_flag("--json", json_, "Print the result as JSON (progress and errors on stderr)");
     app_->add_flag("--force", force_,
                    "Replace the output folder even if it is not empty and holds no GridFuse run");
   }
@@ -50,11 +51,23 @@ class RunCommand final : public Command {
     const auto dir = openOutput(out, "run", force_);
     if (save_cycles_) session.addObserver(cycleWriter(dir->staging(), session.sensorNames()));
     RunOptions options;
-    options.progress = true;
+    options.progress = !json_;
     options.realtime = realtime_;
     RunResult r = session.run(options);
     report::writeSessionOutputs(session, r, dir->staging());
     dir->commit();
+    if (json_) {
+      return emit({{"session", cfg.name},
+                   {"status", "ok"},
+                   {"cycles", r.cycles},
+                   {"distance_cm", r.distance_cm},
+                   {"end_reason", r.end_reason},
+                   {"wall_s", r.wall_s + r.output_s},
+                   {"skipped_lines", r.skipped_lines},
+                   {"out", out.string()},
+                   {"manifest", (out / "manifest.json").string()}},
+                  true);
+    }
     char figures[96];
     std::snprintf(figures, sizeof figures, "%d cycles, %.1f m, ended by ", r.cycles,
                   r.distance_cm / 100.0);
@@ -75,7 +88,8 @@ class RunCommand final : public Command {
   std::string session_file_, out_dir_;
   std::vector<std::string> plugin_paths_, overrides_;
   std::optional<std::uint64_t> seed_;
-  bool strict_ = false, save_cycles_ = false, realtime_ = false, force_ = false;
+  bool strict_ = false, save_cycles_ = false, realtime_ = false, force_ = false,
+       json_ = false;
 };
 
 }  // namespace
