@@ -7,6 +7,7 @@
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <sstream>
 
 #include "cli_support.hpp"
@@ -285,6 +286,16 @@ TEST(Cli, RunAndValidateSpeakJson) {
   EXPECT_EQ(rj["cycles"], 2);
   EXPECT_EQ(rj["end_reason"], "cycles");
   EXPECT_EQ(rj["out"], out.string());
+  fs::remove_all(out);
+}
+
+TEST(Cli, ProgressIsPlainLinesWithPercentageWhenNotATerminal) {
+  const fs::path out = fs::temp_directory_path() / ("gridfuse_prog_" + std::to_string(::getpid()));
+  const Result r = gridfuse("run " + kLab + " -o " + out.string());  // stderr is a pipe here
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::regex line(R"(\ncycle \d+ +\d+%  ETA \d+ s  [\d.]+ m  \d+ cycles/s\n)");
+  EXPECT_TRUE(std::regex_search(r.out, line)) << r.out;
+  EXPECT_EQ(r.out.find('\r'), std::string::npos);  // no redrawn line
   fs::remove_all(out);
 }
 

@@ -24,21 +24,37 @@ double seconds(Clock::time_point a, Clock::time_point b) {
 }
 
 // A progress line on stderr at most five times a second (terminals only).
+// The progress display. `fraction` is asked for only when something is printed.
 class Progress {
  public:
-  explicit Progress(bool enabled) : enabled_(enabled && ::isatty(STDERR_FILENO)) {}
-  void cycle(int cycle, double distance_cm) {
-    if (!enabled_ || Clock::now() - last_ < std::chrono::milliseconds(200)) return;
-    last_ = Clock::now();
-    std::fprintf(stderr, "\rcycle %d  distance %.1f cm  %.0f cycles/s   ", cycle, distance_cm,
-                 cycle / std::max(seconds(start_, last_), 1e-9));
+  explicit Progress(bool enabled) : enabled_(enabled), tty_(::isatty(STDERR_FILENO) != 0) {}
+  template <typename Fraction>
+  void cycle(int cycle, double distance_cm, Fraction fraction) {
+    if (!enabled_) return;
+    const auto now = Clock::now();
+    if (tty_ && now - last_ < std::chrono::milliseconds(200)) return;
+    const std::optional<double> f = fraction();
+    const double elapsed = seconds(start_, now);
+    if (!tty_) {  // a plain line at each tenth of the way
+      if (!f || static_cast<int>(*f * 10) <= tenths_) return;
+      tenths_ = static_cast<int>(*f * 10);
+    }
+    last_ = now;
+    char eta[48] = "";
+    if (f && *f > 0)
+      std::snprintf(eta, sizeof eta, "  %3.0f%%  ETA %.0f s", 100 * *f, elapsed * (1 - *f) / *f);
+    std::fprintf(
+        stderr,
+        tty_ ? "\rcycle %d%s  %.1f m  %.0f cycles/s   " : "cycle %d%s  %.1f m  %.0f cycles/s\n",
+        cycle, eta, distance_cm / 100, cycle / std::max(elapsed, 1e-9));
   }
   ~Progress() {
-    if (enabled_) std::fprintf(stderr, "\n");
+    if (enabled_ && tty_) std::fprintf(stderr, "\n");
   }
 
  private:
-  bool enabled_;
+  bool enabled_, tty_;
+  int tenths_ = 0;
   Clock::time_point start_ = Clock::now(), last_ = start_;
 };
 
@@ -77,6 +93,24 @@ void Session::Impl::stepDriver(std::size_t driver, double time, RunResult& resul
   d.out->time = time;
   result.sim_time_s = time;
   d.inst.call("step", [&](Driver& p) { p.step(*d.out); });
+}
+
+std::optional<double> Session::Impl::fractionDone(const SessionConfig& config,
+                                                  const RunResult& r) const {
+  // The end condition nearest to being met; the input's end when there is none.
+  std::optional<double> f;
+  const auto consider = [&](double v) { f = std::min(1.0, std::max(f.value_or(0.0), v)); };
+  if (config.end.cycles) consider(static_cast<double>(r.cycles) / *config.end.cycles);
+  if (config.end.distance_cm) consider(r.distance_cm / *config.end.distance_cm);
+  if (config.end.time_s) consider(r.sim_time_s / *config.end.time_s);
+  std::optional<double> input;  // the input ends when every driver has
+  for (const auto& d : drivers) {
+    const auto p = d.inst.call("progress", [](const Driver& x) { return x.progress(); });
+    if (!p) return f;
+    input = std::min(input.value_or(1.0), *p);
+  }
+  if (input) consider(*input);
+  return f;
 }
 
 void Session::Impl::updatePose(const std::string& pose_channel, std::size_t driver,
@@ -162,7 +196,7 @@ RunResult Session::run(const RunOptions& options) {
     im.runCycle(config_, st);
     result.fusion_s += seconds(t2, Clock::now());
     result.cycles = ++st.cycle;
-    progress.cycle(st.cycle, result.distance_cm);
+    progress.cycle(st.cycle, result.distance_cm, [&] { return im.fractionDone(config_, result); });
     if (config_.end.cycles && st.cycle >= *config_.end.cycles) {
       result.end_reason = "cycles";
       break;

@@ -161,6 +161,9 @@ struct Session::Impl {
   // The run (session.cpp): the next reading, the pose, the logical sensors.
   [[nodiscard]] std::optional<std::pair<std::size_t, double>> nextDriver() const;
   void stepDriver(std::size_t driver, double time, RunResult& result);
+  /// How far the run is, 0 to 1, when an end condition or the input's end says so.
+  [[nodiscard]] std::optional<double> fractionDone(const SessionConfig& config,
+                                                   const RunResult& result) const;
   void updatePose(const std::string& pose_channel, std::size_t driver,
                   detail::RunState& state) const;
   [[nodiscard]] bool updateSensors(const GridGeometry& local, double time);

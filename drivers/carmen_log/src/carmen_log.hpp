@@ -82,6 +82,9 @@ class CarmenLogDriver final : public Driver {
   std::optional<double> nextTime() const override;
   void step(DriverOutput& out) override;
   DriverStats stats() const override { return {published_, log_.skipped, log_.ignored}; }
+  std::optional<double> progress() const override {
+    return static_cast<double>(next_) / static_cast<double>(log_.scans.size());
+  }
   std::string where() const override {
     return options_.file.string() + ":" + std::to_string(where_);
   }

@@ -101,6 +101,9 @@ class RosBag1Driver final : public Driver {
   std::optional<double> nextTime() const override;
   void step(DriverOutput& out) override;
   DriverStats stats() const override { return {published_, skipped_, ignored_}; }
+  std::optional<double> progress() const override {
+    return static_cast<double>(next_) / static_cast<double>(scans_.size());
+  }
   std::string where() const override {
     return options_.file.string() + ": scan " + std::to_string(next_) + " on " +
            options_.scan_topic;

@@ -67,6 +67,9 @@ class GRIDFUSE_API Driver {
   /// Where the last `step()`'s readings came from (e.g. `intel.clf:1234`), for the host's error
   /// messages about them; empty when the driver cannot say (optional).
   [[nodiscard]] virtual std::string where() const { return {}; }
+  /// How much of its input the driver has replayed, 0 to 1, for progress displays; empty for
+  /// live or endless inputs (optional).
+  [[nodiscard]] virtual std::optional<double> progress() const { return std::nullopt; }
 
  protected:
   /// For plugins configured from Options directly (unit tests, embedding).

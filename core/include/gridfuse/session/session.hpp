@@ -21,7 +21,9 @@ namespace gridfuse {
 
 /// How to run a session.
 struct RunOptions {
-  bool progress = false;  ///< progress line on stderr (only if stderr is a terminal)
+  /// Progress on stderr: a line redrawn every 0.2 s on a terminal (cycle, percentage and ETA when
+  /// the end is known), else a plain line at every tenth of the way when the end is known.
+  bool progress = false;
   bool realtime = false;  ///< pace simulated time with the wall clock
 };
 
