@@ -88,8 +88,7 @@ class RunCommand final : public Command {
   std::string session_file_, out_dir_;
   std::vector<std::string> plugin_paths_, overrides_;
   std::optional<std::uint64_t> seed_;
-  bool strict_ = false, save_cycles_ = false, realtime_ = false, force_ = false,
-       json_ = false;
+  bool strict_ = false, save_cycles_ = false, realtime_ = false, force_ = false, json_ = false;
 };
 
 }  // namespace
