@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -316,6 +317,19 @@ TEST_F(BadInput, ADamagedLibraryInAPluginFolderIsRefusedByName) {
   EXPECT_EQ(j.code, 0);
   const auto listing = nlohmann::json::parse(j.out.substr(j.out.find('{')));
   EXPECT_EQ(listing["rejected"].size(), 3u) << j.out;
+}
+
+TEST_F(BadInput, AStrippedPluginIsStillFound) {
+  // The scan reads .dynsym as well as .symtab, so `strip` (as packagers do) keeps a plugin usable.
+  fs::create_directories(dir_ / "p");
+  fs::copy_file(GRIDFUSE_BUILD_PLUGIN_DIR "/libgridfuse_vote.so", dir_ / "p" / "libvote_s.so");
+  if (std::system(("strip " + (dir_ / "p" / "libvote_s.so").string() + " 2>/dev/null").c_str()))
+    GTEST_SKIP() << "no strip";
+  const Result r = gridfuse("plugins --json --plugin-path " + (dir_ / "p").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("\"file\": \"" + (dir_ / "p" / "libvote_s.so").string() + "\""),
+            std::string::npos)
+      << r.out;
 }
 
 TEST_F(BadInput, ARelativePluginPathIsRelativeToTheSessionFile) {
