@@ -17,6 +17,7 @@ failed, so that each can be replayed by hand.
 """
 
 import argparse
+import math
 import os
 import random
 import re
@@ -60,10 +61,11 @@ def mutate_text_tokens(text: str, rng: random.Random, count: int) -> str:
     out = text
     for m in sorted(rng.sample(tokens, min(count, len(tokens))), key=lambda m: -m.start()):
         r = rng.random()
-        if r < 0.4 and re.fullmatch(r"-?[\d.e-]+", m.group()):
+        if r < 0.4 and re.fullmatch(r"-?\d+(\.\d+)?(e-?\d+)?", m.group()):
             # A plausible neighbour of the value: deeper code runs when validation passes.
             v = float(m.group()) * rng.choice([0.5, 2, 3, 10, -1]) + rng.choice([0, 1])
-            choice = str(int(v)) if v == int(v) and "." not in m.group() else repr(v)
+            whole = math.isfinite(v) and v == int(v) and "." not in m.group()
+            choice = str(int(v)) if whole else repr(v)
         else:
             choice = rng.choice(NUMBERS if r < 0.8 else WORDS)
         out = out[: m.start()] + choice + out[m.end():]
