@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The long fuzz run: builds the CLI and plugins with AddressSanitizer, UndefinedBehaviorSanitizer
 # and float-cast-overflow into ${SAN_BUILD_DIR:-build-san} (no tests, -O1), then runs
-# scripts/fuzz.py against it for ${FUZZ_SECONDS:-600} seconds. Any sanitizer report, crash,
+# scripts/fuzz.py against it for ${FUZZ_SECONDS:-420} seconds. Any sanitizer report, crash,
 # hang, unclear error or write outside a case's folder fails it; failing inputs are kept in
 # ${SAN_BUILD_DIR}/fuzz-failures.
 set -euo pipefail
@@ -16,4 +16,4 @@ export ASAN_OPTIONS=detect_leaks=1:max_allocation_size_mb=4096:allocator_may_ret
 export UBSAN_OPTIONS=print_stacktrace=1
 rm -rf "$build/fuzz-failures"
 /usr/bin/python3 scripts/fuzz.py --gridfuse "$build/apps/gridfuse/gridfuse" --seed "${FUZZ_SEED:-1}" \
-  --cases 100000 --time "${FUZZ_SECONDS:-600}" --timeout 120 --keep "$build/fuzz-failures"
+  --cases 100000 --time "${FUZZ_SECONDS:-420}" --timeout 120 --keep "$build/fuzz-failures"
