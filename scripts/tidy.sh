@@ -6,6 +6,10 @@ cd "$(dirname "$0")/.."
 build=${1:-build}
 jobs=${2:-$(nproc)}
 log="$build/tidy.log"
+if [ ! -f "$build/compile_commands.json" ]; then
+  echo "tidy: $build/compile_commands.json not found (configure the build first)"
+  exit 1
+fi
 # rosbag1 is left out: its third-party ROS headers are outside the check set.
 git ls-files 'core/src/*.cpp' 'apps/*.cpp' 'plugins/*/src/*.cpp' 'drivers/*/src/*.cpp' |
   grep -v '^drivers/rosbag1/' |

@@ -162,7 +162,7 @@ void Session::Impl::growGlobals(const SessionConfig& config, const detail::RunSt
     // Blame the axis along which the robot's poses spread most, naming both ends.
     const std::array<double, 4>& e = st.pose_extent;
     const std::size_t k = e[1] - e[0] >= e[3] - e[2] ? 0 : 2;
-    const auto end = [&](std::size_t i) {
+    const auto extreme = [&](std::size_t i) {
       char v[48];
       std::snprintf(v, sizeof v, "%.0f cm", e[i]);
       return std::string(v) +
@@ -174,8 +174,8 @@ void Session::Impl::growGlobals(const SessionConfig& config, const detail::RunSt
                   "session.limits.max_map_cells (%lld): the robot's poses span ",
                   st.cycle, cells.x(), cells.y(),
                   static_cast<long long>(config.limits.max_map_cells));
-    throw DataError(text + std::string(k == 0 ? "x" : "y") + " from " + end(k) + " to " +
-                    end(k + 1));
+    throw DataError(text + std::string(k == 0 ? "x" : "y") + " from " + extreme(k) + " to " +
+                    extreme(k + 1));
   }
   for (auto& s : sensors) s.global = growToInclude(s.global, lo, hi);
   for (auto& f : fusions) {

@@ -109,7 +109,7 @@ World parseWorld(const ConfigNode& root) {
     }
     const double samples = (w.truth.radius_cm / w.truth.radius_step_cm + 1) *
                            (360.0 / w.truth.angle_step_deg + 1) *
-                           std::max<std::size_t>(1, w.cylinders.size());
+                           static_cast<double>(std::max<std::size_t>(1, w.cylinders.size()));
     if (!(samples <= kMaxTruthSamples)) {
       t.fail("radius_cm / radius_step_cm x 360 / angle_step_deg x cylinders asks for " +
              std::to_string(samples) + " samples; at most " +
