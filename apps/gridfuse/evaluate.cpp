@@ -19,8 +19,9 @@ namespace fs = std::filesystem;
 class EvaluateCommand final : public Command {
  public:
   explicit EvaluateCommand(CLI::App& parent)
-      : app_(parent.add_subcommand(
-            "evaluate", "Run an experiment design and rank the fusion algorithms (SPEC 7-9)")) {
+      : app_(parent.add_subcommand("evaluate",
+                                   "Run an experiment design and rank the fusion algorithms (truth "
+                                   "map, map-quality measures, Friedman and sign tests)")) {
     app_->add_option("design", design_file_, "Design file (YAML)")
         ->required()
         ->check(CLI::ExistingFile);

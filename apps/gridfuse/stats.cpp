@@ -12,7 +12,8 @@ class StatsCommand final : public Command {
  public:
   explicit StatsCommand(CLI::App& parent)
       : app_(parent.add_subcommand(
-            "stats", "Statistics of the evaluation method on your own data (SPEC 9)")) {
+            "stats",
+            "Statistics of the evaluation method on your own data (see docs/evaluation.md)")) {
     app_->require_subcommand(1);
     friedman_ =
         app_->add_subcommand("friedman", "Friedman test: rows = blocks, header = treatment names");
@@ -29,7 +30,8 @@ class StatsCommand final : public Command {
     sign_ = app_->add_subcommand("sign-test", "Exact two-sided sign test");
     sign_->add_option("--wins", wins_, "Wins")->required()->check(CLI::NonNegativeNumber);
     sign_->add_option("--losses", losses_, "Losses")->required()->check(CLI::NonNegativeNumber);
-    volr_ = app_->add_subcommand("volr", "Volume of overlap region (SPEC 9.2)");
+    volr_ = app_->add_subcommand(
+        "volr", "Volume of overlap region: are experiments more different than repetitions?");
     volr_->add_option("--exp-min", exp_min_, "Smallest non-zero between-experiment difference")
         ->required();
     volr_->add_option("--exp-max", exp_max_, "Largest between-experiment difference")->required();

@@ -56,7 +56,8 @@ std::string sessionSummary(const Session& session, const RunResult& result) {
   const std::vector<std::string> fusions = session.fusionNames();
   if (truth && fusions.size() + session.sensorNames().size() > 0) {
     md << "Map quality against the truth map of " << c.evaluation_world.filename().string()
-       << " (SPEC 8, first " << truth->rows() << " x " << truth->cols() << " cells).\n\n";
+       << " (OO, EE, OE, EO over the first " << truth->rows() << " x " << truth->cols()
+       << " cells).\n\n";
   }
   const bool png = hasFormat(c, "png");
   if (!fusions.empty()) {

@@ -9,7 +9,8 @@ namespace {
 
 using Mask = Eigen::Array<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
-// SPEC 8 on binarised maps `g` (map) and `t` (truth), over the cells where `w` is 1.
+// The map-quality measures (Kapach & Edan 2007; docs/evaluation.md) on binarised maps `g` (map) and
+// `t` (truth), over the cells where `w` is 1.
 MapQuality qualityOver(const Mask& g, const Mask& t, const Mask& w) {
   const double s = w.sum();
   const double o_t = (t * w).sum(), e_t = s - o_t;

@@ -18,7 +18,8 @@ TypeIRates typeIFromCounts(const TypeICounts& c) {
   const double ff = static_cast<double>(c.cells - c.ls_occupied - c.fused_occupied + c.both);
   const bool has_occupied = c.fused_occupied > 0;
   const bool has_empty = c.fused_occupied < c.cells;
-  // Rates of the classes the fused map has; the other class borrows (SPEC 5.1).
+  // Rates of the classes the fused map has; the other class borrows (Kapach & Edan 2007,
+  // Type I performance measure).
   TypeIRates r;
   if (has_occupied) {
     r.tt = tt / (tt + ft);
