@@ -79,3 +79,17 @@ if(GRIDFUSE_PYTHON3)
                    --seed 1 --cases 180 --time 150 --keep ${CMAKE_BINARY_DIR}/fuzz-failures)
   set_tests_properties(fuzz_quick PROPERTIES TIMEOUT 400)
 endif()
+
+# The evaluation report as headless Chromium shows it: plots and pictures in the DOM and on screen.
+find_program(GRIDFUSE_CHROMIUM NAMES chromium chromium-browser)
+if(GRIDFUSE_PYTHON3 AND GRIDFUSE_CHROMIUM)
+  add_test(NAME report_in_browser
+           COMMAND ${GRIDFUSE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/report_browser_test.py
+                   --gridfuse $<TARGET_FILE:gridfuse> --chromium ${GRIDFUSE_CHROMIUM}
+                   --design ${PROJECT_SOURCE_DIR}/configs/experiments/adpwa.yaml
+                   --work ${CMAKE_BINARY_DIR}/report-browser)
+  set_tests_properties(report_in_browser PROPERTIES TIMEOUT 300)
+else()
+  message(STATUS "GridFuse: chromium not found; the report_in_browser test is not built "
+                 "(scripts/install-deps.sh installs it)")
+endif()

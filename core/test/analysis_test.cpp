@@ -19,9 +19,10 @@ namespace fs = std::filesystem;
 const fs::path kConfigs = GRIDFUSE_CONFIG_DIR;
 const fs::path kRaw = fs::path(GRIDFUSE_CONFIG_DIR) / ".." / "docs" / "data" / "thesis-raw";
 
-// A copy of a shipped design in a temporary folder without its line containing `drop`, and the
-// base session by absolute path.
-fs::path designWithout(const std::string& name, const std::string& drop) {
+// A copy of a shipped design in a temporary folder without its line containing `drop` (`add`
+// in its place), and the base session by absolute path.
+fs::path designWithout(const std::string& name, const std::string& drop,
+                       const std::string& add = "") {
   std::ifstream in(kConfigs / "experiments" / (name + ".yaml"));
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   const std::string base = "base_session: ../thesis_lab.yaml";
@@ -31,6 +32,7 @@ fs::path designWithout(const std::string& name, const std::string& drop) {
   if (at != std::string::npos) {
     const std::size_t start = text.rfind('\n', at) + 1;
     text.erase(start, text.find('\n', at) + 1 - start);
+    text.insert(start, add);
   }
   const fs::path out = fs::temp_directory_path() /
                        ("gridfuse_analysis_" + std::to_string(::getpid()) + "_" + name + ".yaml");
@@ -91,6 +93,58 @@ TEST(ThesisRawData, AdpWaSetSignTestIsTable31AndSubgroupsAreAppendixXIV) {
   const Analysis b = analyse(plain, readEvaluationMeasures(plain, kRaw / "adpwa.csv"));
   EXPECT_EQ(b.top_count, (std::vector<int>{16, 6, 10, 7, 9}));
   EXPECT_EQ(plain.algorithms[b.sign.second], "AdpWA3");
+}
+
+TEST(Verdict, FollowsTheDesignsOwnChecks) {
+  // The thesis's AdpWA runs: p = 0.0213 with enough repetitions for every measure.
+  const Design d = loadDesign(kConfigs / "experiments" / "adpwa.yaml");
+  const Analysis a = analyse(d, readEvaluationMeasures(d, kRaw / "adpwa.csv"));
+  EXPECT_NE(a.verdict.find("Significant at α = 0.05, with enough repetitions"), std::string::npos)
+      << a.verdict;
+  // The same p with a detectable difference ten times smaller: the procedure asks for more
+  // repetitions than were run, so the verdict must not call it significant.
+  const fs::path file = designWithout("adpwa", "delta: 0.2", "  delta: 0.02\n");
+  const Design strict = loadDesign(file);
+  fs::remove(file);
+  const Analysis b = analyse(strict, readEvaluationMeasures(strict, kRaw / "adpwa.csv"));
+  EXPECT_NEAR(b.sign.p_value, 0.0213, 5e-5);
+  EXPECT_EQ(b.verdict.find("Significant"), std::string::npos) << b.verdict;
+  EXPECT_NE(b.verdict.find("do not support a conclusion"), std::string::npos) << b.verdict;
+  EXPECT_NE(b.verdict.find("repetitions (6 run) for OO"), std::string::npos) << b.verdict;
+}
+
+TEST(PooledRanks, MeanRanksOverEveryBlock) {
+  const Design d = loadDesign(kConfigs / "experiments" / "adpwa.yaml");
+  const Analysis a = analyse(d, readEvaluationMeasures(d, kRaw / "adpwa.csv"));
+  ASSERT_EQ(a.pooled.size(), d.measures.size());
+  for (const PooledRanks& p : a.pooled) {
+    EXPECT_EQ(p.friedman.blocks, 4 * 6);
+    double sum = 0;
+    for (const double r : p.mean_rank) sum += r;
+    EXPECT_NEAR(sum, 5 * 6 / 2.0, 1e-9) << "mean ranks of 5 algorithms sum to 15";
+    EXPECT_DOUBLE_EQ(p.critical_difference, p.critical.value / 24);
+  }
+  // OO: AdpWA1 best in the thesis's runs (rank 1.479 = 5 + 1 − its rank sum / 24).
+  EXPECT_NEAR(a.pooled[0].mean_rank[0], 1.479, 5e-4);
+  EXPECT_EQ(a.pooled[0].letters[0].front(), 'A');
+}
+
+TEST(Verdict, NamesATieOnTopSubgroupCounts) {
+  // The extended design's thesis runs on OO and EE: AFL and MOST are both in the top subgroup
+  // of 13 of the 14 cases; AFL's larger total rank sum breaks the tie, and the verdict says so.
+  const fs::path file = designWithout("extended_framework", "measures:", "  measures: [OO, EE]\n");
+  const Design d = loadDesign(file);
+  fs::remove(file);
+  const Analysis a = analyse(d, readEvaluationMeasures(d, kRaw / "extended_framework.csv"));
+  const auto& algs = d.algorithms;
+  ASSERT_EQ(a.tied_with_best.size(), 1u);
+  EXPECT_EQ(algs[a.sign.best], "AFL");
+  EXPECT_EQ(algs[a.tied_with_best[0]], "MOST");
+  for (const std::size_t k : a.tied_with_best) {
+    EXPECT_EQ(a.top_count[k], a.top_count[a.sign.best]);
+    EXPECT_NE(a.verdict.find("tied on that count with"), std::string::npos) << a.verdict;
+    EXPECT_NE(a.verdict.find(algs[k]), std::string::npos);
+  }
 }
 
 }  // namespace

@@ -5,8 +5,8 @@
 #include <sstream>
 
 #include "gridfuse/io/atomic_file.hpp"
+#include "gridfuse/report/figure.hpp"
 #include "gridfuse/report/html.hpp"
-#include "gridfuse/report/png.hpp"
 #include "gridfuse/report/svg.hpp"
 
 namespace gridfuse::report {
@@ -28,22 +28,69 @@ std::string plotPath(const Experiment& e, const std::string& algorithm) {
   return "plots/" + e.name + "_" + algorithm + ".svg";
 }
 
-// relative path → PNG bytes: the truth map and the first repetition's global maps.
+// relative path → PNG bytes: the truth map and the first repetition's global maps, all in one
+// frame so that every picture of the report has the same scale and window.
 std::map<std::string, std::string> mapPictures(const Design& design, const EvaluationRuns& runs) {
-  const auto picture = [](const Grid& g) { return encodeCountPng(g, defaultPngScale(g)); };
+  std::vector<const Grid*> maps;
+  const std::vector<const Grid*> known{&runs.truth};
+  std::vector<Pose2D> paths;
+  for (std::size_t e = 0; e < runs.experiments.size(); ++e) {
+    const RunOutcome& o = runs.at(e, 0);
+    for (const Grid& g : o.fused) maps.push_back(&g);
+    for (const Grid& g : o.sensors) maps.push_back(&g);
+    paths.insert(paths.end(), o.path.begin(), o.path.end());
+  }
+  const MapFrame frame = MapFrame::around(maps, known, paths);
   std::map<std::string, std::string> pngs;
-  pngs["maps/truth.png"] =
-      encodeCountPng(runs.truth, defaultPngScale(runs.truth), Background::kKnown);
+  pngs["maps/truth.png"] = drawCountMap(runs.truth, frame, {"truth map", Background::kKnown, {}});
   for (std::size_t e = 0; e < runs.experiments.size(); ++e) {
     const Experiment& x = *runs.experiments[e];
     const RunOutcome& o = runs.at(e, 0);
     if (o.fused.empty()) continue;  // scores read from a measures.csv: no maps
-    for (std::size_t a = 0; a < design.algorithms.size(); ++a)
-      pngs[mapPath(x, design.algorithms[a])] = picture(o.fused[a]);
-    for (std::size_t s = 0; s < runs.sensors.size(); ++s)
-      pngs[mapPath(x, "ls_" + runs.sensors[s])] = picture(o.sensors[s]);
+    const std::span<const Pose2D> path = o.path;
+    for (std::size_t a = 0; a < design.algorithms.size(); ++a) {
+      pngs[mapPath(x, design.algorithms[a])] = drawCountMap(
+          o.fused[a], frame, {x.name + ": " + design.algorithms[a], Background::kEvidence, path});
+    }
+    for (std::size_t s = 0; s < runs.sensors.size(); ++s) {
+      pngs[mapPath(x, "ls_" + runs.sensors[s])] = drawCountMap(
+          o.sensors[s], frame,
+          {x.name + ": logical sensor " + runs.sensors[s], Background::kEvidence, path});
+    }
   }
   return pngs;
+}
+
+std::string boxPath(const std::string& measure) { return "plots/box_" + measure + ".svg"; }
+std::string cdPath(const std::string& measure) { return "plots/cd_" + measure + ".svg"; }
+
+// relative path → SVG: per measure, box plots of every algorithm per experiment and the
+// critical-difference diagram of the pooled ranks.
+std::map<std::string, std::string> overviewPlots(const Design& design, const EvaluationRuns& runs,
+                                                 const Analysis& a) {
+  std::map<std::string, std::string> svgs;
+  std::vector<std::string> groups;
+  for (const Experiment* e : runs.experiments) groups.push_back(e->name);
+  for (std::size_t mi = 0; mi < design.measures.size(); ++mi) {
+    const std::string& m = design.measures[mi];
+    std::vector<std::vector<std::vector<double>>> values(runs.experiments.size());
+    for (std::size_t e = 0; e < runs.experiments.size(); ++e) {
+      values[e].resize(design.algorithms.size());
+      for (std::size_t k = 0; k < design.algorithms.size(); ++k)
+        for (int r = 0; r < runs.repetitions; ++r)
+          values[e][k].push_back(pickMeasure(runs.at(e, r).quality[k], m));
+    }
+    svgs[boxPath(m)] =
+        svgBoxPlot(m + (lowerIsBetter(m) ? " (lower is better)" : " (higher is better)") +
+                       " per experiment, over " + std::to_string(runs.repetitions) + " repetitions",
+                   groups, design.algorithms, values);
+    const PooledRanks& p = a.pooled[mi];
+    svgs[cdPath(m)] = svgCriticalDifference(
+        m + ": mean ranks over " + std::to_string(p.friedman.blocks) +
+            " experiment × repetition blocks, α = " + num(design.comparison_alpha, 3),
+        design.algorithms, p.mean_rank, p.critical_difference, p.letters);
+  }
+  return svgs;
 }
 
 // relative path → SVG: per experiment and adaptive algorithm, the weight (or the first value the
@@ -78,6 +125,48 @@ std::map<std::string, std::string> weightPlots(const Design& design, const Evalu
     }
   }
   return svgs;
+}
+
+// Mean ± SD of every algorithm and measure over all experiments and repetitions (the best
+// mean of each measure in bold), then the plots.
+void summarySection(std::ostringstream& md, const Design& design, const EvaluationRuns& runs) {
+  const std::size_t K = design.algorithms.size();
+  md << "## Summary\n\nMean ± SD over " << runs.experiments.size() << " experiments × "
+     << runs.repetitions << " repetitions; the best mean of each measure in bold.\n\n| measure |";
+  for (const auto& alg : design.algorithms) md << " " << alg << " |";
+  md << "\n|---|";
+  for (std::size_t k = 0; k < K; ++k) md << "---|";
+  md << "\n";
+  for (const std::string& m : design.measures) {
+    std::vector<double> mean(K, 0.0), sd(K, 0.0);
+    for (std::size_t k = 0; k < K; ++k) {
+      std::vector<double> v;
+      for (std::size_t e = 0; e < runs.experiments.size(); ++e)
+        for (int r = 0; r < runs.repetitions; ++r)
+          v.push_back(pickMeasure(runs.at(e, r).quality[k], m));
+      for (const double x : v) mean[k] += x / static_cast<double>(v.size());
+      for (const double x : v) sd[k] += (x - mean[k]) * (x - mean[k]);
+      sd[k] = v.size() > 1 ? std::sqrt(sd[k] / static_cast<double>(v.size() - 1)) : 0.0;
+    }
+    const auto best =
+        static_cast<std::size_t>((lowerIsBetter(m) ? std::min_element(mean.begin(), mean.end())
+                                                   : std::max_element(mean.begin(), mean.end())) -
+                                 mean.begin());
+    md << "| " << m << (lowerIsBetter(m) ? " ↓" : " ↑") << " |";
+    for (std::size_t k = 0; k < K; ++k) {
+      const std::string cell = num(mean[k], 3) + " ± " + num(sd[k], 2);
+      md << " " << (k == best ? "**" + cell + "**" : cell) << " |";
+    }
+    md << "\n";
+  }
+  md << "\nCritical-difference diagrams: every experiment × repetition is one block of a Friedman "
+        "test per measure; algorithms joined by a bar are not significantly different (their mean "
+        "ranks differ by less than CD).\n\n";
+  for (std::size_t mi = 0; mi < design.measures.size(); ++mi) {
+    const std::string& m = design.measures[mi];
+    md << "![" << m << " ranks](" << cdPath(m) << ") ![" << m << " per experiment](" << boxPath(m)
+       << ")\n\n";
+  }
 }
 
 void designSection(std::ostringstream& md, const EvaluationRuns& runs) {
@@ -159,6 +248,11 @@ void checksSection(std::ostringstream& md, const Design& design, const Analysis&
   md << "Top-subgroup memberships:";
   for (std::size_t k = 0; k < algs.size(); ++k)
     md << " " << algs[k] << " " << a.top_count[k] << ";";
+  if (!a.tied_with_best.empty()) {
+    md << " " << algs[a.sign.best] << " is tied on this count with";
+    for (const std::size_t k : a.tied_with_best) md << " " << algs[k];
+    md << "; the tie is broken by the total rank sum over all cases.";
+  }
   md << "\n\n## Are experiments different and repetitions similar?\n\n";
   const OverlapCheck& o = a.overlap;
   if (o.available) {
@@ -182,21 +276,22 @@ void checksSection(std::ostringstream& md, const Design& design, const Analysis&
   }
 }
 
+// The maps of each experiment in one paragraph after the truth map, so HTML lays them side by
+// side; every picture has the same window and scale.
 void mapsSection(std::ostringstream& md, const Design& design, const EvaluationRuns& runs,
                  const std::map<std::string, std::string>& svgs) {
   if (runs.runs.empty() || runs.runs.front().fused.empty()) return;
-  md << "\n## Maps (first repetition)\n\nTruth: ![truth](maps/truth.png)\n\n";
+  md << "\n## Maps (first repetition)\n\nEvery picture shows the same part of the world at the "
+        "same scale, with the robot's path.\n\n";
   for (const Experiment* e : runs.experiments) {
-    md << "### Experiment " << e->name << "\n\n| algorithm | global map |\n|---|---|\n";
-    for (const auto& a : design.algorithms)
-      md << "| " << a << " | ![" << a << "](" << mapPath(*e, a) << ") |\n";
-    for (const auto& s : runs.sensors)
-      md << "| " << s << " (LS) | ![" << s << "](" << mapPath(*e, "ls_" + s) << ") |\n";
+    md << "### Experiment " << e->name << "\n\n![truth](maps/truth.png)";
+    for (const auto& a : design.algorithms) md << " ![" << a << "](" << mapPath(*e, a) << ")";
+    for (const auto& s : runs.sensors) md << " ![" << s << "](" << mapPath(*e, "ls_" + s) << ")";
+    md << "\n\n";
     for (const auto& a : design.algorithms) {
       const std::string rel = plotPath(*e, a);
-      if (svgs.count(rel)) md << "\n![" << a << " weights](" << rel << ")\n";
+      if (svgs.count(rel)) md << "![" << a << " weights](" << rel << ")\n\n";
     }
-    md << "\n";
   }
 }
 
@@ -213,6 +308,7 @@ std::string markdown(const Design& design, const EvaluationRuns& runs, const Ana
         "α = "
      << num(design.comparison_alpha) << ".\n\n## Verdict\n\n"
      << a.verdict << "\n\n";
+  summarySection(md, design, runs);
   designSection(md, runs);
   comparisonsSection(md, design, runs, a);
   signTestSection(md, design, runs, a);
@@ -228,11 +324,22 @@ std::string evaluationMarkdown(const Design& design, const EvaluationRuns& runs,
   return markdown(design, runs, analysis, weightPlots(design, runs));
 }
 
+namespace {
+
+std::map<std::string, std::string> allPlots(const Design& design, const EvaluationRuns& runs,
+                                            const Analysis& analysis) {
+  std::map<std::string, std::string> svgs = weightPlots(design, runs);
+  svgs.merge(overviewPlots(design, runs, analysis));
+  return svgs;
+}
+
+}  // namespace
+
 void writeEvaluationReport(const Design& design, const EvaluationRuns& runs,
                            const Analysis& analysis, const fs::path& out) {
   const std::map<std::string, std::string> pngs = mapPictures(design, runs);
   for (const auto& [rel, bytes] : pngs) writeFileAtomic(out / rel, bytes);
-  const std::map<std::string, std::string> svgs = weightPlots(design, runs);
+  const std::map<std::string, std::string> svgs = allPlots(design, runs, analysis);
   for (const auto& [rel, svg] : svgs) writeFileAtomic(out / rel, svg);
   const std::string md = markdown(design, runs, analysis, svgs);
   writeFileAtomic(out / "report.md", md);

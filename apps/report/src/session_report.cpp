@@ -8,7 +8,7 @@
 
 #include "gridfuse/io/atomic_file.hpp"
 #include "gridfuse/measures/map_quality.hpp"
-#include "gridfuse/report/png.hpp"
+#include "gridfuse/report/figure.hpp"
 #include "gridfuse/session/outputs.hpp"
 
 namespace gridfuse::report {
@@ -74,24 +74,37 @@ std::string sessionSummary(const Session& session, const RunResult& result) {
 }
 
 void writeSessionPictures(const Session& session, const fs::path& out) {
-  const auto picture = [](const Grid& g) { return encodeCountPng(g, defaultPngScale(g)); };
-  if (hasFormat(session.config(), "png")) {
+  const bool png = hasFormat(session.config(), "png");
+  const std::optional<Grid> truth = evaluationTruth(session.config());
+  if (!png && !truth) return;
+  // One frame for every picture of the run: the maps and the truth lay side by side.
+  std::vector<const Grid*> maps, known;
+  for (const std::string& f : session.fusionNames()) maps.push_back(&session.fusedGlobal(f));
+  for (const std::string& s : session.sensorNames()) maps.push_back(&session.sensorGlobal(s));
+  if (truth) known.push_back(&*truth);
+  if (maps.empty() && known.empty()) return;
+  const std::span<const Pose2D> path = session.path();
+  const MapFrame frame = MapFrame::around(maps, known, path);
+  if (png) {
     for (const std::string& f : session.fusionNames()) {
-      const Grid& g = session.fusedGlobal(f);
-      writeFileAtomic(out / "global" / (f + ".png"), picture(g));
+      writeFileAtomic(out / "global" / (f + ".png"),
+                      drawCountMap(session.fusedGlobal(f), frame, {"fusion " + f, {}, path}));
       for (const Layer& l : session.fusedLayers(f)) {
         if (l.kind != Layer::Kind::kFraction) continue;
-        writeFileAtomic(out / "global" / (f + "." + l.name + ".png"),
-                        encodeFractionPng(l.grid, defaultPngScale(g)));
+        writeFileAtomic(
+            out / "global" / (f + "." + l.name + ".png"),
+            drawFractionMap(l.grid, frame, {"fusion " + f + ": " + l.name, {}, path}, l.name));
       }
     }
-    for (const std::string& s : session.sensorNames())
-      writeFileAtomic(out / "ls" / (s + ".png"), picture(session.sensorGlobal(s)));
+    for (const std::string& s : session.sensorNames()) {
+      writeFileAtomic(out / "ls" / (s + ".png"), drawCountMap(session.sensorGlobal(s), frame,
+                                                              {"logical sensor " + s, {}, path}));
+    }
   }
   // The truth map goes with summary.md whatever the formats.
-  if (const auto truth = evaluationTruth(session.config())) {
+  if (truth) {
     writeFileAtomic(out / "truth.png",
-                    encodeCountPng(*truth, defaultPngScale(*truth), Background::kKnown));
+                    drawCountMap(*truth, frame, {"truth map", Background::kKnown, path}));
   }
 }
 

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
-#include <zlib.h>
 
+#include "gridfuse/error.hpp"
+#include "gridfuse/report/figure.hpp"
 #include "gridfuse/report/html.hpp"
 #include "gridfuse/report/png.hpp"
 #include "gridfuse/report/svg.hpp"
@@ -15,26 +16,25 @@ std::uint32_t be32(const std::string& s, std::size_t at) {
          static_cast<std::uint8_t>(s[at + 3]);
 }
 
-TEST(Png, HeaderAndCompressedPixels) {
+TEST(Png, HeaderAndRoundTrip) {
   const std::vector<std::uint8_t> rgb{1, 2, 3, 4, 5, 6};  // 2 x 1
   const std::string png = encodePng(2, 1, rgb);
   EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
   EXPECT_EQ(png.substr(12, 4), "IHDR");
   EXPECT_EQ(be32(png, 16), 2u);
   EXPECT_EQ(be32(png, 20), 1u);
-  EXPECT_EQ(be32(png, 29), 0x7B40E8DDu) << "CRC of IHDR 2x1 RGB8";
-  // IDAT is a zlib stream of the scanlines: filter byte 0, then the pixels.
-  const std::size_t idat = 33;
-  EXPECT_EQ(png.substr(idat + 4, 4), "IDAT");
-  const std::string z = png.substr(idat + 8, be32(png, idat));
-  std::string raw(7, '\xff');
-  uLongf n = raw.size();
-  ASSERT_EQ(uncompress(reinterpret_cast<Bytef*>(raw.data()), &n,
-                       reinterpret_cast<const Bytef*>(z.data()), z.size()),
-            Z_OK);
-  EXPECT_EQ(n, 7u);
-  EXPECT_EQ(raw, std::string("\0\1\2\3\4\5\6", 7));
   EXPECT_EQ(png.substr(png.size() - 8, 4), "IEND");
+  const Image back = decodePng(png);
+  EXPECT_EQ(back.width, 2);
+  EXPECT_EQ(back.height, 1);
+  EXPECT_EQ(back.rgb, rgb);
+}
+
+TEST(Png, DamagedDataIsAnError) {
+  const std::string png = encodePng(2, 1, {1, 2, 3, 4, 5, 6});
+  EXPECT_THROW((void)decodePng("not a png"), Error);
+  EXPECT_THROW((void)decodePng(png.substr(0, png.size() / 2)), Error);
+  EXPECT_THROW((void)encodePng(3, 1, {1, 2, 3}), Error);
 }
 
 TEST(Png, AMapCompresses) {
@@ -75,6 +75,127 @@ TEST(Svg, OnePolylinePerSeriesWithLegend) {
   EXPECT_EQ(lines, 2u);
   EXPECT_NE(svg.find(">A</text>"), std::string::npos);
   EXPECT_NE(svg.find(">B</text>"), std::string::npos);
+}
+
+// A 100 x 50 grid of 5 cm cells seen only in rows 40–59, columns 10–19: walls along rows 40 and
+// 59, free inside except one occupied cell (50, 15) with 5 hits.
+Grid seenPatch() {
+  Grid g(GridGeometry(100, 50, 5.0, {0.0, 0.0}));
+  for (int i = 40; i < 60; ++i)
+    for (int j = 10; j < 20; ++j) g(i, j) = i == 40 || i == 59 ? 1 : kFree;
+  g(50, 15) = 5;
+  return g;
+}
+
+// Pixel (x, y) of a picture: the top-left of cell (i, j) of the frame's lattice plus (dx, dy).
+std::array<int, 3> cellPixel(const Image& im, const MapFrame& f, int i, int j) {
+  const int i0 = static_cast<int>(std::lround(f.min_cm.x() / f.cell_cm));
+  const int j0 = static_cast<int>(std::lround(f.min_cm.y() / f.cell_cm));
+  const int x = 64 + (i - i0) * f.px_per_cell + f.px_per_cell / 2;
+  const int y = 34 + (f.cells_y - 1 - (j - j0)) * f.px_per_cell + f.px_per_cell / 2;
+  const std::size_t p = (static_cast<std::size_t>(y) * im.width + x) * 3;
+  return {im.rgb[p], im.rgb[p + 1], im.rgb[p + 2]};
+}
+
+TEST(Figure, FrameIsTheMappedCellsWithAMargin) {
+  const Grid g = seenPatch();
+  const std::vector<const Grid*> maps{&g};
+  const MapFrame f = MapFrame::around(maps, {});
+  EXPECT_EQ(f.cells_x, 20 + 2 * 3);  // the margin: 5 % of 100 cm is one cell, at least 3
+  EXPECT_EQ(f.cells_y, 10 + 2 * 3);
+  EXPECT_DOUBLE_EQ(f.min_cm.x(), 37 * 5.0);
+  EXPECT_DOUBLE_EQ(f.min_cm.y(), 7 * 5.0);
+  EXPECT_EQ(f.px_per_cell, 8);  // 26 cells: the largest scale
+  // A known grid (a truth map) counts every cell: the frame covers it whole.
+  const Grid truth(GridGeometry(30, 20, 5.0, {0.0, 0.0}));
+  const std::vector<const Grid*> known{&truth};
+  const MapFrame both = MapFrame::around(maps, known);
+  EXPECT_DOUBLE_EQ(both.min_cm.x(), -3 * 5.0);
+  EXPECT_EQ(both.cells_x, 60 + 6);
+  // The path widens it too.
+  const std::vector<Pose2D> path{{900.0, 60.0, 0.0, 0.0}};
+  const MapFrame far = MapFrame::around(maps, {}, path);
+  EXPECT_EQ(far.cells_x, 140 + 2 * 7);  // x from 200 to 900 cm; the margin 5 % of 700 cm
+}
+
+TEST(Figure, CellsPathAndLegendAreDrawn) {
+  const Grid g = seenPatch();
+  const std::vector<const Grid*> maps{&g};
+  const MapFrame f = MapFrame::around(maps, {});
+  const std::vector<Pose2D> path{{205.0, 60.0, 0.0, 0.0}, {290.0, 60.0, 0.0, 1.0}};
+  const Image im = decodePng(drawCountMap(g, f, {"t", Background::kEvidence, path}));
+  EXPECT_EQ(im.width, 64 + 26 * 8 + 190);
+  EXPECT_EQ(im.height, 34 + 230 + 48);  // the legend is taller than the map
+  EXPECT_EQ(cellPixel(im, f, 50, 15), (std::array<int, 3>{30, 0, 20}));      // the most hits
+  EXPECT_EQ(cellPixel(im, f, 41, 18), (std::array<int, 3>{255, 255, 255}));  // free
+  EXPECT_EQ(cellPixel(im, f, 61, 21), (std::array<int, 3>{205, 205, 205}));  // unknown
+  // The path at y = 60 cm, the edge between rows j = 11 and 12, is drawn blue (antialiased).
+  int blue = 0;
+  const int y_edge = 34 + (f.cells_y - 5) * f.px_per_cell;
+  for (int x = 64 + 5 * 8; x < 64 + 20 * 8; ++x)
+    for (int y = y_edge - 1; y <= y_edge; ++y) {
+      const std::size_t p = (static_cast<std::size_t>(y) * im.width + x) * 3;
+      blue += im.rgb[p + 2] > 150 && im.rgb[p] < 150;
+    }
+  EXPECT_GT(blue, 100);
+  // Legend and labels put dark pixels right of the map and below it.
+  auto dark = [&](int x0, int x1, int y0, int y1) {
+    int n = 0;
+    for (int y = y0; y < y1; ++y)
+      for (int x = x0; x < x1; ++x)
+        n += im.rgb[(static_cast<std::size_t>(y) * im.width + x) * 3] < 100;
+    return n;
+  };
+  EXPECT_GT(dark(64 + 208 + 16, im.width, 34, im.height), 100);
+  EXPECT_GT(dark(64, 64 + 208, 34 + 128 + 2, im.height), 20);
+}
+
+TEST(Figure, SameFrameSameSize) {
+  const Grid g = seenPatch();
+  Grid other(GridGeometry(10, 10, 5.0, {200.0, 50.0}), kFree);
+  const std::vector<const Grid*> maps{&g, &other};
+  const MapFrame f = MapFrame::around(maps, {});
+  const Image a = decodePng(drawCountMap(g, f, {}));
+  const Image b = decodePng(drawCountMap(other, f, {}));
+  EXPECT_EQ(a.width, b.width);
+  EXPECT_EQ(a.height, b.height);
+  // Cell (38, 21) lies outside `other`'s extent: drawn as outside.
+  EXPECT_EQ(cellPixel(b, f, 38, 21), (std::array<int, 3>{238, 238, 238}));
+  EXPECT_EQ(cellPixel(b, f, 42, 12), (std::array<int, 3>{255, 255, 255}));
+}
+
+TEST(Svg, BoxStatsQuartilesAndOutliers) {
+  const BoxStats b = boxStats({1, 2, 3, 4, 5, 6, 7, 8, 100});
+  EXPECT_DOUBLE_EQ(b.median, 5);
+  EXPECT_DOUBLE_EQ(b.q1, 3);
+  EXPECT_DOUBLE_EQ(b.q3, 7);
+  EXPECT_DOUBLE_EQ(b.low, 1);
+  EXPECT_DOUBLE_EQ(b.high, 8);
+  EXPECT_EQ(b.outliers, (std::vector<double>{100}));
+}
+
+TEST(Svg, BoxPlotHasOneBoxPerGroupAndSeries) {
+  const std::string svg = svgBoxPlot("m", {"e1", "e2"}, {"A", "B", "C"},
+                                     {{{1, 2}, {2, 3}, {3, 4}}, {{1, 1}, {2, 2}, {}}});
+  std::size_t boxes = 0;
+  for (std::size_t at = svg.find("class=\"box\""); at != std::string::npos;
+       at = svg.find("class=\"box\"", at + 1))
+    ++boxes;
+  EXPECT_EQ(boxes, 5u);  // the empty series draws nothing
+  EXPECT_NE(svg.find(">e2</text>"), std::string::npos);
+}
+
+TEST(Svg, CriticalDifferenceJoinsSubgroups) {
+  // A and B in group A, B and C in group B, D alone.
+  const std::string svg = svgCriticalDifference("cd", {"A", "B", "C", "D"}, {1.2, 1.9, 2.6, 4.0},
+                                                1.0, {"A", "AB", "B", "C"});
+  std::size_t bars = 0;
+  for (std::size_t at = svg.find("class=\"cd-group\""); at != std::string::npos;
+       at = svg.find("class=\"cd-group\"", at + 1))
+    ++bars;
+  EXPECT_EQ(bars, 2u);
+  EXPECT_NE(svg.find("CD = 1"), std::string::npos);
+  EXPECT_NE(svg.find(">D (4)</text>"), std::string::npos);
 }
 
 }  // namespace

@@ -150,19 +150,77 @@ std::vector<RepetitionsCheck> repetitionsChecks(const Design& design, const Eval
   return out;
 }
 
+// Every (experiment, repetition) of one measure as a block of a Friedman test.
+PooledRanks pooledRanks(const Design& design, const EvaluationRuns& runs, const std::string& m) {
+  const std::size_t K = design.algorithms.size();
+  std::vector<std::vector<double>> scores;
+  for (std::size_t e = 0; e < runs.experiments.size(); ++e)
+    for (int r = 0; r < runs.repetitions; ++r) {
+      std::vector<double> row(K);
+      for (std::size_t k = 0; k < K; ++k) row[k] = pickMeasure(runs.at(e, r).quality[k], m);
+      scores.push_back(std::move(row));
+    }
+  PooledRanks p;
+  p.measure = m;
+  p.friedman = friedman(scores, lowerIsBetter(m));
+  const int n = p.friedman.blocks;
+  p.critical = criticalValue(static_cast<int>(K), n, design.comparison_alpha);
+  p.critical_difference = p.critical.value / n;
+  // friedman()'s ranks give K to the best; the diagram's convention is 1 = best.
+  for (const double r : p.friedman.rank_sums)
+    p.mean_rank.push_back(static_cast<double>(K) + 1 - r / n);
+  p.letters = subgroupLetters(p.friedman.rank_sums, p.critical.value);
+  return p;
+}
+
+// What the evidence supports: the sign test's result, qualified by the design's own checks
+// (enough repetitions for every measure, experiments distinct from repetitions).
 std::string verdict(const Design& design, const EvaluationRuns& runs, const Analysis& a) {
   const auto& algs = design.algorithms;
   const SignTestResult& s = a.sign;
   std::ostringstream v;
   v << "Best: " << algs[s.best] << " (top subgroup in " << a.top_count[s.best] << " of "
-    << runs.experiments.size() * design.measures.size() << " experiment × measure cases), then "
-    << algs[s.second] << " (" << a.top_count[s.second] << "). Sign test " << algs[s.best] << " vs "
-    << algs[s.second] << (design.sign_test_pair.empty() ? "" : " (the design's pair)")
-    << " over the " << s.cases.size() << " experiment × measure cases: " << s.wins << " wins, "
-    << s.losses << " losses, " << s.ties << " ties, two-sided p = " << num(s.p_value, 3)
-    << (s.p_value <= design.alpha ? " (significant at α = " + num(design.alpha) + ")"
-                                  : " (not significant at α = " + num(design.alpha) + ")")
-    << ".";
+    << runs.experiments.size() * design.measures.size() << " experiment × measure cases";
+  if (!a.tied_with_best.empty()) {
+    v << "; tied on that count with";
+    for (const std::size_t k : a.tied_with_best) v << " " << algs[k];
+    v << ", ordered by total rank sum";
+  }
+  v << "), then " << algs[s.second] << " (" << a.top_count[s.second] << "). Sign test "
+    << algs[s.best] << " vs " << algs[s.second]
+    << (design.sign_test_pair.empty() ? "" : " (the design's pair)") << " over the "
+    << s.cases.size() << " experiment × measure cases: " << s.wins << " wins, " << s.losses
+    << " losses, " << s.ties << " ties, two-sided p = " << num(s.p_value, 3) << ".";
+  std::vector<std::string> short_of;
+  int most = 0;
+  for (const RepetitionsCheck& r : a.repetitions) {
+    if (r.enough) continue;
+    short_of.push_back(r.measure);
+    most = std::max(most, r.needed);
+  }
+  const bool overlap = a.overlap.available && a.overlap.volr >= 0;
+  const bool below = s.p_value <= design.alpha;
+  if (!below) {
+    v << " Not significant at α = " << num(design.alpha) << ".";
+  } else if (short_of.empty() && !overlap) {
+    v << " Significant at α = " << num(design.alpha)
+      << ", with enough repetitions for every measure"
+      << (a.overlap.available ? " and experiments distinct from repetitions (VOLR < 0)."
+                              : "; the overlap check needs the maps and was not run.");
+  } else {
+    v << " p is below α = " << num(design.alpha)
+      << ", but the design's own checks do not support a conclusion yet:";
+    if (!short_of.empty()) {
+      v << " the repetitions procedure asks for "
+        << (most < 0 ? std::string("more") : "up to " + std::to_string(most)) << " repetitions ("
+        << runs.repetitions << " run) for";
+      for (const std::string& m : short_of) v << " " << m;
+      v << (overlap ? ";" : ".");
+    }
+    if (overlap)
+      v << " experiments overlap with repetitions (VOLR = " << num(a.overlap.volr, 3) << " ≥ 0).";
+    v << " Treat the ranking as indicative.";
+  }
   return v.str();
 }
 
@@ -180,6 +238,12 @@ Analysis analyse(const Design& design, const EvaluationRuns& runs) {
   a.sign = signTest(design, runs, a);
   a.overlap = overlap(runs);
   a.repetitions = repetitionsChecks(design, runs);
+  for (const std::string& m : design.measures) a.pooled.push_back(pooledRanks(design, runs, m));
+  if (design.sign_test_pair.empty()) {
+    for (std::size_t k = 0; k < design.algorithms.size(); ++k)
+      if (k != a.sign.best && a.top_count[k] == a.top_count[a.sign.best])
+        a.tied_with_best.push_back(k);
+  }
   a.verdict = verdict(design, runs, a);
   return a;
 }

@@ -109,6 +109,23 @@ std::string statsJson(const Design& design, const EvaluationRuns& runs, const An
         {"max_sd", r.max_sd}, {"delta", r.delta}, {"needed", r.needed}, {"enough", r.enough}};
   }
   stats["repetitions_needed"] = reps;
+  Json pooled = Json::object();
+  for (const PooledRanks& p : a.pooled) {
+    Json per = Json::object();
+    for (std::size_t k = 0; k < K; ++k)
+      per[algs[k]] = {{"mean_rank", p.mean_rank[k]}, {"subgroups", p.letters[k]}};
+    pooled[p.measure] = {{"blocks", p.friedman.blocks},
+                         {"statistic", p.friedman.statistic},
+                         {"p_value", p.friedman.p_value},
+                         {"critical_rank_sum", p.critical.value},
+                         {"critical_method", p.critical.method},
+                         {"critical_difference", p.critical_difference},
+                         {"algorithms", per}};
+  }
+  stats["pooled_ranks"] = pooled;
+  Json tied = Json::array();
+  for (const std::size_t k : a.tied_with_best) tied.push_back(algs[k]);
+  stats["tied_with_best"] = tied;
   stats["verdict"] = a.verdict;
   return stats.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }

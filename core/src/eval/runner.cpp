@@ -61,6 +61,7 @@ RunOutcome runOne(const Design& design, const EvaluationRuns& plan, const Experi
       out.fused.push_back(session.fusedGlobal(a));
       out.rows.push_back(session.measures(a));
     }
+    out.path = session.path();
   }
   return out;
 }

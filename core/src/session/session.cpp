@@ -168,6 +168,7 @@ RunResult Session::run(const RunOptions& options) {
   st.fresh.assign(im.sensors.size(), 0);
   RunResult& result = st.result;
   Progress progress(options.progress);
+  im.path.clear();
   while (true) {
     const auto next = im.nextDriver();
     if (!next) {
@@ -195,6 +196,7 @@ RunResult Session::run(const RunOptions& options) {
     if (!fresh) continue;
     im.runCycle(config_, st);
     result.fusion_s += seconds(t2, Clock::now());
+    im.path.push_back(st.pose);
     result.cycles = ++st.cycle;
     progress.cycle(st.cycle, result.distance_cm, [&] { return im.fractionDone(config_, result); });
     if (config_.end.cycles && st.cycle >= *config_.end.cycles) {
@@ -208,6 +210,8 @@ RunResult Session::run(const RunOptions& options) {
   result.wall_s = seconds(wall0, Clock::now());
   return result;
 }
+
+const std::vector<Pose2D>& Session::path() const { return impl_->path; }
 
 void Session::addObserver(std::function<void(const CycleView&)> observer) {
   impl_->observers.push_back(std::move(observer));

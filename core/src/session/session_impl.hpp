@@ -147,6 +147,7 @@ struct Session::Impl {
   std::vector<detail::SensorSlot> sensors;
   std::vector<detail::FusionSlot> fusions;
   std::vector<std::function<void(const CycleView&)>> observers;
+  std::vector<Pose2D> path;  ///< the pose of every fusion cycle of the last run
   Blackboard board;
 
   // Wiring (wiring.cpp).

@@ -60,6 +60,17 @@ struct RepetitionsCheck {
   bool enough = false;
 };
 
+/// One measure's ranks over every (experiment, repetition) block pooled: what the
+/// critical-difference diagram draws (Demšar 2006, with this framework's critical value).
+struct PooledRanks {
+  std::string measure;
+  FriedmanResult friedman;           ///< over experiments × repetitions blocks
+  CriticalValue critical;            ///< on rank sums over those blocks
+  std::vector<double> mean_rank;     ///< per algorithm, 1 = best, K = worst
+  double critical_difference = 0;    ///< `critical.value` in mean-rank units
+  std::vector<std::string> letters;  ///< homogeneous subgroups, "A" = the best group
+};
+
 /// Everything the statistics say about one evaluation: plain data for stats.json and the report.
 struct Analysis {
   CriticalValue critical;
@@ -69,6 +80,9 @@ struct Analysis {
   SignTestResult sign;
   OverlapCheck overlap;
   std::vector<RepetitionsCheck> repetitions;  ///< per measure
+  std::vector<PooledRanks> pooled;            ///< per measure
+  /// Algorithms tied with the best on top-subgroup count (ordered by total rank sum instead).
+  std::vector<std::size_t> tied_with_best;
   std::string verdict;
 
   [[nodiscard]] const CaseTest& test(std::size_t experiment, std::size_t measure,

@@ -29,6 +29,7 @@ struct RunOutcome {
   // Kept for the first repetition only (pictures and plots).
   std::vector<Grid> fused, sensors;
   std::vector<std::vector<MeasureRow>> rows;
+  std::vector<Pose2D> path;  // the robot pose per cycle
   int cycles = 0;
 };
 

@@ -90,6 +90,8 @@ class GRIDFUSE_API Session {
   [[nodiscard]] UpdateRule fusionUpdate(const std::string& fusion) const;
   [[nodiscard]] const std::vector<MeasureRow>& measures(const std::string& fusion) const;
   [[nodiscard]] const std::string& poseChannel() const { return pose_channel_; }
+  /// The robot pose at every fusion cycle of the last run (what the pictures draw) [cm, rad].
+  [[nodiscard]] const std::vector<Pose2D>& path() const;
   [[nodiscard]] const Blackboard& blackboard() const;
 
   /// manifest.json of a finished run: configuration, plugins and their resolved parameters,
