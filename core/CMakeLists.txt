@@ -6,6 +6,7 @@ add_library(gridfuse_core SHARED
   src/grid/geometry.cpp
   src/grid/ops.cpp
   src/io/atomic_file.cpp
+  src/io/format.cpp
   src/io/output_dir.cpp
   src/io/grid_csv.cpp
   src/io/map_server.cpp
@@ -44,7 +45,7 @@ target_include_directories(gridfuse_core PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(gridfuse_core
   PUBLIC Eigen3::Eigen yaml-cpp Boost::headers
-  PRIVATE nlohmann_json::nlohmann_json Threads::Threads ${CMAKE_DL_LIBS})
+  PRIVATE nlohmann_json::nlohmann_json fmt::fmt Threads::Threads ${CMAKE_DL_LIBS})
 # Floating-point results must not depend on the CPU a kernel clone runs on (gridfuse/kernels/
 # simd.hpp) or on -march flags: no multiply-add contraction, for the core and everything built
 # against it.

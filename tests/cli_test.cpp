@@ -293,7 +293,8 @@ TEST(Cli, ProgressIsPlainLinesWithPercentageWhenNotATerminal) {
   const fs::path out = fs::temp_directory_path() / ("gridfuse_prog_" + std::to_string(::getpid()));
   const Result r = gridfuse("run " + kLab + " -o " + out.string());  // stderr is a pipe here
   ASSERT_EQ(r.code, 0) << r.out;
-  const std::regex line(R"(\ncycle \d+ +\d+%  ETA \d+ s  [\d.]+ m  \d+ cycles/s\n)");
+  const std::regex line(
+      R"(\ncycle \d+ +\d+%  ETA (\d+ s|\d+ min \d+ s)  [\d.]+ (cm|m)  [\d.]+ cycles/s\n)");
   EXPECT_TRUE(std::regex_search(r.out, line)) << r.out;
   EXPECT_EQ(r.out.find('\r'), std::string::npos);  // no redrawn line
   fs::remove_all(out);

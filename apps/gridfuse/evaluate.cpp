@@ -7,6 +7,7 @@
 #include "gridfuse/eval/analysis.hpp"
 #include "gridfuse/eval/outputs.hpp"
 #include "gridfuse/io/atomic_file.hpp"
+#include "gridfuse/io/format.hpp"
 #include "gridfuse/report/evaluation_report.hpp"
 #include "output.hpp"
 
@@ -73,8 +74,8 @@ class EvaluateCommand final : public Command {
     report::writeEvaluationReport(d, runs, analysis, dir->staging());
     writeStats(d, runs, analysis, dir->staging());
     dir->commit();
-    std::cout << "design " << d.name << ": " << runs.runs.size() << " sessions in " << runs.wall_s
-              << " s\n"
+    std::cout << "design " << d.name << ": " << runs.runs.size() << " sessions in "
+              << formatDuration(runs.wall_s) << "\n"
               << analysis.verdict << "\n"
               << "report:   " << (out / "report.md").string() << " and report.html\n"
               << "stats:    " << (out / "stats.json").string() << "\n"

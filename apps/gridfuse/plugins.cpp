@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "cli.hpp"
+#include "gridfuse/io/format.hpp"
 
 namespace gridfuse::cli {
 
@@ -54,11 +55,7 @@ void printParam(const ParamSpec& s) {
     std::cout << " [required]";
   if (s.min || s.max) {
     // Shortest form that reads back the same: 1, 0.5, 1e+30 (not 1.000000).
-    const auto num = [](double v) {
-      char b[32];
-      std::snprintf(b, sizeof b, "%.15g", v);
-      return std::string(b);
-    };
+    const auto num = [](double v) { return formatNumber(v); };
     std::cout << " in [" << (s.min ? num(*s.min) : "-inf") << ", " << (s.max ? num(*s.max) : "inf")
               << "]";
   }

@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "cli.hpp"
+#include "gridfuse/io/format.hpp"
 #include "gridfuse/report/session_report.hpp"
 #include "gridfuse/session/outputs.hpp"
 #include "gridfuse/session/session.hpp"
@@ -68,12 +69,9 @@ class RunCommand final : public Command {
                    {"manifest", (out / "manifest.json").string()}},
                   true);
     }
-    char figures[96];
-    std::snprintf(figures, sizeof figures, "%d cycles, %.1f m, ended by ", r.cycles,
-                  r.distance_cm / 100.0);
-    char wall[32];
-    std::snprintf(wall, sizeof wall, ", %.2f s\n", r.wall_s + r.output_s);
-    std::cout << "session " << cfg.name << ": " << figures << r.end_reason << wall
+    std::cout << "session " << cfg.name << ": " << r.cycles << " cycles, "
+              << formatDistance(r.distance_cm) << ", ended by " << r.end_reason << ", "
+              << formatDuration(r.wall_s + r.output_s) << "\n"
               << "maps:     " << (out / "global").string() << "/\n"
               << "sensors:  " << (out / "ls").string() << "/\n"
               << "measures: " << (out / "measures").string() << "/\n"

@@ -8,6 +8,7 @@
 
 #include "gridfuse/error.hpp"
 #include "gridfuse/io/atomic_file.hpp"
+#include "gridfuse/io/format.hpp"
 #include "gridfuse/io/grid_csv.hpp"
 #include "gridfuse/io/map_server.hpp"
 
@@ -144,6 +145,32 @@ TEST(Csv, MalformedInputNamesTheLine) {
   }
   std::istringstream crlf("1,2\r\n3,4\r\n");
   EXPECT_EQ(readCsvArray(crlf, "m.csv").sum(), 10);
+}
+
+}  // namespace
+}  // namespace gridfuse
+
+namespace gridfuse {
+namespace {
+
+TEST(Format, NumbersReadBackAsWritten) {
+  EXPECT_EQ(formatNumber(1), "1");
+  EXPECT_EQ(formatNumber(0.1), "0.1");
+  EXPECT_EQ(formatNumber(402.530407565983), "402.530407565983");
+  EXPECT_EQ(formatNumber(1e-7), "1e-07");
+  EXPECT_EQ(formatNumber(1e30), "1e+30");
+}
+
+TEST(Format, QuantitiesDurationsDistances) {
+  EXPECT_EQ(formatQuantity(402.530407565983, "cm"), "402.5 cm");
+  EXPECT_EQ(formatQuantity(0.021327, ""), "0.02133");
+  EXPECT_EQ(formatDuration(0.85), "850 ms");
+  EXPECT_EQ(formatDuration(14.6909), "14.7 s");
+  EXPECT_EQ(formatDuration(185), "3 min 05 s");
+  EXPECT_EQ(formatDuration(7440), "2 h 04 min");
+  EXPECT_EQ(formatDistance(35), "35 cm");
+  EXPECT_EQ(formatDistance(402.53), "4.0 m");
+  EXPECT_EQ(formatDistance(125000), "1.25 km");
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
 #include "gridfuse/plugin/params.hpp"
+#include "gridfuse/io/format.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -31,12 +32,7 @@ const char* toString(ParamType type) {
 
 namespace {
 
-std::string formatBound(double v) {
-  std::string s = std::to_string(v);
-  s.erase(s.find_last_not_of('0') + 1);
-  if (!s.empty() && s.back() == '.') s.pop_back();
-  return s;
-}
+std::string formatBound(double v) { return formatNumber(v); }
 
 void checkRange(const ParamSpec& spec, const ConfigNode& at, double v) {
   const bool low = spec.min && v < *spec.min;

@@ -2,6 +2,7 @@
 // cycle whenever a logical sensor produced a local grid.
 
 #include "gridfuse/session/session.hpp"
+#include "gridfuse/io/format.hpp"
 
 #include <unistd.h>
 
@@ -40,13 +41,16 @@ class Progress {
       tenths_ = static_cast<int>(*f * 10);
     }
     last_ = now;
-    char eta[48] = "";
-    if (f && *f > 0)
-      std::snprintf(eta, sizeof eta, "  %3.0f%%  ETA %.0f s", 100 * *f, elapsed * (1 - *f) / *f);
-    std::fprintf(
-        stderr,
-        tty_ ? "\rcycle %d%s  %.1f m  %.0f cycles/s   " : "cycle %d%s  %.1f m  %.0f cycles/s\n",
-        cycle, eta, distance_cm / 100, cycle / std::max(elapsed, 1e-9));
+    std::string line = "cycle " + std::to_string(cycle);
+    if (f && *f > 0) {
+      char percent[16];
+      std::snprintf(percent, sizeof percent, "  %3.0f%%", 100 * *f);
+      line += percent;
+      line += "  ETA " + formatDuration(std::max(1.0, std::round(elapsed * (1 - *f) / *f)));
+    }
+    line += "  " + formatDistance(distance_cm) + "  " +
+            formatQuantity(cycle / std::max(elapsed, 1e-9), "cycles/s", 3);
+    std::fprintf(stderr, tty_ ? "\r%s   " : "%s\n", line.c_str());
   }
   ~Progress() {
     if (enabled_ && tty_) std::fprintf(stderr, "\n");
@@ -121,8 +125,9 @@ void Session::Impl::updatePose(const std::string& pose_channel, std::size_t driv
   const std::string where = drivers[driver].inst.call("where", [](Driver& p) { return p.where(); });
 
   if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.yaw)) {
-    char text[96];
-    std::snprintf(text, sizeof text, "(%g cm, %g cm, %g rad)", pose.x, pose.y, pose.yaw);
+    const std::string text = "(" + formatQuantity(pose.x, "cm") + ", " +
+                             formatQuantity(pose.y, "cm") + ", " + formatQuantity(pose.yaw, "rad") +
+                             ")";
     throw DataError("the pose on '" + pose_channel + "'" + (where.empty() ? "" : " from " + where) +
                     " is not finite: " + text);
   }
