@@ -300,6 +300,41 @@ TEST(Cli, ProgressIsPlainLinesWithPercentageWhenNotATerminal) {
   fs::remove_all(out);
 }
 
+TEST(Cli, EveryConfigurationErrorOfAFileInOneRun) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("gridfuse_cli_all_" + std::to_string(::getpid()));
+  fs::create_directories(dir / "worlds");
+  fs::copy_file(GRIDFUSE_SOURCE_DIR "/configs/worlds/thesis_lab.yaml",
+                dir / "worlds" / "thesis_lab.yaml", fs::copy_options::overwrite_existing);
+  std::string lab = slurp(kLab);
+  const auto edit = [&](const std::string& from, const std::string& to) {
+    ASSERT_NE(lab.find(from), std::string::npos) << from;
+    lab.replace(lab.find(from), from.size(), to);
+  };
+  // Five independent mistakes: two in one sensor's parameters, one in another sensor, a fusion
+  // parameter and a fusion plugin's name.
+  edit("{combine: or}", "{combine: and, range_cm: 3}");
+  edit("params: {stride: 1}", "params: {stride: 0}");
+  edit("{min_votes: 1}", "{min_votes: some}");
+  edit("plugin: vote, params: {min_votes: all}", "plugin: voet, params: {min_votes: all}");
+  std::ofstream(dir / "bad.yaml") << lab;
+  const Result r = gridfuse("validate " + (dir / "bad.yaml").string());
+  EXPECT_EQ(r.code, 2) << r.out;  // the first error is a configuration error
+  for (const char* e : {"logical_sensors[0].params.combine: expected 'or' or 'probabilistic'",
+                        "logical_sensors[0].params.range_cm: unknown key",
+                        "logical_sensors[2].params.stride: value 0 is outside",
+                        "fusion[0].params.min_votes: expected 'majority', 'all' or an integer",
+                        "fusion[1].plugin: unknown fusion plugin 'voet' (did you mean 'vote'?)"}) {
+    EXPECT_NE(r.out.find(e), std::string::npos) << e << "\n" << r.out;
+  }
+  std::size_t lines = 0;
+  for (std::size_t at = r.out.find("error: "); at != std::string::npos;
+       at = r.out.find("error: ", at + 1))
+    ++lines;
+  EXPECT_EQ(lines, 5u) << r.out;
+  fs::remove_all(dir);
+}
+
 TEST(Cli, ConfigErrorsNameFileLineColumn) {
   const fs::path dir =
       fs::temp_directory_path() / ("gridfuse_cli_err_" + std::to_string(::getpid()));

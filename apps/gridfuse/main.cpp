@@ -31,6 +31,16 @@ bool unknownCommand(const CLI::App& app, int argc, char** argv) {
   return true;
 }
 
+// One "error: " line per error: a configuration with several errors reports them all.
+void printError(std::string_view message) {
+  while (true) {
+    const std::size_t end = message.find('\n');
+    std::cerr << "error: " << message.substr(0, end) << "\n";
+    if (end == std::string_view::npos) return;
+    message.remove_prefix(end + 1);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -56,10 +66,10 @@ int main(int argc, char** argv) {
     }
     return kUsage;
   } catch (const gridfuse::ConfigError& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    printError(e.what());
     return kUsage;
   } catch (const gridfuse::PluginLoadError& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    printError(e.what());
     return kPluginLoad;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";

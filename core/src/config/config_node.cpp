@@ -1,5 +1,7 @@
 #include "gridfuse/config/config_node.hpp"
 
+#include <cstdlib>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -153,6 +155,41 @@ std::string ConfigNode::location() const {
   return file + ":" + std::to_string(mark_.line + 1) + ":" + std::to_string(mark_.column + 1);
 }
 
+void ConfigErrorList::record(Kind kind, const std::string& message) {
+  if (empty()) first_ = kind;
+  std::size_t from = 0;
+  while (from <= message.size()) {
+    std::size_t end = message.find('\n', from);
+    if (end == std::string::npos) end = message.size();
+    std::string line = message.substr(from, end - from);
+    if (line.starts_with("... and ")) {  // a nested list's count of what it left out
+      dropped_ += std::strtoul(line.c_str() + 8, nullptr, 10);
+    } else if (!line.empty()) {
+      if (lines_.size() < limit_)
+        lines_.push_back(std::move(line));
+      else
+        ++dropped_;
+    }
+    from = end + 1;
+  }
+}
+
+void ConfigErrorList::throwIfAny() const {
+  if (empty()) return;
+  std::string message;
+  for (const std::string& l : lines_) message += (message.empty() ? "" : "\n") + l;
+  if (dropped_ > 0) message += "\n... and " + std::to_string(dropped_) + " more errors";
+  switch (first_) {
+    case Kind::kApiMismatch:
+      throw ApiVersionMismatch(message);
+    case Kind::kPluginLoad:
+      throw PluginLoadError(message);
+    case Kind::kConfig:
+      break;
+  }
+  throw ConfigError(message);
+}
+
 void ConfigNode::fail(const std::string& message) const {
   std::string prefix = location() + ": ";
   if (!path_.empty()) prefix += path_ + ": ";
@@ -203,17 +240,21 @@ ConfigNode ConfigNode::requireChild(const std::string& key) const {
 
 void ConfigNode::expectMap(const std::vector<std::string>& allowed) const {
   if (!node_.IsMap()) fail(std::string("expected a map, got ") + describeKind(node_));
+  ConfigErrorList errors;  // every unknown key, not only the first
   for (const auto& kv : node_) {
     const std::string key = kv.first.Scalar();
     bool ok = false;
     for (const auto& a : allowed) ok = ok || a == key;
     if (!ok) {
       const std::string hint = closestName(key, allowed);
-      ConfigNode(kv.second, childPath(key), source_, kv.first.Mark())
-          .fail("unknown key" + (hint.empty() ? "" : " (did you mean '" + hint + "'?)") +
-                "; allowed keys: " + joinQuoted(allowed));
+      errors.attempt([&] {
+        ConfigNode(kv.second, childPath(key), source_, kv.first.Mark())
+            .fail("unknown key" + (hint.empty() ? "" : " (did you mean '" + hint + "'?)") +
+                  "; allowed keys: " + joinQuoted(allowed));
+      });
     }
   }
+  errors.throwIfAny();
 }
 
 void ConfigNode::expectMap(std::initializer_list<std::string_view> allowed) const {

@@ -58,22 +58,28 @@ Params::Params(const ConfigNode& node, std::vector<ParamSpec> specs,
                             ? ConfigNode()
                             : ConfigNode::loadString(s.default_value, "default of " + s.name));
   }
+  // Every parameter is checked on its own, so one run reports all that are wrong.
+  ConfigErrorList errors;
   if (node_.defined()) {
     std::vector<std::string> names;
     for (const ParamSpec& s : specs_) names.push_back(s.name);
-    if (names.empty() && node_.isMap() && node_.size() > 0) {
+    if (!node_.isMap()) node_.expectMap(names);  // not a map: nothing else to check
+    if (names.empty() && node_.size() > 0) {
       node_[node_.keys().front()].fail("unknown parameter; this plugin takes no parameters");
     }
-    node_.expectMap(names);
+    errors.attempt([&] { node_.expectMap(names); });
   }
   for (std::size_t i = 0; i < specs_.size(); ++i) {
-    const ConfigNode v = node_[specs_[i].name];
-    if (v.defined()) {
-      check(specs_[i], v);
-    } else if (specs_[i].default_value.empty()) {
-      v.fail("required parameter is missing (" + specs_[i].description + ")");
-    }
+    errors.attempt([&] {
+      const ConfigNode v = node_[specs_[i].name];
+      if (v.defined()) {
+        check(specs_[i], v);
+      } else if (specs_[i].default_value.empty()) {
+        v.fail("required parameter is missing (" + specs_[i].description + ")");
+      }
+    });
   }
+  errors.throwIfAny();
 }
 
 void Params::check(const ParamSpec& spec, const ConfigNode& v) const {

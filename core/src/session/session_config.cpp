@@ -43,40 +43,49 @@ std::string resolvePlugin(const std::string& plugin, const std::filesystem::path
   return (dir / p).lexically_normal().string();
 }
 
+InstanceConfig parseInstance(const ConfigNode& e, EntryKind kind, std::set<std::string>& names,
+                             const std::filesystem::path& dir);
+
 std::vector<InstanceConfig> parseInstances(const ConfigNode& list, EntryKind kind,
                                            std::set<std::string>& names,
                                            const std::filesystem::path& dir) {
-  const bool with_input = kind == EntryKind::kSensor;
   list.expectSequence();
   std::vector<InstanceConfig> out;
+  ConfigErrorList errors;  // every entry on its own: one run reports them all
   for (std::size_t i = 0; i < list.size(); ++i) {
-    const ConfigNode e = list[i];
-    if (kind == EntryKind::kSensor) {
-      e.expectMap({"name", "plugin", "input", "params"});
-    } else if (kind == EntryKind::kFusion) {
-      e.expectMap({"name", "plugin", "params", "update"});
-    } else {
-      e.expectMap({"name", "plugin", "params"});
-    }
-    InstanceConfig c;
-    c.node = e;
-    c.name = e.require<std::string>("name");
-    if (!isPortableName(c.name))
-      e["name"].fail(std::string("'") + c.name + "': " + kPortableNameRule);
-    if (!names.insert(c.name).second) e["name"].fail("duplicate instance name '" + c.name + "'");
-    c.plugin = resolvePlugin(e.require<std::string>("plugin"), dir);
-    if (with_input) {
-      c.input = e.require<std::string>("input");
-      if (c.input.find('/') == std::string::npos) {
-        e["input"].fail("expected '<driver>/<channel>', e.g. 'lab/sonar'");
-      }
-    }
-    c.params = e["params"];
-    if (c.params.defined() && !c.params.isMap()) c.params.fail("expected a map of parameters");
-    if (kind == EntryKind::kFusion && e["update"].defined()) c.update = parseUpdate(e["update"]);
-    out.push_back(std::move(c));
+    errors.attempt([&] { out.push_back(parseInstance(list[i], kind, names, dir)); });
   }
+  errors.throwIfAny();
   return out;
+}
+
+InstanceConfig parseInstance(const ConfigNode& e, EntryKind kind, std::set<std::string>& names,
+                             const std::filesystem::path& dir) {
+  const bool with_input = kind == EntryKind::kSensor;
+  if (kind == EntryKind::kSensor) {
+    e.expectMap({"name", "plugin", "input", "params"});
+  } else if (kind == EntryKind::kFusion) {
+    e.expectMap({"name", "plugin", "params", "update"});
+  } else {
+    e.expectMap({"name", "plugin", "params"});
+  }
+  InstanceConfig c;
+  c.node = e;
+  c.name = e.require<std::string>("name");
+  if (!isPortableName(c.name))
+    e["name"].fail(std::string("'") + c.name + "': " + kPortableNameRule);
+  if (!names.insert(c.name).second) e["name"].fail("duplicate instance name '" + c.name + "'");
+  c.plugin = resolvePlugin(e.require<std::string>("plugin"), dir);
+  if (with_input) {
+    c.input = e.require<std::string>("input");
+    if (c.input.find('/') == std::string::npos) {
+      e["input"].fail("expected '<driver>/<channel>', e.g. 'lab/sonar'");
+    }
+  }
+  c.params = e["params"];
+  if (c.params.defined() && !c.params.isMap()) c.params.fail("expected a map of parameters");
+  if (kind == EntryKind::kFusion && e["update"].defined()) c.update = parseUpdate(e["update"]);
+  return c;
 }
 
 GridGeometry parseGrid(const ConfigNode& n, bool global, double local_cell) {
@@ -231,36 +240,61 @@ SessionConfig parseSession(const ConfigNode& root) {
   SessionConfig cfg;
   cfg.root = root;
   cfg.file = root.file();
-  root.expectMap({"session", "local_grid", "global_grid", "plugin_paths", "drivers",
-                  "logical_sensors", "fusion", "faults", "outputs", "evaluation"});
-  parseHeader(root.requireChild("session"), cfg);
-  cfg.local_grid = parseGrid(root.requireChild("local_grid"), false, 0.0);
-  checkCells(root["local_grid"], cfg.local_grid, cfg.limits.max_grid_cells, "max_grid_cells");
-  parseGlobalGrid(root.requireChild("global_grid"), cfg);
-  checkCells(root["global_grid"], cfg.global_grid, cfg.limits.max_map_cells, "max_map_cells");
-
-  const ConfigNode pp = root["plugin_paths"];
-  pp.expectSequence();
-  for (std::size_t i = 0; i < pp.size(); ++i) {
-    std::filesystem::path p = pp[i].as<std::string>();
-    cfg.plugin_paths.push_back(p.is_absolute() ? p : cfg.dir() / p);
-  }
+  // Each section (and each list entry) is parsed on its own so that one run reports every
+  // error of the file; a section that needs another one is skipped when that one failed.
+  ConfigErrorList errors;
+  errors.attempt([&] {
+    root.expectMap({"session", "local_grid", "global_grid", "plugin_paths", "drivers",
+                    "logical_sensors", "fusion", "faults", "outputs", "evaluation"});
+  });
+  const bool header = errors.attempt([&] { parseHeader(root.requireChild("session"), cfg); });
+  const bool local = errors.attempt([&] {
+    cfg.local_grid = parseGrid(root.requireChild("local_grid"), false, 0.0);
+    if (header)
+      checkCells(root["local_grid"], cfg.local_grid, cfg.limits.max_grid_cells, "max_grid_cells");
+  });
+  const bool global = local && errors.attempt([&] {
+    parseGlobalGrid(root.requireChild("global_grid"), cfg);
+    if (header)
+      checkCells(root["global_grid"], cfg.global_grid, cfg.limits.max_map_cells, "max_map_cells");
+  });
+  errors.attempt([&] {
+    const ConfigNode pp = root["plugin_paths"];
+    pp.expectSequence();
+    for (std::size_t i = 0; i < pp.size(); ++i) {
+      std::filesystem::path p = pp[i].as<std::string>();
+      cfg.plugin_paths.push_back(p.is_absolute() ? p : cfg.dir() / p);
+    }
+  });
 
   std::set<std::string> names;
-  cfg.drivers = parseInstances(root.requireChild("drivers"), EntryKind::kDriver, names, cfg.dir());
-  if (cfg.drivers.empty()) root["drivers"].fail("a session needs at least one driver");
-  cfg.logical_sensors =
-      parseInstances(root.requireChild("logical_sensors"), EntryKind::kSensor, names, cfg.dir());
-  if (cfg.logical_sensors.empty()) {
-    root["logical_sensors"].fail("a session needs at least one logical sensor");
-  }
-  cfg.fusion = parseInstances(root["fusion"], EntryKind::kFusion, names, cfg.dir());
+  errors.attempt([&] {
+    cfg.drivers =
+        parseInstances(root.requireChild("drivers"), EntryKind::kDriver, names, cfg.dir());
+    if (cfg.drivers.empty()) root["drivers"].fail("a session needs at least one driver");
+  });
+  const bool sensors = errors.attempt([&] {
+    cfg.logical_sensors =
+        parseInstances(root.requireChild("logical_sensors"), EntryKind::kSensor, names, cfg.dir());
+    if (cfg.logical_sensors.empty()) {
+      root["logical_sensors"].fail("a session needs at least one logical sensor");
+    }
+  });
+  errors.attempt(
+      [&] { cfg.fusion = parseInstances(root["fusion"], EntryKind::kFusion, names, cfg.dir()); });
 
-  const ConfigNode faults = root["faults"];
-  faults.expectSequence();
-  for (std::size_t i = 0; i < faults.size(); ++i)
-    cfg.faults.push_back(parseFault(faults[i], cfg.logical_sensors));
-  parseEvaluationAndOutputs(root, cfg);
+  if (sensors) {  // faults name logical sensors
+    errors.attempt([&] {
+      const ConfigNode faults = root["faults"];
+      faults.expectSequence();
+      ConfigErrorList each;
+      for (std::size_t i = 0; i < faults.size(); ++i)
+        each.attempt([&] { cfg.faults.push_back(parseFault(faults[i], cfg.logical_sensors)); });
+      each.throwIfAny();
+    });
+  }
+  if (global) errors.attempt([&] { parseEvaluationAndOutputs(root, cfg); });
+  errors.throwIfAny();
   return cfg;
 }
 

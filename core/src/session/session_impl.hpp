@@ -150,14 +150,21 @@ struct Session::Impl {
   std::vector<Pose2D> path;  ///< the pose of every fusion cycle of the last run
   Blackboard board;
 
-  // Wiring (wiring.cpp).
-  void wireDrivers(const SessionConfig& config, PluginRegistry& registry,
-                   const PluginContext& base);
+  // Wiring (wiring.cpp). Each instance is wired on its own and its configuration errors are
+  // recorded in `errors`; a logical sensor reading from a driver that failed is not checked.
+  void wireDrivers(const SessionConfig& config, PluginRegistry& registry, const PluginContext& base,
+                   ConfigErrorList& errors, std::set<std::string>& failed);
   [[nodiscard]] std::string findPoseChannel(const SessionConfig& config) const;
-  void wireSensors(const SessionConfig& config, PluginRegistry& registry,
-                   const PluginContext& base);
-  void wireFusions(const SessionConfig& config, PluginRegistry& registry,
-                   const PluginContext& base);
+  void wireSensors(const SessionConfig& config, PluginRegistry& registry, const PluginContext& base,
+                   ConfigErrorList& errors, const std::set<std::string>& failed_drivers);
+  void wireFusions(const SessionConfig& config, PluginRegistry& registry, const PluginContext& base,
+                   ConfigErrorList& errors);
+  void wireDriver(const SessionConfig& config, PluginRegistry& registry, const PluginContext& base,
+                  const InstanceConfig& cfg);
+  void wireSensor(const SessionConfig& config, PluginRegistry& registry, const PluginContext& base,
+                  const InstanceConfig& cfg, bool check_input);
+  void wireFusion(const SessionConfig& config, PluginRegistry& registry, const PluginContext& base,
+                  const InstanceConfig& cfg);
 
   // The run (session.cpp): the next reading, the pose, the logical sensors.
   [[nodiscard]] std::optional<std::pair<std::size_t, double>> nextDriver() const;

@@ -92,19 +92,25 @@ using detail::joined;
 using detail::makeInstance;
 
 void Session::Impl::wireDrivers(const SessionConfig& config, PluginRegistry& registry,
-                                const PluginContext& base) {
+                                const PluginContext& base, ConfigErrorList& errors,
+                                std::set<std::string>& failed) {
   for (const InstanceConfig& cfg : config.drivers) {
-    PluginContext ctx = base;
-    ctx.seed = instanceSeed(config.seed, cfg.name);
-    detail::DriverSlot d{makeInstance<Driver>(registry, cfg, ctx), nullptr};
-    std::set<std::string> names;
-    for (const ChannelSpec& ch : d.inst.call("channels", [](Driver& p) { return p.channels(); })) {
-      board.declare(cfg.name + "/" + ch.name, ch.type);
-      names.insert(ch.name);
-    }
-    d.out = std::make_unique<detail::Publisher>(board, cfg.name, std::move(names), d.inst.plugin);
-    drivers.push_back(std::move(d));
+    if (!errors.attempt([&] { wireDriver(config, registry, base, cfg); })) failed.insert(cfg.name);
   }
+}
+
+void Session::Impl::wireDriver(const SessionConfig& config, PluginRegistry& registry,
+                               const PluginContext& base, const InstanceConfig& cfg) {
+  PluginContext ctx = base;
+  ctx.seed = instanceSeed(config.seed, cfg.name);
+  detail::DriverSlot d{makeInstance<Driver>(registry, cfg, ctx), nullptr};
+  std::set<std::string> names;
+  for (const ChannelSpec& ch : d.inst.call("channels", [](Driver& p) { return p.channels(); })) {
+    board.declare(cfg.name + "/" + ch.name, ch.type);
+    names.insert(ch.name);
+  }
+  d.out = std::make_unique<detail::Publisher>(board, cfg.name, std::move(names), d.inst.plugin);
+  drivers.push_back(std::move(d));
 }
 
 std::string Session::Impl::findPoseChannel(const SessionConfig& config) const {
@@ -132,66 +138,79 @@ std::string Session::Impl::findPoseChannel(const SessionConfig& config) const {
 }
 
 void Session::Impl::wireSensors(const SessionConfig& config, PluginRegistry& registry,
-                                const PluginContext& base) {
+                                const PluginContext& base, ConfigErrorList& errors,
+                                const std::set<std::string>& failed_drivers) {
   for (const InstanceConfig& cfg : config.logical_sensors) {
-    PluginContext ctx = base;
-    ctx.seed = instanceSeed(config.seed, cfg.name);
-    detail::SensorSlot s{makeInstance<LogicalSensor>(registry, cfg, ctx), "ls/" + cfg.name, 0, 0,
-                         Grid(config.global_grid)};
-    const ReadingType wants =
-        s.inst.call("inputType", [](LogicalSensor& p) { return p.inputType(); });
-    const auto has = board.typeOf(cfg.input);
-    if (!has) {
-      std::vector<std::string> same_type;
-      for (const auto& c : board.channels()) {
-        if (board.typeOf(c) == wants) same_type.push_back(c);
-      }
-      cfg.node["input"].fail("no channel '" + cfg.input + "'; " + wants.name +
-                             " channels: " + joined(same_type));
-    }
-    if (*has != wants) {
-      const bool same_name = has->name == wants.name;
-      cfg.node["input"].fail("channel '" + cfg.input + "' carries " +
-                             (same_name ? has->str() : has->name) + " but plugin '" + cfg.plugin +
-                             "' reads " + (same_name ? wants.str() : wants.name));
-    }
-    board.declare(s.channel, readingType<LocalGrid>());
-    sensors.push_back(std::move(s));
+    const bool from_failed = failed_drivers.count(cfg.input.substr(0, cfg.input.find('/'))) > 0;
+    errors.attempt([&] { wireSensor(config, registry, base, cfg, !from_failed); });
   }
 }
 
-void Session::Impl::wireFusions(const SessionConfig& config, PluginRegistry& registry,
-                                const PluginContext& base) {
-  for (const InstanceConfig& cfg : config.fusion) {
-    PluginContext ctx = base;
-    ctx.seed = instanceSeed(config.seed, cfg.name);
-    detail::FusionSlot f{
-        makeInstance<FusionAlgorithm>(registry, cfg, ctx),
-        "fusion/" + cfg.name,
-        cfg.update.value_or(UpdateRule{config.global_accumulate, config.global_update}),
-        {Grid(config.global_grid), {}},
-        {}};
-    if (f.update.accumulate) {
-      const bool can =
-          f.inst.call("canAccumulate", [](FusionAlgorithm& p) { return p.canAccumulate(); });
-      if (!can && cfg.update) {
-        cfg.node["update"].fail("plugin '" + cfg.plugin +
-                                "' cannot accumulate a global map; expected 'overwrite_nonzero', "
-                                "'max', 'overwrite' or 'overwrite_observed'");
-      }
-      f.update.accumulate = can;  // global_grid.update: accumulate → overwrite_nonzero otherwise
+void Session::Impl::wireSensor(const SessionConfig& config, PluginRegistry& registry,
+                               const PluginContext& base, const InstanceConfig& cfg,
+                               bool check_input) {
+  PluginContext ctx = base;
+  ctx.seed = instanceSeed(config.seed, cfg.name);
+  detail::SensorSlot s{makeInstance<LogicalSensor>(registry, cfg, ctx), "ls/" + cfg.name, 0, 0,
+                       Grid(config.global_grid)};
+  const ReadingType wants =
+      s.inst.call("inputType", [](LogicalSensor& p) { return p.inputType(); });
+  const auto has = board.typeOf(cfg.input);
+  if (!check_input) return;  // its driver failed: its channels are unknown
+  if (!has) {
+    std::vector<std::string> same_type;
+    for (const auto& c : board.channels()) {
+      if (board.typeOf(c) == wants) same_type.push_back(c);
     }
-    if (f.update.accumulate) {
-      f.global.layers =
-          f.inst.call("globalLayers", [](FusionAlgorithm& p) { return p.globalLayers(); });
-      for (Layer& l : f.global.layers) {
-        detail::checkLayerName(cfg, l.name);
-        l.grid = WeightGrid(config.global_grid, l.neutral);
-      }
-    }
-    board.declare(f.channel, readingType<LocalGrid>());
-    fusions.push_back(std::move(f));
+    cfg.node["input"].fail("no channel '" + cfg.input + "'; " + wants.name +
+                           " channels: " + joined(same_type));
   }
+  if (*has != wants) {
+    const bool same_name = has->name == wants.name;
+    cfg.node["input"].fail("channel '" + cfg.input + "' carries " +
+                           (same_name ? has->str() : has->name) + " but plugin '" + cfg.plugin +
+                           "' reads " + (same_name ? wants.str() : wants.name));
+  }
+  board.declare(s.channel, readingType<LocalGrid>());
+  sensors.push_back(std::move(s));
+}
+
+void Session::Impl::wireFusions(const SessionConfig& config, PluginRegistry& registry,
+                                const PluginContext& base, ConfigErrorList& errors) {
+  for (const InstanceConfig& cfg : config.fusion)
+    errors.attempt([&] { wireFusion(config, registry, base, cfg); });
+}
+
+void Session::Impl::wireFusion(const SessionConfig& config, PluginRegistry& registry,
+                               const PluginContext& base, const InstanceConfig& cfg) {
+  PluginContext ctx = base;
+  ctx.seed = instanceSeed(config.seed, cfg.name);
+  detail::FusionSlot f{
+      makeInstance<FusionAlgorithm>(registry, cfg, ctx),
+      "fusion/" + cfg.name,
+      cfg.update.value_or(UpdateRule{config.global_accumulate, config.global_update}),
+      {Grid(config.global_grid), {}},
+      {}};
+  if (f.update.accumulate) {
+    const bool can =
+        f.inst.call("canAccumulate", [](FusionAlgorithm& p) { return p.canAccumulate(); });
+    if (!can && cfg.update) {
+      cfg.node["update"].fail("plugin '" + cfg.plugin +
+                              "' cannot accumulate a global map; expected 'overwrite_nonzero', "
+                              "'max', 'overwrite' or 'overwrite_observed'");
+    }
+    f.update.accumulate = can;  // global_grid.update: accumulate → overwrite_nonzero otherwise
+  }
+  if (f.update.accumulate) {
+    f.global.layers =
+        f.inst.call("globalLayers", [](FusionAlgorithm& p) { return p.globalLayers(); });
+    for (Layer& l : f.global.layers) {
+      detail::checkLayerName(cfg, l.name);
+      l.grid = WeightGrid(config.global_grid, l.neutral);
+    }
+  }
+  board.declare(f.channel, readingType<LocalGrid>());
+  fusions.push_back(std::move(f));
 }
 
 Session::Session(SessionConfig config, PluginRegistry& registry, bool strict)
@@ -202,10 +221,15 @@ Session::Session(SessionConfig config, PluginRegistry& registry, bool strict)
   base.sensors = sensor_names_;
   base.session_dir = config_.dir();
   base.strict = strict;
-  impl_->wireDrivers(config_, registry, base);
-  pose_channel_ = impl_->findPoseChannel(config_);
-  impl_->wireSensors(config_, registry, base);
-  impl_->wireFusions(config_, registry, base);
+  // Every instance is wired even when an earlier one failed, so one run reports all errors.
+  ConfigErrorList errors;
+  std::set<std::string> failed_drivers;
+  impl_->wireDrivers(config_, registry, base, errors, failed_drivers);
+  if (failed_drivers.empty())
+    errors.attempt([&] { pose_channel_ = impl_->findPoseChannel(config_); });
+  impl_->wireSensors(config_, registry, base, errors, failed_drivers);
+  impl_->wireFusions(config_, registry, base, errors);
+  errors.throwIfAny();
 }
 
 Session::~Session() = default;

@@ -23,6 +23,45 @@ namespace gridfuse {
                                                    const std::vector<std::string>& candidates,
                                                    std::size_t max_distance = 2);
 
+/// The configuration errors of the independent parts of a file (sections, list entries,
+/// parameters), so that one run reports them all instead of one per attempt.
+///
+/// `attempt` runs a part and records the ConfigError or PluginLoadError it throws (one message per
+/// line of it); `throwIfAny` then throws one error of the first recorded kind whose message lists
+/// them, one per line, at most `limit` and a count of the rest. A part that depends on a failed
+/// one should be skipped (its errors would only repeat the first).
+class GRIDFUSE_API ConfigErrorList {
+ public:
+  explicit ConfigErrorList(std::size_t limit = 20) : limit_(limit) {}
+
+  /// Runs `part`; returns false if it threw a ConfigError or PluginLoadError (recorded).
+  template <typename Part>
+  bool attempt(Part&& part) {
+    try {
+      part();
+      return true;
+    } catch (const ApiVersionMismatch& e) {
+      record(Kind::kApiMismatch, e.what());
+    } catch (const PluginLoadError& e) {
+      record(Kind::kPluginLoad, e.what());
+    } catch (const ConfigError& e) {
+      record(Kind::kConfig, e.what());
+    }
+    return false;
+  }
+  [[nodiscard]] bool empty() const { return lines_.empty() && dropped_ == 0; }
+  /// @throws ConfigError, PluginLoadError or ApiVersionMismatch (the first recorded kind).
+  void throwIfAny() const;
+
+ private:
+  enum class Kind { kConfig, kPluginLoad, kApiMismatch };
+  void record(Kind kind, const std::string& message);
+  std::size_t limit_;
+  std::vector<std::string> lines_;
+  std::size_t dropped_ = 0;
+  Kind first_ = Kind::kConfig;
+};
+
 /// A YAML node that knows where it came from, so every error can say
 /// `file:line:col: key.path: what is wrong`.
 ///
