@@ -60,6 +60,10 @@ if(GRIDFUSE_BUILD_BENCH)
 endif()
 
 install(DIRECTORY configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/gridfuse/configs)
+# The documents the configs, help texts and plugin descriptions refer to (docs/algorithms.md).
+install(FILES README.md LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs FILES_MATCHING PATTERN "*.md"
+        PATTERN "*.png")
 
 # CMake package: find_package(GridFuse CONFIG) gives GridFuse::core and gridfuse_add_plugin().
 include(CMakePackageConfigHelpers)

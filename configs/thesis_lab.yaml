@@ -1,10 +1,10 @@
 # The thesis lab session (Kapach 2007): the simulated Pioneer 2-AT drives 400 cm straight
-# through the lab of SPEC 7/10; seven logical sensors feed ten fusion algorithms side by side.
+# through the lab of algorithms.md §7/10; seven logical sensors feed ten fusion algorithms side by side.
 #   gridfuse run configs/thesis_lab.yaml --out out/thesis-lab
 session: {name: thesis-lab, seed: 1, end: {distance_cm: 400}}
-local_grid: {size_x_cm: 140, size_y_cm: 240, cell_cm: 5}           # SPEC 2.1: 28 x 48
-global_grid: {size_x_cm: 800, size_y_cm: 240, update: overwrite_nonzero}  # SPEC 2.2: 160 x 48
-evaluation: {world: worlds/thesis_lab.yaml}                       # SPEC 7 truth map, SPEC 8 measures
+local_grid: {size_x_cm: 140, size_y_cm: 240, cell_cm: 5}           # algorithms.md §2.1: 28 x 48
+global_grid: {size_x_cm: 800, size_y_cm: 240, update: overwrite_nonzero}  # algorithms.md §2.2: 160 x 48
+evaluation: {world: worlds/thesis_lab.yaml}                       # algorithms.md §7 truth map, algorithms.md §8 measures
 
 drivers:
   - name: lab
@@ -14,7 +14,7 @@ drivers:
       speed_cm_s: 10
       sonar_s: 0.35          # sonar read → fuse
       laser_s: 0.35          # laser read → fuse
-      camera_pan_s: 0.6      # 4 pans → fuse: about 38 fusion cycles over 400 cm (SPEC 3)
+      camera_pan_s: 0.6      # 4 pans → fuse: about 38 fusion cycles over 400 cm (algorithms.md §3)
       camera_pans_deg: [-50.1, -16.7, 16.7, 50.1]
 
 logical_sensors:
@@ -43,7 +43,7 @@ fusion:
     plugin: afl
     params:
       smoothing: exponential  # the appendix code (docs/results.md: the prose's two-point mean fits no better)
-      initial: &afl_initial   # SPEC 5.3
+      initial: &afl_initial   # algorithms.md §5.3
         US1: {tt: 0.85, ff: 0.90}
         US2: {tt: 0.78, ff: 0.91}
         CAM1: {tt: 0.80, ff: 0.70}
@@ -60,7 +60,7 @@ fusion:
       enhancement: false
       smoothing: exponential
       first_cycle: weight_sum_divisor
-      initial_weights: &adpwa_initial   # SPEC 5.3
+      initial_weights: &adpwa_initial   # algorithms.md §5.3
         {US1: 0.3, US2: 0.3, CAM1: 0.1, CAM2: 0.1, CAM3: 0.1, LASER1: 1.0, LASER2: 1.0}
   - {name: AdpWA2, plugin: adpwa, params: {performance_measure: type2, enhancement: false, smoothing: exponential, first_cycle: weight_sum_divisor, initial_weights: *adpwa_initial}}
   - {name: AdpWA3, plugin: adpwa, params: {performance_measure: type1, enhancement: true, smoothing: exponential, first_cycle: weight_sum_divisor, initial_weights: *adpwa_initial}}

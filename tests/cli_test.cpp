@@ -113,7 +113,7 @@ TEST_F(ThesisLab, SameSeedGivesByteIdenticalOutputs) {
 TEST_F(ThesisLab, LaserMarksAreTightOnTheCylinders) {
   // Error budget: 4 cm stamp + 3.5 cm half cell diagonal + laser noise (±1.5 cm systematic,
   // σ 0.5) + odometry drift, plus the thesis's whole-cell flooring of the robot position when
-  // pasting (SPEC 2.2, up to 5 cm). Most marks are within 10 cm, none beyond 15 cm.
+  // pasting (algorithms.md §2.2, up to 5 cm). Most marks are within 10 cm, none beyond 15 cm.
   const Grid::Array l = map("ls/LASER1.csv");
   int cells = 0, within10 = 0;
   for (int i = 0; i < l.rows(); ++i)

@@ -94,7 +94,8 @@ TEST_F(Replay, RotatedScanIsPastedAtItsWorldPosition) {
             2)
       << yaml;
   // Exactly one occupied cell, within one cell of (201, 401) cm: the robot position is floored
-  // to the 5 cm lattice and the rotated local grid is resampled nearest-cell (SPEC 2.2, 2.3).
+  // to the 5 cm lattice and the rotated local grid is resampled nearest-cell (algorithms.md
+  // §2.2, 2.3).
   ASSERT_EQ((g > 0).count(), 1);
   Eigen::Index row = 0, col = 0;
   (void)g.maxCoeff(&row, &col);

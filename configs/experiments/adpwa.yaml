@@ -1,4 +1,4 @@
-# SPEC 9.1, second table: the AdpWA set (AdpWA1-4 and AFL), 4 experiments x 6 repetitions.
+# algorithms.md §9.1, second table: the AdpWA set (AdpWA1-4 and AFL), 4 experiments x 6 repetitions.
 #   gridfuse evaluate configs/experiments/adpwa.yaml --out out/adpwa
 design:
   name: adpwa

@@ -1,4 +1,4 @@
-# SPEC 9.1, first table: the extended framework (OR, AND, MOST, AFL), 7 experiments x 7 repetitions.
+# algorithms.md §9.1, first table: the extended framework (OR, AND, MOST, AFL), 7 experiments x 7 repetitions.
 #   gridfuse evaluate configs/experiments/extended_framework.yaml --out out/extended-framework
 design:
   name: extended-framework

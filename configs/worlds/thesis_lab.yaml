@@ -1,5 +1,5 @@
-# The thesis lab (SPEC 7 and 10): a 574 x 240 cm black path with five red cylinders and flat
-# light-brown decoys. Y positions are given from the right edge of the path, as in SPEC 7.
+# The thesis lab (algorithms.md §7 and 10): a 574 x 240 cm black path with five red cylinders and flat
+# light-brown decoys. Y positions are given from the right edge of the path, as in algorithms.md §7.
 floor: {length_cm: 574, width_cm: 240, colour: [35, 35, 35], texture_sigma: 6}
 cylinders:   # red corrugated cardboard, Ø 25 cm, 50 cm high
   - {x_cm: 105, y_from_right_cm: 200, diameter_cm: 25, height_cm: 50, colour: [230, 70, 50]}

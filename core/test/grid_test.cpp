@@ -8,7 +8,7 @@
 namespace gridfuse {
 namespace {
 
-GridGeometry lab() { return GridGeometry::centred(140, 240, 5); }  // SPEC 2.1: 28 x 48
+GridGeometry lab() { return GridGeometry::centred(140, 240, 5); }  // algorithms.md §2.1: 28 x 48
 
 Grid numbered(const GridGeometry& g) {
   Grid out(g);

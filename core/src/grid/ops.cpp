@@ -77,7 +77,7 @@ Grid rigidShift(const Grid& grid, const Pose2D& from, const Pose2D& to) {
   // delta = pose of the new frame in the old frame; a point p (new frame) is delta.apply(p) (old).
   Pose2D delta = from.between(to);
   const double c = grid.geometry().cellCm();
-  const double dr = truncCells(delta.x / c), dc = truncCells(delta.y / c);  // SPEC 2.3
+  const double dr = truncCells(delta.x / c), dc = truncCells(delta.y / c);  // algorithms.md §2.3
   if (noRotation(delta.yaw)) {
     return translateCells(grid, -static_cast<int>(dr), -static_cast<int>(dc));
   }

@@ -28,7 +28,7 @@ std::array<double, 2> parseRange(const ConfigNode& n) {
   return {lo, hi};
 }
 
-// Round half away from zero (SPEC 7).
+// Round half away from zero (algorithms.md §7).
 long roundAway(double v) {
   return static_cast<long>(v < 0 ? -std::floor(-v + 0.5) : std::floor(v + 0.5));
 }
@@ -59,7 +59,8 @@ World parseWorld(const ConfigNode& root) {
     c.expectMap({"x_cm", "y_from_right_cm", "diameter_cm", "height_cm", "colour"});
     Cylinder k;
     k.x_cm = c.require<double>("x_cm");
-    // SPEC 7 gives Y from the right edge (the column-0 edge); store Y from the centre line.
+    // algorithms.md §7 gives Y from the right edge (the column-0 edge); store Y from the centre
+    // line.
     k.y_cm = c.require<double>("y_from_right_cm") - w.width_cm / 2;
     k.diameter_cm = c.get<double>("diameter_cm", k.diameter_cm);
     k.height_cm = c.get<double>("height_cm", k.height_cm);

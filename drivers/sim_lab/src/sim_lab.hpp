@@ -24,7 +24,8 @@ struct RayHit {
 
 /// Renders what the camera sees of `world` (+ `decoys`) from robot pose `pose` at pan `pan`
 /// [rad]: for every pixel the calibration gives the floor point, which is shaded by what lies
-/// there, times the lighting gain. Consistent with the calibration by construction (SPEC 10).
+/// there, times the lighting gain. Consistent with the calibration by construction (algorithms.md
+/// §10).
 struct CameraRender {
   int width = 768, height = 576;
   CameraCalibration calibration;

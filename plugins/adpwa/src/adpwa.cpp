@@ -353,7 +353,7 @@ GRIDFUSE_KERNEL double type2Sum(const std::int32_t* __restrict__ p, const float*
   return sum;
 }
 
-// The agreement measure's sums (SPEC 6.5, ours), in 8 lanes.
+// The agreement measure's sums (algorithms.md §6.5, ours), in 8 lanes.
 GRIDFUSE_KERNEL void agreementSums(const std::int32_t* __restrict__ p,
                                    const std::int32_t* __restrict__ f, long m, AgreementSums& a) {
   const I8 zero = {};
@@ -426,9 +426,9 @@ FusionOutput AdpWa::fuse(const FusionInput& input) {
   std::vector<float> scaled(n);
   for (std::size_t i = 0; i < n; ++i) scaled[i] = static_cast<float>(w[i] / divisor);
 
-  // One tiled pass: per tile, accumulate sum / count / weighted sum over the sensors (SPEC 6.3),
-  // decide the tile's cells, then accumulate each sensor's feedback against them. Every input is
-  // read once from memory; the tile's accumulators stay in L1.
+  // One tiled pass: per tile, accumulate sum / count / weighted sum over the sensors (algorithms.md
+  // §6.3), decide the tile's cells, then accumulate each sensor's feedback against them. Every
+  // input is read once from memory; the tile's accumulators stay in L1.
   Grid fused(context().local_grid);
   std::int32_t* out = fused.data().data();
   const long cells = fused.data().size();

@@ -5,8 +5,8 @@
 
 namespace gridfuse::plugins {
 
-/// Map enhancement of SPEC 6.4: an occupied cell with n in-grid neighbours, m of them occupied,
-/// becomes v + ⌈mean of the m occupied neighbours⌉ if 2m ≥ n, else 0; empty cells stay 0.
+/// Map enhancement of algorithms.md §6.4: an occupied cell with n in-grid neighbours, m of them
+/// occupied, becomes v + ⌈mean of the m occupied neighbours⌉ if 2m ≥ n, else 0; empty cells stay 0.
 [[nodiscard]] Grid enhance(const Grid& grid);
 
 /// The variant (performance measure, enhancement), the thesis's readings of the keep rule, of

@@ -51,7 +51,8 @@ AflCrisp aflInfer(const FuzzySets& s, const TypeIRates& r, Defuzzify how) {
                                       {s.average, s.average(r.ft)},
                                       {s.low, s.high(r.ft)}}};
   if (how == Defuzzify::kCentroid) return {centroid(occupy), centroid(empty)};
-  // Thesis code (SPEC 11.4): Σ over rules of area × centroid = Σ of each clipped set's moment.
+  // Thesis code (algorithms.md §11.4): Σ over rules of area × centroid = Σ of each clipped set's
+  // moment.
   AflCrisp out;
   for (const Clipped& c : occupy) out.occupy += integrate(std::span(&c, 1)).moment;
   for (const Clipped& c : empty) out.empty += integrate(std::span(&c, 1)).moment;
@@ -135,7 +136,7 @@ GRIDFUSE_SIMD_CLONES __attribute__((noinline)) long aflTile(
       o += marked ? none + occ[k] : none;
       e += marked ? none : none + emp[k];
     }
-    const L4 decided = o > e;  // tie → empty (SPEC 11.5)
+    const L4 decided = o > e;  // tie → empty (algorithms.md §11.5)
     const I4 d = -__builtin_convertvector(decided, I4);
     std::memcpy(out + c, &d, sizeof d);
     occupied -= decided;

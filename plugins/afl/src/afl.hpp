@@ -8,7 +8,7 @@
 
 namespace gridfuse::plugins {
 
-/// The three fuzzy sets shared by every input and output of AFL (SPEC 6.2).
+/// The three fuzzy sets shared by every input and output of AFL (algorithms.md §6.2).
 struct FuzzySets {
   Trapezoid low{0, 0, 0.3, 0.45};
   Trapezoid average{0.4, 0.45, 0.55, 0.6};
@@ -23,17 +23,17 @@ struct AflCrisp {
   double empty = 0;
 };
 
-/// Mamdani inference of SPEC 6.2 for one sensor's Type I rates.
+/// Mamdani inference of algorithms.md §6.2 for one sensor's Type I rates.
 ///   Occupy: TT Low/Avg/High → Low/Avg/High, TF Low/Avg/High → High/Avg/Low;
 ///   Empty:  FF Low/Avg/High → Low/Avg/High, FT Low/Avg/High → High/Avg/Low.
 [[nodiscard]] AflCrisp aflInfer(const FuzzySets& sets, const TypeIRates& rates, Defuzzify how);
 
-/// AFL — adaptive fuzzy logic fusion (Cohen's "1010" variant, SPEC 6.2).
+/// AFL — adaptive fuzzy logic fusion (Cohen's "1010" variant, algorithms.md §6.2).
 ///
 /// Per cycle: each sensor's smoothed TT/FF/TF/FT give crisp Occupy_i and Empty_i; a cell is
-/// occupied iff Σ_{u_i > 0} Occupy_i > Σ_{u_i = 0} Empty_i (ties → empty, SPEC 11.5). Then the
-/// rates are recomputed against the fused map and smoothed over two cycles (SPEC 5.3).
-/// The fuzzy sets, the defuzzification and every sensor's initial Type I rates.
+/// occupied iff Σ_{u_i > 0} Occupy_i > Σ_{u_i = 0} Empty_i (ties → empty, algorithms.md §11.5).
+/// Then the rates are recomputed against the fused map and smoothed over two cycles (algorithms.md
+/// §5.3). The fuzzy sets, the defuzzification and every sensor's initial Type I rates.
 struct AflOptions {
   FuzzySets sets;
   Defuzzify defuzzify = Defuzzify::kCentroid;

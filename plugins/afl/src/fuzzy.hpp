@@ -6,7 +6,7 @@
 namespace gridfuse::plugins {
 
 /// Trapezoidal fuzzy set (a, b, c, d) on [0, 1]: membership 1 on [b, c], linear on [a, b] and
-/// [c, d], 0 outside; a = b or c = d gives a flat shoulder (SPEC 6.2).
+/// [c, d], 0 outside; a = b or c = d gives a flat shoulder (algorithms.md §6.2).
 struct Trapezoid {
   double a = 0, b = 0, c = 0, d = 0;
 
@@ -34,7 +34,7 @@ struct AreaMoment {
 };
 [[nodiscard]] AreaMoment integrate(std::span<const Clipped> sets);
 
-/// Centroid of the max-aggregate of `sets`; 0 if the aggregate is empty (SPEC 6.2).
+/// Centroid of the max-aggregate of `sets`; 0 if the aggregate is empty (algorithms.md §6.2).
 [[nodiscard]] double centroid(std::span<const Clipped> sets);
 
 }  // namespace gridfuse::plugins

@@ -38,7 +38,8 @@ void box(Image& im, int r0, int r1, int c0, int c1, std::uint8_t v) {
     for (int x = c0; x < c1; ++x) im.bytes[static_cast<std::size_t>(y) * im.width + x] = v;
 }
 
-// Ground point of pixel (row, col) written out from SPEC 4.3, independently of the plugin.
+// Ground point of pixel (row, col) written out from algorithms.md §4.3, independently of the
+// plugin.
 Eigen::Vector2d specGround(double row, double col, double pan_deg) {
   const double x = -6.17e-12 * std::pow(row, 5) + 1.59e-8 * std::pow(row, 4) -
                    1.54e-5 * std::pow(row, 3) + 0.007846 * row * row - 2.3348 * row + 406.14;
@@ -140,7 +141,8 @@ TEST(CameraBlobs, MotionCompensationUsesTheLastImagePose) {
 }
 
 TEST(CameraBlobs, FourPanOrderingDefinesTheReferenceImage) {
-  // Even cycles −50 … 50, odd cycles 50 … −50 (SPEC 3): the last pan's pose is the reference.
+  // Even cycles −50 … 50, odd cycles 50 … −50 (algorithms.md §3): the last pan's pose is the
+  // reference.
   std::vector<Image> even, odd;
   const double pans[4] = {-50.1, -16.7, 16.7, 50.1};
   for (int k = 0; k < 4; ++k) even.push_back(blank(pans[k], {k * 5.0, 0, 0}));

@@ -139,7 +139,7 @@ std::optional<LocalGrid> LaserEndpoints::update(const Reading& reading) {
         ++invalid_;
         continue;
       }
-      ++max_range_;  // no obstacle (SPEC 4.2); with rays the beam still saw free space
+      ++max_range_;  // no obstacle (algorithms.md §4.2); with rays the beam still saw free space
       if (options_.ray) ray_ends_.push_back(end);
       continue;
     }

@@ -158,8 +158,8 @@ std::optional<LocalGrid> SonarGrid::update(const Reading& reading) {
     max_range_ += at_max;
     const Grid::Array map =
         sonarMap(*logm_, mounts[t], r, options_.model, !at_max || options_.max_range_arc);
-    // Serial combination: map 1 with map 2, the result with map 3, ... (SPEC 4.1). An all-UNKNOWN
-    // start is the identity of both tables, so the first map passes through unchanged.
+    // Serial combination: map 1 with map 2, the result with map 3, ... (algorithms.md §4.1). An
+    // all-UNKNOWN start is the identity of both tables, so the first map passes through unchanged.
     combined = combined.binaryExpr(map, [rule = options_.combine](std::int32_t a, std::int32_t b) {
       return combineCells(a, b, rule);
     });

@@ -4,9 +4,9 @@
 
 namespace gridfuse::plugins {
 
-/// Three-valued cell of one transducer's map (SPEC 4.1). Counts are ≥ 0 (0 = empty evidence);
-/// `kSonarUnknown` is a separate state. The local grid the plugin publishes uses the host's
-/// evidence encoding instead: empty → `kFree`, UNKNOWN → `kUnknown`, counts as they are.
+/// Three-valued cell of one transducer's map (algorithms.md §4.1). Counts are ≥ 0 (0 = empty
+/// evidence); `kSonarUnknown` is a separate state. The local grid the plugin publishes uses the
+/// host's evidence encoding instead: empty → `kFree`, UNKNOWN → `kUnknown`, counts as they are.
 inline constexpr std::int32_t kSonarUnknown = -1;
 
 enum class SonarCombine { kOr, kProbabilistic };
@@ -14,7 +14,7 @@ enum class SonarCombine { kOr, kProbabilistic };
 /// Combines two three-valued cells with the US1 (logical OR) or US2 (probabilistic) table.
 [[nodiscard]] std::int32_t combineCells(std::int32_t i, std::int32_t j, SonarCombine rule);
 
-/// Geometry of the cone model, in human units (SPEC 4.1).
+/// Geometry of the cone model, in human units (algorithms.md §4.1).
 struct SonarModel {
   double half_width_deg = 5;    ///< cone half-width [deg]
   double angle_step_deg = 1;    ///< bearing offset step [deg]

@@ -59,8 +59,8 @@ TEST(SonarMap, ZeroRangeIsAnArcAtTheTransducer) {
 TEST(CombineCells, TablesExhaustively) {
   const std::int32_t E = 0, A = 3, B = 5, U = kSonarUnknown;
   const std::vector<std::int32_t> states{E, A, B, U};
-  // Expected results, rows i = E, A, B, U; columns j = E, A, B, U (SPEC 4.1 tables, Max = larger
-  // count).
+  // Expected results, rows i = E, A, B, U; columns j = E, A, B, U (algorithms.md §4.1 tables, Max =
+  // larger count).
   const std::int32_t us1[4][4] = {{E, A, B, E}, {A, A, B, A}, {B, B, B, B}, {E, A, B, U}};
   const std::int32_t us2[4][4] = {{E, E, E, E}, {E, A, B, A}, {E, B, B, B}, {E, A, B, U}};
   for (int i = 0; i < 4; ++i) {

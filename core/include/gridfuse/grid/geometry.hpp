@@ -17,8 +17,8 @@ struct Index {
 /// Immutable, validated description of a square-cell grid in some frame.
 ///
 /// Cell (i, j) covers X ∈ [x0 + c·i, x0 + c·(i+1)) and Y ∈ [y0 + c·j, y0 + c·(j+1)), where
-/// (x0, y0) is `origin()` and c is `cellCm()` (SPEC 2.1: rows along X, columns along Y, column 0
-/// the right-most strip).
+/// (x0, y0) is `origin()` and c is `cellCm()` (algorithms.md §2.1: rows along X, columns along Y,
+/// column 0 the right-most strip).
 class GRIDFUSE_API GridGeometry {
  public:
   /// @throws ConfigError if rows/cols are not positive or the cell size is not positive/finite.

@@ -31,13 +31,13 @@ GRIDFUSE_API Grid binarize(const Grid& grid);
 
 /// Resamples `src` onto `dst`: each destination cell takes the value of the source cell that
 /// contains its centre (0 outside the source). Going from 10 cm to 5 cm cells over the same
-/// extent turns every source cell into a 2 × 2 block (SPEC 4.1).
+/// extent turns every source cell into a 2 × 2 block (algorithms.md §4.1).
 GRIDFUSE_API Grid resample(const Grid& src, const GridGeometry& dst);
 
 /// Re-expresses a robot-frame grid made at pose `from` in the robot frame at pose `to`
-/// (SPEC 2.3 staleness shift). The translation is first truncated toward zero to whole cells,
-/// so for straight forward motion this is exactly "new row = old row − trunc(ΔX / cell)"; any
-/// rotation is then applied with nearest-cell (containing-cell) resampling. Uncovered cells are
+/// (algorithms.md §2.3 staleness shift). The translation is first truncated toward zero to whole
+/// cells, so for straight forward motion this is exactly "new row = old row − trunc(ΔX / cell)";
+/// any rotation is then applied with nearest-cell (containing-cell) resampling. Uncovered cells are
 /// unknown (0).
 GRIDFUSE_API Grid rigidShift(const Grid& grid, const Pose2D& from, const Pose2D& to);
 

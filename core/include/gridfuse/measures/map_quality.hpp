@@ -5,7 +5,7 @@
 
 namespace gridfuse {
 
-/// Sensor-fusion map-quality measures of a map against a truth map (SPEC 8).
+/// Sensor-fusion map-quality measures of a map against a truth map (algorithms.md §8).
 struct MapQuality {
   double oo = 0;  ///< occupied found (higher is better)
   double ee = 0;  ///< empty kept empty (higher is better)
@@ -13,8 +13,8 @@ struct MapQuality {
   double eo = 0;  ///< occupied missed (lower is better)
 };
 
-/// SPEC 8 over the truth's extent: both maps are binarised (> 0); `map` must have at least the
-/// truth's rows and columns and is read from cell (0, 0) (the evaluation window).
+/// algorithms.md §8 over the truth's extent: both maps are binarised (> 0); `map` must have at
+/// least the truth's rows and columns and is read from cell (0, 0) (the evaluation window).
 /// @throws DataError if the map is smaller than the truth map.
 GRIDFUSE_API MapQuality mapQuality(const Grid::Array& map, const Grid::Array& truth);
 

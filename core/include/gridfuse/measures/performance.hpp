@@ -10,7 +10,7 @@
 
 namespace gridfuse {
 
-/// Cohen's Type I rates of a logical-sensor map against a fused map (SPEC 5.1).
+/// Cohen's Type I rates of a logical-sensor map against a fused map (algorithms.md §5.1).
 /// TT = OO, FF = EE, TF = OE, FT = EO in the thesis's other notation.
 struct TypeIRates {
   double tt = 0.0;  ///< LS occupied given fused occupied
@@ -18,7 +18,7 @@ struct TypeIRates {
   double tf = 0.0;  ///< LS occupied given fused empty
   double ft = 0.0;  ///< LS empty given fused occupied
 
-  /// United measure ½(TT + FF − TF − FT) (SPEC 5.1 / 11.3), in [−1, 1].
+  /// United measure ½(TT + FF − TF − FT) (algorithms.md §5.1 / 11.3), in [−1, 1].
   [[nodiscard]] double um() const { return 0.5 * (tt + ff - tf - ft); }
 };
 
@@ -30,7 +30,7 @@ struct TypeICounts {
   long cells = 0;
 };
 
-/// Type I rates from counts (SPEC 5.1, with its degenerate cases).
+/// Type I rates from counts (algorithms.md §5.1, with its degenerate cases).
 GRIDFUSE_API TypeIRates typeIFromCounts(const TypeICounts& counts);
 
 /// Sums from which the agreement measure follows; fusion kernels accumulate them while fusing.
@@ -44,20 +44,20 @@ struct AgreementSums {
 /// Agreement from sums (see `agreement`).
 GRIDFUSE_API double agreementFromSums(const AgreementSums& sums);
 
-/// Type I rates of `sensor` against `fused` (both binarised: > 0 is occupied), with the SPEC 5.1
-/// degenerate cases: a fused map without occupied cells takes TT from the FF rate (FT = 1 − TT),
-/// one without empty cells takes FF from the TT rate (TF = 1 − FF).
+/// Type I rates of `sensor` against `fused` (both binarised: > 0 is occupied), with the
+/// algorithms.md §5.1 degenerate cases: a fused map without occupied cells takes TT from the FF
+/// rate (FT = 1 − TT), one without empty cells takes FF from the TT rate (TF = 1 − FF).
 /// @pre both grids have the same shape.
 GRIDFUSE_API TypeIRates typeI(const Grid& sensor, const Grid& fused);
 
-/// Kapach's raw Type II measure: Σ over co-occupied cells of ((LS − F) / F)² (SPEC 5.2).
+/// Kapach's raw Type II measure: Σ over co-occupied cells of ((LS − F) / F)² (algorithms.md §5.2).
 /// @pre both grids have the same shape.
 GRIDFUSE_API double typeIIRaw(const Grid& sensor, const Grid& fused);
 
-/// Type II normalised across sensors: raw / max raw (all 0 if the max is 0) (SPEC 5.2).
+/// Type II normalised across sensors: raw / max raw (all 0 if the max is 0) (algorithms.md §5.2).
 GRIDFUSE_API std::vector<double> typeIINormalized(const std::vector<double>& raw);
 
-/// GridFuse's `agreement` measure (SPEC 6.5, not from the thesis), in [0, 1]:
+/// GridFuse's `agreement` measure (algorithms.md §6.5, not from the thesis), in [0, 1]:
 ///   ½ · (A_occ + A_emp), where
 ///   A_occ = mean over cells occupied in either map of min(l, f) / max(l, f) (0 where only one
 ///           map marks the cell; 1 if neither map has an occupied cell), and

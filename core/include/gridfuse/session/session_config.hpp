@@ -37,7 +37,7 @@ struct InstanceConfig {
   std::optional<UpdateRule> update;  ///< fusion: the entry's own `update:` (else global_grid's)
 };
 
-/// Fault injection on one logical sensor's LGM (SPEC 9.1).
+/// Fault injection on one logical sensor's LGM (algorithms.md §9.1).
 struct FaultConfig {
   enum class Mode { kEmpty, kFull, kShift };
   std::string sensor;

@@ -7,7 +7,8 @@
 
 namespace gridfuse {
 
-/// Friedman test (SPEC 9.4.1): rows = blocks (repetitions), columns = treatments (algorithms).
+/// Friedman test (algorithms.md §9.4 (1)): rows = blocks (repetitions), columns = treatments
+/// (algorithms).
 struct FriedmanResult {
   double statistic = 0;           ///< tie-corrected χ² statistic
   double p_value = 1;             ///< from χ²(k − 1)
@@ -20,7 +21,7 @@ struct FriedmanResult {
 GRIDFUSE_API FriedmanResult friedman(const std::vector<std::vector<double>>& scores,
                                      bool lower_is_better);
 
-/// Critical rank-sum difference r_α for k treatments and n blocks (SPEC 9.4.2).
+/// Critical rank-sum difference r_α for k treatments and n blocks (algorithms.md §9.4 (2)).
 struct CriticalValue {
   double value = 0;           ///< two treatments differ if |R_u − R_v| ≥ value
   double achieved_alpha = 0;  ///< P(max |R_u − R_v| ≥ value) under H0 (exact) or α (large sample)
@@ -50,10 +51,11 @@ GRIDFUSE_API std::vector<std::string> subgroupLetters(const std::vector<double>&
 /// by the caller.
 GRIDFUSE_API double signTestP(long wins, long losses);
 
-/// Volume of overlap region (SPEC 9.2).
+/// Volume of overlap region (algorithms.md §9.2).
 GRIDFUSE_API double volr(double exp_min, double exp_max, double rep_min, double rep_max);
 
-/// Repetitions needed (SPEC 9.3): smallest R ≥ 2 with R ≥ ((t_{1−α/2,R−1} + t_{1−β,R−1})·S/Δ)².
+/// Repetitions needed (algorithms.md §9.3): smallest R ≥ 2 with R ≥ ((t_{1−α/2,R−1} +
+/// t_{1−β,R−1})·S/Δ)².
 GRIDFUSE_API int repetitionsNeeded(double sd, double delta, double alpha, double beta);
 
 }  // namespace gridfuse

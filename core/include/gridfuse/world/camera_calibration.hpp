@@ -8,7 +8,7 @@
 
 namespace gridfuse {
 
-/// Pixel → floor calibration of the pan-tilt camera (SPEC 4.3, thesis Appendix V), in the
+/// Pixel → floor calibration of the pan-tilt camera (algorithms.md §4.3, thesis Appendix V), in the
 /// camera-pivot frame. Shared by the camera logical sensor and the simulator that renders for it,
 /// so that a rendered scene point is detected where it was placed.
 struct CameraCalibration {
