@@ -255,6 +255,18 @@ TEST(Cli, UnknownCommandsGetASuggestion) {
   EXPECT_EQ(far.out.find("did you mean"), std::string::npos) << far.out;
 }
 
+TEST(Cli, UnknownFlagsGetASuggestion) {
+  const Result r = gridfuse("evaluate " GRIDFUSE_SOURCE_DIR
+                            "/configs/experiments/adpwa.yaml --jbos 2 --repetiton=3");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("error: unknown option '--jbos' (did you mean '--jobs'?)"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("error: unknown option '--repetiton' (did you mean '--repetitions'?)"),
+            std::string::npos)
+      << r.out;
+}
+
 TEST(Cli, ShortFlags) {
   // -s is --set, -o is --out: a two-cycle lab run through them.
   const fs::path out = fs::temp_directory_path() / ("gridfuse_short_" + std::to_string(::getpid()));

@@ -31,6 +31,33 @@ bool unknownCommand(const CLI::App& app, int argc, char** argv) {
   return true;
 }
 
+// Arguments no option took: "unknown option '--otu' (did you mean '--out'?)" for each that looks
+// like a flag of the deepest subcommand given, then CLI11's own message.
+void unknownFlags(const CLI::App& app, const CLI::ExtrasError& e) {
+  const CLI::App* at = &app;
+  for (bool deeper = true; deeper;) {
+    deeper = false;
+    for (const CLI::App* sub : at->get_subcommands()) {
+      at = sub;
+      deeper = true;
+      break;
+    }
+  }
+  std::vector<std::string> flags;
+  for (const CLI::Option* o : at->get_options()) {
+    for (const std::string& n : o->get_lnames()) flags.push_back("--" + n);
+    for (const std::string& n : o->get_snames()) flags.push_back("-" + n);
+  }
+  for (const std::string& word : at->remaining()) {
+    if (word.size() < 2 || word[0] != '-') continue;
+    const std::string name = word.substr(0, word.find('='));
+    const std::string best = gridfuse::closestName(name, flags);
+    std::cerr << "error: unknown option '" << name << "'"
+              << (best.empty() ? "" : " (did you mean '" + best + "'?)") << "\n";
+  }
+  std::cerr << "error: " << e.what() << "\nRun with --help for more information.\n";
+}
+
 // One "error: " line per error: a configuration with several errors reports them all.
 void printError(std::string_view message) {
   while (true) {
@@ -57,6 +84,9 @@ int main(int argc, char** argv) {
   if (unknownCommand(app, argc, argv)) return kUsage;
   try {
     app.parse(argc, argv);
+  } catch (const CLI::ExtrasError& e) {
+    unknownFlags(app, e);
+    return kUsage;
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? kOk : kUsage;
   }
