@@ -110,18 +110,37 @@ class Canvas {
   [[nodiscard]] int mapWidth() const { return map_w_; }
   [[nodiscard]] int mapHeight() const { return map_h_; }
 
-  // Sets map pixel (x, y), y down from the top of the map area.
-  void fillMap(const std::function<Rgb(int, int)>& colour) {
+  // Fills the map area: pixel (x, y) (y down from the top) shows cell (column[x], row[y]) of
+  // `cell(i, j)`, or `outside` where either index is −1. Colours are computed once per run of
+  // equal cells along a row, and a pixel row that shows the same cells as the one above is
+  // copied: the work is per cell, not per pixel.
+  template <typename Cell>
+  void fillMap(const std::vector<int>& column, const std::vector<int>& row, const Rgb& outside,
+               Cell&& cell) {
     cairo_surface_flush(surface_.get());
     unsigned char* data = cairo_image_surface_get_data(surface_.get());
     const int stride = cairo_image_surface_get_stride(surface_.get());
+    const auto pack = [](const Rgb& c) {
+      return (std::uint32_t{c[0]} << 16) | (std::uint32_t{c[1]} << 8) | c[2];
+    };
+    const auto at = [&](int y) {
+      return reinterpret_cast<std::uint32_t*>(data +
+                                              static_cast<std::ptrdiff_t>(y + kTop) * stride) +
+             kLeft;
+    };
     for (int y = 0; y < map_h_; ++y) {
-      auto* row =
-          reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y + kTop) * stride) +
-          kLeft;
+      std::uint32_t* out = at(y);
+      if (y > 0 && row[static_cast<std::size_t>(y)] == row[static_cast<std::size_t>(y) - 1]) {
+        std::copy(at(y - 1), at(y - 1) + map_w_, out);
+        continue;
+      }
+      const int j = row[static_cast<std::size_t>(y)];
+      std::uint32_t last = 0;
       for (int x = 0; x < map_w_; ++x) {
-        const Rgb c = colour(x, y);
-        row[x] = (std::uint32_t{c[0]} << 16) | (std::uint32_t{c[1]} << 8) | c[2];
+        const int i = column[static_cast<std::size_t>(x)];
+        if (x == 0 || i != column[static_cast<std::size_t>(x) - 1])
+          last = i < 0 || j < 0 ? pack(outside) : pack(cell(i, j));
+        out[x] = last;
       }
     }
     cairo_surface_mark_dirty(surface_.get());
@@ -307,21 +326,30 @@ void drawLegend(Canvas& cv, const std::string& bar_title, const std::function<Rg
   }
 }
 
-template <typename T>
+template <typename T, typename Colour, typename Legend>
 std::string draw(const BasicGrid<T>& grid, const MapFrame& f, const MapPicture& picture,
-                 const std::function<Rgb(T)>& colour,
-                 const std::function<void(Canvas&, bool)>& legend) {
+                 const Colour& colour, const Legend& legend) {
   Canvas cv(f);
-  bool outside = false;
+  // The frame is axis-aligned with every grid: a pixel column shows one grid row (X) and a pixel
+  // row one grid column (Y), or lies outside the grid (−1).
   const GridGeometry& g = grid.geometry();
-  cv.fillMap([&](int x, int y) {
-    const auto idx = g.indexOf(worldOf(f, x, y, cv.mapHeight()));
-    if (!idx) {
-      outside = true;
-      return kOutside;
-    }
-    return colour(grid(idx->row, idx->col));
-  });
+  const auto cellOf = [](double at, double origin, double cell, int count) {
+    const double q = std::floor((at - origin) / cell);
+    return q >= 0 && q < count ? static_cast<int>(q) : -1;
+  };
+  std::vector<int> grid_row(static_cast<std::size_t>(cv.mapWidth()));
+  std::vector<int> grid_col(static_cast<std::size_t>(cv.mapHeight()));
+  for (int x = 0; x < cv.mapWidth(); ++x) {
+    grid_row[static_cast<std::size_t>(x)] =
+        cellOf(worldOf(f, x, 0, cv.mapHeight()).x(), g.origin().x(), g.cellCm(), g.rows());
+  }
+  for (int y = 0; y < cv.mapHeight(); ++y) {
+    grid_col[static_cast<std::size_t>(y)] =
+        cellOf(worldOf(f, 0, y, cv.mapHeight()).y(), g.origin().y(), g.cellCm(), g.cols());
+  }
+  const bool outside = std::find(grid_row.begin(), grid_row.end(), -1) != grid_row.end() ||
+                       std::find(grid_col.begin(), grid_col.end(), -1) != grid_col.end();
+  cv.fillMap(grid_row, grid_col, kOutside, [&](int i, int j) { return colour(grid(i, j)); });
   drawPath(cv, f, picture.path);
   drawAxes(cv, f);
   cv.text(Canvas::kLeft, 22, picture.title, 13, true);
@@ -402,11 +430,18 @@ MapFrame MapFrame::around(std::span<const Grid* const> evidence, std::span<const
 std::string drawCountMap(const Grid& grid, const MapFrame& frame, const MapPicture& picture) {
   const double max = std::max(1, grid.data().maxCoeff());
   const bool known = picture.background == Background::kKnown;
-  const std::function<Rgb(std::int32_t)> colour = [&](std::int32_t v) {
-    if (v > 0) return countColour(countPosition(v, max));
+  // The colours of counts 1 … 65536 once; counts beyond are computed when met.
+  std::vector<Rgb> lut(static_cast<std::size_t>(std::min(max, 65536.0)) + 1);
+  for (std::size_t v = 1; v < lut.size(); ++v)
+    lut[v] = countColour(countPosition(static_cast<double>(v), max));
+  const auto colour = [&](std::int32_t v) {
+    if (v > 0) {
+      return static_cast<std::size_t>(v) < lut.size() ? lut[static_cast<std::size_t>(v)]
+                                                      : countColour(countPosition(v, max));
+    }
     return v == kUnknown && !known ? kUnknownGrey : kWhite;
   };
-  return draw<std::int32_t>(grid, frame, picture, colour, [&](Canvas& cv, bool outside) {
+  return draw(grid, frame, picture, colour, [&](Canvas& cv, bool outside) {
     std::vector<Swatch> s;
     if (max <= 1) s.push_back({countColour(1.0), "occupied"});
     if (known) {
@@ -434,8 +469,8 @@ std::string drawCountMap(const Grid& grid, const MapFrame& frame, const MapPictu
 
 std::string drawFractionMap(const WeightGrid& grid, const MapFrame& frame,
                             const MapPicture& picture, const std::string& what) {
-  const std::function<Rgb(float)> colour = [](float v) { return fractionColour(v); };
-  return draw<float>(grid, frame, picture, colour, [&](Canvas& cv, bool outside) {
+  const auto colour = [](float v) { return fractionColour(v); };
+  return draw(grid, frame, picture, colour, [&](Canvas& cv, bool outside) {
     std::vector<Swatch> s;
     if (outside) s.push_back({kOutside, "outside the grid"});
     drawLegend(cv, what, fractionColour, "0", "1", s, !picture.path.empty());
