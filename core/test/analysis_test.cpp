@@ -34,8 +34,8 @@ fs::path designWithout(const std::string& name, const std::string& drop,
     text.erase(start, text.find('\n', at) + 1 - start);
     text.insert(start, add);
   }
-  const fs::path out = fs::temp_directory_path() /
-                       ("gridfuse_analysis_" + std::to_string(::getpid()) + "_" + name + ".yaml");
+  fs::path out = fs::temp_directory_path() /
+                 ("gridfuse_analysis_" + std::to_string(::getpid()) + "_" + name + ".yaml");
   std::ofstream(out) << text;
   return out;
 }

@@ -478,3 +478,13 @@ std::string drawFractionMap(const WeightGrid& grid, const MapFrame& frame,
 }
 
 }  // namespace gridfuse::report
+
+#if defined(__SANITIZE_ADDRESS__)
+// Fontconfig (loaded by cairo for the pictures' text) keeps its configuration and font caches
+// for the life of the process and never frees them; LeakSanitizer would report them at every exit
+// of a program that drew a picture. Linked into every such program through this file.
+extern "C" __attribute__((visibility("default"), used)) const char*
+__lsan_default_suppressions() {  // NOLINT
+  return "leak:libfontconfig.so\n";
+}
+#endif
