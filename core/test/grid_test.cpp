@@ -256,3 +256,65 @@ TEST(Paste, ObliquePoseCoversTheFootprintArea) {
 
 }  // namespace
 }  // namespace gridfuse
+
+namespace gridfuse {
+namespace {
+
+TEST(ObservedWindow, BoundsEveryObservedCell) {
+  Grid g(GridGeometry(10, 12, 5.0, {0.0, 0.0}));
+  EXPECT_TRUE(observedWindow(g).empty());
+  g(3, 7) = kFree;
+  g(6, 2) = 4;
+  const CellWindow w = observedWindow(g);
+  EXPECT_EQ(w.row0, 3);
+  EXPECT_EQ(w.row1, 7);
+  EXPECT_EQ(w.col0, 2);
+  EXPECT_EQ(w.col1, 8);
+}
+
+// The windowed correspondence is exactly the whole one restricted to the window's cells, in the
+// same order, for straight and rotated poses (the rotated one steps each row's position the same
+// way).
+TEST(PastedCells, AWindowVisitsExactlyTheWholePastesCellsInIt) {
+  const GridGeometry global(200, 180, 5.0, {-500.0, -450.0});
+  const GridGeometry local = GridGeometry::centred(300, 400, 5.0);
+  const CellWindow w{12, 41, 7, 63};
+  for (const double yaw : {0.0, 0.3, -2.1, 3.14159}) {
+    const Pose2D pose{37.5, -12.0, yaw, 0.0};
+    std::vector<std::pair<long, long>> whole, windowed;
+    forEachPastedCell(global, local, pose, [&](long g, long l) {
+      const long i = l / local.cols(), j = l % local.cols();
+      if (i >= w.row0 && i < w.row1 && j >= w.col0 && j < w.col1) whole.emplace_back(g, l);
+    });
+    forEachPastedCell(global, local, pose, w, [&](long g, long l) { windowed.emplace_back(g, l); });
+    EXPECT_FALSE(whole.empty()) << yaw;
+    EXPECT_EQ(windowed, whole) << "yaw " << yaw;
+  }
+}
+
+TEST(Paste, SkippingUnknownCellsChangesNothing) {
+  // A local grid observed only in a patch, pasted rotated under every rule: the same global map
+  // as pasting cell by cell through the whole correspondence.
+  const GridGeometry gg(120, 120, 5.0, {-300.0, -300.0});
+  Grid local(GridGeometry::centred(200, 200, 5.0));
+  for (int i = 10; i < 25; ++i)
+    for (int j = 5; j < 30; ++j) local(i, j) = (i * 7 + j) % 5 == 0 ? 3 : kFree;
+  for (const PasteRule rule : {PasteRule::kOverwriteNonzero, PasteRule::kMax,
+                               PasteRule::kOverwriteObserved, PasteRule::kOverwrite}) {
+    Grid fast(gg), slow(gg);
+    fast(60, 60) = slow(60, 60) = 2;
+    const Pose2D pose{20.0, 10.0, 0.7, 0.0};
+    paste(fast, local, pose, rule);
+    // The reference: every covered cell, the rule applied through a one-cell paste.
+    forEachPastedCell(gg, local.geometry(), pose, [&](long g, long l) {
+      Grid one(GridGeometry(1, 1, 5.0, {0.0, 0.0}), slow.data().data()[g]);
+      Grid src(GridGeometry(1, 1, 5.0, {0.0, 0.0}), local.data().data()[l]);
+      paste(one, src, {0.0, 0.0, 0.0, 0.0}, rule);
+      slow.data().data()[g] = one(0, 0);
+    });
+    EXPECT_TRUE(fast == slow) << static_cast<int>(rule);
+  }
+}
+
+}  // namespace
+}  // namespace gridfuse

@@ -1,5 +1,7 @@
 #include "gridfuse/grid/ops.hpp"
 
+#include <cstring>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -120,12 +122,37 @@ std::int32_t apply(std::int32_t global, std::int32_t local) {
 
 }  // namespace
 
+CellWindow observedWindow(const Grid& local) {
+  CellWindow w{local.rows(), 0, local.cols(), 0};
+  const std::int32_t* const d = local.data().data();  // row-major: (i, j) at i·cols + j
+  const int cols = local.cols();
+  // Most rows of a long-range local grid are unobserved: compare whole rows with zeros first
+  // (kUnknown is 0; memcmp is vectorised), then find the ends of the others.
+  static_assert(kUnknown == 0);
+  const std::vector<std::int32_t> zeros(static_cast<std::size_t>(cols), 0);
+  const std::size_t row_bytes = static_cast<std::size_t>(cols) * sizeof(std::int32_t);
+  for (int i = 0; i < local.rows(); ++i) {
+    const std::int32_t* const row = d + static_cast<long>(i) * cols;
+    if (std::memcmp(row, zeros.data(), row_bytes) == 0) continue;
+    int lo = 0;
+    while (row[lo] == kUnknown) ++lo;
+    int hi = cols;
+    while (row[hi - 1] == kUnknown) --hi;
+    w.row0 = std::min(w.row0, i), w.row1 = i + 1;
+    w.col0 = std::min(w.col0, lo), w.col1 = std::max(w.col1, hi);
+  }
+  return w.row1 == 0 ? CellWindow{} : w;
+}
+
 void paste(Grid& global, const Grid& local, const Pose2D& pose, PasteRule rule) {
   std::int32_t* const dst = global.data().data();
   const std::int32_t* const src = local.data().data();
+  // An unknown local cell changes nothing under every rule but kOverwrite.
+  const CellWindow window =
+      rule == PasteRule::kOverwrite ? CellWindow::all(local.geometry()) : observedWindow(local);
   const auto with = [&](auto rule_constant) {
     constexpr PasteRule kRule = decltype(rule_constant)::value;
-    forEachPastedCell(global.geometry(), local.geometry(), pose,
+    forEachPastedCell(global.geometry(), local.geometry(), pose, window,
                       [&](long g, long l) { dst[g] = apply<kRule>(dst[g], src[l]); });
   };
   switch (rule) {
@@ -153,9 +180,11 @@ void pasteWithLayers(Grid& global, std::span<WeightGrid* const> global_layers, c
   for (WeightGrid* g : global_layers) gl.push_back(g->data().data());
   for (const WeightGrid* l : local_layers) ll.push_back(l->data().data());
   const std::size_t n = gl.size();
+  const CellWindow window =
+      rule == PasteRule::kOverwrite ? CellWindow::all(local.geometry()) : observedWindow(local);
   const auto with = [&](auto rule_constant) {
     constexpr PasteRule kRule = decltype(rule_constant)::value;
-    forEachPastedCell(global.geometry(), local.geometry(), pose, [&](long g, long l) {
+    forEachPastedCell(global.geometry(), local.geometry(), pose, window, [&](long g, long l) {
       const std::int32_t v = src[l];
       dst[g] = apply<kRule>(dst[g], v);
       if (v != kUnknown && dst[g] == v) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <gridfuse/grid/ops.hpp>
 #include <gridfuse/grid/paste.hpp>
 #include <gridfuse/kernels/fuse_tiles.hpp>
 #include <gridfuse/plugin/api.hpp>
@@ -262,7 +263,13 @@ void Evidential::accumulate(const FusionInput& input, const FusionOutput& /*loca
   float* const con = global.layers.at(3).grid.data().data();
   std::int32_t* const out = global.decision.data().data();
   const double keep = 1.0 - options_.forgetting;
-  forEachPastedCell(global.decision.geometry(), context().local_grid, input.pose,
+  // Only cells some fresh sensor observed change: visit their window.
+  CellWindow window;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (fresh[i] == 0) continue;
+    window = window.united(observedWindow(input.grids[i]));
+  }
+  forEachPastedCell(global.decision.geometry(), context().local_grid, input.pose, window,
                     [&](long g, long c) {
                       bool observed = false;
                       for (std::size_t i = 0; i < n && !observed; ++i)

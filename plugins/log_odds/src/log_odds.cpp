@@ -1,6 +1,7 @@
 #include "log_odds.hpp"
 
 #include <cstring>
+#include <gridfuse/grid/ops.hpp>
 #include <gridfuse/grid/paste.hpp>
 #include <gridfuse/kernels/fuse_tiles.hpp>
 #include <gridfuse/kernels/simd.hpp>
@@ -223,11 +224,16 @@ void LogOdds::accumulate(const FusionInput& input, const FusionOutput& /*local*/
   const GridGeometry& lg = context().local_grid;
   float* const l = global.layers.at(0).grid.data().data();
   const float lmin = options_.lmin, lmax = options_.lmax;
+  // Where a sensor's unknown cells add nothing (the default), only its observed cells are
+  // visited, and only the cells some sensor observed can change their decision.
+  CellWindow changed;
   for (std::size_t k = 0; k < input.grids.size(); ++k) {
     if (!input.isFresh(k)) continue;
     const std::int32_t* const s = input.grids[k].data().data();
     const float hit = hit_[k], miss = miss_[k], unknown = unknown_[k];
-    forEachPastedCell(gg, lg, input.pose, [&](long g, long c) {
+    const CellWindow w = unknown == 0.0f ? observedWindow(input.grids[k]) : CellWindow::all(lg);
+    changed = changed.united(w);
+    forEachPastedCell(gg, lg, input.pose, w, [&](long g, long c) {
       const std::int32_t x = s[c];
       const float d = x > 0 ? hit : (x < 0 ? miss : unknown);
       if (d != 0.0f) l[g] = std::min(std::max(l[g] + d, lmin), lmax);
@@ -235,9 +241,13 @@ void LogOdds::accumulate(const FusionInput& input, const FusionOutput& /*local*/
   }
   const Thresholds t = thresholds();
   std::int32_t* const out = global.decision.data().data();
-  forEachPastedCell(gg, lg, input.pose, [&](long g, long /*c*/) {
-    out[g] = l[g] > t.occupied ? 1 : (l[g] < t.free ? kFree : kUnknown);
-  });
+  // A cell left at the neutral log-odds 0 keeps its decision when 0 decides "unknown" (as it
+  // does unless the thresholds exclude 0); otherwise every covered cell is decided again.
+  const bool neutral_unknown = !(0.0f > t.occupied) && !(0.0f < t.free);
+  forEachPastedCell(gg, lg, input.pose, neutral_unknown ? changed : CellWindow::all(lg),
+                    [&](long g, long /*c*/) {
+                      out[g] = l[g] > t.occupied ? 1 : (l[g] < t.free ? kFree : kUnknown);
+                    });
 }
 
 }  // namespace gridfuse::plugins

@@ -7,6 +7,7 @@
 
 #include "gridfuse/export.hpp"
 #include "gridfuse/grid/grid.hpp"
+#include "gridfuse/grid/paste.hpp"
 #include "gridfuse/grid/pose.hpp"
 
 namespace gridfuse {
@@ -44,6 +45,10 @@ GRIDFUSE_API Grid rigidShift(const Grid& grid, const Pose2D& from, const Pose2D&
 /// Moves the content of `grid` by whole cells: `d_rows` along X, `d_cols` along Y (positive =
 /// forward / to the left). Vacated cells become unknown (0); content leaving the grid is dropped.
 GRIDFUSE_API Grid translateCells(const Grid& grid, int d_rows, int d_cols);
+
+/// The smallest window of `local`'s cells holding every cell that is not `kUnknown` (empty if
+/// all are): where a paste can change anything under every rule but `kOverwrite`.
+[[nodiscard]] GRIDFUSE_API CellWindow observedWindow(const Grid& local);
 
 /// Pastes a robot-frame `local` grid into `global` with the robot at `pose` (global frame).
 ///

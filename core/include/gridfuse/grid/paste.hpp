@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "gridfuse/grid/geometry.hpp"
 #include "gridfuse/grid/pose.hpp"
@@ -23,6 +24,21 @@ namespace gridfuse {
   return q;
 }
 
+/// A rectangle of local-grid cells, rows [row0, row1) × columns [col0, col1).
+struct CellWindow {
+  int row0 = 0, row1 = 0, col0 = 0, col1 = 0;
+  [[nodiscard]] bool empty() const { return row1 <= row0 || col1 <= col0; }
+  /// Every cell of `g`.
+  [[nodiscard]] static CellWindow all(const GridGeometry& g) { return {0, g.rows(), 0, g.cols()}; }
+  /// The smallest window holding both.
+  [[nodiscard]] CellWindow united(const CellWindow& o) const {
+    if (o.empty()) return *this;
+    if (empty()) return o;
+    return {std::min(row0, o.row0), std::max(row1, o.row1), std::min(col0, o.col0),
+            std::max(col1, o.col1)};
+  }
+};
+
 /// Calls `f(global_cell, local_cell)` (row-major flat indices) for every cell of a `global` grid
 /// covered by a robot-frame `local` grid with the robot at `pose`: each covered global cell takes
 /// the local cell that contains its centre (no holes, no cell visited twice), after the robot
@@ -31,6 +47,18 @@ namespace gridfuse {
 template <typename F>
 void forEachPastedCell(const GridGeometry& global, const GridGeometry& local, const Pose2D& pose,
                        F&& f) {
+  forEachPastedCell(global, local, pose, CellWindow::all(local), std::forward<F>(f));
+}
+
+/// The same correspondence restricted to the local cells in `window`: exactly the calls of the
+/// whole paste whose local cell lies in the window, in the same order and with the same cell
+/// assignments (the per-row stepping is the whole paste's). A paste whose rule leaves a global
+/// cell unchanged for an unknown local cell can skip everything outside the window of observed
+/// cells (`observedWindow`).
+template <typename F>
+void forEachPastedCell(const GridGeometry& global, const GridGeometry& local, const Pose2D& pose,
+                       const CellWindow& window, F&& f) {
+  if (window.empty()) return;
   const GridGeometry& gg = global;
   const GridGeometry& lg = local;
   const double c = gg.cellCm();
@@ -42,8 +70,8 @@ void forEachPastedCell(const GridGeometry& global, const GridGeometry& local, co
     const Eigen::Vector2d corner = q.apply(lg.origin()) - gg.origin();
     const int r_off = static_cast<int>(std::lround(corner.x() / c));
     const int c_off = static_cast<int>(std::lround(corner.y() / c));
-    const int r0 = std::max(0, r_off), r1 = std::min(gg.rows(), r_off + lg.rows());
-    const int c0 = std::max(0, c_off), c1 = std::min(gg.cols(), c_off + lg.cols());
+    const int r0 = std::max(0, r_off + window.row0), r1 = std::min(gg.rows(), r_off + window.row1);
+    const int c0 = std::max(0, c_off + window.col0), c1 = std::min(gg.cols(), c_off + window.col1);
     for (int i = r0; i < r1; ++i) {
       const long g_row = i * g_cols, l_row = static_cast<long>(i - r_off) * l_cols - c_off;
       for (int j = c0; j < c1; ++j) f(g_row + j, l_row + j);
@@ -67,16 +95,39 @@ void forEachPastedCell(const GridGeometry& global, const GridGeometry& local, co
   const Index a = gg.unboundedIndexOf(lo), b = gg.unboundedIndexOf(hi);
   const int r0 = std::max(0, a.row), r1 = std::min(gg.rows() - 1, b.row);
   const int c0 = std::max(0, a.col), c1 = std::min(gg.cols() - 1, b.col);
-  const Pose2D inv = q.inverse();
+  // The window's own box (one cell wider on each side: a global cell centre near its edge may
+  // map into it) bounds the rows visited and where each row's work starts and stops; the local
+  // position is still stepped from the whole box's first column, so every cell is assigned
+  // exactly as by the whole paste.
   const double lc = lg.cellCm(), rows = lg.rows(), cols = lg.cols();
+  int wr0 = r0, wr1 = r1, wc0 = c0, wc1 = c1;
+  if (window.row0 > 0 || window.col0 > 0 || window.row1 < lg.rows() || window.col1 < lg.cols()) {
+    const Eigen::Vector2d w0 = o + Eigen::Vector2d(window.row0, window.col0) * lc;
+    const Eigen::Vector2d w1 = o + Eigen::Vector2d(window.row1, window.col1) * lc;
+    const Eigen::Vector2d wc[4] = {q.apply(w0), q.apply({w1.x(), w0.y()}),
+                                   q.apply({w0.x(), w1.y()}), q.apply(w1)};
+    Eigen::Vector2d wlo = wc[0], whi = wc[0];
+    for (const auto& p : wc) {
+      wlo = wlo.cwiseMin(p);
+      whi = whi.cwiseMax(p);
+    }
+    const Index wa = gg.unboundedIndexOf(wlo), wb = gg.unboundedIndexOf(whi);
+    wr0 = std::max(r0, wa.row - 1), wr1 = std::min(r1, wb.row + 1);
+    wc0 = std::max(c0, wa.col - 1), wc1 = std::min(c1, wb.col + 1);
+  }
+  const Pose2D inv = q.inverse();
   const double ci = std::cos(inv.yaw), si = std::sin(inv.yaw);
   const Eigen::Vector2d step = Eigen::Vector2d(-si, ci) * (c / lc);  // one global column further
-  for (int i = r0; i <= r1; ++i) {
+  const double x0 = window.row0, x1 = window.row1, y0 = window.col0, y1 = window.col1;
+  for (int i = wr0; i <= wr1; ++i) {
     Eigen::Vector2d p = (inv.apply(gg.cellCenter({i, c0})) - lg.origin()) / lc;
     const long g_row = i * g_cols;
-    for (int j = c0; j <= c1; ++j, p += step) {
+    int j = c0;
+    for (; j < wc0; ++j) p += step;
+    for (; j <= wc1; ++j, p += step) {
       if (p.x() >= 0 && p.y() >= 0 && p.x() < rows && p.y() < cols) {
-        f(g_row + j, static_cast<long>(p.x()) * l_cols + static_cast<long>(p.y()));
+        const auto li = static_cast<long>(p.x()), lj = static_cast<long>(p.y());
+        if (li >= x0 && li < x1 && lj >= y0 && lj < y1) f(g_row + j, li * l_cols + lj);
       }
     }
   }
