@@ -44,6 +44,24 @@ if(GRIDFUSE_BUILD_TESTS)
   include(GoogleTest)
 endif()
 
+# The public robot logs the real-data tests read (scripts/get-datasets.sh fetches them into
+# datasets/ of the checkout). Without that folder, a datasets/ folder in a directory beside the
+# checkout is used when one holds the logs; tests needing a missing log are skipped.
+if(NOT DEFINED GRIDFUSE_TEST_DATA_DIR)
+  set(_data "")
+  if(EXISTS ${PROJECT_SOURCE_DIR}/datasets)
+    set(_data ${PROJECT_SOURCE_DIR}/datasets)
+  else()
+    file(GLOB _beside LIST_DIRECTORIES true ${PROJECT_SOURCE_DIR}/../*/datasets)
+    foreach(d ${_beside})
+      if(IS_DIRECTORY ${d}/carmen_gmapping_corrected AND _data STREQUAL "")
+        get_filename_component(_data ${d} ABSOLUTE)
+      endif()
+    endforeach()
+  endif()
+  set(GRIDFUSE_TEST_DATA_DIR "${_data}" CACHE PATH "Folder of the public robot logs for the real-data tests")
+endif()
+
 add_subdirectory(core)
 add_subdirectory(apps/report)
 add_subdirectory(plugins)

@@ -54,7 +54,7 @@ done
 # The installed real-data configs find their logs through the data path: refused without it (the
 # error lists the folders searched), valid with it.
 data=""
-for d in datasets ../shared/datasets; do [ -d "$d/carmen_gmapping_corrected" ] && data=$(cd "$d" && pwd) && break; done
+for d in datasets ../*/datasets; do [ -d "$d/carmen_gmapping_corrected" ] && data=$(cd "$d" && pwd) && break; done
 if [ -n "$data" ]; then
   if GRIDFUSE_DATA_PATH= "$gf" validate "$prefix/share/gridfuse/configs/intel_lab.yaml" > "$work/nodata.log" 2>&1; then
     echo "sdk-test: an installed real-data config validated without its data"; exit 1

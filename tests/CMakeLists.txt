@@ -28,13 +28,8 @@ target_compile_definitions(gridfuse_cli_tests PRIVATE GRIDFUSE_CLI="$<TARGET_FIL
 gtest_discover_tests(gridfuse_cli_tests)
 
 # Every example session and design in configs/ must validate, so examples cannot go stale.
-# Sessions on real data read their logs from the data path: datasets/ of the source tree
-# (scripts/get-datasets.sh), else ../shared/datasets beside the repository (as on CI).
-if(EXISTS ${PROJECT_SOURCE_DIR}/datasets)
-  set(GRIDFUSE_TEST_DATA ${PROJECT_SOURCE_DIR}/datasets)
-elseif(EXISTS ${PROJECT_SOURCE_DIR}/../shared/datasets)
-  get_filename_component(GRIDFUSE_TEST_DATA ${PROJECT_SOURCE_DIR}/../shared/datasets ABSOLUTE)
-endif()
+# Sessions on real data read their logs from the data path: GRIDFUSE_TEST_DATA_DIR (top level).
+set(GRIDFUSE_TEST_DATA ${GRIDFUSE_TEST_DATA_DIR})
 file(GLOB _sessions ${PROJECT_SOURCE_DIR}/configs/*.yaml)
 foreach(s ${_sessions})
   get_filename_component(_n ${s} NAME_WE)

@@ -15,7 +15,7 @@ if(GRIDFUSE_ROSBAG_INCLUDE AND GRIDFUSE_PLUGINLIB_INCLUDE AND GRIDFUSE_CLASS_LOA
     ${GRIDFUSE_CLASS_LOADER_INCLUDE} ${GRIDFUSE_RCPPUTILS_INCLUDE} ${GRIDFUSE_RCUTILS_INCLUDE} ${GRIDFUSE_AMENT_INCLUDE})
   target_compile_options(gridfuse_rosbag1_obj PRIVATE -Wno-shadow -Wno-conversion -Wno-pedantic)
   gridfuse_add_plugin_test(gridfuse_rosbag1 SOURCES test/rosbag1_test.cpp
-                           DEFINITIONS GRIDFUSE_DATASETS="${PROJECT_SOURCE_DIR}/../shared/datasets")
+                           DEFINITIONS GRIDFUSE_DATASETS="${GRIDFUSE_TEST_DATA_DIR}")
 else()
   message(STATUS "librosbag-storage-dev (and its ROS 2 header dependencies) not found: rosbag1 driver not built")
 endif()
