@@ -344,6 +344,14 @@ TEST(Cli, EveryConfigurationErrorOfAFileInOneRun) {
        at = r.out.find("error: ", at + 1))
     ++lines;
   EXPECT_EQ(lines, 5u) << r.out;
+  // A file that is not a map of sections is one error, not one per missing section.
+  std::ofstream(dir / "scalar.yaml") << "just a scalar\n";
+  const Result scalar = gridfuse("validate " + (dir / "scalar.yaml").string());
+  EXPECT_EQ(scalar.code, 2);
+  EXPECT_NE(scalar.out.find("scalar.yaml:1:1: expected a map of sections"), std::string::npos)
+      << scalar.out;
+  EXPECT_EQ(scalar.out.find("error: ", scalar.out.find("error: ") + 1), std::string::npos)
+      << scalar.out;
   fs::remove_all(dir);
 }
 

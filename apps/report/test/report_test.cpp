@@ -9,6 +9,13 @@
 namespace gridfuse::report {
 namespace {
 
+std::size_t occurrences(const std::string& text, const std::string& needle) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(needle); at != std::string::npos; at = text.find(needle, at + 1))
+    ++n;
+  return n;
+}
+
 std::uint32_t be32(const std::string& s, std::size_t at) {
   return (static_cast<std::uint32_t>(static_cast<std::uint8_t>(s[at])) << 24) |
          (static_cast<std::uint32_t>(static_cast<std::uint8_t>(s[at + 1])) << 16) |
@@ -68,10 +75,7 @@ TEST(Html, TablesHeadingsAndInlineImages) {
 
 TEST(Svg, OnePolylinePerSeriesWithLegend) {
   const std::string svg = svgLinePlot("w", {"A", "B"}, {{{0, 0.5}, {1, 1.0}}, {{0, 0.2}}});
-  std::size_t lines = 0;
-  for (std::size_t at = svg.find("<polyline"); at != std::string::npos;
-       at = svg.find("<polyline", at + 1))
-    ++lines;
+  const std::size_t lines = occurrences(svg, "<polyline");
   EXPECT_EQ(lines, 2u);
   EXPECT_NE(svg.find(">A</text>"), std::string::npos);
   EXPECT_NE(svg.find(">B</text>"), std::string::npos);
@@ -177,10 +181,7 @@ TEST(Svg, BoxStatsQuartilesAndOutliers) {
 TEST(Svg, BoxPlotHasOneBoxPerGroupAndSeries) {
   const std::string svg = svgBoxPlot("m", {"e1", "e2"}, {"A", "B", "C"},
                                      {{{1, 2}, {2, 3}, {3, 4}}, {{1, 1}, {2, 2}, {}}});
-  std::size_t boxes = 0;
-  for (std::size_t at = svg.find("class=\"box\""); at != std::string::npos;
-       at = svg.find("class=\"box\"", at + 1))
-    ++boxes;
+  const std::size_t boxes = occurrences(svg, "class=\"box\"");
   EXPECT_EQ(boxes, 5u);  // the empty series draws nothing
   EXPECT_NE(svg.find(">e2</text>"), std::string::npos);
 }
@@ -189,10 +190,7 @@ TEST(Svg, CriticalDifferenceJoinsSubgroups) {
   // A and B in group A, B and C in group B, D alone.
   const std::string svg = svgCriticalDifference("cd", {"A", "B", "C", "D"}, {1.2, 1.9, 2.6, 4.0},
                                                 1.0, {"A", "AB", "B", "C"});
-  std::size_t bars = 0;
-  for (std::size_t at = svg.find("class=\"cd-group\""); at != std::string::npos;
-       at = svg.find("class=\"cd-group\"", at + 1))
-    ++bars;
+  const std::size_t bars = occurrences(svg, "class=\"cd-group\"");
   EXPECT_EQ(bars, 2u);
   EXPECT_NE(svg.find("CD = 1"), std::string::npos);
   EXPECT_NE(svg.find(">D (4)</text>"), std::string::npos);

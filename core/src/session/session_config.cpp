@@ -243,6 +243,7 @@ SessionConfig parseSession(const ConfigNode& root) {
   // Each section (and each list entry) is parsed on its own so that one run reports every
   // error of the file; a section that needs another one is skipped when that one failed.
   ConfigErrorList errors;
+  if (!root.isMap()) root.fail("expected a map of sections (session, local_grid, ...)");
   errors.attempt([&] {
     root.expectMap({"session", "local_grid", "global_grid", "plugin_paths", "drivers",
                     "logical_sensors", "fusion", "faults", "outputs", "evaluation"});
