@@ -15,6 +15,7 @@ add_library(gridfuse_core SHARED
   src/plugin/params.cpp
   src/registry/registry.cpp
   src/registry/elf_check.cpp
+  src/registry/registry_json.cpp
   src/blackboard/blackboard.cpp
   src/measures/performance.cpp
   src/measures/map_quality.cpp

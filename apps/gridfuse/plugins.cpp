@@ -10,41 +10,6 @@ namespace gridfuse::cli {
 
 namespace {
 
-using Json = nlohmann::ordered_json;
-
-Json paramJson(const ParamSpec& s) {
-  Json q{{"name", s.name},
-         {"type", toString(s.type)},
-         {"unit", s.unit},
-         {"default", s.default_value},
-         {"description", s.description}};
-  if (s.min) q["min"] = *s.min;
-  if (s.max) q["max"] = *s.max;
-  if (!s.choices.empty()) q["choices"] = s.choices;
-  return q;
-}
-
-void printJson(const PluginRegistry& reg) {
-  Json out;
-  out["search_path"] = Json::array();
-  for (const auto& d : reg.searchPath()) out["search_path"].push_back(d.string());
-  out["plugins"] = Json::array();
-  for (const auto& e : reg.plugins()) {
-    Json p{{"name", e.info.name},
-           {"kind", toString(e.info.kind)},
-           {"version", e.info.version},
-           {"summary", e.info.summary},
-           {"file", e.file.string()}};
-    p["params"] = Json::array();
-    for (const auto& s : e.info.params) p["params"].push_back(paramJson(s));
-    out["plugins"].push_back(p);
-  }
-  out["rejected"] = Json::array();
-  for (const auto& r : reg.rejected())
-    out["rejected"].push_back({{"file", r.file.string()}, {"reason", r.detail}});
-  std::cout << out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
-}
-
 void printParam(const ParamSpec& s) {
   std::cout << "    " << s.name << " (" << toString(s.type);
   if (!s.unit.empty()) std::cout << ", " << s.unit;
@@ -100,7 +65,7 @@ class PluginsCommand final : public Command {
   int run() override {
     const PluginRegistry reg(searchPath(plugin_paths_, nullptr).resolve());
     if (json_) {
-      printJson(reg);
+      std::cout << registryJson(reg) << "\n";
     } else {
       printText(reg);
     }

@@ -1,6 +1,7 @@
 #include "gridfuse/registry/registry.hpp"
 
 #include <algorithm>
+#include <boost/dll/runtime_symbol_info.hpp>
 #include <boost/dll/shared_library.hpp>
 #include <cstdlib>
 #include <sstream>
@@ -18,12 +19,17 @@ namespace dll = boost::dll;
 
 std::vector<fs::path> defaultPluginDirs() {
   std::vector<fs::path> dirs;
+  // Installed layout: <prefix>/bin/gridfuse, <prefix>/<libdir>/libgridfuse_core.so and
+  // <prefix>/<libdir>/gridfuse/plugins. The library's own location also serves programs that are
+  // not installed with it (the Python module inside an interpreter).
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    // Installed layout: <prefix>/bin/gridfuse and <prefix>/<libdir>/gridfuse/plugins.
-    const fs::path installed = exe.parent_path().parent_path() / GRIDFUSE_INSTALLED_PLUGIN_DIR;
-    if (fs::is_directory(installed, ec)) {
+  dll::fs::error_code bec;
+  const fs::path core = boost::dll::this_line_location(bec).string();
+  for (const fs::path& installed :
+       {ec ? fs::path() : exe.parent_path().parent_path() / GRIDFUSE_INSTALLED_PLUGIN_DIR,
+        bec ? fs::path() : core.parent_path() / "gridfuse" / "plugins"}) {
+    if (!installed.empty() && fs::is_directory(installed, ec)) {
       dirs.push_back(installed);
       return dirs;
     }

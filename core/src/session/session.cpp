@@ -165,35 +165,46 @@ bool Session::Impl::updateSensors(const GridGeometry& local, double time) {
   return fresh;
 }
 
-RunResult Session::run(const RunOptions& options) {
-  const auto wall0 = Clock::now();
+bool Session::step(const RunOptions& options) {
   Impl& im = *impl_;
-  detail::RunState st;
-  st.inputs.assign(im.sensors.size(), Grid(config_.local_grid));
-  st.fresh.assign(im.sensors.size(), 0);
+  if (!im.run) {
+    im.run = std::make_unique<detail::RunState>();
+    detail::RunState& st = *im.run;
+    st.inputs.assign(im.sensors.size(), Grid(config_.local_grid));
+    st.fresh.assign(im.sensors.size(), 0);
+    st.wall0 = Clock::now();
+    st.progress = std::make_shared<Progress>(options.progress);
+    im.path.clear();
+  }
+  detail::RunState& st = *im.run;
+  if (st.ended) return false;
   RunResult& result = st.result;
-  Progress progress(options.progress);
-  im.path.clear();
+  const auto finish = [&](const char* reason) {
+    result.end_reason = reason;
+    for (const auto& d : im.drivers) {
+      result.skipped_lines +=
+          d.inst.call("stats", [](Driver& p) { return p.stats(); }).skipped_lines;
+    }
+    result.wall_s = seconds(st.wall0, Clock::now());
+    st.progress.reset();  // ends the progress line
+    st.ended = true;
+    return false;
+  };
   while (true) {
     const auto next = im.nextDriver();
-    if (!next) {
-      result.end_reason = "input exhausted";
-      break;
-    }
+    if (!next) return finish("input exhausted");
     const auto [driver, t] = *next;
-    if (config_.end.time_s && t > *config_.end.time_s) {
-      result.end_reason = "time";
-      break;
+    if (config_.end.time_s && t > *config_.end.time_s) return finish("time");
+    if (options.realtime) {
+      std::this_thread::sleep_until(st.wall0 + std::chrono::duration<double>(t));
     }
-    if (options.realtime) std::this_thread::sleep_until(wall0 + std::chrono::duration<double>(t));
     const auto t0 = Clock::now();
     im.stepDriver(driver, t, result);
     const auto t1 = Clock::now();
     result.drivers_s += seconds(t0, t1);
     im.updatePose(pose_channel_, driver, st);
     if (config_.end.distance_cm && result.distance_cm >= *config_.end.distance_cm) {
-      result.end_reason = "distance";
-      break;
+      return finish("distance");
     }
     const bool fresh = im.updateSensors(config_.local_grid, t);
     const auto t2 = Clock::now();
@@ -203,17 +214,37 @@ RunResult Session::run(const RunOptions& options) {
     result.fusion_s += seconds(t2, Clock::now());
     im.path.push_back(st.pose);
     result.cycles = ++st.cycle;
-    progress.cycle(st.cycle, result.distance_cm, [&] { return im.fractionDone(config_, result); });
+    static_cast<Progress*>(st.progress.get())->cycle(st.cycle, result.distance_cm, [&] {
+      return im.fractionDone(config_, result);
+    });
     if (config_.end.cycles && st.cycle >= *config_.end.cycles) {
-      result.end_reason = "cycles";
-      break;
+      finish("cycles");
+      return true;  // this call did complete a cycle; the next one reports the end
     }
+    result.wall_s = seconds(st.wall0, Clock::now());
+    return true;
   }
-  for (const auto& d : im.drivers) {
-    result.skipped_lines += d.inst.call("stats", [](Driver& p) { return p.stats(); }).skipped_lines;
+}
+
+RunResult Session::run(const RunOptions& options) {
+  while (step(options)) {
   }
-  result.wall_s = seconds(wall0, Clock::now());
-  return result;
+  return impl_->run->result;
+}
+
+RunResult Session::result() const { return impl_->run ? impl_->run->result : RunResult{}; }
+
+bool Session::finished() const { return impl_->run && impl_->run->ended; }
+
+int Session::cycle() const { return impl_->run ? impl_->run->cycle : 0; }
+
+const Grid& Session::sensorLocal(const std::string& sensor) const {
+  for (std::size_t k = 0; k < impl_->sensors.size(); ++k) {
+    if (impl_->sensors[k].inst.cfg.name != sensor) continue;
+    if (!impl_->run) throw Error("no local grid of logical sensor '" + sensor + "' before a cycle");
+    return impl_->run->inputs[k];
+  }
+  throw Error("no logical sensor '" + sensor + "'");
 }
 
 const std::vector<Pose2D>& Session::path() const { return impl_->path; }

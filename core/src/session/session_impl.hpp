@@ -3,6 +3,7 @@
 // Internals of Session shared by its source files (wiring, cycle, manifest). Not installed.
 
 #include <array>
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -113,6 +114,9 @@ struct RunState {
   std::vector<Grid> inputs;            ///< this cycle's local grids, shifted and faulted
   std::vector<std::uint8_t> fresh;     ///< per sensor: a new local grid since the last cycle
   std::vector<std::uint8_t> observed;  ///< per local cell: some input is not unknown there
+  std::chrono::steady_clock::time_point wall0;  ///< when the run started
+  std::shared_ptr<void> progress;               ///< the progress display (session.cpp)
+  bool ended = false;                           ///< an end condition was met
 };
 
 /// A layer name becomes part of a file name (`global/<fusion>.<layer>.csv`): letters, digits, '_'
@@ -147,7 +151,8 @@ struct Session::Impl {
   std::vector<detail::SensorSlot> sensors;
   std::vector<detail::FusionSlot> fusions;
   std::vector<std::function<void(const CycleView&)>> observers;
-  std::vector<Pose2D> path;  ///< the pose of every fusion cycle of the last run
+  std::vector<Pose2D> path;               ///< the pose of every fusion cycle of the last run
+  std::unique_ptr<detail::RunState> run;  ///< the run, from the first `step()` on
   Blackboard board;
 
   // Wiring (wiring.cpp). Each instance is wired on its own and its configuration errors are

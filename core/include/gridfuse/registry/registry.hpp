@@ -92,6 +92,10 @@ class GRIDFUSE_API PluginRegistry {
   std::vector<RejectedPlugin> rejected_;
 };
 
+/// Every plugin of `registry` (name, kind, version, summary, file, parameters with types, units,
+/// defaults and ranges), its search path and the rejected files, as a JSON document.
+GRIDFUSE_API std::string registryJson(const PluginRegistry& registry);
+
 /// Default plugin folder: `<exe>/../lib/gridfuse/plugins` when installed, and the build tree's
 /// plugin folder (compiled in) otherwise.
 GRIDFUSE_API std::vector<std::filesystem::path> defaultPluginDirs();

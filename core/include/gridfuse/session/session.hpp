@@ -74,6 +74,21 @@ class GRIDFUSE_API Session {
   /// @throws PluginError / DriverError / DataError on runtime failures.
   RunResult run(const RunOptions& options);
 
+  /// Runs the session up to the end of its next fusion cycle: true when a cycle was completed,
+  /// false when the session had already ended (an end condition was met, or the input ran out)
+  /// and no cycle was run. `run()` is `while (step(options)) {}`; the options of the first call
+  /// apply to the whole run. @throws as `run()`.
+  bool step(const RunOptions& options = {});
+  /// Whether the run has ended (no further `step()` runs a cycle).
+  [[nodiscard]] bool finished() const;
+  /// The run so far (complete, with `end_reason`, once `finished()`).
+  [[nodiscard]] RunResult result() const;
+  /// Fusion cycles completed so far.
+  [[nodiscard]] int cycle() const;
+  /// A logical sensor's local grid as the last cycle fused it (shifted to that cycle's pose,
+  /// faults applied). @throws Error for unknown names or before the first cycle.
+  [[nodiscard]] const Grid& sensorLocal(const std::string& sensor) const;
+
   /// Called after every fusion cycle, in the order added.
   void addObserver(std::function<void(const CycleView&)> observer);
 
