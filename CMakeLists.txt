@@ -36,6 +36,11 @@ find_package(Threads REQUIRED)
 # Debian's own interpreter (/usr/bin/python3: the one python3-numpy and pybind11-dev are for), not
 # whichever python3 comes first on PATH. Off when pybind11 or the interpreter's headers are missing.
 option(GRIDFUSE_PYTHON "Build the Python package and the python fusion plugin" ON)
+if(GRIDFUSE_PYTHON AND GRIDFUSE_SANITIZE)
+  # An instrumented extension cannot be imported by an interpreter that is not.
+  message(STATUS "GridFuse: no Python package in a sanitizer build")
+  set(GRIDFUSE_PYTHON OFF)
+endif()
 if(GRIDFUSE_PYTHON)
   if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
     set(Python3_EXECUTABLE /usr/bin/python3)

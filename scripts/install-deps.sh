@@ -8,6 +8,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libmrpt-maps-dev libmrpt-obs-dev
   librosbag-storage-dev pluginlib-dev libclass-loader-dev librcpputils-dev libament-index-cpp-dev
+  python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib
   clang-format clang-tidy
   chromium
 )

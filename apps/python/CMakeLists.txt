@@ -19,3 +19,21 @@ file(RELATIVE_PATH _to_lib ${CMAKE_INSTALL_PREFIX}/${GRIDFUSE_PYTHON_INSTALL_DIR
 set_target_properties(gridfuse_python_module PROPERTIES INSTALL_RPATH "$ORIGIN/${_to_lib}")
 install(TARGETS gridfuse_python_module LIBRARY DESTINATION ${GRIDFUSE_PYTHON_INSTALL_DIR}/gridfuse)
 install(FILES gridfuse/__init__.py DESTINATION ${GRIDFUSE_PYTHON_INSTALL_DIR}/gridfuse)
+
+# pytest suites of the package, the python plugin and the examples, against this build (CLI and
+# package); nothing is written into the source tree, and each suite has its own temporary folder
+# (concurrent pytest runs sharing one would remove each other's).
+if(GRIDFUSE_BUILD_TESTS)
+  set(_env "PYTHONPATH=${CMAKE_BINARY_DIR}/python" "GRIDFUSE_CLI=$<TARGET_FILE:gridfuse>"
+           "PYTHONDONTWRITEBYTECODE=1" "GRIDFUSE_PLUGIN_PATH=")
+  foreach(_suite api:tests/python plugin:plugins/python/test examples:examples/python)
+    string(REPLACE ":" ";" _parts ${_suite})
+    list(GET _parts 0 _name)
+    list(GET _parts 1 _dir)
+    add_test(NAME python_${_name}
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                     --basetemp=${CMAKE_BINARY_DIR}/pytest-${_name} ${PROJECT_SOURCE_DIR}/${_dir}
+             WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+    set_tests_properties(python_${_name} PROPERTIES ENVIRONMENT "${_env}" TIMEOUT 600)
+  endforeach()
+endif()

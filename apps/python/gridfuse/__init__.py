@@ -68,7 +68,7 @@ def _overrides(overrides: Optional[Mapping[str, Any]]) -> list:
 
 def plugins(plugin_path: Union[None, PathLike, Iterable[PathLike]] = None) -> list:
     """Every plugin found (as ``gridfuse plugins --json``): dicts with ``name``, ``kind``
-    (``driver``, ``logical_sensor``, ``fusion``), ``version``, ``summary``, ``file`` and
+    (``driver``, ``logical-sensor``, ``fusion``), ``version``, ``summary``, ``file`` and
     ``params`` (name, type, unit, default, description, and min / max / choices where set).
 
     ``plugin_path``: extra folders searched first, then ``GRIDFUSE_PLUGIN_PATH``, then the
@@ -210,15 +210,10 @@ class Session:
         return f"<gridfuse.Session {self.name!r} cycle={self.cycle} finished={self.finished}>"
 
 
-def _number(text: str) -> Any:
-    try:
-        return int(text)
-    except ValueError:
-        pass
-    try:
-        return float(text)
-    except ValueError:
-        return text
+def _measure_row(row: Mapping[str, str]) -> dict:
+    """A measures.csv row with typed values: names stay text, repetitions are ints, scores floats."""
+    return {k: v if k in ("experiment", "algorithm") else int(v) if k == "repetition" else float(v)
+            for k, v in row.items()}
 
 
 def evaluate(
@@ -245,6 +240,5 @@ def evaluate(
         os.fspath(design_path), None if out is None else os.fspath(out), repetitions or 0,
         jobs or 0, _overrides(overrides), list(experiments or []), _paths(plugin_path), force,
         progress)
-    rows = [{k: _number(v) for k, v in row.items()}
-            for row in csv.DictReader(io.StringIO(measures))]
+    rows = [_measure_row(row) for row in csv.DictReader(io.StringIO(measures))]
     return {"stats": json.loads(stats), "measures": rows}

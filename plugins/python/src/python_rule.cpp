@@ -5,6 +5,7 @@
 #include <pybind11/embed.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cstring>

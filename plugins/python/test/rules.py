@@ -1,6 +1,8 @@
-"""Fusion rules the Python tests run through the `python` plugin."""
+"""Fusion rules the python plugin's tests run."""
 
 import numpy as np
+
+LAST_STATE = {}
 
 
 def or_rule(grids, cycle):
@@ -9,10 +11,15 @@ def or_rule(grids, cycle):
 
 
 def counting(grids, cycle):
-    """Records what it was given in cycle.state and returns OR with per-sensor weights."""
-    cycle.state.setdefault("cycles", []).append(cycle.index)
-    cycle.state["rates"] = cycle.rates
-    cycle.state["args"] = cycle.args
+    """Records what it is given (in its state and in LAST_STATE) and reports weights 0, 1, ..."""
+    state = cycle.state
+    state.setdefault("cycles", []).append(cycle.index)
+    state.setdefault("first_rates", cycle.rates)
+    state.update(rates=cycle.rates, args=cycle.args, sensors=cycle.sensors,
+                 shape=grids[0].shape, dtype=str(grids[0].dtype),
+                 writeable=grids[0].flags.writeable)
+    LAST_STATE.clear()
+    LAST_STATE.update(state)
     return {"fused": or_rule(grids, cycle), "weights": [float(i) for i in range(len(grids))]}
 
 

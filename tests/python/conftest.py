@@ -1,0 +1,1 @@
+from gridfuse_fixtures import cli, root, run_cli  # noqa: F401  (pytest fixtures)
