@@ -13,6 +13,7 @@ prefix="$work/prefix"
 cmake --install "$build" --prefix "$prefix" > "$work/install.log"
 core_hashes() { find "$prefix/bin" "$prefix/lib" "$prefix/include" -type f -print0 | sort -z | xargs -0 sha256sum; }
 core_hashes > "$work/before.txt"
+python_note=""
 
 gf="$prefix/bin/gridfuse"
 "$gf" plugins > "$work/plugins.txt"
@@ -63,8 +64,26 @@ if [ -n "$data" ]; then
   GRIDFUSE_DATA_PATH="$data" "$gf" validate "$prefix/share/gridfuse/configs/intel_lab.yaml" > /dev/null
 fi
 
+# The installed Python package (when the build has one) finds the installed core and plugins, and
+# runs a session with a rule written in Python.
+py_pkg=$(find "$prefix/lib" -path '*-packages/gridfuse/__init__.py' -print -quit)
+if [ -n "$py_pkg" ]; then
+  PYTHONPATH="$(dirname "$(dirname "$py_pkg")")" GRIDFUSE_PLUGIN_PATH= /usr/bin/python3 - "$prefix" "$work" <<'PY'
+import os, sys
+import gridfuse
+prefix, work = sys.argv[1:]
+assert gridfuse.__file__.startswith(prefix), gridfuse.__file__
+dirs = {os.path.dirname(p["file"]) for p in gridfuse.plugins()}
+assert dirs == {os.path.join(prefix, "lib", "gridfuse", "plugins")}, dirs
+s = gridfuse.Session("examples/python/lab_with_rule.yaml", overrides={"session.end.cycles": 3}).run()
+assert s.cycle == 3 and (s.global_map("TrustMedian") > 0).sum() > 0
+s.write(os.path.join(work, "out-py"))
+PY
+  python_note=", installed Python package with a Python rule"
+fi
+
 core_hashes > "$work/after.txt"
 if ! cmp -s "$work/before.txt" "$work/after.txt"; then
   echo "sdk-test: installed core files changed:"; diff "$work/before.txt" "$work/after.txt" || true; exit 1
 fi
-echo "sdk-test: ok (installed package, example plugin and session, a custom reading type, 3 new-plugin skeletons, installed real-data config${data:+ with GRIDFUSE_DATA_PATH}, installed core unchanged)"
+echo "sdk-test: ok (installed package, example plugin and session, a custom reading type, 3 new-plugin skeletons, installed real-data config${data:+ with GRIDFUSE_DATA_PATH}${python_note:-}, installed core unchanged)"

@@ -27,6 +27,7 @@ TEST(Docs, PluginReadmesListEveryParameterWithItsDefault) {
                                                   {"sonar_grid", "plugins/sonar_grid"},
                                                   {"laser_endpoints", "plugins/laser_endpoints"},
                                                   {"camera_blobs", "plugins/camera_blobs"},
+                                                  {"python", "plugins/python"},
                                                   {"sim_lab", "drivers/sim_lab"},
                                                   {"carmen_log", "drivers/carmen_log"},
                                                   {"rosbag1", "drivers/rosbag1"}};

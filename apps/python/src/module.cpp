@@ -185,6 +185,7 @@ PYBIND11_MODULE(_core, m) {
   static py::exception<PluginLoadError> load_error(m, "PluginLoadError", error.ptr());
   static py::exception<PluginError> plugin_error(m, "PluginError", error.ptr());
   static py::exception<DataError> data_error(m, "DataError", error.ptr());
+  // NOLINTNEXTLINE(performance-unnecessary-value-param): the signature pybind11 requires
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);

@@ -25,7 +25,8 @@ std::vector<fs::path> defaultPluginDirs() {
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   dll::fs::error_code bec;
-  const fs::path core = boost::dll::this_line_location(bec).string();
+  // Loaded through a relative run path, the library's name reads ".../gridfuse/../../../lib...".
+  const fs::path core = fs::path(boost::dll::this_line_location(bec).string()).lexically_normal();
   for (const fs::path& installed :
        {ec ? fs::path() : exe.parent_path().parent_path() / GRIDFUSE_INSTALLED_PLUGIN_DIR,
         bec ? fs::path() : core.parent_path() / "gridfuse" / "plugins"}) {

@@ -181,7 +181,7 @@ class PythonRule final : public FusionAlgorithm {
                         "; expected a NumPy array of shape (" + std::to_string(local.rows()) +
                         ", " + std::to_string(local.cols()) + ")");
     }
-    const auto a = py::reinterpret_borrow<py::array>(value);
+    auto a = py::reinterpret_borrow<py::array>(value);
     const bool shape_ok = a.ndim() == 2 && a.shape(0) == local.rows() && a.shape(1) == local.cols();
     if (!shape_ok) {
       std::string shape;
