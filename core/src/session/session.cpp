@@ -214,6 +214,7 @@ bool Session::step(const RunOptions& options) {
     result.fusion_s += seconds(t2, Clock::now());
     im.path.push_back(st.pose);
     result.cycles = ++st.cycle;
+    im.cycles_done.store(st.cycle, std::memory_order_relaxed);
     static_cast<Progress*>(st.progress.get())->cycle(st.cycle, result.distance_cm, [&] {
       return im.fractionDone(config_, result);
     });
@@ -236,7 +237,7 @@ RunResult Session::result() const { return impl_->run ? impl_->run->result : Run
 
 bool Session::finished() const { return impl_->run && impl_->run->ended; }
 
-int Session::cycle() const { return impl_->run ? impl_->run->cycle : 0; }
+int Session::cycle() const { return impl_->cycles_done.load(std::memory_order_relaxed); }
 
 const Grid& Session::sensorLocal(const std::string& sensor) const {
   for (std::size_t k = 0; k < impl_->sensors.size(); ++k) {

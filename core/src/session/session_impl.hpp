@@ -3,6 +3,7 @@
 // Internals of Session shared by its source files (wiring, cycle, manifest). Not installed.
 
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <memory>
@@ -153,6 +154,7 @@ struct Session::Impl {
   std::vector<std::function<void(const CycleView&)>> observers;
   std::vector<Pose2D> path;               ///< the pose of every fusion cycle of the last run
   std::unique_ptr<detail::RunState> run;  ///< the run, from the first `step()` on
+  std::atomic<int> cycles_done{0};        ///< `run->cycle`, readable from any thread
   Blackboard board;
 
   // Wiring (wiring.cpp). Each instance is wired on its own and its configuration errors are

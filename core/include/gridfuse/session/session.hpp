@@ -83,7 +83,7 @@ class GRIDFUSE_API Session {
   [[nodiscard]] bool finished() const;
   /// The run so far (complete, with `end_reason`, once `finished()`).
   [[nodiscard]] RunResult result() const;
-  /// Fusion cycles completed so far.
+  /// Fusion cycles completed so far (safe to read from another thread while one runs `step()`).
   [[nodiscard]] int cycle() const;
   /// A logical sensor's local grid as the last cycle fused it (shifted to that cycle's pose,
   /// faults applied). @throws Error for unknown names or before the first cycle.
