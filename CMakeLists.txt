@@ -31,6 +31,7 @@ find_package(nlohmann_json 3.11 REQUIRED)
 find_package(fmt 9 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(SQLite3 REQUIRED)
 
 # Python: the `gridfuse` package (apps/python) and the `python` fusion plugin, built against
 # Debian's own interpreter (/usr/bin/python3: the one python3-numpy and pybind11-dev are for), not

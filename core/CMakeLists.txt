@@ -31,6 +31,8 @@ add_library(gridfuse_core SHARED
   src/stats/scores_csv.cpp
   src/eval/design.cpp
   src/eval/runner.cpp
+  src/eval/outcome_file.cpp
+  src/eval/results_db.cpp
   src/eval/analysis.cpp
   src/eval/outputs.cpp
 )
@@ -46,7 +48,7 @@ target_include_directories(gridfuse_core PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(gridfuse_core
   PUBLIC Eigen3::Eigen yaml-cpp Boost::headers
-  PRIVATE nlohmann_json::nlohmann_json fmt::fmt Threads::Threads ${CMAKE_DL_LIBS})
+  PRIVATE nlohmann_json::nlohmann_json fmt::fmt Threads::Threads SQLite::SQLite3 ${CMAKE_DL_LIBS})
 # Floating-point results must not depend on the CPU a kernel clone runs on (gridfuse/kernels/
 # simd.hpp) or on -march flags: no multiply-add contraction, for the core and everything built
 # against it.
@@ -71,7 +73,8 @@ install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 if(GRIDFUSE_BUILD_TESTS)
   add_executable(gridfuse_core_tests
     test/blackboard_test.cpp test/config_test.cpp test/grid_test.cpp test/io_test.cpp
-    test/measures_test.cpp test/world_test.cpp test/stats_test.cpp test/analysis_test.cpp)
+    test/measures_test.cpp test/world_test.cpp test/stats_test.cpp test/analysis_test.cpp
+    test/outcome_file_test.cpp)
   target_link_libraries(gridfuse_core_tests PRIVATE gridfuse::core GTest::gtest_main)
   target_compile_definitions(gridfuse_core_tests PRIVATE GRIDFUSE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/configs")
   gtest_discover_tests(gridfuse_core_tests)

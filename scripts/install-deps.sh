@@ -9,6 +9,7 @@ packages=(
   libmrpt-maps-dev libmrpt-obs-dev
   librosbag-storage-dev pluginlib-dev libclass-loader-dev librcpputils-dev libament-index-cpp-dev
   python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib
+  libsqlite3-dev sqlite3 slurm-wlm munge
   clang-format clang-tidy
   chromium
 )

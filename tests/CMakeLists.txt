@@ -66,6 +66,12 @@ if(GRIDFUSE_PYTHON3)
   set_tests_properties(results_tables_match PROPERTIES TIMEOUT 600)
 endif()
 
+# Distributed evaluation through a real one-node Slurm cluster (skipped without Slurm or root).
+add_test(NAME slurm_executor
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:gridfuse>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/slurm-test)
+set_tests_properties(slurm_executor PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+
 # A quick seeded fuzz run of every input the CLI reads (scripts/fuzz-sanitized.sh runs a longer
 # one under the sanitizers).
 if(GRIDFUSE_PYTHON3)

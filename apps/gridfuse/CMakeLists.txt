@@ -10,7 +10,7 @@ gridfuse_embed_files(${CMAKE_CURRENT_BINARY_DIR}/templates.cpp NAMESPACE gridfus
                      BASE ${CMAKE_CURRENT_SOURCE_DIR}/templates FILES ${_templates})
 
 add_executable(gridfuse main.cpp common.cpp output.cpp run.cpp validate.cpp plugins.cpp evaluate.cpp
-               truth.cpp score.cpp stats.cpp new_plugin.cpp ${CMAKE_CURRENT_BINARY_DIR}/templates.cpp)
+               truth.cpp score.cpp stats.cpp new_plugin.cpp distributed.cpp ${CMAKE_CURRENT_BINARY_DIR}/templates.cpp)
 target_include_directories(gridfuse PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(gridfuse PRIVATE GRIDFUSE_INSTALL_PREFIX="${CMAKE_INSTALL_PREFIX}")
 target_link_libraries(gridfuse PRIVATE gridfuse::core gridfuse::report CLI11::CLI11

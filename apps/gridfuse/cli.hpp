@@ -34,6 +34,7 @@ std::unique_ptr<Command> makeTruthCommand(CLI::App& parent);
 std::unique_ptr<Command> makeScoreCommand(CLI::App& parent);
 std::unique_ptr<Command> makeStatsCommand(CLI::App& parent);
 std::unique_ptr<Command> makeNewPluginCommand(CLI::App& parent);
+std::unique_ptr<Command> makeEvaluateTaskCommand(CLI::App& parent);
 
 /// The plugin search path: `--plugin-path` folders, the environment, the session's folders
 /// (if any), the default folder.

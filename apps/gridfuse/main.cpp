@@ -78,7 +78,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   std::vector<std::unique_ptr<Command>> commands;
   for (auto make : {makeRunCommand, makeValidateCommand, makePluginsCommand, makeEvaluateCommand,
-                    makeTruthCommand, makeScoreCommand, makeStatsCommand, makeNewPluginCommand}) {
+                    makeTruthCommand, makeScoreCommand, makeStatsCommand, makeNewPluginCommand,
+                    makeEvaluateTaskCommand}) {
     commands.push_back(make(app));
   }
   if (unknownCommand(app, argc, argv)) return kUsage;

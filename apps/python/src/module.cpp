@@ -165,9 +165,7 @@ std::pair<std::string, std::string> evaluate(const fs::path& file, std::optional
   const Analysis analysis = analyse(d, runs);
   if (out) {
     OutputDir dir(*out, "evaluate", force);
-    writeEvaluationData(d, runs, dir.staging());
-    report::writeEvaluationReport(d, runs, analysis, dir.staging());
-    writeStats(d, runs, analysis, dir.staging());
+    report::writeEvaluationOutputs(d, runs, analysis, dir.staging());
     dir.commit();
   }
   return {statsJson(d, runs, analysis), evaluationMeasuresCsv(d, runs)};

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <sstream>
 
+#include "gridfuse/eval/outputs.hpp"
+#include "gridfuse/eval/results_db.hpp"
 #include "gridfuse/io/atomic_file.hpp"
 #include "gridfuse/report/figure.hpp"
 #include "gridfuse/report/html.hpp"
@@ -344,6 +346,14 @@ void writeEvaluationReport(const Design& design, const EvaluationRuns& runs,
   const std::string md = markdown(design, runs, analysis, svgs);
   writeFileAtomic(out / "report.md", md);
   writeFileAtomic(out / "report.html", markdownToHtml(md, design.name, svgs, pngs));
+}
+
+void writeEvaluationOutputs(const Design& design, const EvaluationRuns& runs,
+                            const Analysis& analysis, const std::filesystem::path& out) {
+  writeEvaluationData(design, runs, out);
+  writeResultsDatabase(design, runs, out / "results.sqlite");
+  writeEvaluationReport(design, runs, analysis, out);
+  writeStats(design, runs, analysis, out);
 }
 
 }  // namespace gridfuse::report

@@ -83,8 +83,7 @@ Design privateCopy(const Design& design, std::mutex& yaml_lock) {
 
 }  // namespace
 
-EvaluationRuns runDesign(const Design& design, const EvaluateOptions& options) {
-  const auto t0 = Clock::now();
+EvaluationRuns planDesign(const Design& design, const EvaluateOptions& options) {
   EvaluationRuns plan;
   plan.experiments = selectExperiments(design, options.experiments);
   plan.repetitions = options.repetitions > 0 ? options.repetitions : design.repetitions;
@@ -94,15 +93,27 @@ EvaluationRuns runDesign(const Design& design, const EvaluateOptions& options) {
   }
   for (const auto& ls : design.base.logical_sensors) plan.sensors.push_back(ls.name);
   plan.truth = truthMap(loadWorld(design.base.evaluation_world));
-  const std::size_t R = static_cast<std::size_t>(plan.repetitions);
-  plan.runs.resize(plan.experiments.size() * R);
+  plan.runs.resize(plan.experiments.size() * static_cast<std::size_t>(plan.repetitions));
+  return plan;
+}
 
+void runSessions(const Design& design, const EvaluateOptions& options, EvaluationRuns& plan,
+                 const std::vector<std::size_t>& sessions,
+                 const std::function<void(std::size_t)>& finished) {
+  const auto t0 = Clock::now();
+  const std::size_t R = static_cast<std::size_t>(plan.repetitions);
+  for (const std::size_t k : sessions) {
+    if (k >= plan.runs.size()) {
+      throw Error("session " + std::to_string(k) + " is not in the plan (" +
+                  std::to_string(plan.runs.size()) + " sessions)");
+    }
+  }
   std::atomic<std::size_t> next{0}, done{0};
-  std::mutex error_mutex, yaml_lock;
+  std::mutex error_mutex, yaml_lock, finished_lock;
   std::exception_ptr error;
   const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
   const int jobs = std::max(1, std::min<int>(options.jobs > 0 ? options.jobs : static_cast<int>(hw),
-                                             static_cast<int>(plan.runs.size())));
+                                             static_cast<int>(sessions.size())));
   const bool show = options.progress && ::isatty(STDERR_FILENO);
   auto worker = [&] {
     try {
@@ -112,23 +123,28 @@ EvaluationRuns runDesign(const Design& design, const EvaluateOptions& options) {
       sp.session = design.base.plugin_paths;
       PluginRegistry registry(sp.resolve());
       while (true) {
-        const std::size_t job = next++;
-        if (job >= plan.runs.size()) break;
+        const std::size_t n = next++;
+        if (n >= sessions.size()) break;
         {
           std::lock_guard<std::mutex> lock(error_mutex);
           if (error) break;
         }
+        const std::size_t job = sessions[n];
         // The same experiment in this worker's own copy of the design.
         const auto e =
             static_cast<std::size_t>(plan.experiments[job / R] - design.experiments.data());
         plan.runs[job] =
             runOne(mine, plan, mine.experiments[e], static_cast<int>(job % R), registry);
+        if (finished) {
+          const std::lock_guard<std::mutex> lock(finished_lock);
+          finished(job);
+        }
         const std::size_t d = ++done;
         if (show) {
           const double el = std::chrono::duration<double>(Clock::now() - t0).count();
           const double rate = static_cast<double>(d) / std::max(el, 1e-9);
-          std::fprintf(stderr, "\r%zu/%zu sessions  %.1f/s  ETA %.0f s   ", d, plan.runs.size(),
-                       rate, static_cast<double>(plan.runs.size() - d) / std::max(rate, 1e-9));
+          std::fprintf(stderr, "\r%zu/%zu sessions  %.1f/s  ETA %.0f s   ", d, sessions.size(),
+                       rate, static_cast<double>(sessions.size() - d) / std::max(rate, 1e-9));
         }
       }
     } catch (...) {
@@ -142,6 +158,14 @@ EvaluationRuns runDesign(const Design& design, const EvaluateOptions& options) {
   for (auto& t : pool) t.join();
   if (show) std::fprintf(stderr, "\n");
   if (error) std::rethrow_exception(error);
+}
+
+EvaluationRuns runDesign(const Design& design, const EvaluateOptions& options) {
+  const auto t0 = Clock::now();
+  EvaluationRuns plan = planDesign(design, options);
+  std::vector<std::size_t> all(plan.runs.size());
+  for (std::size_t k = 0; k < all.size(); ++k) all[k] = k;
+  runSessions(design, options, plan, all);
   plan.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
   return plan;
 }

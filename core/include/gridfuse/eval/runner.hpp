@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,20 @@ struct EvaluationRuns {
                 static_cast<std::size_t>(repetition)];
   }
 };
+
+/// The sessions of `design` under `options`, not run: the experiments selected, the repetitions,
+/// the sensors and the truth map, and `runs` sized (session k is experiment k / repetitions,
+/// repetition k % repetitions) with empty outcomes.
+/// @throws ConfigError (unknown experiment names, fewer than 2 repetitions).
+GRIDFUSE_API EvaluationRuns planDesign(const Design& design, const EvaluateOptions& options);
+
+/// Runs the sessions `sessions` (indices into `plan.runs`) of a planned design on
+/// `options.jobs` threads and stores their outcomes in `plan.runs`; `finished(k)` is called after
+/// session k, one call at a time. Each outcome depends only on the design and k.
+/// @throws whatever a session throws (the first error; the other workers stop).
+GRIDFUSE_API void runSessions(const Design& design, const EvaluateOptions& options,
+                              EvaluationRuns& plan, const std::vector<std::size_t>& sessions,
+                              const std::function<void(std::size_t)>& finished = {});
 
 /// Runs every (experiment, repetition) session of `design` on a pool of `options.jobs` threads
 /// and scores every algorithm's global map against the truth map. Results do not depend on the

@@ -20,4 +20,9 @@ namespace gridfuse::report {
 void writeEvaluationReport(const Design& design, const EvaluationRuns& runs,
                            const Analysis& analysis, const std::filesystem::path& out);
 
+/// Every output of an analysed evaluation into `out`: measures.csv, results.sqlite, the report,
+/// and stats.json last (what `gridfuse evaluate` writes, whichever executor ran the sessions).
+void writeEvaluationOutputs(const Design& design, const EvaluationRuns& runs,
+                            const Analysis& analysis, const std::filesystem::path& out);
+
 }  // namespace gridfuse::report
