@@ -142,6 +142,7 @@ std::pair<int, std::string> runProgram(const std::vector<std::string>& args) {
   posix_spawn_file_actions_adddup2(&actions, pipe_fds[1], STDOUT_FILENO);
   posix_spawn_file_actions_addclose(&actions, pipe_fds[0]);
   std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
   pid_t pid = 0;
@@ -171,7 +172,7 @@ std::string quoted(const std::string& s) {
 
 fs::path selfExecutable() {
   std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (ec) throw Error("cannot find the gridfuse executable (/proc/self/exe)");
   return exe;
 }
@@ -206,7 +207,7 @@ std::string submit(const fs::path& out, const Planned& p, const std::vector<std:
             << tasks << " array task" << (tasks == 1 ? "" : "s") << " (sbatch " << args[4] << ")\n"
             << std::flush;
   const auto [status, text] = runProgram(args);
-  const std::string job = text.substr(0, text.find_first_of(";\n"));
+  std::string job = text.substr(0, text.find_first_of(";\n"));
   if (job.empty()) {
     throw Error("sbatch exited with status " + std::to_string(status) +
                 " and did not submit the array");
