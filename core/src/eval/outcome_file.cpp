@@ -13,9 +13,11 @@ namespace gridfuse {
 namespace {
 
 constexpr std::string_view kMagic = "GRIDFUSE-OUTCOME-1\n";
+constexpr std::uint32_t kByteOrder = 0x01020304;  // reads otherwise on a machine of other order
 
 class Writer {
  public:
+  Writer() { put(kByteOrder); }
   template <typename T>
   void put(const T& v) {
     static_assert(std::is_trivially_copyable_v<T>);
@@ -45,6 +47,7 @@ class Reader {
   Reader(std::string_view in, const std::string& what) : in_(in), what_(what) {
     if (!in_.starts_with(kMagic)) fail("not a GridFuse session outcome (or another version)");
     at_ = kMagic.size();
+    if (get<std::uint32_t>() != kByteOrder) fail("written on a machine of another byte order");
   }
   template <typename T>
   T get() {

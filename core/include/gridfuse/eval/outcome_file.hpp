@@ -10,7 +10,7 @@ namespace gridfuse {
 
 /// One session's outcome as bytes, exactly: what a task of a distributed evaluation leaves for
 /// the merge (every number bit for bit, so merged results equal a local run's). The layout is
-/// this build's (native byte order and sizes), tagged with a format version.
+/// this build's (native byte order and sizes), tagged with a format version and a byte-order mark.
 GRIDFUSE_API std::string encodeOutcome(const RunOutcome& outcome);
 
 /// The outcome encoded by `encodeOutcome`. `what` names the source in errors.
