@@ -91,6 +91,18 @@ void AdpWA2(benchmark::State& s) {
 void AdpWA3(benchmark::State& s) {
   fuseBench<plugins::AdpWa>(s, plugins::adpwaInfo, "{enhancement: true, " + kW + "}");
 }
+// The enhancement pass alone (algorithms.md §6.4) over the seven inputs, into reused grids.
+void Enhance(benchmark::State& state) {
+  const GridGeometry g = geometry(static_cast<int>(state.range(0)));
+  const std::vector<Grid> in = inputs(g);
+  std::vector<Grid> out(in.size(), Grid(g));
+  for (auto _ : state) {
+    for (std::size_t k = 0; k < in.size(); ++k) plugins::enhanceInto(in[k], out[k]);
+    benchmark::DoNotOptimize(out.back().data().data());
+  }
+  state.SetBytesProcessed(state.iterations() * static_cast<std::int64_t>(in.size()) * g.cells() *
+                          4);
+}
 void LogOdds(benchmark::State& s) { fuseBench<plugins::LogOdds>(s, plugins::logOddsInfo, "{}"); }
 // The decision alone, as an accumulating instance computes it (no local layer).
 void LogOddsNoLayer(benchmark::State& s) {
@@ -110,6 +122,7 @@ BENCHMARK(Afl)->Arg(28)->Arg(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(AdpWA1)->Arg(28)->Arg(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(AdpWA2)->Arg(28)->Arg(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(AdpWA3)->Arg(28)->Arg(1000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(Enhance)->Arg(28)->Arg(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(LogOdds)->Arg(28)->Arg(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(LogOddsNoLayer)->Arg(28)->Arg(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(Evidential)->Arg(28)->Arg(1000)->Unit(benchmark::kMicrosecond);
@@ -121,7 +134,7 @@ BENCHMARK(EvidentialPcr6)->Arg(28)->Arg(1000)->Unit(benchmark::kMicrosecond);
 int main(int argc, char** argv) {
   using P = gridfuse::bench::RatioReporter::Pair;
   std::vector<P> pairs;
-  for (const char* name : {"Or", "Most", "Afl", "AdpWA1", "AdpWA2", "AdpWA3", "LogOdds",
+  for (const char* name : {"Or", "Most", "Afl", "AdpWA1", "AdpWA2", "AdpWA3", "Enhance", "LogOdds",
                            "LogOddsNoLayer", "Evidential", "EvidentialPcr6"}) {
     const bool target = std::string(name) == "Or" || std::string(name) == "Most" ||
                         std::string(name) == "AdpWA1" || std::string(name) == "AdpWA2";

@@ -62,23 +62,117 @@ PluginInfo adpwaInfo() {
                                  "or divided by the sum of the initial weights (appendix code)"}}};
 }
 
-Grid enhance(const Grid& grid) {
+namespace {
+
+// Values up to this bound keep every 3 × 3 sum within 32 bits: the vectorised path.
+constexpr std::int32_t kNarrowMax = std::int32_t{1} << 26;
+// Values up to this bound keep every sum below 2^19, where single precision divides exactly.
+constexpr std::int32_t kSingleMax = std::int32_t{1} << 16;
+
+// One row's occupied values and occupancy (1 / 0), each summed over the cell and its left and
+// right neighbours within the row; returns the row's largest value.
+GRIDFUSE_SIMD_CLONES std::int32_t columnSums3(const std::int32_t* __restrict__ row, int c,
+                                              std::int32_t* __restrict__ sum,
+                                              std::int32_t* __restrict__ count) {
+  using simd::I8;
+  const auto value = [&](int j) { return j < 0 || j >= c || row[j] <= 0 ? 0 : row[j]; };
+  const auto cell = [&](int j) {
+    sum[j] = value(j - 1) + value(j) + value(j + 1);
+    count[j] = (value(j - 1) > 0 ? 1 : 0) + (value(j) > 0 ? 1 : 0) + (value(j + 1) > 0 ? 1 : 0);
+  };
+  std::int32_t top = row[0];
+  cell(0);
+  const I8 zero = {}, one = zero + 1;
+  I8 top8 = zero + row[0];
+  int j = 1;
+  for (; j + simd::kLanes <= c - 1; j += simd::kLanes) {
+    I8 l, x, r;
+    std::memcpy(&l, row + j - 1, sizeof l);
+    std::memcpy(&x, row + j, sizeof x);
+    std::memcpy(&r, row + j + 1, sizeof r);
+    top8 = x > top8 ? x : top8;
+    const I8 pl = l > zero ? l : zero, px = x > zero ? x : zero, pr = r > zero ? r : zero;
+    const I8 s3 = pl + px + pr;
+    const I8 n3 = ((l > zero) & one) + ((x > zero) & one) + ((r > zero) & one);
+    std::memcpy(sum + j, &s3, sizeof s3);
+    std::memcpy(count + j, &n3, sizeof n3);
+  }
+  for (int k = 0; k < simd::kLanes; ++k) top = std::max(top, top8[k]);
+  for (; j < c; ++j) {
+    cell(j);
+    top = std::max(top, row[j]);
+  }
+  return top;
+}
+
+// One row of the enhancement from the three rows' column sums (zeros for rows beyond the grid):
+// m and Σ are the 3 × 3 totals without the cell itself, n its in-grid neighbours. The quotient
+// ⌈Σ / m⌉ is taken in floating point, eight cells at a time without branches: in double precision
+// for Σ < 2^30, and in single precision when the three rows hold no value above 2^16 (Σ < 2^19).
+// Both are exact: with m ≤ 8 a quotient that is not an integer lies at least 1/8 below the next
+// one, and the rounding error stays under 2^-5 (single) or 2^-22 (double) of a unit.
+template <typename Real>
+GRIDFUSE_SIMD_CLONES void enhanceRow(
+    const std::int32_t* __restrict__ row, int c, int rows_in, const std::int32_t* __restrict__ s0,
+    const std::int32_t* __restrict__ s1, const std::int32_t* __restrict__ s2,
+    const std::int32_t* __restrict__ n0, const std::int32_t* __restrict__ n1,
+    const std::int32_t* __restrict__ n2, std::int32_t* __restrict__ out) {
+  using simd::I8;
+  typedef Real R8 __attribute__((vector_size(8 * sizeof(Real))));
+  const auto cell = [&](int j) {  // the scalar rule, for the edges and the tail
+    const std::int32_t self = row[j];
+    const std::int32_t m = n0[j] + n1[j] + n2[j] - 1;
+    const std::int32_t cols_in = 1 + (j > 0 ? 1 : 0) + (j + 1 < c ? 1 : 0);
+    if (self <= 0 || m <= 0 || 2 * m < rows_in * cols_in - 1) {
+      out[j] = 0;
+      return;
+    }
+    const std::int32_t sum = s0[j] + s1[j] + s2[j] - self;
+    out[j] = self + (sum + m - 1) / m;
+  };
+  if (c <= 2) {
+    for (int j = 0; j < c; ++j) cell(j);
+    return;
+  }
+  cell(0);
+  const I8 zero = {}, one = zero + 1, n_inner = zero + (rows_in * 3 - 1);
+  int j = 1;
+  for (; j + simd::kLanes <= c - 1; j += simd::kLanes) {  // interior columns: 3 in-grid columns
+    I8 self, a0, a1, a2, m0, m1, m2;
+    std::memcpy(&self, row + j, sizeof self);
+    std::memcpy(&a0, s0 + j, sizeof a0);
+    std::memcpy(&a1, s1 + j, sizeof a1);
+    std::memcpy(&a2, s2 + j, sizeof a2);
+    std::memcpy(&m0, n0 + j, sizeof m0);
+    std::memcpy(&m1, n1 + j, sizeof m1);
+    std::memcpy(&m2, n2 + j, sizeof m2);
+    const I8 occupied = self > zero;  // −1 where true
+    const I8 m = m0 + m1 + m2 - one;
+    const I8 keep = occupied & (m > zero) & (m + m >= n_inner);
+    const I8 sum = a0 + a1 + a2 - self;
+    const I8 safe_m = (m > zero) ? m : one;
+    const I8 q = __builtin_convertvector(
+        __builtin_convertvector(sum + safe_m - one, R8) / __builtin_convertvector(safe_m, R8), I8);
+    const I8 o = keep & (self + q);
+    std::memcpy(out + j, &o, sizeof o);
+  }
+  for (; j < c; ++j) cell(j);
+}
+
+// The same rule with 64-bit sums, for grids holding values too large for the narrow path.
+void enhanceWide(const Grid& grid, Grid& out) {
   const int r = grid.rows(), c = grid.cols();
-  const std::int32_t* const in = grid.data().data();
-  Grid out(grid.geometry());
-  std::int32_t* const o = out.data().data();
-  // Only occupied cells can stay occupied, and local grids are mostly empty: visit just those,
-  // and pay for the integer division only where the 2m ≥ n rule keeps a cell.
+  out.data().setZero();
   for (int i = 0; i < r; ++i) {
     for (int j = 0; j < c; ++j) {
-      const std::int32_t self = in[static_cast<long>(i) * c + j];
+      const std::int32_t self = grid(i, j);
       if (self <= 0) continue;
       int n = 0, m = 0;
       std::int64_t sum = 0;
       for (int ii = std::max(i - 1, 0); ii <= std::min(i + 1, r - 1); ++ii) {
         for (int jj = std::max(j - 1, 0); jj <= std::min(j + 1, c - 1); ++jj) {
           if (ii == i && jj == j) continue;
-          const std::int32_t v = in[static_cast<long>(ii) * c + jj];
+          const std::int32_t v = grid(ii, jj);
           ++n;
           if (v > 0) {
             ++m;
@@ -86,12 +180,62 @@ Grid enhance(const Grid& grid) {
           }
         }
       }
-      if (m > 0 && 2 * m >= n) {
-        o[static_cast<long>(i) * c + j] = self + static_cast<std::int32_t>((sum + m - 1) / m);
-      }
+      if (m > 0 && 2 * m >= n) out(i, j) = self + static_cast<std::int32_t>((sum + m - 1) / m);
     }
   }
+}
+
+}  // namespace
+
+Grid enhance(const Grid& grid) {
+  Grid out(grid.geometry());
+  enhanceInto(grid, out);
   return out;
+}
+
+void enhanceInto(const Grid& grid, Grid& out) {
+  if (!(out.geometry() == grid.geometry())) out = Grid(grid.geometry());
+  const int r = grid.rows(), c = grid.cols();
+  const std::int32_t* const in = grid.data().data();
+  std::int32_t* const o = out.data().data();
+  // Column sums of a rolling window of three rows, then the row rule over them; a row beyond
+  // the grid contributes zeros. A value too large for 32-bit sums sends the grid to the wide path.
+  const auto w = static_cast<std::size_t>(c);
+  std::vector<std::int32_t> zeros(w, 0);
+  std::array<std::vector<std::int32_t>, 3> sum, count;
+  for (std::size_t k = 0; k < 3; ++k) {
+    sum[k].assign(w, 0);
+    count[k].assign(w, 0);
+  }
+  const auto slot = [](int i) { return static_cast<std::size_t>(i % 3); };
+  std::array<std::int32_t, 3> top{};  // per slot: the row's largest value
+  const auto sums = [&](int i) {
+    top[slot(i)] =
+        columnSums3(in + static_cast<long>(i) * c, c, sum[slot(i)].data(), count[slot(i)].data());
+    return top[slot(i)] <= kNarrowMax;
+  };
+  if (!sums(0)) {
+    enhanceWide(grid, out);
+    return;
+  }
+  for (int i = 0; i < r; ++i) {
+    const bool up = i > 0, down = i + 1 < r;
+    if (down && !sums(i + 1)) {
+      enhanceWide(grid, out);
+      return;
+    }
+    const std::int32_t* s0 = up ? sum[slot(i + 2)].data() : zeros.data();  // row i − 1
+    const std::int32_t* n0 = up ? count[slot(i + 2)].data() : zeros.data();
+    const std::int32_t* s2 = down ? sum[slot(i + 1)].data() : zeros.data();
+    const std::int32_t* n2 = down ? count[slot(i + 1)].data() : zeros.data();
+    const std::int32_t near =
+        std::max({top[slot(i)], up ? top[slot(i + 2)] : 0, down ? top[slot(i + 1)] : 0});
+    (near <= kSingleMax ? enhanceRow<float> : enhanceRow<double>)(in + static_cast<long>(i) * c, c,
+                                                                  1 + (up ? 1 : 0) + (down ? 1 : 0),
+                                                                  s0, sum[slot(i)].data(), s2, n0,
+                                                                  count[slot(i)].data(), n2,
+                                                                  o + static_cast<long>(i) * c);
+  }
 }
 
 AdpWaOptions parseAdpWaOptions(const Params& params, const PluginContext& context) {
@@ -397,13 +541,12 @@ GRIDFUSE_KERNEL void agreementSums(const std::int32_t* __restrict__ p,
 
 FusionOutput AdpWa::fuse(const FusionInput& input) {
   const std::size_t n = input.grids.size();
-  std::vector<Grid> enhanced;
-  if (options_.enhancement) {
-    enhanced.reserve(n);
-    for (const Grid& g : input.grids) enhanced.push_back(enhance(g));
+  if (options_.enhancement) {  // into the previous cycle's buffers: every cell is overwritten
+    while (enhanced_.size() < n) enhanced_.emplace_back(context().local_grid);
+    for (std::size_t i = 0; i < n; ++i) enhanceInto(input.grids[i], enhanced_[i]);
   }
   const std::span<const Grid> u =
-      options_.enhancement ? std::span<const Grid>(enhanced) : input.grids;
+      options_.enhancement ? std::span<const Grid>(enhanced_) : input.grids;
 
   // Weights: smoothed measure clamped to [0, 1]; divisor per `normalize`, and in the first cycle
   // per `first_cycle` (the thesis code divides by the sum of the initial weights there).

@@ -8,6 +8,8 @@ namespace gridfuse::plugins {
 /// Map enhancement of algorithms.md §6.4: an occupied cell with n in-grid neighbours, m of them
 /// occupied, becomes v + ⌈mean of the m occupied neighbours⌉ if 2m ≥ n, else 0; empty cells stay 0.
 [[nodiscard]] Grid enhance(const Grid& grid);
+/// `enhance` into `out`, every cell overwritten (reallocated only if its geometry differs).
+void enhanceInto(const Grid& grid, Grid& out);
 
 /// The variant (performance measure, enhancement), the thesis's readings of the keep rule, of
 /// the divisor, of the smoothing and of the first cycle, and every sensor's initial weight.
@@ -58,6 +60,7 @@ class AdpWa final : public FusionAlgorithm {
 
   AdpWaOptions options_;
   std::vector<SmoothedMeasure> weights_;  // per sensor, session order
+  std::vector<Grid> enhanced_;            // per sensor: this cycle's enhanced grid (reused)
   int cycles_ = 0;                        // fusions so far
 };
 

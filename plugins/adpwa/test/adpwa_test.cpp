@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "adpwa.hpp"
 #include "fusion_test_support.hpp"
 #include "plugin_test_support.hpp"
@@ -23,6 +25,53 @@ TEST(Enhancement, ThesisFigure6WithTheSpecCorrection) {
   const Grid expected = gridOf(
       5, 5, {15, 0, 0, 0, 0, 14, 0, 0, 0, 13, 0, 0, 0, 14, 14, 0, 0, 14, 0, 0, 0, 0, 0, 0, 0});
   EXPECT_EQ(enhance(in), expected);  // row 2, column 1 is 5 + ⌈36/4⌉ = 14, not the figure's 13
+}
+
+// The rule of algorithms.md §6.4 cell by cell, as written: what the shifted-sum pass must equal.
+Grid enhanceByDefinition(const Grid& g) {
+  Grid out(g.geometry());
+  for (int i = 0; i < g.rows(); ++i) {
+    for (int j = 0; j < g.cols(); ++j) {
+      if (g(i, j) <= 0) continue;
+      int n = 0, m = 0;
+      std::int64_t sum = 0;
+      for (int di = -1; di <= 1; ++di) {
+        for (int dj = -1; dj <= 1; ++dj) {
+          const int ii = i + di, jj = j + dj;
+          if ((di == 0 && dj == 0) || ii < 0 || jj < 0 || ii >= g.rows() || jj >= g.cols())
+            continue;
+          ++n;
+          if (g(ii, jj) > 0) {
+            ++m;
+            sum += g(ii, jj);
+          }
+        }
+      }
+      if (m > 0 && 2 * m >= n) out(i, j) = g(i, j) + static_cast<std::int32_t>((sum + m - 1) / m);
+    }
+  }
+  return out;
+}
+
+TEST(Enhancement, EqualsTheDefinitionOnEveryShapeAndValue) {
+  std::mt19937 rng(6);
+  for (const auto [rows, cols] :
+       {std::pair{1, 1}, {1, 7}, {9, 1}, {2, 2}, {3, 5}, {28, 48}, {64, 33}, {101, 100}}) {
+    for (int trial = 0; trial < 20; ++trial) {
+      Grid g(GridGeometry(rows, cols, 5.0, {0.0, 0.0}));
+      const int density = 1 + trial % 5;  // from sparse to nearly full
+      for (long c = 0; c < g.data().size(); ++c) {
+        const unsigned u = rng() % 6;
+        g.data()(c) = static_cast<int>(u) < density ? static_cast<int>(1 + rng() % 40)
+                      : u % 2                       ? kFree
+                                                    : kUnknown;
+        // large values: sums beyond single precision's exact range, then beyond 32 bits
+        if (trial == 18 && rng() % 7 == 0) g.data()(c) = (1 << 25) + static_cast<int>(rng() % 99);
+        if (trial == 19 && rng() % 7 == 0) g.data()(c) = 1 << 28;
+      }
+      ASSERT_EQ(enhance(g), enhanceByDefinition(g)) << rows << " x " << cols << " trial " << trial;
+    }
+  }
 }
 
 TEST(AdpWa, AverageIsTruncated) {
