@@ -3,8 +3,8 @@
 // Everything lives in <out>/slurm/: plan.json (what was asked: design, overrides, experiments,
 // repetitions, plugin folders), submissions/<i>.json (the sessions of each sbatch call), job.sh,
 // results/<session>.outcome (one per finished session, written atomically) and logs/. The merge
-// decodes every outcome and writes the same files as the local executor, then keeps slurm/ beside
-// them so that a later --resume finds it.
+// decodes every outcome and writes the same files as the local executor, with slurm/ beside them
+// (hard links) so that a later --resume finds it.
 
 #include "distributed.hpp"
 
@@ -239,13 +239,11 @@ int merge(const fs::path& out, Planned& p, const std::string& how_to_resume) {
   const Analysis analysis = analyse(p.design, p.plan);
   OutputDir dir(out, "evaluate", false);
   report::writeEvaluationOutputs(p.design, p.plan, analysis, dir.staging());
-  fs::rename(work(out), dir.staging() / "slurm");
-  try {
-    dir.commit();
-  } catch (...) {
-    fs::rename(dir.staging() / "slurm", work(out));
-    throw;
-  }
+  // slurm/ goes along as hard links: until the swap, the evaluation's state stays where it was,
+  // whatever interrupts the merge.
+  fs::copy(work(out), dir.staging() / "slurm",
+           fs::copy_options::recursive | fs::copy_options::create_hard_links);
+  dir.commit();
   std::cout << "design " << p.design.name << ": " << p.plan.runs.size() << " sessions merged\n"
             << analysis.verdict << "\n"
             << "report:   " << (out / "report.md").string() << " and report.html\n"

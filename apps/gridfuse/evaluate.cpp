@@ -127,6 +127,8 @@ class EvaluateCommand final : public Command {
               << "report:   " << (out / "report.md").string() << " and report.html\n"
               << "stats:    " << (out / "stats.json").string() << "\n"
               << "measures: " << (out / "measures.csv").string() << "\n";
+    if (from_measures_.empty())
+      std::cout << "database: " << (out / "results.sqlite").string() << "\n";
     return kOk;
   }
 
