@@ -25,7 +25,7 @@ class Writer {
   }
   void bytes(const void* p, std::size_t n) {
     put<std::uint64_t>(n);
-    out_.append(static_cast<const char*>(p), n);
+    if (n != 0) out_.append(static_cast<const char*>(p), n);  // an empty vector's data() is null
   }
   void text(const std::string& s) { bytes(s.data(), s.size()); }
   void grid(const Grid& g) {
@@ -65,7 +65,7 @@ class Reader {
   void bytes(void* p, std::size_t n) {
     if (count(1) != n) fail("a field has the wrong size");
     need(n);
-    std::memcpy(p, in_.data() + at_, n);
+    if (n != 0) std::memcpy(p, in_.data() + at_, n);
     at_ += n;
   }
   std::string text() {
@@ -76,7 +76,7 @@ class Reader {
   }
   std::vector<std::uint8_t> blob() {
     std::vector<std::uint8_t> b(count(1));
-    std::memcpy(b.data(), in_.data() + at_, b.size());
+    if (!b.empty()) std::memcpy(b.data(), in_.data() + at_, b.size());
     at_ += b.size();
     return b;
   }
