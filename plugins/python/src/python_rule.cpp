@@ -78,9 +78,8 @@ class PythonRule final : public FusionAlgorithm {
   ~PythonRule() override {
     if (Py_IsInitialized() == 0) return;
     const py::gil_scoped_acquire gil;
-    function_ = py::object();
-    args_ = py::object();
-    state_ = py::object();
+    // Every Python reference is released while the GIL is held.
+    for (py::object* o : {&function_, &args_, &state_, &namespace_}) *o = py::object();
   }
 
   FusionOutput fuse(const FusionInput& input) override {
@@ -135,7 +134,6 @@ class PythonRule final : public FusionAlgorithm {
     if (!py::isinstance<py::dict>(args_)) params.fail("args", "must be a map");
     state_ = py::dict();
     namespace_ = py::module_::import("types").attr("SimpleNamespace");
-    numpy_ = py::module_::import("numpy");
 
     // The session file's folder first, so a rule next to its session is found.
     py::list path = py::module_::import("sys").attr("path");
@@ -261,7 +259,7 @@ class PythonRule final : public FusionAlgorithm {
 
   bool evidence_ = false;
   std::string where_;
-  py::object function_, args_, state_, namespace_, numpy_;
+  py::object function_, args_, state_, namespace_;  // released in the destructor, under the GIL
   std::vector<TypeIRates> rates_;  // per sensor, against the previous cycle's fused grid
 };
 
