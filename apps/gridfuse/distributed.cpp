@@ -253,12 +253,6 @@ int merge(const fs::path& out, Planned& p, const std::string& how_to_resume) {
   return kOk;
 }
 
-bool holdsRun(const fs::path& dir) {
-  std::error_code ec;
-  return fs::exists(dir / ".gridfuse-run", ec) || fs::exists(dir / "stats.json", ec) ||
-         fs::exists(dir / "manifest.json", ec);
-}
-
 }  // namespace
 
 std::string planText(const Design& design, const EvaluationRuns& plan) {
@@ -302,7 +296,7 @@ int evaluateOnSlurm(const EvaluationRequest& request, const SlurmOptions& slurm)
   }
   if (!fs::exists(dir / "plan.json", ec)) {
     for (const char* sub : {"results", "logs", "submissions"}) fs::create_directories(dir / sub);
-    writeFileAtomic(out / ".gridfuse-run", "gridfuse " + std::string(version()) + " evaluate\n");
+    writeRunMarker(out, "evaluate");
     writeFileAtomic(dir / "plan.json", Json{{"gridfuse", version()},
                                             {"request", requestJson(request)},
                                             {"sessions", p->plan.runs.size()}}

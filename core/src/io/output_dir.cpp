@@ -22,12 +22,6 @@ namespace {
 constexpr const char* kMarker = ".gridfuse-run";
 constexpr std::string_view kStagingTag = ".staging-";
 
-bool holdsRun(const fs::path& dir) {
-  std::error_code ec;
-  return fs::exists(dir / kMarker, ec) || fs::exists(dir / "manifest.json", ec) ||
-         fs::exists(dir / "stats.json", ec);
-}
-
 bool processAlive(long pid) { return ::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM; }
 
 // `.<name>.staging-` (built by appending: GCC 12 warns wrongly about `"." + name + ...`).
@@ -120,7 +114,7 @@ OutputDir::~OutputDir() {
 }
 
 void OutputDir::commit() {
-  writeFileAtomic(staging_ / kMarker, "gridfuse " + std::string(version()) + " " + kind_ + "\n");
+  writeRunMarker(staging_, kind_);
   std::error_code ec;
   if (!fs::exists(target_, ec)) {
     fs::rename(staging_, target_, ec);
@@ -148,6 +142,16 @@ void OutputDir::commit() {
   }
   committed_ = true;
   fs::remove_all(old, ec);
+}
+
+bool holdsRun(const fs::path& dir) {
+  std::error_code ec;
+  return fs::exists(dir / kMarker, ec) || fs::exists(dir / "manifest.json", ec) ||
+         fs::exists(dir / "stats.json", ec);
+}
+
+void writeRunMarker(const fs::path& dir, const std::string& kind) {
+  writeFileAtomic(dir / kMarker, "gridfuse " + std::string(version()) + " " + kind + "\n");
 }
 
 }  // namespace gridfuse

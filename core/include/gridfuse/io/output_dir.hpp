@@ -47,6 +47,13 @@ class GRIDFUSE_API OutputDir {
   bool committed_ = false;
 };
 
+/// True when `dir` holds a GridFuse run (its `.gridfuse-run` marker, manifest.json or stats.json):
+/// what OutputDir replaces without `force`.
+[[nodiscard]] GRIDFUSE_API bool holdsRun(const std::filesystem::path& dir);
+
+/// Writes the `.gridfuse-run` marker of a run of `kind` ("run", "evaluate") into `dir`.
+GRIDFUSE_API void writeRunMarker(const std::filesystem::path& dir, const std::string& kind);
+
 /// The staging-folder name for `target` and process `pid` (exposed for the signal handler and the
 /// tests).
 [[nodiscard]] GRIDFUSE_API std::filesystem::path stagingPath(const std::filesystem::path& target,
