@@ -25,11 +25,13 @@ add_library(gridfuse_core SHARED
   src/session/wiring.cpp
   src/session/session.cpp
   src/session/cycle.cpp
+  src/session/scan_filter.cpp
   src/session/manifest.cpp
   src/session/outputs.cpp
   src/stats/stats.cpp
   src/stats/scores_csv.cpp
   src/eval/design.cpp
+  src/eval/heldout.cpp
   src/eval/runner.cpp
   src/eval/outcome_file.cpp
   src/eval/results_db.cpp

@@ -227,7 +227,8 @@ std::string verdict(const Design& design, const EvaluationRuns& runs, const Anal
 }  // namespace
 
 double pickMeasure(const MapQuality& q, const std::string& m) {
-  return m == "OO" ? q.oo : m == "EE" ? q.ee : m == "OE" ? q.oe : q.eo;
+  const double* v = measureField(q, m);
+  return v != nullptr ? *v : MapQuality::kNone;
 }
 
 Analysis analyse(const Design& design, const EvaluationRuns& runs) {

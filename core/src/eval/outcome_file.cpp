@@ -12,7 +12,7 @@ namespace gridfuse {
 
 namespace {
 
-constexpr std::string_view kMagic = "GRIDFUSE-OUTCOME-1\n";
+constexpr std::string_view kMagic = "GRIDFUSE-OUTCOME-2\n";  // 2: held-out measures
 constexpr std::uint32_t kByteOrder = 0x01020304;  // reads otherwise on a machine of other order
 
 class Writer {

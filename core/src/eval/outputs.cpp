@@ -27,14 +27,29 @@ std::string num17(double v) {
 
 }  // namespace
 
+namespace {
+
+// The columns of measures.csv after experiment, repetition and algorithm.
+std::vector<std::string_view> measureColumns(const Design& design) {
+  std::vector<std::string_view> cols(kLabMeasures.begin(), kLabMeasures.end());
+  if (design.heldout) cols.insert(cols.end(), kHeldOutMeasures.begin(), kHeldOutMeasures.end());
+  return cols;
+}
+
+}  // namespace
+
 std::string evaluationMeasuresCsv(const Design& design, const EvaluationRuns& runs) {
-  std::string csv = "experiment,repetition,algorithm,OO,EE,OE,EO\n";
+  const std::vector<std::string_view> cols = measureColumns(design);
+  std::string csv = "experiment,repetition,algorithm";
+  for (const std::string_view c : cols) csv.append(",").append(c);
+  csv += "\n";
   for (std::size_t e = 0; e < runs.experiments.size(); ++e)
     for (int r = 0; r < runs.repetitions; ++r)
       for (std::size_t a = 0; a < design.algorithms.size(); ++a) {
         const MapQuality& q = runs.at(e, r).quality[a];
-        csv += runs.experiments[e]->name + "," + std::to_string(r) + "," + design.algorithms[a] +
-               "," + num17(q.oo) + "," + num17(q.ee) + "," + num17(q.oe) + "," + num17(q.eo) + "\n";
+        csv += runs.experiments[e]->name + "," + std::to_string(r) + "," + design.algorithms[a];
+        for (const std::string_view c : cols) csv.append(",").append(num17(*measureField(q, c)));
+        csv += "\n";
       }
   return csv;
 }
@@ -134,8 +149,13 @@ EvaluationRuns readEvaluationMeasures(const Design& design, const fs::path& csv)
   const std::string file = csv.string();
   std::istringstream in(readWholeFile(csv, "measures CSV"));
   std::string line;
-  if (!std::getline(in, line) || line.rfind("experiment,repetition,algorithm,OO,EE,OE,EO", 0) != 0)
-    throw DataError(file + ":1: expected the header experiment,repetition,algorithm,OO,EE,OE,EO");
+  const std::vector<std::string_view> cols = measureColumns(design);
+  std::string header = "experiment,repetition,algorithm";
+  for (const std::string_view c : cols) header.append(",").append(c);
+  if (!std::getline(in, line)) line.clear();
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  if (line != header) throw DataError(file + ":1: expected the header " + header);
+  const std::size_t fields = 3 + cols.size();
   // (experiment, repetition, algorithm) → scores
   std::map<std::tuple<std::string, int, std::string>, MapQuality> scores;
   int max_rep = -1;
@@ -148,17 +168,22 @@ EvaluationRuns readEvaluationMeasures(const Design& design, const fs::path& csv)
     const auto bad = [&](const std::string& why) {
       throw DataError(file + ":" + std::to_string(n) + ": " + why);
     };
-    if (f.size() != 7) bad("expected 7 fields, found " + std::to_string(f.size()));
-    double v[4];
+    if (f.size() != fields) {
+      bad("expected " + std::to_string(fields) + " fields, found " + std::to_string(f.size()));
+    }
+    MapQuality q;
     int rep = -1;
     try {
       std::size_t used = 0;
       rep = std::stoi(f[1], &used);
       if (used != f[1].size()) throw std::invalid_argument(f[1]);
-      for (int k = 0; k < 4; ++k) {
-        const std::string& x = f[3 + static_cast<std::size_t>(k)];
-        v[k] = std::stod(x, &used);
-        if (used != x.size() || !std::isfinite(v[k])) throw std::invalid_argument(x);
+      for (std::size_t k = 0; k < cols.size(); ++k) {
+        const std::string& x = f[3 + k];
+        const double v = std::stod(x, &used);
+        // The lab measures are always defined; a held-out one may be NaN (an AUC without walls).
+        if (used != x.size() || std::isinf(v) || (k < kLabMeasures.size() && std::isnan(v)))
+          throw std::invalid_argument(x);
+        *measureField(q, cols[k]) = v;
       }
     } catch (const std::exception&) {
       bad("repetition and scores must be finite numbers");
@@ -167,7 +192,7 @@ EvaluationRuns readEvaluationMeasures(const Design& design, const fs::path& csv)
       bad("repetition must be within 0 to " + std::to_string(kMaxRepetitions - 1));
     }
     max_rep = std::max(max_rep, rep);
-    if (!scores.emplace(std::tuple{f[0], rep, f[2]}, MapQuality{v[0], v[1], v[2], v[3]}).second) {
+    if (!scores.emplace(std::tuple{f[0], rep, f[2]}, q).second) {
       bad("a second row for experiment " + f[0] + ", repetition " + f[1] + ", algorithm " + f[2]);
     }
   }
@@ -183,7 +208,7 @@ EvaluationRuns readEvaluationMeasures(const Design& design, const fs::path& csv)
   if (runs.experiments.empty()) throw DataError(file + ": no experiment of the design");
   runs.repetitions = max_rep + 1;
   for (const auto& ls : design.base.logical_sensors) runs.sensors.push_back(ls.name);
-  runs.truth = truthMap(loadWorld(design.base.evaluation_world));
+  if (!design.heldout) runs.truth = truthMap(loadWorld(design.base.evaluation_world));
   for (const Experiment* e : runs.experiments) {
     for (int r = 0; r < runs.repetitions; ++r) {
       RunOutcome o;

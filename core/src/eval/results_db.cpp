@@ -4,6 +4,7 @@
 
 #include <sqlite3.h>
 #include <unistd.h>
+#include <cmath>
 
 #include <algorithm>
 #include <memory>
@@ -223,8 +224,12 @@ void writeResultsDatabase(const Design& design, const EvaluationRuns& runs, cons
         ses.run();
         for (std::size_t a = 0; a < design.algorithms.size(); ++a) {
           const MapQuality& q = o.quality[a];
-          for (const auto& [m, v] : {std::pair{"OO", q.oo}, std::pair{"EE", q.ee},
-                                     std::pair{"OE", q.oe}, std::pair{"EO", q.eo}}) {
+          std::vector<std::string_view> names(kLabMeasures.begin(), kLabMeasures.end());
+          if (design.heldout)
+            names.insert(names.end(), kHeldOutMeasures.begin(), kHeldOutMeasures.end());
+          for (const std::string_view m : names) {
+            const double v = *measureField(q, m);
+            if (std::isnan(v)) continue;  // a held-out measure the map does not define
             res.bind(1, id)
                 .bind(2, static_cast<std::int64_t>(a + 1))
                 .bind(3, std::string(m))

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "gridfuse/error.hpp"
+#include "gridfuse/grid/ops.hpp"
 #include "gridfuse/world/world.hpp"
 
 namespace gridfuse {
@@ -35,12 +36,41 @@ std::vector<const Experiment*> selectExperiments(const Design& design,
   return out;
 }
 
+// A session of a held-out design: every map resampled onto the reference's cells and scored
+// there; a sensor the experiment lacks leaves an all-unknown map.
+RunOutcome scoreOnReference(const Design& design, const EvaluationRuns& plan, const Experiment& e,
+                            int r, const Session& session, const RunResult& rr) {
+  RunOutcome out;
+  out.cycles = rr.cycles;
+  const Grid& ref = plan.truth;
+  const GridGeometry& g = ref.geometry();
+  for (const std::string& a : design.algorithms) {
+    const Grid& map = session.fusedGlobal(a);
+    out.quality.push_back(heldOutQuality(map, mapProbability(map, session.fusedLayers(a), g), ref));
+    if (r == 0) {
+      out.fused.push_back(resample(map, g));
+      out.rows.push_back(session.measures(a));
+    }
+  }
+  for (const std::string& s : plan.sensors) {
+    const bool has = std::find(e.sensors.begin(), e.sensors.end(), s) != e.sensors.end();
+    Grid m = has ? resample(session.sensorGlobal(s), g) : Grid(g);
+    std::vector<std::uint8_t> bin(static_cast<std::size_t>(m.data().size()));
+    for (std::size_t c = 0; c < bin.size(); ++c) bin[c] = m.data().data()[c] > 0 ? 1 : 0;
+    out.ls_bin.push_back(std::move(bin));
+    if (r == 0) out.sensors.push_back(std::move(m));
+  }
+  if (r == 0) out.path = session.path();
+  return out;
+}
+
 // One session: run it and keep what the analysis (and, for the first repetition, the report)
 // needs.
 RunOutcome runOne(const Design& design, const EvaluationRuns& plan, const Experiment& e, int r,
                   PluginRegistry& registry) {
-  Session session(experimentSession(design, e, r), registry);
+  Session session(experimentSession(design, e, r, plan.log.get()), registry);
   const RunResult rr = session.run({});
+  if (design.heldout) return scoreOnReference(design, plan, e, r, session, rr);
   RunOutcome out;
   out.cycles = rr.cycles;
   const Grid& truth = plan.truth;
@@ -91,8 +121,29 @@ EvaluationRuns planDesign(const Design& design, const EvaluateOptions& options) 
   if (plan.repetitions > kMaxRepetitions) {
     throw ConfigError("--repetitions: at most " + std::to_string(kMaxRepetitions) + " repetitions");
   }
-  for (const auto& ls : design.base.logical_sensors) plan.sensors.push_back(ls.name);
-  plan.truth = truthMap(loadWorld(design.base.evaluation_world));
+  for (const Experiment* e : plan.experiments) {
+    for (const std::string& s : e->sensors) {
+      if (std::find(plan.sensors.begin(), plan.sensors.end(), s) == plan.sensors.end())
+        plan.sensors.push_back(s);
+    }
+  }
+  if (design.heldout) {
+    // The log is replayed once here: its scans give the split points and the reference.
+    SearchPath sp;
+    sp.cli = options.plugin_paths;
+    sp.session = design.base.plugin_paths;
+    PluginRegistry registry(sp.resolve());
+    ScanLog scans = collectScans(design.base, registry, design.scan_channel);
+    auto log = std::make_shared<LogPlan>();
+    log->held_out = heldOutScans(scans.scans.size(), *design.heldout);
+    log->track = std::make_shared<const ScanTrack>(std::move(scans.track));
+    const ReferenceCounts counts =
+        countHeldOut(scans.scans, log->held_out, *design.heldout, design.base.global_grid.cellCm());
+    plan.truth = referenceMap(counts, *design.heldout);
+    plan.log = std::move(log);
+  } else {
+    plan.truth = truthMap(loadWorld(design.base.evaluation_world));
+  }
   plan.runs.resize(plan.experiments.size() * static_cast<std::size_t>(plan.repetitions));
   return plan;
 }

@@ -65,4 +65,23 @@ MapQuality mapQualityOverKnown(const Grid& map, const Grid& reference) {
   return qualityOver(g, t, w);
 }
 
+double* measureField(MapQuality& q, std::string_view n) {
+  if (n == "OO") return &q.oo;
+  if (n == "EE") return &q.ee;
+  if (n == "OE") return &q.oe;
+  if (n == "EO") return &q.eo;
+  if (n == "cell_accuracy") return &q.cell_accuracy;
+  if (n == "brier") return &q.brier;
+  if (n == "log_loss") return &q.log_loss;
+  if (n == "auc") return &q.auc;
+  if (n == "boundary_sharpness") return &q.boundary_sharpness;
+  if (n == "scored_cells") return &q.scored_cells;
+  return nullptr;
+}
+
+const double* measureField(const MapQuality& q, std::string_view n) {
+  return measureField(const_cast<MapQuality&>(q),
+                      n);  // NOLINT(cppcoreguidelines-pro-type-const-cast)
+}
+
 }  // namespace gridfuse

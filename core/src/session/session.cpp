@@ -151,7 +151,15 @@ bool Session::Impl::updateSensors(const GridGeometry& local, double time) {
     if (!board.newerThan(input, s.seen)) continue;
     s.seen = board.stamp(input).seq;
     const Reading& reading = *board.latest(input);
-    auto grid = s.inst.call("update", [&](LogicalSensor& p) { return p.update(reading); });
+    std::optional<LocalGrid> grid;
+    if (s.filter) {
+      std::optional<RangeScan> scan = s.filter->apply(reading.as<RangeScan>(), s.scans++, time);
+      if (!scan) continue;
+      const Reading filtered = Reading::of(std::move(*scan));
+      grid = s.inst.call("update", [&](LogicalSensor& p) { return p.update(filtered); });
+    } else {
+      grid = s.inst.call("update", [&](LogicalSensor& p) { return p.update(reading); });
+    }
     if (!grid) continue;
     if (!(grid->grid.geometry() == local)) {
       throw PluginError("instance '" + s.inst.cfg.name + "' (plugin '" + s.inst.cfg.plugin +

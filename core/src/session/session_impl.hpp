@@ -18,6 +18,7 @@
 #include "gridfuse/plugin/driver.hpp"
 #include "gridfuse/plugin/fusion_algorithm.hpp"
 #include "gridfuse/plugin/logical_sensor.hpp"
+#include "gridfuse/session/scan_filter.hpp"
 #include "gridfuse/session/session.hpp"
 
 namespace gridfuse::detail {
@@ -91,6 +92,8 @@ struct SensorSlot {
   std::uint64_t seen = 0;   ///< sequence number of the input reading last mapped
   std::uint64_t fused = 0;  ///< sequence number of the local grid the last cycle fused
   Grid global;
+  std::optional<ScanFilterState> filter;  ///< which scans it maps, and their faults (designs)
+  std::uint64_t scans = 0;                ///< scans of its input seen so far
 };
 
 struct FusionSlot {

@@ -171,6 +171,14 @@ void Session::Impl::wireSensor(const SessionConfig& config, PluginRegistry& regi
                            (same_name ? has->str() : has->name) + " but plugin '" + cfg.plugin +
                            "' reads " + (same_name ? wants.str() : wants.name));
   }
+  for (const ScanFilter& f : config.scan_filters) {
+    if (f.sensor != cfg.name) continue;
+    if (wants != readingType<RangeScan>()) {
+      cfg.node["plugin"].fail("plugin '" + cfg.plugin + "' reads " + wants.name +
+                              "; scan selections and real-sensor faults need a RangeScan input");
+    }
+    s.filter.emplace(f, instanceSeed(config.seed, cfg.name + "/scans"));
+  }
   board.declare(s.channel, readingType<LocalGrid>());
   sensors.push_back(std::move(s));
 }
@@ -233,5 +241,36 @@ Session::Session(SessionConfig config, PluginRegistry& registry, bool strict)
 }
 
 Session::~Session() = default;
+
+}  // namespace gridfuse
+
+namespace gridfuse {
+
+ScanLog collectScans(const SessionConfig& config, PluginRegistry& registry,
+                     const std::string& channel) {
+  Session::Impl im;
+  PluginContext base;
+  base.local_grid = config.local_grid;
+  for (const auto& ls : config.logical_sensors) base.sensors.push_back(ls.name);
+  base.session_dir = config.dir();
+  for (const InstanceConfig& cfg : config.drivers) im.wireDriver(config, registry, base, cfg);
+  const auto type = im.board.typeOf(channel);
+  if (!type || *type != readingType<RangeScan>()) {
+    throw ConfigError("no RangeScan channel '" + channel + "' among the session's drivers");
+  }
+  ScanLog log;
+  std::uint64_t seen = 0;
+  RunResult result;
+  while (const auto next = im.nextDriver()) {
+    im.stepDriver(next->first, next->second, result);
+    if (!im.board.newerThan(channel, seen)) continue;
+    seen = im.board.stamp(channel).seq;
+    const RangeScan& scan = *im.board.latestAs<RangeScan>(channel);
+    log.scans.push_back(scan);
+    log.track.time_s.push_back(next->second);
+    log.track.pose.push_back(scan.pose);
+  }
+  return log;
+}
 
 }  // namespace gridfuse

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -38,8 +39,13 @@ struct RunOutcome {
 struct EvaluationRuns {
   std::vector<const Experiment*> experiments;  ///< the experiments run, design order
   int repetitions = 0;
-  std::vector<std::string> sensors;                 ///< the base session's logical sensors
-  Grid truth{GridGeometry(1, 1, 1.0, {0.0, 0.0})};  ///< what every map is scored against
+  /// The logical sensors of every experiment's sessions, in order (an experiment that splits a
+  /// sensor into fewer parts lacks some).
+  std::vector<std::string> sensors;
+  /// What every map is scored against: the world's truth map, or in a held-out design the
+  /// reference from the withheld scans (1 occupied, kFree free, kUnknown not scored).
+  Grid truth{GridGeometry(1, 1, 1.0, {0.0, 0.0})};
+  std::shared_ptr<const LogPlan> log;  ///< held-out designs: the scans shared by every session
   std::vector<RunOutcome> runs;
   double wall_s = 0;
 

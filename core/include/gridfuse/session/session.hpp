@@ -57,6 +57,12 @@ struct MeasureRow {
   SensorReport report;
 };
 
+/// The scans of one channel of a session's input, in arrival order, and when each arrived.
+struct ScanLog {
+  std::vector<RangeScan> scans;
+  ScanTrack track;
+};
+
 /// A configured session: plugins instantiated, configured and wired through the blackboard, every
 /// channel type checked. Constructing it is `gridfuse validate`; `run()` is `gridfuse run` (the
 /// files are written by the output writer, `session/outputs.hpp`).
@@ -115,11 +121,19 @@ class GRIDFUSE_API Session {
 
  private:
   struct Impl;
+  friend GRIDFUSE_API ScanLog collectScans(const SessionConfig& config, PluginRegistry& registry,
+                                           const std::string& channel);
   SessionConfig config_;
   std::vector<std::string> sensor_names_;
   std::string pose_channel_;
   std::unique_ptr<Impl> impl_;
 };
+
+/// Every scan the session's drivers publish on `channel` (`<driver>/<channel>`), in arrival
+/// order: the drivers alone, run to the end of their input (what a held-out protocol splits).
+/// @throws ConfigError if no driver publishes RangeScan readings there, and what a driver throws.
+GRIDFUSE_API ScanLog collectScans(const SessionConfig& config, PluginRegistry& registry,
+                                  const std::string& channel);
 
 /// Seed of one instance, derived from the session seed and the instance name (SplitMix64 of
 /// seed ⊕ FNV-1a(name)), so adding an instance never changes another instance's randomness.

@@ -10,6 +10,7 @@
 #include "gridfuse/export.hpp"
 #include "gridfuse/grid/geometry.hpp"
 #include "gridfuse/grid/ops.hpp"
+#include "gridfuse/session/scan_filter.hpp"
 
 namespace gridfuse {
 
@@ -83,6 +84,9 @@ struct SessionConfig {
   std::vector<InstanceConfig> logical_sensors;
   std::vector<InstanceConfig> fusion;
   std::vector<FaultConfig> faults;
+  /// Which scans each listed logical sensor maps, and their faults (set by evaluation designs
+  /// on logs; a session file has none).
+  std::vector<ScanFilter> scan_filters;
   std::vector<std::string> formats{"csv", "pgm", "png"};
   std::filesystem::path evaluation_world;  ///< world whose truth map scores the maps (optional)
   ConfigNode root;

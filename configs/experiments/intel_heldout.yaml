@@ -1,0 +1,19 @@
+# Real data, no ground truth: the Intel Research Lab log scored against scans it did not map.
+# Every 5th scan is withheld; the others are shared by four logical sensors (every 4th training
+# scan each, all in the corrected poses), and the experiments make 0, 1 or 2 of them faulty.
+#   gridfuse evaluate configs/experiments/intel_heldout.yaml --out out/intel-heldout --jobs 2
+design:
+  name: intel-heldout
+  base_session: logs/intel.yaml
+  algorithms: [OR, MOST, AFL, AdpWA1, LogOdds, Dempster, Yager]
+  measures: [cell_accuracy, brier, log_loss, auc, boundary_sharpness, OE, EO]
+  repetitions: 5
+  heldout: {every: 5, min_observations: 3, max_range_cm: 800}
+  split: {sensor: LASER, parts: 4, by: random}
+  seed: 1
+experiments:
+  - name: clean
+  - name: one_faulty
+    sensors: {LASER_2: {noise_cm: 15, dropout_beams: 0.3}}
+  - name: two_faulty
+    sensors: {LASER_2: {mount: [0, 0, 3]}, LASER_4: {phantom: {count: 200, radius_cm: 20}}}
