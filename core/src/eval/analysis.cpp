@@ -173,6 +173,51 @@ PooledRanks pooledRanks(const Design& design, const EvaluationRuns& runs, const 
   return p;
 }
 
+// Held-out designs: how far apart the sign-test pair is, case by case.
+std::vector<EquivalenceCase> equivalence(const Design& design, const EvaluationRuns& runs,
+                                         const SignTestResult& sign) {
+  std::vector<EquivalenceCase> out;
+  const std::size_t A = design.algorithms.size();
+  for (std::size_t e = 0; e < runs.experiments.size(); ++e) {
+    for (const std::string& m : design.measures) {
+      EquivalenceCase c;
+      c.experiment = e;
+      c.measure = m;
+      for (const auto& [name, margin] : design.equivalence_margins) {
+        if (name != m) continue;
+        std::vector<double> d;
+        for (int r = 0; r < runs.repetitions; ++r) {
+          const RunOutcome& o = runs.at(e, r);
+          d.push_back(pickMeasure(o.quality[sign.best], m) -
+                      pickMeasure(o.quality[sign.second], m));
+        }
+        if (std::all_of(d.begin(), d.end(), [](double x) { return std::isfinite(x); })) {
+          c.has_tost = true;
+          c.margin = margin;
+          c.tost = tost(d, margin, design.alpha);
+        }
+      }
+      const auto pm = std::find(kPerCellMeasures.begin(), kPerCellMeasures.end(), m);
+      const RunOutcome& first = runs.at(e, 0);
+      if (pm != kPerCellMeasures.end() && first.blocks.size() == A * kPerCellMeasures.size()) {
+        const auto k = static_cast<std::size_t>(pm - kPerCellMeasures.begin());
+        const auto& x = first.blocks[sign.best * kPerCellMeasures.size() + k];
+        const auto& y = first.blocks[sign.second * kPerCellMeasures.size() + k];
+        std::vector<BlockSum> pairs(x.size());
+        for (std::size_t b = 0; b < x.size() && b < y.size(); ++b)
+          pairs[b] = {x[b].cells, x[b].a, y[b].a};
+        if (!pairs.empty()) {
+          c.has_bootstrap = true;
+          c.bootstrap =
+              blockBootstrap(pairs, design.bootstrap_resamples, 1 - design.alpha, design.seed);
+        }
+      }
+      if (c.has_tost || c.has_bootstrap) out.push_back(std::move(c));
+    }
+  }
+  return out;
+}
+
 // What the evidence supports: the sign test's result, qualified by the design's own checks
 // (enough repetitions for every measure, experiments distinct from repetitions).
 std::string verdict(const Design& design, const EvaluationRuns& runs, const Analysis& a) {
@@ -245,6 +290,7 @@ Analysis analyse(const Design& design, const EvaluationRuns& runs) {
       if (k != a.sign.best && a.top_count[k] == a.top_count[a.sign.best])
         a.tied_with_best.push_back(k);
   }
+  if (design.heldout) a.equivalence = equivalence(design, runs, a.sign);
   a.verdict = verdict(design, runs, a);
   return a;
 }

@@ -224,7 +224,8 @@ Design loadDesign(const std::filesystem::path& file,
   d.file = file;
   const ConfigNode h = root.requireChild("design");
   h.expectMap({"name", "base_session", "algorithms", "measures", "repetitions", "alpha",
-               "comparison_alpha", "sign_test_pair", "beta", "delta", "seed", "heldout", "split"});
+               "comparison_alpha", "sign_test_pair", "beta", "delta", "seed", "heldout", "split",
+               "equivalence_margins", "bootstrap_resamples"});
   d.name = h.require<std::string>("name");
   if (!isPortableName(d.name)) h["name"].fail("'" + d.name + "': " + kPortableNameRule);
   std::filesystem::path base = h.require<std::string>("base_session");
@@ -298,6 +299,29 @@ Design loadDesign(const std::filesystem::path& file,
   if (d.repetitions < 2) h["repetitions"].fail("at least 2 repetitions are needed");
   if (d.repetitions > kMaxRepetitions) {
     h["repetitions"].fail("at most " + std::to_string(kMaxRepetitions) + " repetitions");
+  }
+  if (d.heldout) {
+    // The margins of the published protocol (Berlenko & Krinkin 2026) unless the design says.
+    d.equivalence_margins = {
+        {"cell_accuracy", 0.02}, {"boundary_sharpness", 0.03}, {"brier", 0.01}};
+    if (const ConfigNode em = h["equivalence_margins"]; em.defined()) {
+      if (!em.isMap()) em.fail("expected a map of measure: margin");
+      d.equivalence_margins.clear();
+      for (const std::string& m : em.keys()) {
+        if (std::find(d.measures.begin(), d.measures.end(), m) == d.measures.end())
+          em[m].fail("'" + m + "' is not one of the design's measures");
+        const double v = em[m].as<double>();
+        if (!(v > 0)) em[m].fail("a margin must be positive");
+        d.equivalence_margins.emplace_back(m, v);
+      }
+    }
+    d.bootstrap_resamples = h.get<int>("bootstrap_resamples", d.bootstrap_resamples);
+    if (d.bootstrap_resamples < 10 || d.bootstrap_resamples > 1000000)
+      h["bootstrap_resamples"].fail("expected 10 to 1000000 resamples");
+  } else {
+    for (const char* k : {"equivalence_margins", "bootstrap_resamples"}) {
+      if (h[k].defined()) h[k].fail("needs heldout: (designs on logs)");
+    }
   }
   d.alpha = h.get<double>("alpha", d.alpha);
   d.beta = h.get<double>("beta", d.beta);

@@ -205,7 +205,14 @@ double rocAuc(const std::vector<float>& score, const std::vector<std::uint8_t>& 
 }
 
 MapQuality heldOutQuality(const Grid& decision, const WeightGrid& probability,
-                          const Grid& reference) {
+                          const Grid& reference, HeldOutCells* cells) {
+  const auto keep = [cells](std::size_t measure, int i, int j, double v) {
+    if (cells == nullptr) return;
+    HeldOutCells::Values& m = cells->measures[measure];
+    m.rows.push_back(i);
+    m.cols.push_back(j);
+    m.value.push_back(v);
+  };
   const GridGeometry& g = reference.geometry();
   if (!(probability.geometry() == g))
     throw Error("heldOutQuality: probability not on the reference");
@@ -226,10 +233,15 @@ MapQuality heldOutQuality(const Grid& decision, const WeightGrid& probability,
       const bool occ = r > 0;
       const double p = probability(i, j);
       const std::int32_t m = d(i, j);
-      correct += occ ? (m > 0 ? 1 : 0) : (m == kFree ? 1 : 0);
-      brier += (p - (occ ? 1.0 : 0.0)) * (p - (occ ? 1.0 : 0.0));
-      const double pc = std::clamp(occ ? p : 1.0 - p, kEps, 1.0 - kEps);
-      loss -= std::log(pc);
+      const double hit = occ ? (m > 0 ? 1 : 0) : (m == kFree ? 1 : 0);
+      const double sq = (p - (occ ? 1.0 : 0.0)) * (p - (occ ? 1.0 : 0.0));
+      const double nll = -std::log(std::clamp(occ ? p : 1.0 - p, kEps, 1.0 - kEps));
+      correct += hit;
+      brier += sq;
+      loss += nll;
+      keep(0, i, j, hit);
+      keep(1, i, j, sq);
+      keep(2, i, j, nll);
       score.push_back(static_cast<float>(p));
       positive.push_back(occ ? 1 : 0);
       if (occ) {
@@ -240,6 +252,7 @@ MapQuality heldOutQuality(const Grid& decision, const WeightGrid& probability,
         const double gy = j1 > j0 ? (at(i, j1) - at(i, j0)) / (j1 - j0) : 0.0;
         sharp += std::hypot(gx, gy);
         walls += 1;
+        keep(3, i, j, std::hypot(gx, gy));
       }
     }
   }

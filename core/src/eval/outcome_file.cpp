@@ -137,6 +137,11 @@ std::string encodeOutcome(const RunOutcome& o) {
   }
   w.put<std::uint64_t>(o.path.size());
   for (const Pose2D& p : o.path) w.put(p);
+  w.put<std::uint64_t>(o.blocks.size());
+  for (const auto& blocks : o.blocks) {
+    w.put<std::uint64_t>(blocks.size());
+    for (const BlockSum& b : blocks) w.put(b);
+  }
   return w.take();
 }
 
@@ -170,6 +175,11 @@ RunOutcome decodeOutcome(std::string_view bytes, const std::string& what) {
   }
   o.path.resize(r.count(sizeof(Pose2D)));
   for (Pose2D& p : o.path) p = r.get<Pose2D>();
+  o.blocks.resize(r.count(sizeof(std::uint64_t)));
+  for (auto& blocks : o.blocks) {
+    blocks.resize(r.count(sizeof(BlockSum)));
+    for (BlockSum& b : blocks) b = r.get<BlockSum>();
+  }
   r.end();
   return o;
 }

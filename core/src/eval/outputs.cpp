@@ -141,6 +141,35 @@ std::string statsJson(const Design& design, const EvaluationRuns& runs, const An
   Json tied = Json::array();
   for (const std::size_t k : a.tied_with_best) tied.push_back(algs[k]);
   stats["tied_with_best"] = tied;
+  if (!a.equivalence.empty()) {
+    Json eq = Json::array();
+    for (const EquivalenceCase& c : a.equivalence) {
+      Json j{{"experiment", runs.experiments[c.experiment]->name},
+             {"measure", c.measure},
+             {"best", algs[a.sign.best]},
+             {"second", algs[a.sign.second]}};
+      if (c.has_tost) {
+        const TostResult& t = c.tost;
+        j["tost"] = {{"margin", c.margin},        {"n", t.n},
+                     {"mean_difference", t.mean}, {"sd", t.sd},
+                     {"p_lower", t.p_lower},      {"p_upper", t.p_upper},
+                     {"p_value", t.p_value},      {"ci_low", t.ci_low},
+                     {"ci_high", t.ci_high},      {"equivalent", t.equivalent}};
+      }
+      if (c.has_bootstrap) {
+        const BootstrapResult& b = c.bootstrap;
+        j["bootstrap"] = {{"difference", b.estimate},
+                          {"ci_low", b.ci_low},
+                          {"ci_high", b.ci_high},
+                          {"confidence", b.confidence},
+                          {"resamples", b.resamples},
+                          {"blocks", b.blocks},
+                          {"block_cells", kBootstrapBlockCells}};
+      }
+      eq.push_back(j);
+    }
+    stats["equivalence"] = eq;
+  }
   stats["verdict"] = a.verdict;
   return stats.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }

@@ -46,8 +46,14 @@ RunOutcome scoreOnReference(const Design& design, const EvaluationRuns& plan, co
   const GridGeometry& g = ref.geometry();
   for (const std::string& a : design.algorithms) {
     const Grid& map = session.fusedGlobal(a);
-    out.quality.push_back(heldOutQuality(map, mapProbability(map, session.fusedLayers(a), g), ref));
+    HeldOutCells cells;
+    out.quality.push_back(heldOutQuality(map, mapProbability(map, session.fusedLayers(a), g), ref,
+                                         r == 0 ? &cells : nullptr));
     if (r == 0) {
+      for (const HeldOutCells::Values& v : cells.measures) {
+        const std::vector<double> none(v.value.size(), 0.0);
+        out.blocks.push_back(blockSums(v.rows, v.cols, v.value, none, kBootstrapBlockCells));
+      }
       out.fused.push_back(resample(map, g));
       out.rows.push_back(session.measures(a));
     }

@@ -6,7 +6,10 @@
 #include <boost/math/distributions/students_t.hpp>
 #include <boost/math/special_functions/beta.hpp>
 #include <cmath>
+#include <limits>
+#include <map>
 #include <numeric>
+#include <random>
 
 #include "gridfuse/error.hpp"
 
@@ -250,6 +253,106 @@ int repetitionsNeeded(double sd, double delta, double alpha, double beta) {
     if (r >= need) return r;
   }
   return 100000;
+}
+
+TostResult tost(const std::vector<double>& d, double margin, double alpha) {
+  if (d.size() < 2) throw Error("TOST needs at least 2 paired differences");
+  if (!(margin > 0) || !std::isfinite(margin)) throw Error("TOST needs a positive margin");
+  if (!(alpha > 0 && alpha < 0.5)) throw Error("TOST needs alpha within (0, 0.5)");
+  TostResult r;
+  r.n = d.size();
+  const auto n = static_cast<double>(r.n);
+  for (const double x : d) {
+    if (!std::isfinite(x)) throw Error("TOST: a difference is not a finite number");
+    r.mean += x / n;
+  }
+  double ss = 0;
+  for (const double x : d) ss += (x - r.mean) * (x - r.mean);
+  r.sd = std::sqrt(ss / (n - 1));
+  const double se = r.sd / std::sqrt(n);
+  const boost::math::students_t t(n - 1);
+  if (se > 0) {
+    r.t_lower = (r.mean + margin) / se;
+    r.t_upper = (r.mean - margin) / se;
+    r.p_lower = boost::math::cdf(boost::math::complement(t, r.t_lower));
+    r.p_upper = boost::math::cdf(t, r.t_upper);
+    const double q = boost::math::quantile(t, 1 - alpha);
+    r.ci_low = r.mean - q * se;
+    r.ci_high = r.mean + q * se;
+  } else {  // every difference equal: certain on which side of each margin the mean lies
+    const double inf = std::numeric_limits<double>::infinity();
+    r.t_lower = r.mean + margin > 0 ? inf : -inf;
+    r.t_upper = r.mean - margin < 0 ? -inf : inf;
+    r.p_lower = r.mean + margin > 0 ? 0.0 : 1.0;
+    r.p_upper = r.mean - margin < 0 ? 0.0 : 1.0;
+    r.ci_low = r.ci_high = r.mean;
+  }
+  r.p_value = std::max(r.p_lower, r.p_upper);
+  r.equivalent = r.p_value < alpha;
+  return r;
+}
+
+std::vector<BlockSum> blockSums(const std::vector<int>& rows, const std::vector<int>& cols,
+                                const std::vector<double>& a, const std::vector<double>& b,
+                                int block) {
+  if (rows.size() != cols.size() || rows.size() != a.size() || rows.size() != b.size())
+    throw Error("blockSums: rows, columns and values differ in length");
+  if (block < 1) throw Error("blockSums: the block size must be at least 1 cell");
+  std::map<std::pair<int, int>, BlockSum> by;
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const auto floorDiv = [block](int v) { return v >= 0 ? v / block : -((-v - 1) / block) - 1; };
+    BlockSum& s = by[{floorDiv(rows[k]), floorDiv(cols[k])}];
+    s.cells += 1;
+    s.a += a[k];
+    s.b += b[k];
+  }
+  std::vector<BlockSum> out;
+  out.reserve(by.size());
+  for (const auto& [key, s] : by) out.push_back(s);
+  return out;
+}
+
+BootstrapResult blockBootstrap(const std::vector<BlockSum>& blocks, int resamples,
+                               double confidence, std::uint64_t seed) {
+  if (blocks.empty()) throw Error("bootstrap: no cells to resample");
+  if (resamples < 10) throw Error("bootstrap: at least 10 resamples are needed");
+  if (!(confidence > 0 && confidence < 1)) throw Error("bootstrap: confidence within (0, 1)");
+  const auto diff = [](double n, double a, double b) { return n > 0 ? (a - b) / n : 0.0; };
+  BootstrapResult r;
+  r.resamples = resamples;
+  r.confidence = confidence;
+  r.blocks = blocks.size();
+  double n = 0, a = 0, b = 0;
+  for (const BlockSum& s : blocks) {
+    n += s.cells;
+    a += s.a;
+    b += s.b;
+  }
+  r.estimate = diff(n, a, b);
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<std::size_t> pick(0, blocks.size() - 1);
+  std::vector<double> stats(static_cast<std::size_t>(resamples));
+  for (double& v : stats) {
+    n = a = b = 0;
+    for (std::size_t k = 0; k < blocks.size(); ++k) {
+      const BlockSum& s = blocks[pick(rng)];
+      n += s.cells;
+      a += s.a;
+      b += s.b;
+    }
+    v = diff(n, a, b);
+  }
+  std::sort(stats.begin(), stats.end());
+  // Percentiles by linear interpolation between order statistics (type 7).
+  const auto quantile = [&](double q) {
+    const double h = q * static_cast<double>(stats.size() - 1);
+    const auto lo = static_cast<std::size_t>(std::floor(h));
+    const std::size_t hi = std::min(lo + 1, stats.size() - 1);
+    return stats[lo] + (h - static_cast<double>(lo)) * (stats[hi] - stats[lo]);
+  };
+  r.ci_low = quantile((1 - confidence) / 2);
+  r.ci_high = quantile(1 - (1 - confidence) / 2);
+  return r;
 }
 
 }  // namespace gridfuse

@@ -71,6 +71,18 @@ struct PooledRanks {
   std::vector<std::string> letters;  ///< homogeneous subgroups, "A" = the best group
 };
 
+/// The sign-test pair compared in one (experiment, measure) case of a held-out design: TOST
+/// equivalence over the repetitions (when the measure has a margin) and the paired block
+/// bootstrap of the first repetition's maps (per-cell measures).
+struct EquivalenceCase {
+  std::size_t experiment = 0;  ///< index into `EvaluationRuns::experiments`
+  std::string measure;
+  bool has_tost = false, has_bootstrap = false;
+  double margin = 0;
+  TostResult tost;            ///< differences best − second, paired by repetition
+  BootstrapResult bootstrap;  ///< mean(best) − mean(second) over the scored cells
+};
+
 /// Everything the statistics say about one evaluation: plain data for stats.json and the report.
 struct Analysis {
   CriticalValue critical;
@@ -81,6 +93,7 @@ struct Analysis {
   OverlapCheck overlap;
   std::vector<RepetitionsCheck> repetitions;  ///< per measure
   std::vector<PooledRanks> pooled;            ///< per measure
+  std::vector<EquivalenceCase> equivalence;   ///< held-out designs: experiment-major
   /// Algorithms tied with the best on top-subgroup count (ordered by total rank sum instead).
   std::vector<std::size_t> tied_with_best;
   std::string verdict;

@@ -70,8 +70,11 @@ struct Design {
   SessionConfig base;  ///< the parsed base session
   /// Designs on logs: which scans are withheld to form the reference map (no truth map then).
   std::optional<HeldOutProtocol> heldout;
-  ScanSplit default_split;   ///< experiments without `split:` use this
-  std::string scan_channel;  ///< the scans every logical sensor maps (`<driver>/<channel>`)
+  ScanSplit default_split;  ///< experiments without `split:` use this
+  /// TOST equivalence margins per measure (held-out designs): (measure, margin).
+  std::vector<std::pair<std::string, double>> equivalence_margins;
+  int bootstrap_resamples = 2000;  ///< paired block bootstrap of the first repetition's maps
+  std::string scan_channel;        ///< the scans every logical sensor maps (`<driver>/<channel>`)
 };
 
 /// What every session of a design on a log shares: how many scans its input has, which are

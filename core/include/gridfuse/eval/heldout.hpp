@@ -4,7 +4,9 @@
 // reference (hits and pass-throughs per cell), and each map is scored on the cells that
 // reference observed often enough (docs/evaluation.md, "Real logs").
 
+#include <array>
 #include <cstdint>
+#include <string_view>
 #include <vector>
 
 #include "gridfuse/export.hpp"
@@ -62,12 +64,27 @@ struct ReferenceCounts {
                                                      const std::vector<Layer>& layers,
                                                      const GridGeometry& geometry);
 
+/// The measures that are means of per-cell values (the block bootstrap resamples them).
+inline constexpr std::array<std::string_view, 4> kPerCellMeasures{"cell_accuracy", "brier",
+                                                                  "log_loss", "boundary_sharpness"};
+
+/// Per-cell values behind the measures in kPerCellMeasures: for each, the cells it averages over
+/// (row, column) and the value there.
+struct HeldOutCells {
+  struct Values {
+    std::vector<int> rows, cols;
+    std::vector<double> value;
+  };
+  std::array<Values, kPerCellMeasures.size()> measures;
+};
+
 /// Every measure of a map against a reference (OO, EE, OE, EO over the scored cells, and the
 /// held-out measures of MapQuality). `decision` is resampled onto the reference's cells;
-/// `probability` is on them already (mapProbability).
+/// `probability` is on them already (mapProbability). With `cells`, the per-cell values too.
 [[nodiscard]] GRIDFUSE_API MapQuality heldOutQuality(const Grid& decision,
                                                      const WeightGrid& probability,
-                                                     const Grid& reference);
+                                                     const Grid& reference,
+                                                     HeldOutCells* cells = nullptr);
 
 /// Area under the ROC curve of `score` for the `positive` cells, ties counted half
 /// (Mann–Whitney); NaN when either class is empty.

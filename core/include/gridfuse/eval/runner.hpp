@@ -12,6 +12,7 @@
 #include "gridfuse/grid/grid.hpp"
 #include "gridfuse/measures/map_quality.hpp"
 #include "gridfuse/session/session.hpp"
+#include "gridfuse/stats/stats.hpp"
 
 namespace gridfuse {
 
@@ -25,6 +26,9 @@ struct EvaluateOptions {
 };
 
 /// What one session of a design left behind for the analysis and the report.
+/// Side of the square blocks of reference cells the paired bootstrap resamples.
+inline constexpr int kBootstrapBlockCells = 10;
+
 struct RunOutcome {
   std::vector<MapQuality> quality;                // per design algorithm
   std::vector<std::vector<std::uint8_t>> ls_bin;  // per logical sensor: binarised evaluation window
@@ -32,6 +36,10 @@ struct RunOutcome {
   std::vector<Grid> fused, sensors;
   std::vector<std::vector<MeasureRow>> rows;
   std::vector<Pose2D> path;  // the robot pose per cycle
+  // Held-out designs, first repetition: per algorithm × measure of kPerCellMeasures
+  // (`blocks[a · 4 + m]`), the sums of the per-cell values over each block of 10 × 10 reference
+  // cells (BlockSum::a; b unused), for the paired block bootstrap.
+  std::vector<std::vector<BlockSum>> blocks;
   int cycles = 0;
 };
 

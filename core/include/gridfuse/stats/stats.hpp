@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -57,5 +58,46 @@ GRIDFUSE_API double volr(double exp_min, double exp_max, double rep_min, double 
 /// Repetitions needed (algorithms.md §9.3): smallest R ≥ 2 with R ≥ ((t_{1−α/2,R−1} +
 /// t_{1−β,R−1})·S/Δ)².
 GRIDFUSE_API int repetitionsNeeded(double sd, double delta, double alpha, double beta);
+
+/// Two one-sided tests of equivalence on paired differences (Schuirmann 1987): are the means of
+/// two treatments within ±`margin` of each other? H0: |μ_d| ≥ margin, rejected when both
+/// one-sided t tests (n − 1 degrees of freedom) reject at `alpha`.
+struct TostResult {
+  std::size_t n = 0;
+  double mean = 0, sd = 0;          ///< of the differences
+  double t_lower = 0, t_upper = 0;  ///< (mean + margin) / se and (mean − margin) / se
+  double p_lower = 1, p_upper = 1;  ///< P(T ≥ t_lower), P(T ≤ t_upper)
+  double p_value = 1;               ///< the larger of the two
+  double ci_low = 0, ci_high = 0;   ///< the (1 − 2α) confidence interval of the mean difference
+  bool equivalent = false;          ///< p_value < alpha
+};
+/// @throws Error with fewer than 2 differences, a non-finite one or a margin that is not positive.
+GRIDFUSE_API TostResult tost(const std::vector<double>& differences, double margin, double alpha);
+
+/// One block of cells in a paired spatial bootstrap: how many cells it holds and the sums of the
+/// two maps' per-cell values over them.
+struct BlockSum {
+  double cells = 0, a = 0, b = 0;
+};
+
+/// The blocks of `block` × `block` cells that hold any of the cells (row, col) with per-cell
+/// values a and b, in row-major block order.
+GRIDFUSE_API std::vector<BlockSum> blockSums(const std::vector<int>& rows,
+                                             const std::vector<int>& cols,
+                                             const std::vector<double>& a,
+                                             const std::vector<double>& b, int block);
+
+/// Percentile confidence interval of mean(a) − mean(b) from a paired block bootstrap: blocks are
+/// drawn with replacement (as many as there are), both maps keep the same draw.
+struct BootstrapResult {
+  double estimate = 0;  ///< on the data as they are
+  double ci_low = 0, ci_high = 0;
+  double confidence = 0.95;
+  int resamples = 0;
+  std::size_t blocks = 0;
+};
+/// @throws Error without blocks, or with fewer than 10 resamples.
+GRIDFUSE_API BootstrapResult blockBootstrap(const std::vector<BlockSum>& blocks, int resamples,
+                                            double confidence, std::uint64_t seed);
 
 }  // namespace gridfuse
