@@ -13,7 +13,7 @@ target_compile_definitions(gridfuse_integration_tests PRIVATE
 gtest_discover_tests(gridfuse_integration_tests)
 
 # End-to-end tests through the real CLI and the shipped plugins and configs.
-add_executable(gridfuse_cli_tests cli_test.cpp evaluate_test.cpp replay_test.cpp docs_test.cpp
+add_executable(gridfuse_cli_tests cli_test.cpp evaluate_test.cpp heldout_test.cpp replay_test.cpp docs_test.cpp
                                   bad_input_test.cpp)
 target_link_libraries(gridfuse_cli_tests PRIVATE gridfuse::core GTest::gtest_main nlohmann_json::nlohmann_json)
 target_include_directories(gridfuse_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
@@ -30,7 +30,7 @@ gtest_discover_tests(gridfuse_cli_tests)
 # Every example session and design in configs/ must validate, so examples cannot go stale.
 # Sessions on real data read their logs from the data path: GRIDFUSE_TEST_DATA_DIR (top level).
 set(GRIDFUSE_TEST_DATA ${GRIDFUSE_TEST_DATA_DIR})
-file(GLOB _sessions ${PROJECT_SOURCE_DIR}/configs/*.yaml)
+file(GLOB _sessions ${PROJECT_SOURCE_DIR}/configs/*.yaml ${PROJECT_SOURCE_DIR}/configs/experiments/logs/*.yaml)
 foreach(s ${_sessions})
   get_filename_component(_n ${s} NAME_WE)
   file(READ ${s} _text)
@@ -49,7 +49,17 @@ endforeach()
 file(GLOB _designs ${PROJECT_SOURCE_DIR}/configs/experiments/*.yaml)
 foreach(d ${_designs})
   get_filename_component(_n ${d} NAME_WE)
-  add_test(NAME design_validates.${_n} COMMAND gridfuse evaluate ${d} --check)
+  file(READ ${d} _text)
+  if(_text MATCHES "heldout:")  # designs on logs: their base sessions read the datasets
+    if(NOT GRIDFUSE_TEST_DATA)
+      message(STATUS "no datasets (scripts/get-datasets.sh): not validating configs/experiments/${_n}.yaml")
+      continue()
+    endif()
+    add_test(NAME design_validates.${_n} COMMAND gridfuse evaluate ${d} --check)
+    set_tests_properties(design_validates.${_n} PROPERTIES ENVIRONMENT GRIDFUSE_DATA_PATH=${GRIDFUSE_TEST_DATA})
+  else()
+    add_test(NAME design_validates.${_n} COMMAND gridfuse evaluate ${d} --check)
+  endif()
 endforeach()
 
 # docs/results.md: the tables of the shipped thesis designs and of the thesis's own raw data must

@@ -44,7 +44,11 @@ std::map<std::string, std::string> mapPictures(const Design& design, const Evalu
   }
   const MapFrame frame = MapFrame::around(maps, known, paths);
   std::map<std::string, std::string> pngs;
-  pngs["maps/truth.png"] = drawCountMap(runs.truth, frame, {"truth map", Background::kKnown, {}});
+  pngs["maps/truth.png"] =
+      drawCountMap(runs.truth, frame,
+                   {design.heldout ? "reference (withheld scans)" : "truth map",
+                    design.heldout ? Background::kEvidence : Background::kKnown,
+                    {}});
   for (std::size_t e = 0; e < runs.experiments.size(); ++e) {
     const Experiment& x = *runs.experiments[e];
     const RunOutcome& o = runs.at(e, 0);
@@ -278,6 +282,66 @@ void checksSection(std::ostringstream& md, const Design& design, const Analysis&
   }
 }
 
+// Held-out designs: how the reference was made, and how close the sign-test pair is.
+void referenceSection(std::ostringstream& md, const Design& design, const EvaluationRuns& runs) {
+  const HeldOutProtocol& p = *design.heldout;
+  std::size_t held = 0, total = 0;
+  if (runs.log) {
+    total = runs.log->held_out.size();
+    for (const std::uint8_t h : runs.log->held_out) held += h;
+  }
+  const long scored = (runs.truth.data() != kUnknown).count();
+  const long walls = (runs.truth.data() > 0).count();
+  md << "## Reference\n\nNo ground truth: "
+     << (p.kind == HeldOutProtocol::Kind::kEvery
+             ? "every " + std::to_string(p.every) + "th scan"
+             : "the last " + num(100 * (1 - p.split), 3) + " % of the scans (in time order)")
+     << " of `" << design.scan_channel << "` (" << held << " of " << total
+     << " scans) never reaches a logical sensor; those scans are cast into a reference grid of "
+     << num(runs.truth.geometry().cellCm()) << " cm cells: a cell with at least "
+     << p.min_observations << " hits and pass-throughs is scored, occupied when hits / (hits + "
+     << "pass-throughs) > " << num(p.occupied_above) << ", else free"
+     << (p.max_range_cm > 0 ? "; readings at or beyond " + num(p.max_range_cm) +
+                                  " cm are dropped (for mapping as well), no-return readings "
+                                  "clear up to that range"
+                            : "")
+     << ". " << scored << " cells are scored, " << walls << " of them occupied.\n\n";
+}
+
+void equivalenceSection(std::ostringstream& md, const Design& design, const EvaluationRuns& runs,
+                        const Analysis& a) {
+  if (a.equivalence.empty()) return;
+  const auto& algs = design.algorithms;
+  md << "## Equivalence and bootstrap: " << algs[a.sign.best] << " − " << algs[a.sign.second]
+     << "\n\nTOST: two one-sided t tests on the differences paired by repetition, equivalent when "
+        "both reject at α = "
+     << num(design.alpha) << " (the interval is the " << num(100 * (1 - 2 * design.alpha), 3)
+     << " % CI of the mean difference). Bootstrap: the first repetition's maps, "
+     << kBootstrapBlockCells << " × " << kBootstrapBlockCells
+     << " blocks of reference cells resampled with replacement, the same draw for both maps ("
+     << design.bootstrap_resamples << " resamples, " << num(100 * (1 - design.alpha), 3)
+     << " % percentile interval).\n\n"
+        "| exp | measure | margin | mean difference | TOST p | equivalent | bootstrap difference "
+        "[CI] |\n|---|---|---|---|---|---|---|\n";
+  for (const EquivalenceCase& c : a.equivalence) {
+    md << "| " << runs.experiments[c.experiment]->name << " | " << c.measure << " | ";
+    if (c.has_tost) {
+      md << "±" << num(c.margin) << " | " << num(c.tost.mean, 3) << " [" << num(c.tost.ci_low, 3)
+         << ", " << num(c.tost.ci_high, 3) << "] | " << num(c.tost.p_value, 3) << " | "
+         << (c.tost.equivalent ? "yes" : "no") << " | ";
+    } else {
+      md << "— | — | — | — | ";
+    }
+    if (c.has_bootstrap) {
+      md << num(c.bootstrap.estimate, 3) << " [" << num(c.bootstrap.ci_low, 3) << ", "
+         << num(c.bootstrap.ci_high, 3) << "] |\n";
+    } else {
+      md << "— |\n";
+    }
+  }
+  md << "\n";
+}
+
 // The maps of each experiment in one paragraph after the truth map, so HTML lays them side by
 // side; every picture has the same window and scale.
 void mapsSection(std::ostringstream& md, const Design& design, const EvaluationRuns& runs,
@@ -306,14 +370,17 @@ std::string markdown(const Design& design, const EvaluationRuns& runs, const Ana
      << runs.experiments.size() << " experiments × " << R << " repetitions (seeds " << design.seed
      << "…" << design.seed + static_cast<std::uint64_t>(R) - 1 << "), algorithms";
   for (const auto& alg : design.algorithms) md << " " << alg;
-  md << ". Map measures against the truth map; Friedman tests and multiple comparisons at "
-        "α = "
-     << num(design.comparison_alpha) << ".\n\n## Verdict\n\n"
+  md << ". Map measures against the "
+     << (design.heldout ? "reference from withheld scans" : "truth map")
+     << "; Friedman tests and multiple comparisons at α = " << num(design.comparison_alpha)
+     << ".\n\n## Verdict\n\n"
      << a.verdict << "\n\n";
   summarySection(md, design, runs);
+  if (design.heldout) referenceSection(md, design, runs);
   designSection(md, runs);
   comparisonsSection(md, design, runs, a);
   signTestSection(md, design, runs, a);
+  equivalenceSection(md, design, runs, a);
   checksSection(md, design, a);
   mapsSection(md, design, runs, svgs);
   return md.str();

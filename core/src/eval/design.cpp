@@ -382,7 +382,7 @@ void splitSensor(ConfigNode& root, const ScanSplit& split) {
   const YAML::Node fusion = root["fusion"].yaml();
   for (std::size_t i = 0; i < fusion.size(); ++i) {
     const YAML::Node params = fusion[i]["params"];
-    if (!params.IsMap()) continue;
+    if (!params || !params.IsMap()) continue;
     for (const auto& param : params) {
       const YAML::Node w = param.second;
       if (!w.IsMap() || !w[split.sensor]) continue;
