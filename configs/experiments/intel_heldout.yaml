@@ -1,6 +1,8 @@
 # Real data, no ground truth: the Intel Research Lab log scored against scans it did not map.
-# Every 5th scan is withheld; the others are shared by four logical sensors (every 4th training
-# scan each, all in the corrected poses), and the experiments make 0, 1 or 2 of them faulty.
+# Every 5th scan is withheld; the others are dealt at random (seeded per repetition) to four
+# logical sensors, all in the corrected poses, and the experiments make 0, 1 or 2 of them faulty:
+# range noise with beam dropout, then a mount 3 degrees off plus a sensor that sees 200 phantom
+# obstacles. Readings at or beyond 8 m are dropped, as in the published protocol.
 #   gridfuse evaluate configs/experiments/intel_heldout.yaml --out out/intel-heldout --jobs 2
 design:
   name: intel-heldout

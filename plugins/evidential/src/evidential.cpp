@@ -97,7 +97,14 @@ PluginInfo evidentialInfo() {
            .min = 0,
            .max = 1 - kEps,
            .description = "update: accumulate: the stored masses are discounted by this before "
-                          "each new observation is combined (lets the map change)"}}};
+                          "each new observation is combined (lets the map change)"},
+          {.name = "maps",
+           .type = ParamType::kChoice,
+           .default_value = "joint",
+           .choices = {"joint", "per_sensor"},
+           .description = "update: accumulate: one mass map that every observation updates "
+                          "(joint), or one mass map per logical sensor, the maps combined by the "
+                          "rule into the fused map (per_sensor: map-level fusion)"}}};
 }
 
 EvidentialOptions parseEvidentialOptions(const Params& params, const PluginContext& context) {
@@ -123,6 +130,7 @@ EvidentialOptions parseEvidentialOptions(const Params& params, const PluginConte
   o.free_threshold = params.number("free_threshold");
   if (o.free_threshold > o.threshold) params.fail("free_threshold", "must not exceed threshold");
   o.forgetting = params.number("forgetting");
+  o.per_sensor = params.text("maps") == "per_sensor";
   const ConfigNode table = params.node("sensors");
   table.expectMap(context.sensors);
   for (const std::string& name : context.sensors) {
@@ -239,10 +247,17 @@ FusionOutput Evidential::fuse(const FusionInput& input) {
 
 std::vector<Layer> Evidential::globalLayers() const {
   const WeightGrid none(GridGeometry(1, 1, 1.0, {0, 0}));
-  return {{"m_occupied", Layer::Kind::kState, 0.0f, none},
-          {"m_free", Layer::Kind::kState, 0.0f, none},
-          {"probability", Layer::Kind::kProbability, 0.5f, none},
-          {"conflict", Layer::Kind::kFraction, 0.0f, none}};
+  std::vector<Layer> layers{{"m_occupied", Layer::Kind::kState, 0.0f, none},
+                            {"m_free", Layer::Kind::kState, 0.0f, none},
+                            {"probability", Layer::Kind::kProbability, 0.5f, none},
+                            {"conflict", Layer::Kind::kFraction, 0.0f, none}};
+  if (options_.per_sensor) {
+    for (std::size_t k = 0; k < options_.sensors.size(); ++k) {
+      layers.push_back({"m_occupied_" + std::to_string(k + 1), Layer::Kind::kState, 0.0f, none});
+      layers.push_back({"m_free_" + std::to_string(k + 1), Layer::Kind::kState, 0.0f, none});
+    }
+  }
+  return layers;
 }
 
 void Evidential::accumulate(const FusionInput& input, const FusionOutput& /*local*/,
@@ -257,6 +272,10 @@ void Evidential::accumulate(const FusionInput& input, const FusionOutput& /*loca
     any = any || fresh[i] != 0;
   }
   if (!any) return;
+  if (options_.per_sensor) {
+    accumulatePerSensor(input, fresh, global);
+    return;
+  }
   float* const mo = global.layers.at(0).grid.data().data();
   float* const mf = global.layers.at(1).grid.data().data();
   float* const bet = global.layers.at(2).grid.data().data();
@@ -284,6 +303,58 @@ void Evidential::accumulate(const FusionInput& input, const FusionOutput& /*loca
                       con[g] = static_cast<float>(m.k);
                       out[g] = decide(m);
                     });
+}
+
+void Evidential::accumulatePerSensor(const FusionInput& input,
+                                     const std::vector<std::uint8_t>& fresh, GlobalMap& global) {
+  // Each fresh sensor's evidence goes into its own mass map (as the joint map would take it);
+  // the fused map is then the rule's combination of all the sensors' maps on the cells that
+  // changed: the conjunctive part over every map, the conflict resolved once.
+  const std::size_t n = input.grids.size();
+  const GridGeometry& gg = global.decision.geometry();
+  const GridGeometry& lg = context().local_grid;
+  const double keep = 1.0 - options_.forgetting;
+  CellWindow window;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (fresh[i] == 0) continue;
+    const CellWindow w = observedWindow(input.grids[i]);
+    window = window.united(w);
+    float* const mo = global.layers.at(4 + 2 * i).grid.data().data();
+    float* const mf = global.layers.at(5 + 2 * i).grid.data().data();
+    std::vector<std::uint8_t> only(n, 0);
+    only[i] = 1;
+    const std::int32_t* const s = input.grids[i].data().data();
+    forEachPastedCell(gg, lg, input.pose, w, [&](long g, long c) {
+      if (s[c] == kUnknown) return;
+      const Mass now = cellMass(input.grids, c, only);
+      const Mass stored = discount({mo[g], mf[g], 1.0 - mo[g] - mf[g], 0.0}, keep);
+      const Mass m = combinePair(stored, now, options_.rule);
+      mo[g] = static_cast<float>(m.o);
+      mf[g] = static_cast<float>(m.f);
+    });
+  }
+  std::vector<const float*> mos(n), mfs(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    mos[i] = global.layers.at(4 + 2 * i).grid.data().data();
+    mfs[i] = global.layers.at(5 + 2 * i).grid.data().data();
+  }
+  float* const mo = global.layers.at(0).grid.data().data();
+  float* const mf = global.layers.at(1).grid.data().data();
+  float* const bet = global.layers.at(2).grid.data().data();
+  float* const con = global.layers.at(3).grid.data().data();
+  std::int32_t* const out = global.decision.data().data();
+  forEachPastedCell(gg, lg, input.pose, window, [&](long g, long /*c*/) {
+    std::vector<Mass> maps(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      maps[i] = {mos[i][g], mfs[i][g], 1.0 - mos[i][g] - mfs[i][g], 0.0};
+    }
+    const Mass m = combineMaps(maps, options_.rule);
+    mo[g] = static_cast<float>(m.o);
+    mf[g] = static_cast<float>(m.f);
+    bet[g] = static_cast<float>(m.betP());
+    con[g] = static_cast<float>(m.k);
+    out[g] = decide(m);
+  });
 }
 
 }  // namespace gridfuse::plugins

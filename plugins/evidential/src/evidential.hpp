@@ -21,6 +21,9 @@ struct EvidentialOptions {
   double threshold = 0.5;          ///< occupied when BetP exceeds it
   double free_threshold = 0.5;     ///< free when BetP is below it
   double forgetting = 0.02;        ///< accumulate: discount of the stored masses per update
+  /// accumulate: one mass map per logical sensor, combined into the fused map by the rule
+  /// (map-level fusion), instead of one map every observation goes into.
+  bool per_sensor = false;
 };
 
 /// @throws ConfigError located at the offending parameter.
@@ -56,6 +59,8 @@ class Evidential final : public FusionAlgorithm {
  private:
   void setOptions(EvidentialOptions options);
   // The combined mass of the sensors in `use` (all when empty) on cell `c`.
+  void accumulatePerSensor(const FusionInput& input, const std::vector<std::uint8_t>& fresh,
+                           GlobalMap& global);
   [[nodiscard]] Mass cellMass(std::span<const Grid> grids, long c,
                               const std::vector<std::uint8_t>& use) const;
 

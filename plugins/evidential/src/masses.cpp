@@ -92,6 +92,24 @@ Mass combinePair(const Mass& a, const Mass& b, CombinationRule rule) {
   return m;
 }
 
+Mass combineMaps(std::span<const Mass> maps, CombinationRule rule) {
+  if (maps.empty()) return {};
+  if (rule == CombinationRule::kPcr6) {
+    Mass m = maps.front();
+    for (std::size_t i = 1; i < maps.size(); ++i) m = combinePair(m, maps[i], rule);
+    return m;
+  }
+  Mass m;  // vacuous; the empty set's mass accumulates in k
+  for (const Mass& b : maps) {
+    const Mass a = m;
+    m.o = a.o * (b.o + b.u) + a.u * b.o;
+    m.f = a.f * (b.f + b.u) + a.u * b.f;
+    m.u = a.u * b.u;
+    m.k = a.k + a.o * b.f + a.f * b.o;
+  }
+  return resolveConflict(m, rule);
+}
+
 Mass discount(const Mass& m, double reliability) {
   const double r = std::clamp(reliability, 0.0, 1.0);
   return {r * m.o, r * m.f, 1.0 - r * (m.o + m.f), m.k};

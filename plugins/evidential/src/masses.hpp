@@ -61,6 +61,11 @@ inline constexpr int kMaxPcr6Sources = 16;
 /// Combines two general mass functions (the accumulated map and a cycle's evidence) with `rule`.
 [[nodiscard]] Mass combinePair(const Mass& a, const Mass& b, CombinationRule rule);
 
+/// Combines general mass functions (one per sensor's map) with `rule`: Dempster and Yager take the
+/// conjunctive combination of all of them and resolve its conflict once; PCR6 combines them
+/// pairwise in order (PCR5 at each step).
+[[nodiscard]] Mass combineMaps(std::span<const Mass> maps, CombinationRule rule);
+
 /// Shafer's discounting of `m` by reliability r ∈ [0, 1]: every focal mass scaled by r, the rest
 /// to Ω.
 [[nodiscard]] Mass discount(const Mass& m, double reliability);

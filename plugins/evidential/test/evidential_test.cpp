@@ -172,6 +172,53 @@ TEST(Evidential, AccumulatesWithForgetting) {
   EXPECT_FLOAT_EQ(global.layers[2].grid(0, 1), 0.5f);   // never observed
 }
 
+TEST(Masses, MapsCombineConjunctivelyThenResolveOnce) {
+  // Three maps of one cell: (O .6), (F .5), (O .3). Dempster's rule is associative, so one
+  // combination of all three equals pairwise combination; Yager's is not: the conflict of the
+  // first pair goes to Ω before the third map sees it.
+  const std::vector<Mass> maps{{0.6, 0, 0.4, 0}, {0, 0.5, 0.5, 0}, {0.3, 0, 0.7, 0}};
+  const Mass d = combineMaps(maps, CombinationRule::kDempster);
+  const Mass dp = combinePair(combinePair(maps[0], maps[1], CombinationRule::kDempster), maps[2],
+                              CombinationRule::kDempster);
+  EXPECT_NEAR(d.o, dp.o, kTol);
+  EXPECT_NEAR(d.f, dp.f, kTol);
+  // Conjunctive over all three: O = 1 − 0.4·0.7 = 0.72 before F, times 0.5 → 0.36; F 0.5·0.28 =
+  // 0.14; Ω 0.14; ∅ 0.36. Yager: Ω 0.14 + 0.36 = 0.5.
+  const Mass y = combineMaps(maps, CombinationRule::kYager);
+  expectMass(y, 0.36, 0.14, 0.5, 0.36);
+  const Mass yp = combinePair(combinePair(maps[0], maps[1], CombinationRule::kYager), maps[2],
+                              CombinationRule::kYager);
+  EXPECT_GT(std::abs(yp.o - y.o), 0.01);
+  expectMass(combineMaps({}, CombinationRule::kYager), 0, 0, 1, 0);
+}
+
+TEST(Evidential, PerSensorMapsCombineAtTheEnd) {
+  // S0 marks the cell occupied, S1 free, in separate cycles; each has its own map and the fused
+  // map is their combination (Yager: the conflict to Ω), whatever order they came in.
+  const GridGeometry local(1, 1, 5, {0, 0});
+  Evidential e = make(2,
+                      "{rule: yager, m_occupied: 0.6, m_free: 0.5, forgetting: 0, "
+                      "maps: per_sensor}",
+                      local);
+  GlobalMap global{Grid(local), e.globalLayers()};
+  ASSERT_EQ(global.layers.size(), 8u);
+  EXPECT_EQ(global.layers[6].name, "m_occupied_2");
+  for (Layer& l : global.layers) l.grid = WeightGrid(local, l.neutral);
+  const std::vector<Grid> a{gridOf(1, 1, {1}), gridOf(1, 1, {U})};
+  const std::vector<Grid> b{gridOf(1, 1, {U}), gridOf(1, 1, {F})};
+  const std::vector<std::uint8_t> first{1, 0}, second{0, 1};
+  const FusionInput in0{0, a, {}, first}, in1{1, b, {}, second};
+  e.accumulate(in0, e.fuse(in0), global);
+  EXPECT_FLOAT_EQ(global.layers[0].grid(0, 0), 0.6f);
+  e.accumulate(in1, e.fuse(in1), global);
+  EXPECT_FLOAT_EQ(global.layers[4].grid(0, 0), 0.6f);   // S0's own map
+  EXPECT_FLOAT_EQ(global.layers[7].grid(0, 0), 0.5f);   // S1's own map: m(F)
+  EXPECT_FLOAT_EQ(global.layers[0].grid(0, 0), 0.3f);   // O .6 · Ω .5
+  EXPECT_FLOAT_EQ(global.layers[1].grid(0, 0), 0.2f);   // Ω .4 · F .5
+  EXPECT_FLOAT_EQ(global.layers[3].grid(0, 0), 0.3f);   // conflict .6 · .5
+  EXPECT_FLOAT_EQ(global.layers[2].grid(0, 0), 0.55f);  // BetP = 0.3 + 0.5 / 2
+}
+
 TEST(Evidential, ConfigurationErrors) {
   const auto ctx = contextFor(GridGeometry(1, 1, 5, {0, 0}), {"US1"});
   EXPECT_EQ(testing::configureError<Evidential>(evidentialInfo, ctx,

@@ -76,7 +76,15 @@ PluginInfo logOddsInfo() {
                .default_value = "fixed",
                .choices = {"fixed", "type1_um"},
                .description = "weights fixed, or learnt online from each sensor's Type I UM "
-                              "against the fused map"}}};
+                              "against the fused map"},
+              {.name = "maps",
+               .type = ParamType::kChoice,
+               .default_value = "joint",
+               .choices = {"joint", "per_sensor"},
+               .description = "update: accumulate: one map that every observation updates "
+                              "(joint), or one clamped map per logical sensor whose log-odds are "
+                              "summed (and clamped) into the fused map (per_sensor: map-level "
+                              "fusion)"}}};
 }
 
 LogOddsOptions parseLogOddsOptions(const Params& params, const PluginContext& context) {
@@ -89,6 +97,7 @@ LogOddsOptions parseLogOddsOptions(const Params& params, const PluginContext& co
     params.fail("free_threshold", "must not exceed threshold");
   o.unknown_is_miss = params.text("unknown_as") == "miss";
   o.online = params.text("reliability") == "type1_um";
+  o.per_sensor = params.text("maps") == "per_sensor";
   const ConfigNode table = params.node("sensors");
   table.expectMap(context.sensors);
   for (const std::string& name : context.sensors) {
@@ -213,7 +222,13 @@ FusionOutput LogOdds::fuse(const FusionInput& input) {
 }
 
 std::vector<Layer> LogOdds::globalLayers() const {
-  return {{"log_odds", Layer::Kind::kLogOdds, 0.0f, WeightGrid(GridGeometry(1, 1, 1.0, {0, 0}))}};
+  const WeightGrid none(GridGeometry(1, 1, 1.0, {0, 0}));
+  std::vector<Layer> layers{{"log_odds", Layer::Kind::kLogOdds, 0.0f, none}};
+  if (options_.per_sensor) {
+    for (std::size_t k = 0; k < options_.sensors.size(); ++k)
+      layers.push_back({"log_odds_" + std::to_string(k + 1), Layer::Kind::kState, 0.0f, none});
+  }
+  return layers;
 }
 
 void LogOdds::accumulate(const FusionInput& input, const FusionOutput& /*local*/,
@@ -222,8 +237,9 @@ void LogOdds::accumulate(const FusionInput& input, const FusionOutput& /*local*/
   // sensor after sensor, with clamping after each addition.
   const GridGeometry& gg = global.decision.geometry();
   const GridGeometry& lg = context().local_grid;
-  float* const l = global.layers.at(0).grid.data().data();
+  float* const fused = global.layers.at(0).grid.data().data();
   const float lmin = options_.lmin, lmax = options_.lmax;
+  const bool per_sensor = options_.per_sensor;
   // Where a sensor's unknown cells add nothing (the default), only its observed cells are
   // visited, and only the cells some sensor observed can change their decision.
   CellWindow changed;
@@ -233,12 +249,25 @@ void LogOdds::accumulate(const FusionInput& input, const FusionOutput& /*local*/
     const float hit = hit_[k], miss = miss_[k], unknown = unknown_[k];
     const CellWindow w = unknown == 0.0f ? observedWindow(input.grids[k]) : CellWindow::all(lg);
     changed = changed.united(w);
+    float* const l = per_sensor ? global.layers.at(1 + k).grid.data().data() : fused;
     forEachPastedCell(gg, lg, input.pose, w, [&](long g, long c) {
       const std::int32_t x = s[c];
       const float d = x > 0 ? hit : (x < 0 ? miss : unknown);
       if (d != 0.0f) l[g] = std::min(std::max(l[g] + d, lmin), lmax);
     });
   }
+  if (per_sensor) {
+    // Map-level fusion: the sensors' maps summed in session order, clamped after each addition.
+    const std::size_t n = input.grids.size();
+    std::vector<const float*> maps(n);
+    for (std::size_t k = 0; k < n; ++k) maps[k] = global.layers.at(1 + k).grid.data().data();
+    forEachPastedCell(gg, lg, input.pose, changed, [&](long g, long /*c*/) {
+      float sum = 0.0f;
+      for (std::size_t k = 0; k < n; ++k) sum = std::min(std::max(sum + maps[k][g], lmin), lmax);
+      fused[g] = sum;
+    });
+  }
+  const float* const l = fused;
   const Thresholds t = thresholds();
   std::int32_t* const out = global.decision.data().data();
   // A cell left at the neutral log-odds 0 keeps its decision when 0 decides "unknown" (as it

@@ -25,6 +25,9 @@ struct LogOddsOptions {
   float lmin = 0, lmax = 0, lthreshold = 0, lfree_threshold = 0;
   bool unknown_is_miss = false;  ///< unobserved cells count as misses (binary-grid practice)
   bool online = false;           ///< reliability learnt from the Type I UM against the fused map
+  /// update: accumulate: one map per logical sensor, summed into the fused map (map-level
+  /// fusion), instead of one map every observation goes into.
+  bool per_sensor = false;
 };
 
 /// Clamping bounds and decision thresholds, in log-odds.

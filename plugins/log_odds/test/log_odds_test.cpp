@@ -98,6 +98,59 @@ TEST(LogOdds, AccumulatesFreshGridsIntoOneGlobalMap) {
   EXPECT_EQ(global.decision, gridOf(1, 4, {1, F, U, U}));
 }
 
+TEST(LogOdds, PerSensorMapsAreClampedOnTheirOwnThenSummed) {
+  // S0 hits cell 0 four times (its own map clamps at logit 0.9); then S1 sees it free once.
+  // Map-level fusion: clamp(clamp(4·hit) + miss) = lmax + miss. One joint map that takes S1's
+  // miss first clamps the running sum only at the end: clamp(miss + 4·hit) = lmax.
+  const GridGeometry local(1, 1, 5, {0, 0});
+  const float hit = static_cast<float>(logit(0.7)), miss = static_cast<float>(logit(0.4));
+  const float lmax = static_cast<float>(logit(0.9));
+  LogOdds per = make(2, "{clamp_max: 0.9, maps: per_sensor}", local);
+  GlobalMap global{Grid(local), per.globalLayers()};
+  ASSERT_EQ(global.layers.size(), 3u);
+  EXPECT_EQ(global.layers[1].name, "log_odds_1");
+  EXPECT_EQ(global.layers[2].kind, Layer::Kind::kState);
+  for (Layer& l : global.layers) l.grid = WeightGrid(local, l.neutral);
+  const std::vector<Grid> s0{gridOf(1, 1, {1}), gridOf(1, 1, {U})};
+  const std::vector<Grid> s1{gridOf(1, 1, {U}), gridOf(1, 1, {F})};
+  const std::vector<std::uint8_t> first{1, 0}, second{0, 1};
+  for (int c = 0; c < 4; ++c) {
+    const FusionInput in{c, s0, {}, first};
+    per.accumulate(in, per.fuse(in), global);
+  }
+  const FusionInput last{4, s1, {}, second};
+  per.accumulate(last, per.fuse(last), global);
+  EXPECT_FLOAT_EQ(global.layers[1].grid(0, 0), lmax);  // 4·hit = 3.39 clamped at 2.197
+  EXPECT_FLOAT_EQ(global.layers[2].grid(0, 0), miss);
+  EXPECT_FLOAT_EQ(global.layers[0].grid(0, 0), lmax + miss);
+  // The joint map with the miss first: clamp(miss + 3 hits) = lmax.
+  LogOdds joint = make(2, "{clamp_max: 0.9}", local);
+  GlobalMap j{Grid(local), joint.globalLayers()};
+  for (Layer& l : j.layers) l.grid = WeightGrid(local, l.neutral);
+  joint.accumulate(last, joint.fuse(last), j);
+  for (int c = 0; c < 4; ++c) {
+    const FusionInput in{c, s0, {}, first};
+    joint.accumulate(in, joint.fuse(in), j);
+  }
+  EXPECT_FLOAT_EQ(j.layers[0].grid(0, 0), lmax);
+  EXPECT_LT(global.layers[0].grid(0, 0), j.layers[0].grid(0, 0));
+  // With one sensor the two are the same map.
+  LogOdds one = make(1, "{maps: per_sensor}", local), same = make(1, "{}", local);
+  GlobalMap a{Grid(local), one.globalLayers()}, b{Grid(local), same.globalLayers()};
+  for (GlobalMap* g : {&a, &b})
+    for (Layer& l : g->layers) l.grid = WeightGrid(local, l.neutral);
+  const std::vector<Grid> only{gridOf(1, 1, {1})};
+  const std::vector<std::uint8_t> fresh{1};
+  for (int c = 0; c < 5; ++c) {
+    const FusionInput in{c, only, {}, fresh};
+    one.accumulate(in, one.fuse(in), a);
+    same.accumulate(in, same.fuse(in), b);
+  }
+  EXPECT_EQ(a.layers[0].grid(0, 0), b.layers[0].grid(0, 0));
+  EXPECT_EQ(a.decision, b.decision);
+  EXPECT_GT(4 * hit, lmax);
+}
+
 TEST(LogOdds, ClampingBoundsTheEvidence) {
   // Five misses then two hits: without clamping −5·0.847 + 2·0.847 < 0 (empty); with the lower
   // bound logit(0.3) = −0.847 the misses saturate and two hits win (−0.847 + 1.695 > 0).
