@@ -9,6 +9,7 @@ same code, and the evidence runs that isolate each divergence (variants set with
     scripts/results.py                       # run everything, rewrite the tables
     scripts/results.py --check               # the tables of the shipped designs and the thesis's
                                              # data must equal a regeneration (a test runs this)
+    GRIDFUSE_DATA_PATH=DIR scripts/results.py --only-real   # the tables of the real-log designs
 Only the standard library is used.
 """
 
@@ -264,6 +265,76 @@ def beyond_table(r):
     return "\n".join(lines)
 
 
+# Real logs (designs scored against withheld scans): the three held-out designs and the published
+# protocol. They need the logs (scripts/get-datasets.sh; GRIDFUSE_DATA_PATH).
+REAL = ["intel_heldout", "aces_heldout", "fr079_heldout"]
+PROTOCOL = ["intel_published_protocol", "fr079_published_protocol"]
+LOWER = {"OE", "EO", "brier", "log_loss"}
+
+
+def load_real(out):
+    with open(os.path.join(out, "stats.json")) as f:
+        stats = json.load(f)
+    values = defaultdict(list)
+    with open(os.path.join(out, "measures.csv")) as f:
+        for row in csv.DictReader(f):
+            for m in stats["measures"]:
+                values[(row["experiment"], row["algorithm"], m)].append(float(row[m]))
+    return {"stats": stats, "means": {k: sum(v) / len(v) for k, v in values.items()}}
+
+
+def real_table(r, measures=("cell_accuracy", "brier", "boundary_sharpness")):
+    s = r["stats"]
+    algs, exps = s["algorithms"], s["experiments"]
+    cases = len(exps) * len(s["measures"])
+    head = "| algorithm | top subgroup (of " + str(cases) + ") |"
+    rule = "|---|---|"
+    for m in measures:
+        for e in exps:
+            head += f" {m} {e} |"
+            rule += "---|"
+    lines = [head, rule]
+    best = {}
+    for m in measures:
+        for e in exps:
+            v = [r["means"][(e, a, m)] for a in algs]
+            best[(m, e)] = (min if m in LOWER else max)(v)
+    for a in algs:
+        row = f"| {a} | {s['top_subgroup_counts'][a]} |"
+        for m in measures:
+            for e in exps:
+                x = r["means"][(e, a, m)]
+                row += f" **{fmt(x)}** |" if x == best[(m, e)] else f" {fmt(x)} |"
+        lines.append(row)
+    lines += ["", f"Verdict of the design's procedure: {s['verdict']}"]
+    return "\n".join(lines)
+
+
+def protocol_table(r):
+    s = r["stats"]
+    algs, exps = s["algorithms"], s["experiments"]
+    measures = ["cell_accuracy", "boundary_sharpness", "brier"]
+    lines = ["| K | " + " | ".join(f"{a} {m}" for m in measures for a in algs) + " |",
+             "|---|" + "---|" * (len(measures) * len(algs))]
+    for e in exps:
+        lines.append(f"| {e} | " + " | ".join(fmt(r["means"][(e, a, m)], 4) for m in measures
+                                             for a in algs) + " |")
+    eq = [c for c in s.get("equivalence", []) if "tost" in c]
+    if eq:
+        lines += ["", f"{eq[0]['best']} − {eq[0]['second']}, TOST at the published margins "
+                  "(mean difference [90 % CI], p):", "",
+                  "| K | measure | margin | difference | p | equivalent | block bootstrap [95 % CI] |",
+                  "|---|---|---|---|---|---|---|"]
+        for c in eq:
+            t = c["tost"]
+            b = c.get("bootstrap")
+            boot = f"{b['difference']:.4f} [{b['ci_low']:.4f}, {b['ci_high']:.4f}]" if b else "—"
+            lines.append(f"| {c['experiment']} | {c['measure']} | ±{t['margin']:g} | "
+                         f"{t['mean_difference']:.4f} [{t['ci_low']:.4f}, {t['ci_high']:.4f}] | "
+                         f"{t['p_value']:.3g} | {'yes' if t['equivalent'] else 'no'} | {boot} |")
+    return "\n".join(lines)
+
+
 def replace_blocks(text, blocks):
     for name, body in blocks.items():
         pattern = re.compile(r"(<!-- begin: " + re.escape(name) + r" -->\n).*?(<!-- end: " +
@@ -283,11 +354,18 @@ def main():
                    help="regenerate the shipped-design tables and compare with docs/results.md")
     p.add_argument("--max-repetitions", type=int, default=60,
                    help="cap on the repetitions run for the repetitions check (default 60)")
+    p.add_argument("--real", action="store_true",
+                   help="also the real-log designs (needs the logs: scripts/get-datasets.sh and "
+                        "GRIDFUSE_DATA_PATH)")
+    p.add_argument("--only-real", action="store_true",
+                   help="only the real-log designs' tables")
     args = p.parse_args()
+    if args.only_real:
+        args.real = True
     cli = os.path.abspath(os.path.join(args.build, "apps", "gridfuse", "gridfuse"))
     work = os.path.abspath(args.work)
     blocks = {}
-    for design, d in DESIGNS.items():
+    for design, d in ([] if args.only_real else DESIGNS.items()):
         thesis_out = os.path.join(work, f"thesis-{design}")
         extra = ["--from-measures", os.path.join(ROOT, "docs", "data", "thesis-raw", d["raw"])]
         run([cli, "evaluate", f"configs/experiments/{design}.yaml", "--out", thesis_out, *extra])
@@ -313,10 +391,22 @@ def main():
             more = evaluate(cli, design, os.path.join(work, f"{design}-r{reps}"), args.jobs,
                             ["--repetitions", str(reps)])
         blocks[f"repetitions-{design}"] = repetitions_table(ours, more, reps)
-    if not args.check:
+    if not args.check and not args.only_real:
         blocks["sonar-us1-us2"] = sonar_table(cli, work)
         beyond = evaluate(cli, "beyond", os.path.join(work, "beyond"), args.jobs)
         blocks["beyond"] = beyond_table(beyond)
+    if not args.check:
+        if args.real:
+            for design in REAL:
+                out = os.path.join(work, design)
+                run([cli, "evaluate", f"configs/experiments/{design}.yaml", "--out", out,
+                     "--jobs", str(args.jobs)])
+                blocks[f"real-{design}"] = real_table(load_real(out))
+            for design in PROTOCOL:
+                out = os.path.join(work, design)
+                run([cli, "evaluate", f"configs/experiments/{design}.yaml", "--out", out,
+                     "--jobs", str(args.jobs)])
+                blocks[f"protocol-{design}"] = protocol_table(load_real(out))
     path = os.path.join(ROOT, "docs", "results.md")
     with open(path) as f:
         text = f.read()

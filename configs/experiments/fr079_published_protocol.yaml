@@ -18,6 +18,7 @@ design:
   heldout: {split: 0.8, min_observations: 3, max_range_cm: 800}
   split: {sensor: LASER, parts: 1, by: chunks}
   equivalence_margins: {cell_accuracy: 0.02, boundary_sharpness: 0.03, brier: 0.01}
+  sign_test_pair: [LogOdds, Dempster]   # the comparison the paper reports
   seed: 1
 experiments:
   - name: K1
