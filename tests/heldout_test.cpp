@@ -62,7 +62,12 @@ TEST_F(HeldOutDesign, ScoresEveryMapOnTheWithheldScansAndJobsDoNotMatter) {
       "  split: {sensor: L, parts: 2, by: random}\n",
       "  - {name: clean}\n"
       "  - {name: noisy, sensors: {L_2: {noise_cm: 20}}}\n"
-      "  - {name: blind, sensors: {L_1: {dropout_scans: 1.0}, L_2: {dropout_scans: 1.0}}}\n");
+      "  - {name: blind, sensors: {L_1: {dropout_scans: 1.0}, L_2: {dropout_scans: 1.0}}}\n"
+      "  - {name: beams, sensors: {L_1: {dropout_beams: 0.5}}}\n"
+      "  - {name: mount, sensors: {L_1: {mount: [0, 0, 5]}}}\n"
+      "  - {name: late, sensors: {L_1: {time_offset_s: 0.5}}}\n"
+      "  - {name: phantom, sensors: {L_1: {phantom: {count: 100, radius_cm: 30}}}}\n"
+      "  - {name: shifted, sensors: {L_2: {shift: [50, 0]}}}\n");
   const Result one =
       gridfuse("evaluate " + d.string() + " --jobs 1 --out " + (dir_ / "a").string());
   ASSERT_EQ(one.code, 0) << one.out;
@@ -73,7 +78,7 @@ TEST_F(HeldOutDesign, ScoresEveryMapOnTheWithheldScansAndJobsDoNotMatter) {
     EXPECT_EQ(slurp(dir_ / "a" / f), slurp(dir_ / "b" / f)) << f;
 
   const auto table = rows(slurp(dir_ / "a" / "measures.csv"));
-  ASSERT_EQ(table.size(), 1u + 3 * 2 * 3);
+  ASSERT_EQ(table.size(), 1u + 8 * 2 * 3);
   EXPECT_EQ(table[0], (std::vector<std::string>{"experiment", "repetition", "algorithm", "OO", "EE",
                                                 "OE", "EO", "cell_accuracy", "brier", "log_loss",
                                                 "auc", "boundary_sharpness", "scored_cells"}));
@@ -99,7 +104,9 @@ TEST_F(HeldOutDesign, ScoresEveryMapOnTheWithheldScansAndJobsDoNotMatter) {
       if (r[0] == e && r[1] == rep && r[2] == alg) return r[col("cell_accuracy")];
     return std::string();
   };
-  EXPECT_NE(value("clean", "0", "OR"), value("noisy", "0", "OR"));
+  // Every fault changes what the maps are scored as.
+  for (const char* e : {"noisy", "beams", "mount", "late", "phantom", "shifted"})
+    EXPECT_NE(value("clean", "0", "OR"), value(e, "0", "OR")) << e;
   EXPECT_NE(value("clean", "0", "AdpWA1"), value("clean", "1", "AdpWA1"));
 
   const auto s = nlohmann::json::parse(slurp(dir_ / "a" / "stats.json"));
