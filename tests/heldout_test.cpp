@@ -161,6 +161,8 @@ TEST_F(HeldOutDesign, MistakesAreLocated) {
       {"  heldout: {every: 4}\n  split: {sensor: L, parts: 2}\n",
        "  - {name: a, sensors: {L_1: {noise_cm: -3}}}\n",
        "experiments[0].sensors.L_1.noise_cm: must be >= 0"},
+      {"  heldout: {every: 4}\n", "  - {name: a, split: {parts: 2}}\n",
+       "experiments[0].split: the design names no sensor to split (design.split.sensor)"},
       {"  heldout: {every: 4}\n  split: {sensor: X, parts: 2}\n", "  - {name: a}\n",
        "design.split.sensor: no logical sensor 'X' in the base session"},
       {"  heldout: {every: 4}\n  measures: [brier, OE, scored_cells]\n", "  - {name: a}\n",

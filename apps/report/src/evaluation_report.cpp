@@ -296,16 +296,19 @@ void referenceSection(std::ostringstream& md, const Design& design, const Evalua
      << (p.kind == HeldOutProtocol::Kind::kEvery
              ? "every " + std::to_string(p.every) + "th scan"
              : "the last " + num(100 * (1 - p.split), 3) + " % of the scans (in time order)")
-     << " of `" << design.scan_channel << "` (" << held << " of " << total
-     << " scans) never reaches a logical sensor; those scans are cast into a reference grid of "
-     << num(runs.truth.geometry().cellCm()) << " cm cells: a cell with at least "
+     << " of `" << design.scan_channel << "`"
+     << (runs.log ? " (" + std::to_string(held) + " of " + std::to_string(total) + " scans)" : "")
+     << " never reaches a logical sensor; those scans are cast into a reference grid of "
+     << num(design.base.global_grid.cellCm()) << " cm cells: a cell with at least "
      << p.min_observations << " hits and pass-throughs is scored, occupied when hits / (hits + "
      << "pass-throughs) > " << num(p.occupied_above) << ", else free"
      << (p.max_range_cm > 0 ? "; readings at or beyond " + num(p.max_range_cm) +
                                   " cm are dropped (for mapping as well), no-return readings "
                                   "clear up to that range"
                             : "")
-     << ". " << scored << " cells are scored, " << walls << " of them occupied.\n\n";
+     << ".";
+  if (runs.log) md << " " << scored << " cells are scored, " << walls << " of them occupied.";
+  md << "\n\n";
 }
 
 void equivalenceSection(std::ostringstream& md, const Design& design, const EvaluationRuns& runs,

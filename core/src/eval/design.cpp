@@ -23,9 +23,9 @@ double fraction(const ConfigNode& n) {
 // The faults of a real range sensor in one entry of `sensors:` (designs on logs), in file order.
 void parseScanFaults(const std::string& sensor, const ConfigNode& c, Experiment& x) {
   for (const std::string& key : c.keys()) {
+    if (key == "shift") continue;  // a fault of the local grid (parseCondition)
     const ConfigNode v = c[key];
     ScanFault f;
-    if (key == "shift") continue;
     if (key == "noise_cm") {
       f.kind = ScanFault::Kind::kNoise;
       f.value = v.as<double>();
@@ -97,14 +97,13 @@ ScanSplit parseSplit(const ConfigNode& n, ScanSplit s, const SessionConfig& base
                      bool sensor_allowed) {
   if (sensor_allowed) {
     n.expectMap({"sensor", "parts", "by"});
-  } else {
-    n.expectMap({"parts", "by"});
-  }
-  if (sensor_allowed) {
     s.sensor = n.require<std::string>("sensor");
     const bool known = std::any_of(base.logical_sensors.begin(), base.logical_sensors.end(),
                                    [&](const InstanceConfig& ls) { return ls.name == s.sensor; });
     if (!known) n["sensor"].fail("no logical sensor '" + s.sensor + "' in the base session");
+  } else {
+    n.expectMap({"parts", "by"});
+    if (s.sensor.empty()) n.fail("the design names no sensor to split (design.split.sensor)");
   }
   s.parts = n.get<int>("parts", s.parts);
   if (s.parts < 1 || s.parts > 64) n["parts"].fail("expected 1 to 64 parts");
