@@ -109,6 +109,15 @@ TEST_F(HeldOutDesign, ScoresEveryMapOnTheWithheldScansAndJobsDoNotMatter) {
     EXPECT_NE(value("clean", "0", "OR"), value(e, "0", "OR")) << e;
   EXPECT_NE(value("clean", "0", "AdpWA1"), value("clean", "1", "AdpWA1"));
 
+  // Each logical sensor's own map is scored too; the blind parts saw nothing.
+  const auto sensors = rows(slurp(dir_ / "a" / "sensor_measures.csv"));
+  ASSERT_EQ(sensors.size(), 1u + 8 * 2 * 2);
+  EXPECT_EQ(sensors[0][2], "sensor");
+  for (std::size_t r = 1; r < sensors.size(); ++r) {
+    EXPECT_EQ(sensors[r][col("scored_cells")], scored);
+    if (sensors[r][0] == "blind") EXPECT_EQ(std::stod(sensors[r][col("cell_accuracy")]), 0.0);
+    if (sensors[r][0] == "clean") EXPECT_GT(std::stod(sensors[r][col("cell_accuracy")]), 0.3);
+  }
   const auto s = nlohmann::json::parse(slurp(dir_ / "a" / "stats.json"));
   EXPECT_EQ(s["measures"],
             nlohmann::json({"cell_accuracy", "brier", "log_loss", "auc", "boundary_sharpness"}));

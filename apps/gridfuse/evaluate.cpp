@@ -24,7 +24,8 @@ class EvaluateCommand final : public Command {
   explicit EvaluateCommand(CLI::App& parent)
       : app_(parent.add_subcommand("evaluate",
                                    "Run an experiment design and rank the fusion algorithms (truth "
-                                   "map, map-quality measures, Friedman and sign tests)")) {
+                                   "map or, on a log, withheld scans; map-quality measures; "
+                                   "Friedman, sign and equivalence tests)")) {
     app_->add_option("design", design_file_, "Design file (YAML)")->check(CLI::ExistingFile);
     merge_ = app_->add_subcommand(
         "merge", "Combine the results.sqlite of several evaluation folders into one database");

@@ -31,6 +31,11 @@ RunOutcome sample() {
   r.report.values = {{"tt", 0.85}, {"", -0.0}};
   o.rows = {{r, MeasureRow{}}, {}};
   o.path = {{1.0, 2.0, 0.5, 3.25}};
+  MapQuality held;  // a held-out design's measures: NaN where a map defines none
+  held.cell_accuracy = 0.875;
+  held.scored_cells = 50309;
+  o.sensor_quality = {held, MapQuality{}};
+  o.blocks = {{{100, 37.5, 0}, {3, 1e-300, -0.0}}, {}};
   return o;
 }
 
@@ -50,6 +55,13 @@ TEST(OutcomeFile, RoundTripIsExact) {
   EXPECT_TRUE(std::isnan(back.rows[0][0].type2));
   EXPECT_TRUE(std::signbit(back.rows[0][0].report.values[1].second));
   EXPECT_EQ(back.path[0].stamp, 3.25);
+  ASSERT_EQ(back.sensor_quality.size(), 2u);
+  EXPECT_EQ(back.sensor_quality[0].cell_accuracy, 0.875);
+  EXPECT_EQ(back.sensor_quality[0].scored_cells, 50309);
+  EXPECT_TRUE(std::isnan(back.sensor_quality[1].auc));
+  ASSERT_EQ(back.blocks.size(), 2u);
+  EXPECT_EQ(back.blocks[0][1].a, 1e-300);
+  EXPECT_TRUE(back.blocks[1].empty());
 }
 
 TEST(OutcomeFile, DamagedBytesAreRefusedNamingTheSource) {

@@ -137,6 +137,8 @@ std::string encodeOutcome(const RunOutcome& o) {
   }
   w.put<std::uint64_t>(o.path.size());
   for (const Pose2D& p : o.path) w.put(p);
+  w.put<std::uint64_t>(o.sensor_quality.size());
+  for (const MapQuality& q : o.sensor_quality) w.put(q);
   w.put<std::uint64_t>(o.blocks.size());
   for (const auto& blocks : o.blocks) {
     w.put<std::uint64_t>(blocks.size());
@@ -175,6 +177,8 @@ RunOutcome decodeOutcome(std::string_view bytes, const std::string& what) {
   }
   o.path.resize(r.count(sizeof(Pose2D)));
   for (Pose2D& p : o.path) p = r.get<Pose2D>();
+  o.sensor_quality.resize(r.count(sizeof(MapQuality)));
+  for (MapQuality& q : o.sensor_quality) q = r.get<MapQuality>();
   o.blocks.resize(r.count(sizeof(std::uint64_t)));
   for (auto& blocks : o.blocks) {
     blocks.resize(r.count(sizeof(BlockSum)));

@@ -1,5 +1,6 @@
 #include "gridfuse/eval/outputs.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -255,8 +256,32 @@ EvaluationRuns readEvaluationMeasures(const Design& design, const fs::path& csv)
   return runs;
 }
 
+std::string sensorMeasuresCsv(const Design& design, const EvaluationRuns& runs) {
+  const std::vector<std::string_view> cols = measureColumns(design);
+  std::string csv = "experiment,repetition,sensor";
+  for (const std::string_view c : cols) csv.append(",").append(c);
+  csv += "\n";
+  for (std::size_t e = 0; e < runs.experiments.size(); ++e)
+    for (int r = 0; r < runs.repetitions; ++r) {
+      const RunOutcome& o = runs.at(e, r);
+      for (std::size_t s = 0; s < o.sensor_quality.size() && s < runs.sensors.size(); ++s) {
+        const MapQuality& q = o.sensor_quality[s];
+        if (!(q.scored_cells >= 0)) continue;  // not in this experiment
+        csv += runs.experiments[e]->name + "," + std::to_string(r) + "," + runs.sensors[s];
+        for (const std::string_view c : cols) csv.append(",").append(num17(*measureField(q, c)));
+        csv += "\n";
+      }
+    }
+  return csv;
+}
+
 void writeEvaluationData(const Design& design, const EvaluationRuns& runs, const fs::path& out) {
   writeFileAtomic(out / "measures.csv", evaluationMeasuresCsv(design, runs));
+  const bool scored = std::any_of(runs.runs.begin(), runs.runs.end(),
+                                  [](const RunOutcome& o) { return !o.sensor_quality.empty(); });
+  if (design.heldout && scored) {
+    writeFileAtomic(out / "sensor_measures.csv", sensorMeasuresCsv(design, runs));
+  }
 }
 
 void writeStats(const Design& design, const EvaluationRuns& runs, const Analysis& analysis,

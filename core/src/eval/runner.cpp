@@ -61,6 +61,9 @@ RunOutcome scoreOnReference(const Design& design, const EvaluationRuns& plan, co
   for (const std::string& s : plan.sensors) {
     const bool has = std::find(e.sensors.begin(), e.sensors.end(), s) != e.sensors.end();
     Grid m = has ? resample(session.sensorGlobal(s), g) : Grid(g);
+    MapQuality q;
+    if (has) q = heldOutQuality(m, mapProbability(m, {}, g), ref);
+    out.sensor_quality.push_back(q);
     std::vector<std::uint8_t> bin(static_cast<std::size_t>(m.data().size()));
     for (std::size_t c = 0; c < bin.size(); ++c) bin[c] = m.data().data()[c] > 0 ? 1 : 0;
     out.ls_bin.push_back(std::move(bin));

@@ -8,8 +8,13 @@
 
 namespace gridfuse {
 
-/// measures.csv: one row per experiment, repetition and algorithm with OO, EE, OE, EO.
+/// measures.csv: one row per experiment, repetition and algorithm with OO, EE, OE, EO (and, in a
+/// held-out design, the held-out measures and scored_cells).
 GRIDFUSE_API std::string evaluationMeasuresCsv(const Design& design, const EvaluationRuns& runs);
+
+/// sensor_measures.csv of a held-out design: the same columns for every logical sensor's own
+/// global map, one row per experiment, repetition and sensor the experiment has.
+GRIDFUSE_API std::string sensorMeasuresCsv(const Design& design, const EvaluationRuns& runs);
 
 /// stats.json: the design's settings and every result of `analysis`.
 GRIDFUSE_API std::string statsJson(const Design& design, const EvaluationRuns& runs,
@@ -23,7 +28,7 @@ GRIDFUSE_API std::string statsJson(const Design& design, const EvaluationRuns& r
 GRIDFUSE_API EvaluationRuns readEvaluationMeasures(const Design& design,
                                                    const std::filesystem::path& csv);
 
-/// Writes measures.csv into `out` (atomically).
+/// Writes measures.csv (and a held-out design's sensor_measures.csv) into `out` (atomically).
 GRIDFUSE_API void writeEvaluationData(const Design& design, const EvaluationRuns& runs,
                                       const std::filesystem::path& out);
 /// Writes stats.json into `out` (atomically): call last, after every other file.

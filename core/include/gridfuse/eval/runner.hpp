@@ -40,6 +40,9 @@ struct RunOutcome {
   // (`blocks[a · 4 + m]`), the sums of the per-cell values over each block of 10 × 10 reference
   // cells (BlockSum::a; b unused), for the paired block bootstrap.
   std::vector<std::vector<BlockSum>> blocks;
+  // Held-out designs: each logical sensor's own global map scored like the fused maps (per
+  // `EvaluationRuns::sensors`; a sensor the experiment lacks has no scored cells).
+  std::vector<MapQuality> sensor_quality;
   int cycles = 0;
 };
 
