@@ -9,7 +9,7 @@ design:
   base_session: logs/fr079.yaml
   algorithms: [OR, MOST, AFL, AdpWA1, LogOdds, Dempster, Yager]
   measures: [cell_accuracy, brier, log_loss, auc, boundary_sharpness, OE, EO]
-  repetitions: 5
+  repetitions: 5           # the repetitions check asks for at most 3
   heldout: {every: 5, min_observations: 3, max_range_cm: 800}
   split: {sensor: LASER, parts: 4, by: random}
   seed: 1
