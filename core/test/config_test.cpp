@@ -122,7 +122,8 @@ TEST(ConfigNode, OverrideAddressesListElementsByName) {
     ADD_FAILURE();
   } catch (const ConfigError& e) {
     EXPECT_STREQ(e.what(),
-                 "--set logical_sensors[NOPE].params.combine: no list element named 'NOPE'");
+                 "--set logical_sensors[NOPE].params.combine: no list element named 'NOPE'; "
+                 "the list has: US1");
   }
 }
 

@@ -389,7 +389,16 @@ void ConfigNode::override(const std::string& key_path, const YAML::Node& parsed)
         if (e.IsMap() && e["name"] && e["name"].IsScalar() && e["name"].Scalar() == step.element)
           step.index = static_cast<long>(k);
       }
-      if (step.index < 0) bad("no list element named '" + step.element + "'");
+      if (step.index < 0) {
+        std::string names;
+        for (std::size_t k = 0; k < cur.size(); ++k) {
+          const YAML::Node e = cur[k];
+          if (e.IsMap() && e["name"] && e["name"].IsScalar())
+            names.append(names.empty() ? "" : ", ").append(e["name"].Scalar());
+        }
+        bad("no list element named '" + step.element + "'" +
+            (names.empty() ? std::string() : "; the list has: " + names));
+      }
     }
     if (step.index >= 0) {
       if (!cur.IsSequence() || step.index >= static_cast<long>(cur.size())) {
