@@ -76,13 +76,15 @@ def evaluate(cli, design, out, jobs, extra=()):
     return load(out)
 
 
-def load(out):
+def load(out, all_measures=False):
+    """stats.json and the mean of each (experiment, algorithm, measure) in measures.csv: the
+    lab's four measures, or with all_measures every measure the design ranks."""
     with open(os.path.join(out, "stats.json")) as f:
         stats = json.load(f)
     means = defaultdict(list)
     with open(os.path.join(out, "measures.csv")) as f:
         for row in csv.DictReader(f):
-            for m in MEASURES:
+            for m in stats["measures"] if all_measures else MEASURES:
                 means[(row["experiment"], row["algorithm"], m)].append(float(row[m]))
     return {"stats": stats, "means": {k: sum(v) / len(v) for k, v in means.items()}}
 
@@ -272,17 +274,6 @@ PROTOCOL = ["intel_published_protocol", "fr079_published_protocol"]
 LOWER = {"OE", "EO", "brier", "log_loss"}
 
 
-def load_real(out):
-    with open(os.path.join(out, "stats.json")) as f:
-        stats = json.load(f)
-    values = defaultdict(list)
-    with open(os.path.join(out, "measures.csv")) as f:
-        for row in csv.DictReader(f):
-            for m in stats["measures"]:
-                values[(row["experiment"], row["algorithm"], m)].append(float(row[m]))
-    return {"stats": stats, "means": {k: sum(v) / len(v) for k, v in values.items()}}
-
-
 def real_table(r, measures=("cell_accuracy", "brier", "boundary_sharpness")):
     s = r["stats"]
     algs, exps = s["algorithms"], s["experiments"]
@@ -401,12 +392,12 @@ def main():
                 out = os.path.join(work, design)
                 run([cli, "evaluate", f"configs/experiments/{design}.yaml", "--out", out,
                      "--jobs", str(args.jobs)])
-                blocks[f"real-{design}"] = real_table(load_real(out))
+                blocks[f"real-{design}"] = real_table(load(out, all_measures=True))
             for design in PROTOCOL:
                 out = os.path.join(work, design)
                 run([cli, "evaluate", f"configs/experiments/{design}.yaml", "--out", out,
                      "--jobs", str(args.jobs)])
-                blocks[f"protocol-{design}"] = protocol_table(load_real(out))
+                blocks[f"protocol-{design}"] = protocol_table(load(out, all_measures=True))
     path = os.path.join(ROOT, "docs", "results.md")
     with open(path) as f:
         text = f.read()
