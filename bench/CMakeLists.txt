@@ -19,6 +19,9 @@ if(mrpt-maps_FOUND AND mrpt-obs_FOUND)
     ${PROJECT_SOURCE_DIR}/plugins/laser_endpoints/src ${PROJECT_SOURCE_DIR}/plugins/sonar_grid/src
     ${PROJECT_SOURCE_DIR}/plugins/camera_blobs/src ${PROJECT_SOURCE_DIR}/drivers/sim_lab/src)
   target_compile_definitions(gridfuse_mappers_bench PRIVATE GRIDFUSE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/configs")
+  # The Intel map by GridFuse's fastest single-sensor log-odds session and by MRPT, same run.
+  add_executable(gridfuse_intel_vs_mrpt intel_vs_mrpt.cpp)
+  target_link_libraries(gridfuse_intel_vs_mrpt PRIVATE gridfuse::core mrpt::maps mrpt::obs)
 else()
   message(STATUS "MRPT not found: gridfuse_mappers_bench is not built")
 endif()
