@@ -215,6 +215,7 @@ TEST(ScanFilter, PhantomsOnlyShortenBeams) {
   ScanFilter f;
   f.track = track;
   f.faults.push_back({ScanFault::Kind::kPhantom, 30.0, {}, 400});
+  f.faults.push_back({ScanFault::Kind::kPhantom, 1.0, {}, 1});  // its own radius, not theirs
   ScanFilterState st(f, 2);
   RangeScan s = beams(std::vector<float>(90, 800.0f), 1000.0, {0, 0, 0, 0});
   s.increment = 2 * M_PI / 90;

@@ -17,35 +17,24 @@ Pose2D ScanTrack::poseAt(double t) const {
   return Pose2D::interpolate(pose[k - 1], pose[k], u);
 }
 
-std::vector<Eigen::Vector2d> placePhantoms(const ScanTrack& track, int count,
-                                           std::mt19937_64& rng) {
-  double x0 = 0, x1 = 0, y0 = 0, y1 = 0;
-  for (std::size_t k = 0; k < track.pose.size(); ++k) {
-    const Pose2D& p = track.pose[k];
-    x0 = k == 0 ? p.x : std::min(x0, p.x);
-    x1 = k == 0 ? p.x : std::max(x1, p.x);
-    y0 = k == 0 ? p.y : std::min(y0, p.y);
-    y1 = k == 0 ? p.y : std::max(y1, p.y);
-  }
-  constexpr double kMargin = 200.0;
-  std::uniform_real_distribution<double> ux(x0 - kMargin, x1 + kMargin);
-  std::uniform_real_distribution<double> uy(y0 - kMargin, y1 + kMargin);
-  std::vector<Eigen::Vector2d> out;
-  out.reserve(static_cast<std::size_t>(std::max(count, 0)));
-  for (int i = 0; i < count; ++i) {
-    const double x = ux(rng);
-    out.emplace_back(x, uy(rng));
-  }
-  return out;
-}
-
 ScanFilterState::ScanFilterState(ScanFilter filter, std::uint64_t seed)
     : filter_(std::move(filter)), rng_(seed) {
+  // Phantom discs drawn uniformly over the trajectory's bounding box, grown by 2 m.
   for (const ScanFault& f : filter_.faults) {
-    if (f.kind != ScanFault::Kind::kPhantom || !filter_.track) continue;
-    std::vector<Eigen::Vector2d> more = placePhantoms(*filter_.track, f.count, rng_);
-    phantoms_.insert(phantoms_.end(), more.begin(), more.end());
-    phantom_radius_cm_ = f.value;
+    if (f.kind != ScanFault::Kind::kPhantom || !filter_.track || filter_.track->pose.empty())
+      continue;
+    const std::vector<Pose2D>& poses = filter_.track->pose;
+    const auto [xl, xh] = std::minmax_element(
+        poses.begin(), poses.end(), [](const Pose2D& a, const Pose2D& b) { return a.x < b.x; });
+    const auto [yl, yh] = std::minmax_element(
+        poses.begin(), poses.end(), [](const Pose2D& a, const Pose2D& b) { return a.y < b.y; });
+    constexpr double kMargin = 200.0;
+    std::uniform_real_distribution<double> ux(xl->x - kMargin, xh->x + kMargin);
+    std::uniform_real_distribution<double> uy(yl->y - kMargin, yh->y + kMargin);
+    for (int i = 0; i < f.count; ++i) {
+      const double x = ux(rng_);
+      phantoms_.push_back({{x, uy(rng_)}, f.value});
+    }
   }
 }
 
@@ -55,11 +44,12 @@ bool isReturn(float r, double max_range) {
   return std::isfinite(r) && r >= 0 && (max_range <= 0 || r < max_range);
 }
 
-// Distance along the unit direction `d` from `o` to the nearest phantom disc in front, or +inf.
-double phantomHit(const std::vector<Eigen::Vector2d>& centres, double radius,
-                  const Eigen::Vector2d& o, const Eigen::Vector2d& d) {
+// Distance along the unit direction `d` from `o` to the nearest disc (centre, radius) in front,
+// or +inf.
+template <typename Discs>
+double phantomHit(const Discs& discs, const Eigen::Vector2d& o, const Eigen::Vector2d& d) {
   double best = std::numeric_limits<double>::infinity();
-  for (const Eigen::Vector2d& c : centres) {
+  for (const auto& [c, radius] : discs) {
     const Eigen::Vector2d oc = c - o;
     const double along = oc.dot(d);
     const double miss2 = oc.squaredNorm() - along * along;
@@ -142,7 +132,7 @@ std::optional<RangeScan> ScanFilterState::apply(const RangeScan& in, std::uint64
           float& r = s.ranges_cm[b];
           if (!(std::isfinite(r) && r >= 0)) continue;
           const double a = sensor.yaw + s.start_angle + static_cast<double>(b) * s.increment;
-          const double t = phantomHit(phantoms_, phantom_radius_cm_, o, {std::cos(a), std::sin(a)});
+          const double t = phantomHit(phantoms_, o, {std::cos(a), std::sin(a)});
           if (t < r && (max_range <= 0 || t < max_range)) r = static_cast<float>(t);
         }
         break;

@@ -69,18 +69,14 @@ class GRIDFUSE_API ScanFilterState {
   [[nodiscard]] std::optional<RangeScan> apply(const RangeScan& scan, std::uint64_t index,
                                                double time_s);
 
-  [[nodiscard]] const ScanFilter& filter() const { return filter_; }
-
  private:
+  struct Phantom {
+    Eigen::Vector2d centre;  ///< [cm], world frame
+    double radius_cm;
+  };
   ScanFilter filter_;
   std::mt19937_64 rng_;
-  std::vector<Eigen::Vector2d> phantoms_;  ///< centres [cm], world frame
-  double phantom_radius_cm_ = 0.0;
+  std::vector<Phantom> phantoms_;  ///< every phantom fault's discs
 };
-
-/// `count` phantom centres drawn uniformly over the track's bounding box (grown by 2 m).
-[[nodiscard]] GRIDFUSE_API std::vector<Eigen::Vector2d> placePhantoms(const ScanTrack& track,
-                                                                      int count,
-                                                                      std::mt19937_64& rng);
 
 }  // namespace gridfuse
