@@ -28,6 +28,7 @@ add_library(gridfuse_core SHARED
   src/session/scan_filter.cpp
   src/session/manifest.cpp
   src/session/outputs.cpp
+  src/session/sinks.cpp
   src/stats/stats.cpp
   src/stats/scores_csv.cpp
   src/eval/design.cpp

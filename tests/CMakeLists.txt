@@ -107,3 +107,17 @@ else()
   message(STATUS "GridFuse: chromium not found; the report_in_browser test is not built "
                  "(scripts/install-deps.sh installs it)")
 endif()
+
+# The live view through Foxglove's own client, decoder and recorder (npm packages pinned by
+# tests/live/package-lock.json, installed into the build folder when the test runs).
+find_program(GRIDFUSE_NODE NAMES node nodejs)
+find_program(GRIDFUSE_NPM NAMES npm)
+if(GRIDFUSE_NODE AND GRIDFUSE_NPM)
+  add_test(NAME live_foxglove
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/live/run.sh ${CMAKE_BINARY_DIR}/live-test
+                   $<TARGET_FILE:gridfuse> ${PROJECT_SOURCE_DIR}/configs/thesis_lab.yaml)
+  set_tests_properties(live_foxglove PROPERTIES TIMEOUT 400)
+else()
+  message(STATUS "GridFuse: node/npm not found; the live_foxglove test is not built "
+                 "(scripts/install-deps.sh installs them)")
+endif()

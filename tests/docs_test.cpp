@@ -30,7 +30,8 @@ TEST(Docs, PluginReadmesListEveryParameterWithItsDefault) {
                                                   {"python", "plugins/python"},
                                                   {"sim_lab", "drivers/sim_lab"},
                                                   {"carmen_log", "drivers/carmen_log"},
-                                                  {"rosbag1", "drivers/rosbag1"}};
+                                                  {"rosbag1", "drivers/rosbag1"},
+                                                  {"foxglove", "plugins/foxglove"}};
   PluginRegistry reg({GRIDFUSE_BUILD_PLUGIN_DIR});
   int checked = 0;
   for (const PluginEntry& e : reg.plugins()) {

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "gridfuse/error.hpp"
+#include "gridfuse/plugin/api.hpp"
 #include "gridfuse/registry/registry.hpp"
 
 namespace gridfuse {
@@ -35,8 +36,9 @@ TEST(Registry, ScanFindsPluginsAndSkipsNonPlugins) {
   std::vector<std::string> names;
   for (const auto& e : reg.plugins()) names.push_back(e.info.name);
   std::sort(names.begin(), names.end());
-  EXPECT_EQ(names, (std::vector<std::string>{"test_fake_driver", "test_fake_fusion",
-                                             "test_fake_sensor", "test_lifetime_probe"}));
+  EXPECT_EQ(names,
+            (std::vector<std::string>{"test_fake_driver", "test_fake_fusion", "test_fake_sensor",
+                                      "test_fake_sink", "test_lifetime_probe"}));
   for (const auto& r : reg.rejected()) {
     EXPECT_FALSE(contains(r.file.string(), "no_exports")) << "non-plugins are skipped silently";
   }
@@ -50,7 +52,8 @@ TEST(Registry, WrongApiVersionIsRefusedNamingFileAndVersions) {
   ASSERT_NE(it, reg.rejected().end());
   EXPECT_EQ(it->reason, RejectReason::kApiVersion);
   EXPECT_TRUE(it->isAbiMismatch());
-  EXPECT_EQ(it->detail, "was built for plugin API version 999, this host uses version 4");
+  EXPECT_EQ(it->detail, "was built for plugin API version 999, this host uses version " +
+                            std::to_string(kPluginApiVersion));
   PluginRegistry r2 = testRegistry();
   try {
     r2.find(PluginKind::kFusion, GRIDFUSE_BAD_VERSION_PLUGIN);
@@ -58,7 +61,8 @@ TEST(Registry, WrongApiVersionIsRefusedNamingFileAndVersions) {
   } catch (const ApiVersionMismatch& e) {
     EXPECT_EQ(std::string(e.what()),
               std::string("plugin file ") + GRIDFUSE_BAD_VERSION_PLUGIN +
-                  " was built for plugin API version 999, this host uses version 4");
+                  " was built for plugin API version 999, this host uses version " +
+                  std::to_string(kPluginApiVersion));
   }
 }
 

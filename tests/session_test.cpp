@@ -269,6 +269,117 @@ TEST_F(SessionTest, EndConditions) {
   EXPECT_EQ(r.cycles, 6);  // t = 0, 0.5, 1, 2, 3(a), 3(b); stops when a reaches x = 40
 }
 
+// Sinks: the same session with a contract sink appended to it.
+class SinkTest : public SessionTest {
+ protected:
+  std::string withSink(const std::string& params, const std::string& queue = "") {
+    return std::string(kBase) + "sinks:\n  - {name: K, plugin: test_fake_sink" + queue +
+           ", params: {log: " + (dir_ / "sink.log").string() + (params.empty() ? "" : ", ") +
+           params + "}}\n";
+  }
+  std::vector<std::string> sinkLog() {
+    std::vector<std::string> lines;
+    std::istringstream in(slurp(dir_ / "sink.log"));
+    for (std::string l; std::getline(in, l);) lines.push_back(l);
+    return lines;
+  }
+  nlohmann::json runAndManifest(const std::string& yaml, const std::string& out) {
+    auto s = open(yaml);
+    OutputDir o(dir_ / out, "run");
+    RunResult r = s->run({});
+    report::writeSessionOutputs(*s, r, o.staging());
+    o.commit();
+    failures_ = s->sinkFailures();
+    return nlohmann::json::parse(slurp(dir_ / out / "manifest.json"));
+  }
+  std::vector<std::string> failures_;
+};
+
+TEST_F(SinkTest, ReceivesEveryCycleInOrderThenTheEnd) {
+  const auto m = runAndManifest(withSink("", ", when_full: wait, queue: 1"), "o");
+  const auto lines = sinkLog();
+  ASSERT_EQ(lines.size(), 15u);  // 14 cycles and the end
+  EXPECT_EQ(lines.front().rfind("cycle 1 t 0 x 0 maps F/f:", 0), 0u) << lines.front();
+  // The maps are the global maps (800 x 240 cm at 5 cm: 160 x 48), fusion first, then sensors;
+  // the measures are the cycle's rows with the weight the algorithm reported.
+  EXPECT_NE(lines.front().find(" maps F/f:160x48:1 LA/s:160x48:1 LB/s:160x48:0 measures "
+                               "F/LA=0.5 F/LB=0.5"),
+            std::string::npos)
+      << lines.front();
+  EXPECT_EQ(lines[13].rfind("cycle 14 ", 0), 0u);
+  EXPECT_EQ(lines.back(), "end 14 input exhausted");
+  ASSERT_EQ(m["sinks"].size(), 1u);
+  EXPECT_EQ(m["sinks"][0]["name"], "K");
+  EXPECT_EQ(m["sinks"][0]["frames_delivered"], 14);
+  EXPECT_EQ(m["sinks"][0]["frames_dropped"], 0);
+  EXPECT_EQ(m["sinks"][0]["failed"], false);
+  EXPECT_EQ(m["sinks"][0]["counters"]["probe"], 42);
+  EXPECT_EQ(m["plugins"].back()["kind"], "sink");
+  EXPECT_TRUE(failures_.empty());
+}
+
+TEST_F(SinkTest, TheSessionsFilesDoNotDependOnItsSinks) {
+  runAndManifest(kBase, "plain");
+  runAndManifest(withSink("throw_at_cycle: 3, delay_ms: 2", ", queue: 1"), "sunk");
+  for (const char* f : {"global/F.csv", "ls/LA.csv", "ls/LB.csv", "measures/F.csv"})
+    EXPECT_EQ(slurp(dir_ / "plain" / f), slurp(dir_ / "sunk" / f)) << f;
+}
+
+TEST_F(SinkTest, AFailingSinkIsSwitchedOffAndTheRunCompletes) {
+  const auto m = runAndManifest(withSink("throw_at_cycle: 3", ", when_full: wait"), "o");
+  EXPECT_EQ(m["status"], "ok");
+  EXPECT_EQ(m["cycles"], 14);
+  const auto& k = m["sinks"][0];
+  EXPECT_EQ(k["failed"], true);
+  EXPECT_EQ(k["error"],
+            "instance 'K' (plugin 'test_fake_sink') failed in consume: deliberate failure at "
+            "cycle 3");
+  EXPECT_EQ(k["frames_delivered"], 2);
+  EXPECT_EQ(k["frames_offered"].get<int>(),
+            k["frames_delivered"].get<int>() + 1 + k["frames_dropped"].get<int>());
+  ASSERT_EQ(failures_.size(), 1u);
+  EXPECT_NE(failures_[0].find("deliberate failure at cycle 3; its later frames were dropped"),
+            std::string::npos)
+      << failures_[0];
+  EXPECT_EQ(sinkLog().size(), 2u);  // no end line: a failed sink is not finished
+}
+
+TEST_F(SinkTest, ASlowSinkLosesTheOldestFramesButGetsTheFinalMaps) {
+  const auto m = runAndManifest(withSink("delay_ms: 30", ", queue: 1"), "o");
+  const auto& k = m["sinks"][0];
+  EXPECT_GT(k["frames_dropped"].get<int>(), 0);
+  EXPECT_EQ(k["frames_offered"], 14);
+  EXPECT_EQ(k["frames_delivered"].get<int>() + k["frames_dropped"].get<int>(), 14);
+  const auto lines = sinkLog();
+  ASSERT_GE(lines.size(), 2u);
+  EXPECT_EQ(lines[lines.size() - 2].rfind("cycle 14 ", 0), 0u);
+  EXPECT_EQ(lines.back(), "end 14 input exhausted");
+}
+
+TEST_F(SinkTest, CyclesItDeclinesCostNoCopyAndTheLastOneStillArrives) {
+  const auto m = runAndManifest(withSink("take_every: 5", ", when_full: wait"), "o");
+  const auto lines = sinkLog();
+  ASSERT_EQ(lines.size(), 4u);  // cycles 5, 10, then the final 14, then the end
+  EXPECT_EQ(lines[0].rfind("cycle 5 ", 0), 0u);
+  EXPECT_EQ(lines[1].rfind("cycle 10 ", 0), 0u);
+  EXPECT_EQ(lines[2].rfind("cycle 14 ", 0), 0u);
+  EXPECT_EQ(m["sinks"][0]["cycles_declined"], 12);
+}
+
+TEST_F(SinkTest, StartFailuresFailTheRunAndConfigErrorsAreLocated) {
+  EXPECT_EQ(errorOf(withSink("throw_in_start: true")),
+            "instance 'K' (plugin 'test_fake_sink') failed in start: deliberate failure in start");
+  EXPECT_EQ(errorOf(withSink("", ", when_full: later")),
+            "s.yaml:14:50: sinks[0].when_full: expected 'drop_oldest', 'drop_newest' or 'wait', "
+            "got 'later'");
+  const std::string unknown = errorOf(replace(withSink(""), "test_fake_sink", "test_fake_snk"));
+  EXPECT_NE(unknown.find("unknown sink plugin 'test_fake_snk'"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("available sink plugins: test_fake_sink"), std::string::npos) << unknown;
+  EXPECT_NE(
+      errorOf(replace(withSink(""), "name: K", "name: F")).find("duplicate instance name 'F'"),
+      std::string::npos);
+}
+
 TEST(InstanceSeed, DependsOnSeedAndName) {
   EXPECT_EQ(instanceSeed(1, "US1"), instanceSeed(1, "US1"));
   EXPECT_NE(instanceSeed(1, "US1"), instanceSeed(2, "US1"));

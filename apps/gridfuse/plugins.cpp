@@ -34,7 +34,7 @@ void printParam(const ParamSpec& s) {
 
 void printText(const PluginRegistry& reg) {
   for (const PluginKind kind :
-       {PluginKind::kDriver, PluginKind::kLogicalSensor, PluginKind::kFusion}) {
+       {PluginKind::kDriver, PluginKind::kLogicalSensor, PluginKind::kFusion, PluginKind::kSink}) {
     std::cout << toString(kind) << " plugins:\n";
     bool any = false;
     for (const auto& e : reg.plugins()) {

@@ -1,5 +1,7 @@
 // gridfuse run: a session from its file to maps, measures, summary and manifest.
 
+#include <algorithm>
+#include <cctype>
 #include <iostream>
 #include <optional>
 
@@ -17,6 +19,31 @@ namespace gridfuse::cli {
 namespace {
 
 namespace fs = std::filesystem;
+
+// `--live [HOST:]PORT`: a foxglove sink named `live`, as if the session file listed it (so
+// `--set sinks[live].params.…` reaches it).
+YAML::Node liveSink(const std::string& address) {
+  const auto colon = address.rfind(':');
+  std::string host = colon == std::string::npos ? "127.0.0.1" : address.substr(0, colon);
+  const std::string port = colon == std::string::npos ? address : address.substr(colon + 1);
+  if (host.size() > 2 && host.front() == '[' && host.back() == ']')
+    host = host.substr(1, host.size() - 2);
+  const bool digits = !port.empty() && port.size() <= 5 &&
+                      port.find_first_not_of("0123456789") == std::string::npos;
+  const bool address_chars =
+      !host.empty() && std::all_of(host.begin(), host.end(), [](unsigned char c) {
+        return std::isalnum(c) != 0 || c == '.' || c == ':' || c == '-';
+      });
+  if (!digits || std::stoi(port) > 65535 || !address_chars) {
+    throw ConfigError("--live " + address + ": expected [HOST:]PORT, e.g. 8765 or 127.0.0.1:8765");
+  }
+  YAML::Node entry;
+  entry["name"] = "live";
+  entry["plugin"] = "foxglove";
+  entry["params"]["host"] = host;
+  entry["params"]["port"] = std::stoi(port);
+  return entry;
+}
 
 class RunCommand final : public Command {
  public:
@@ -36,7 +63,12 @@ class RunCommand final : public Command {
                    "Turn recoverable input problems (bad log lines) into errors");
     app_->add_flag("--save-cycles", save_cycles_,
                    "Also write every local and fused grid of every cycle");
-    app_->add_flag("--realtime", realtime_, "Pace simulated time with the wall clock");
+    app_->add_flag("--realtime", realtime_,
+                   "Pace the run by its own clock (a replay at the log's speed); default: as fast "
+                   "as possible");
+    app_->add_option("--live", live_,
+                     "Serve a live view for Foxglove on [HOST:]PORT (a 'foxglove' sink named "
+                     "'live'; HOST defaults to 127.0.0.1, PORT 0 picks a free one)");
     app_->add_flag("--json", json_, "Print the result as JSON (progress and errors on stderr)");
     app_->add_flag("--force", force_,
                    "Replace the output folder even if it is not empty and holds no GridFuse run");
@@ -44,7 +76,9 @@ class RunCommand final : public Command {
   CLI::App* app() const override { return app_; }
 
   int run() override {
-    SessionConfig cfg = loadSession(session_file_, overrides_);
+    std::vector<std::pair<YAML::Node, std::string>> sinks;
+    if (live_) sinks.emplace_back(liveSink(*live_), "--live " + *live_);
+    SessionConfig cfg = loadSession(session_file_, overrides_, sinks);
     if (seed_) cfg.seed = *seed_;
     PluginRegistry registry(searchPath(plugin_paths_, &cfg).resolve());
     Session session(cfg, registry, strict_);
@@ -57,6 +91,7 @@ class RunCommand final : public Command {
     RunResult r = session.run(options);
     report::writeSessionOutputs(session, r, dir->staging());
     dir->commit();
+    for (const std::string& why : session.sinkFailures()) std::cerr << "warning: " << why << "\n";
     if (json_) {
       return emit({{"session", cfg.name},
                    {"status", "ok"},
@@ -86,6 +121,7 @@ class RunCommand final : public Command {
   std::string session_file_, out_dir_;
   std::vector<std::string> plugin_paths_, overrides_;
   std::optional<std::uint64_t> seed_;
+  std::optional<std::string> live_;
   bool strict_ = false, save_cycles_ = false, realtime_ = false, force_ = false, json_ = false;
 };
 

@@ -146,7 +146,7 @@ std::string ConfigNode::location() const {
   if (source_) {
     for (const auto& [p, given] : source_->overridden) {
       if (path_ == p || path_.starts_with(p + ".") || path_.starts_with(p + "[")) {
-        return "--set " + given;
+        return given;
       }
     }
   }
@@ -422,7 +422,21 @@ void ConfigNode::override(const std::string& key_path, const YAML::Node& parsed)
       }
     }
   }
-  source_->overridden[resolved] = key_path;
+  source_->overridden[resolved] = "--set " + key_path;
+}
+
+void ConfigNode::append(const std::string& key, const YAML::Node& value,
+                        const std::string& origin) {
+  YAML::Node list = node_[key];
+  if (list.IsDefined() && !list.IsNull() && !list.IsSequence()) {
+    throw ConfigError(origin + ": '" + key + "' is not a list");
+  }
+  if (!list.IsSequence()) {
+    list = YAML::Node(YAML::NodeType::Sequence);
+    node_[key] = list;
+  }
+  list.push_back(value);
+  source_->overridden[key + "[" + std::to_string(list.size() - 1) + "]"] = origin;
 }
 
 }  // namespace gridfuse

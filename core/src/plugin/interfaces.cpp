@@ -3,6 +3,7 @@
 #include "gridfuse/plugin/fusion_algorithm.hpp"
 #include "gridfuse/plugin/logical_sensor.hpp"
 #include "gridfuse/plugin/params.hpp"
+#include "gridfuse/plugin/sink.hpp"
 
 namespace gridfuse {
 
@@ -11,6 +12,7 @@ Driver::~Driver() = default;
 DriverOutput::~DriverOutput() = default;
 LogicalSensor::~LogicalSensor() = default;
 FusionAlgorithm::~FusionAlgorithm() = default;
+Sink::~Sink() = default;
 
 void FusionAlgorithm::accumulate(const FusionInput& /*input*/, const FusionOutput& /*local*/,
                                  GlobalMap& /*global*/) {
@@ -25,6 +27,8 @@ const char* toString(PluginKind kind) {
       return "logical-sensor";
     case PluginKind::kFusion:
       return "fusion";
+    case PluginKind::kSink:
+      return "sink";
   }
   return "?";
 }

@@ -250,6 +250,7 @@ std::shared_ptr<Interface> PluginRegistry::create(const std::string& name) {
 }
 template std::shared_ptr<Driver> PluginRegistry::create<Driver>(const std::string&);
 template std::shared_ptr<LogicalSensor> PluginRegistry::create<LogicalSensor>(const std::string&);
+template std::shared_ptr<Sink> PluginRegistry::create<Sink>(const std::string&);
 template std::shared_ptr<FusionAlgorithm> PluginRegistry::create<FusionAlgorithm>(
     const std::string&);
 

@@ -57,10 +57,25 @@ std::string Session::manifest(const RunResult& result) const {
          {"update", f.update.accumulate ? "accumulate" : std::string(toString(f.update.paste))},
          {"layers", layers}});
   }
+  // Sinks are listed only when the session has some, so a session without them keeps its manifest.
+  // Their counters depend on timing (how far each fell behind), like the wall times.
+  Json sinks = Json::array();
+  for (const auto& s : im.sinks) {
+    addPlugin(s->instance());
+    Json j = {{"name", s->instance().cfg.name}};
+    j.update(s->stats());
+    Json counters = Json::object();
+    for (const auto& [name, value] :
+         s->instance().call("counters", [](const Sink& p) { return p.counters(); }))
+      counters[name] = value;
+    j["counters"] = counters;
+    sinks.push_back(std::move(j));
+  }
   m["plugins"] = plugins;
   m["drivers"] = drivers;
   m["logical_sensors"] = sensors;
   m["fusion"] = fusions;
+  if (!sinks.empty()) m["sinks"] = sinks;
   m["config"] = detail::yamlToJson(config_.root.yaml());
   // Wall times and memory are the only non-deterministic fields; they are kept apart so tests can
   // ignore them.

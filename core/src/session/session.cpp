@@ -183,6 +183,7 @@ bool Session::step(const RunOptions& options) {
     st.wall0 = Clock::now();
     st.progress = std::make_shared<Progress>(options.progress);
     im.path.clear();
+    for (const auto& sink : im.sinks) sink->start();
   }
   detail::RunState& st = *im.run;
   if (st.ended) return false;
@@ -193,9 +194,10 @@ bool Session::step(const RunOptions& options) {
       result.skipped_lines +=
           d.inst.call("stats", [](Driver& p) { return p.stats(); }).skipped_lines;
     }
-    result.wall_s = seconds(st.wall0, Clock::now());
     st.progress.reset();  // ends the progress line
     st.ended = true;
+    im.finishSinks(st);
+    result.wall_s = seconds(st.wall0, Clock::now());
     return false;
   };
   while (true) {
@@ -223,6 +225,7 @@ bool Session::step(const RunOptions& options) {
     im.path.push_back(st.pose);
     result.cycles = ++st.cycle;
     im.cycles_done.store(st.cycle, std::memory_order_relaxed);
+    if (!im.sinks.empty()) im.offerSinks(st, t);
     static_cast<Progress*>(st.progress.get())->cycle(st.cycle, result.distance_cm, [&] {
       return im.fractionDone(config_, result);
     });
@@ -301,5 +304,14 @@ const std::vector<MeasureRow>& Session::measures(const std::string& fusion) cons
 }
 
 const Blackboard& Session::blackboard() const { return impl_->board; }
+
+std::vector<std::string> Session::sinkFailures() const {
+  std::vector<std::string> out;
+  for (const auto& sink : impl_->sinks) {
+    const std::string why = sink->failure();
+    if (!why.empty()) out.push_back(why);
+  }
+  return out;
+}
 
 }  // namespace gridfuse

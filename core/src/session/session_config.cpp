@@ -33,7 +33,7 @@ UpdateRule parseUpdate(const ConfigNode& n) {
   return {false, *rule};
 }
 
-enum class EntryKind { kDriver, kSensor, kFusion };
+enum class EntryKind { kDriver, kSensor, kFusion, kSink };
 
 // `plugins: dir/x.so` names a library relative to the session file's folder.
 std::string resolvePlugin(const std::string& plugin, const std::filesystem::path& dir) {
@@ -66,6 +66,8 @@ InstanceConfig parseInstance(const ConfigNode& e, EntryKind kind, std::set<std::
     e.expectMap({"name", "plugin", "input", "params"});
   } else if (kind == EntryKind::kFusion) {
     e.expectMap({"name", "plugin", "params", "update"});
+  } else if (kind == EntryKind::kSink) {
+    e.expectMap({"name", "plugin", "params", "queue", "when_full"});
   } else {
     e.expectMap({"name", "plugin", "params"});
   }
@@ -85,6 +87,29 @@ InstanceConfig parseInstance(const ConfigNode& e, EntryKind kind, std::set<std::
   c.params = e["params"];
   if (c.params.defined() && !c.params.isMap()) c.params.fail("expected a map of parameters");
   if (kind == EntryKind::kFusion && e["update"].defined()) c.update = parseUpdate(e["update"]);
+  return c;
+}
+
+SinkConfig parseSink(const ConfigNode& e, std::set<std::string>& names,
+                     const std::filesystem::path& dir) {
+  SinkConfig c;
+  c.inst = parseInstance(e, EntryKind::kSink, names, dir);
+  if (e["queue"].defined()) {
+    c.queue = e["queue"].as<int>();
+    if (c.queue < 1 || c.queue > 1024) e["queue"].fail("expected 1 to 1024 frames");
+  }
+  if (e["when_full"].defined()) {
+    const std::string w = e["when_full"].as<std::string>();
+    if (w == "drop_oldest") {
+      c.when_full = SinkConfig::WhenFull::kDropOldest;
+    } else if (w == "drop_newest") {
+      c.when_full = SinkConfig::WhenFull::kDropNewest;
+    } else if (w == "wait") {
+      c.when_full = SinkConfig::WhenFull::kWait;
+    } else {
+      e["when_full"].fail("expected 'drop_oldest', 'drop_newest' or 'wait', got '" + w + "'");
+    }
+  }
   return c;
 }
 
@@ -246,7 +271,7 @@ SessionConfig parseSession(const ConfigNode& root) {
   if (!root.isMap()) root.fail("expected a map of sections (session, local_grid, ...)");
   errors.attempt([&] {
     root.expectMap({"session", "local_grid", "global_grid", "plugin_paths", "drivers",
-                    "logical_sensors", "fusion", "faults", "outputs", "evaluation"});
+                    "logical_sensors", "fusion", "sinks", "faults", "outputs", "evaluation"});
   });
   const bool header = errors.attempt([&] { parseHeader(root.requireChild("session"), cfg); });
   const bool local = errors.attempt([&] {
@@ -283,6 +308,14 @@ SessionConfig parseSession(const ConfigNode& root) {
   });
   errors.attempt(
       [&] { cfg.fusion = parseInstances(root["fusion"], EntryKind::kFusion, names, cfg.dir()); });
+  errors.attempt([&] {
+    const ConfigNode list = root["sinks"];
+    list.expectSequence();
+    ConfigErrorList each;
+    for (std::size_t i = 0; i < list.size(); ++i)
+      each.attempt([&] { cfg.sinks.push_back(parseSink(list[i], names, cfg.dir())); });
+    each.throwIfAny();
+  });
 
   if (sensors) {  // faults name logical sensors
     errors.attempt([&] {
@@ -300,8 +333,10 @@ SessionConfig parseSession(const ConfigNode& root) {
 }
 
 SessionConfig loadSession(const std::filesystem::path& file,
-                          const std::vector<std::string>& overrides) {
+                          const std::vector<std::string>& overrides,
+                          const std::vector<std::pair<YAML::Node, std::string>>& extra_sinks) {
   ConfigNode root = ConfigNode::loadFile(file);
+  for (const auto& [entry, origin] : extra_sinks) root.append("sinks", entry, origin);
   for (const std::string& o : overrides) {
     const auto eq = o.find('=');
     if (eq == std::string::npos || eq == 0) {

@@ -5,11 +5,15 @@
 #include <array>
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cstdint>
+#include <deque>
 #include <memory>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -18,6 +22,7 @@
 #include "gridfuse/plugin/driver.hpp"
 #include "gridfuse/plugin/fusion_algorithm.hpp"
 #include "gridfuse/plugin/logical_sensor.hpp"
+#include "gridfuse/plugin/sink.hpp"
 #include "gridfuse/session/scan_filter.hpp"
 #include "gridfuse/session/session.hpp"
 
@@ -104,6 +109,56 @@ struct FusionSlot {
   std::vector<MeasureRow> rows;
 };
 
+/// Runs one sink instance on a thread of its own. The session's thread offers frames; the worker
+/// hands them to `consume()` in order. A full queue drops or waits (`SinkConfig::when_full`); a
+/// sink that throws is switched off (its error kept for the manifest) and the session goes on.
+class SinkWorker {
+ public:
+  SinkWorker(Instance<Sink> inst, int queue, SinkConfig::WhenFull when_full);
+  /// Joins the thread (the frames still queued are dropped), then calls `stop()`.
+  ~SinkWorker();
+  SinkWorker(const SinkWorker&) = delete;
+  SinkWorker& operator=(const SinkWorker&) = delete;
+
+  /// Calls the sink's `start()` and starts the thread. @throws PluginError.
+  void start();
+  /// Whether the sink takes a frame of this cycle (false once it has failed).
+  [[nodiscard]] bool wants(int cycle, double time_s);
+  /// Queues a frame (the same frame may go to several sinks).
+  void offer(std::shared_ptr<const SinkFrame> frame);
+  /// The cycle of the last frame offered (0 before the first).
+  [[nodiscard]] int lastOffered() const { return last_offered_; }
+  /// Queues `summary` after the frames and waits until the sink has taken everything.
+  void finish(const SinkSummary& summary);
+  /// Counters, whether it failed and why, for the manifest.
+  [[nodiscard]] Json stats() const;
+  /// One line for the user when the sink failed, else empty.
+  [[nodiscard]] std::string failure() const;
+  [[nodiscard]] const Instance<Sink>& instance() const { return inst_; }
+
+ private:
+  void loop();
+  void fail(const std::string& what);
+
+  Instance<Sink> inst_;
+  const std::size_t capacity_;
+  const SinkConfig::WhenFull when_full_;
+  int last_offered_ = 0;
+
+  mutable std::mutex mutex_;
+  std::condition_variable changed_;
+  std::deque<std::shared_ptr<const SinkFrame>> queue_;
+  std::optional<SinkSummary>
+      summary_;        ///< set by finish(): the worker calls finish() after the queue
+  bool done_ = false;  ///< the worker has finished (or the session is closing)
+  bool closing_ = false;
+  bool failed_ = false;
+  std::string error_;
+  std::uint64_t offered_ = 0, delivered_ = 0, dropped_ = 0, declined_ = 0;
+  double waited_s_ = 0.0;  ///< time the session waited for a full queue (`wait`)
+  std::thread thread_;
+};
+
 /// Everything that changes while a session runs.
 struct RunState {
   RunResult result;
@@ -154,6 +209,7 @@ struct Session::Impl {
   std::vector<detail::DriverSlot> drivers;
   std::vector<detail::SensorSlot> sensors;
   std::vector<detail::FusionSlot> fusions;
+  std::vector<std::unique_ptr<detail::SinkWorker>> sinks;
   std::vector<std::function<void(const CycleView&)>> observers;
   std::vector<Pose2D> path;               ///< the pose of every fusion cycle of the last run
   std::unique_ptr<detail::RunState> run;  ///< the run, from the first `step()` on
@@ -175,6 +231,8 @@ struct Session::Impl {
                   const InstanceConfig& cfg, bool check_input);
   void wireFusion(const SessionConfig& config, PluginRegistry& registry, const PluginContext& base,
                   const InstanceConfig& cfg);
+  void wireSinks(const SessionConfig& config, PluginRegistry& registry, const PluginContext& base,
+                 ConfigErrorList& errors);
 
   // The run (session.cpp): the next reading, the pose, the logical sensors.
   [[nodiscard]] std::optional<std::pair<std::size_t, double>> nextDriver() const;
@@ -199,6 +257,12 @@ struct Session::Impl {
   void measure(int cycle, const std::vector<Grid>& inputs, const std::vector<FusionOutput>& fused);
   void publishFused(std::vector<FusionOutput> fused, const Pose2D& pose, double time);
   void notify(int cycle, const Pose2D& pose, const std::vector<Grid>& inputs) const;
+
+  // Sinks (sinks.cpp): a frame for the sinks that want this cycle; the final frame and the end.
+  [[nodiscard]] std::shared_ptr<const SinkFrame> frame(const detail::RunState& state,
+                                                       double time) const;
+  void offerSinks(const detail::RunState& state, double time);
+  void finishSinks(const detail::RunState& state);
 };
 
 }  // namespace gridfuse

@@ -221,12 +221,25 @@ void Session::Impl::wireFusion(const SessionConfig& config, PluginRegistry& regi
   fusions.push_back(std::move(f));
 }
 
+void Session::Impl::wireSinks(const SessionConfig& config, PluginRegistry& registry,
+                              const PluginContext& base, ConfigErrorList& errors) {
+  for (const SinkConfig& cfg : config.sinks) {
+    errors.attempt([&] {
+      PluginContext ctx = base;
+      ctx.seed = instanceSeed(config.seed, cfg.inst.name);
+      sinks.push_back(std::make_unique<detail::SinkWorker>(
+          makeInstance<Sink>(registry, cfg.inst, ctx), cfg.queue, cfg.when_full));
+    });
+  }
+}
+
 Session::Session(SessionConfig config, PluginRegistry& registry, bool strict)
     : config_(std::move(config)), impl_(std::make_unique<Impl>()) {
   for (const auto& ls : config_.logical_sensors) sensor_names_.push_back(ls.name);
   PluginContext base;
   base.local_grid = config_.local_grid;
   base.sensors = sensor_names_;
+  for (const auto& f : config_.fusion) base.fusions.push_back(f.name);
   base.session_dir = config_.dir();
   base.strict = strict;
   // Every instance is wired even when an earlier one failed, so one run reports all errors.
@@ -237,6 +250,7 @@ Session::Session(SessionConfig config, PluginRegistry& registry, bool strict)
     errors.attempt([&] { pose_channel_ = impl_->findPoseChannel(config_); });
   impl_->wireSensors(config_, registry, base, errors, failed_drivers);
   impl_->wireFusions(config_, registry, base, errors);
+  impl_->wireSinks(config_, registry, base, errors);
   errors.throwIfAny();
 }
 

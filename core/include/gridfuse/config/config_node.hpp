@@ -87,6 +87,11 @@ class GRIDFUSE_API ConfigNode {
   /// As above with an already parsed value.
   void override(const std::string& key_path, const YAML::Node& value);
 
+  /// Appends `value` to the top-level list `key` (created if absent); errors inside it are located
+  /// at `origin` (e.g. `--live 8765`). Must be called on the root node.
+  /// @throws ConfigError if `key` holds something other than a list.
+  void append(const std::string& key, const YAML::Node& value, const std::string& origin);
+
   /// A deep copy of this document (same source file for error locations): overriding the copy
   /// leaves the original untouched.
   [[nodiscard]] ConfigNode clone() const;

@@ -13,7 +13,7 @@ namespace gridfuse {
 
 /// Version of the plugin ABI: bumped whenever an interface, a built-in reading struct,
 /// `PluginInfo` or any other type that crosses the host/plugin boundary changes layout or meaning.
-inline constexpr int kPluginApiVersion = 4;
+inline constexpr int kPluginApiVersion = 5;
 
 #define GRIDFUSE_DETAIL_STR2(x) #x
 #define GRIDFUSE_DETAIL_STR(x) GRIDFUSE_DETAIL_STR2(x)
@@ -57,8 +57,8 @@ inline constexpr const char* kCreateSymbol = "gridfuse_create";
 
 }  // namespace gridfuse
 
-/// Exports plugin class `Class` (which implements Driver, LogicalSensor or FusionAlgorithm; the
-/// kind follows from that) described by the free function `InfoFunction` (returning
+/// Exports plugin class `Class` (which implements Driver, LogicalSensor, FusionAlgorithm or Sink;
+/// the kind follows from that) described by the free function `InfoFunction` (returning
 /// `gridfuse::PluginInfo`). Use once per plugin library, at namespace scope:
 ///
 ///     GRIDFUSE_PLUGIN(gridfuse::plugins::Vote, gridfuse::plugins::voteInfo)

@@ -6,6 +6,7 @@
 #include "gridfuse/plugin/fusion_algorithm.hpp"
 #include "gridfuse/plugin/logical_sensor.hpp"
 #include "gridfuse/plugin/params.hpp"
+#include "gridfuse/plugin/sink.hpp"
 
 namespace gridfuse {
 
@@ -21,9 +22,11 @@ template <typename C>
     return PluginKind::kDriver;
   } else if constexpr (std::is_base_of_v<LogicalSensor, C>) {
     return PluginKind::kLogicalSensor;
+  } else if constexpr (std::is_base_of_v<Sink, C>) {
+    return PluginKind::kSink;
   } else {
     static_assert(std::is_base_of_v<FusionAlgorithm, C> || detail::kNotAPlugin<C>,
-                  "a plugin class implements Driver, LogicalSensor or FusionAlgorithm");
+                  "a plugin class implements Driver, LogicalSensor, FusionAlgorithm or Sink");
     return PluginKind::kFusion;
   }
 }
@@ -32,6 +35,7 @@ template <typename C>
 template <typename C>
 using InterfaceOf = std::conditional_t<
     std::is_base_of_v<Driver, C>, Driver,
-    std::conditional_t<std::is_base_of_v<LogicalSensor, C>, LogicalSensor, FusionAlgorithm>>;
+    std::conditional_t<std::is_base_of_v<LogicalSensor, C>, LogicalSensor,
+                       std::conditional_t<std::is_base_of_v<Sink, C>, Sink, FusionAlgorithm>>>;
 
 }  // namespace gridfuse

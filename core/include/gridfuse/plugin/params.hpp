@@ -12,7 +12,7 @@
 namespace gridfuse {
 
 /// The plugin kinds the host loads.
-enum class PluginKind { kDriver, kLogicalSensor, kFusion };
+enum class PluginKind { kDriver, kLogicalSensor, kFusion, kSink };
 
 GRIDFUSE_API const char* toString(PluginKind kind);
 

@@ -114,6 +114,8 @@ class GRIDFUSE_API Session {
   /// The robot pose at every fusion cycle of the last run (what the pictures draw) [cm, rad].
   [[nodiscard]] const std::vector<Pose2D>& path() const;
   [[nodiscard]] const Blackboard& blackboard() const;
+  /// One line per sink that failed during the run (the session went on without it).
+  [[nodiscard]] std::vector<std::string> sinkFailures() const;
 
   /// manifest.json of a finished run: configuration, plugins and their resolved parameters,
   /// counters, timings. Plugin counters are read through the guarded plugin boundary.

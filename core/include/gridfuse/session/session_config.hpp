@@ -38,6 +38,19 @@ struct InstanceConfig {
   std::optional<UpdateRule> update;  ///< fusion: the entry's own `update:` (else global_grid's)
 };
 
+/// One `sinks:` entry: the instance and how its queue behaves when the sink falls behind.
+struct SinkConfig {
+  /// What the host does with a new frame when the sink's queue is full.
+  enum class WhenFull {
+    kDropOldest,  ///< drop the oldest queued frame (live views: the newest state matters)
+    kDropNewest,  ///< drop the new frame
+    kWait,        ///< wait until the sink takes one (recorders: every frame matters)
+  };
+  InstanceConfig inst;
+  int queue = 2;  ///< frames queued at most (each holds a copy of every global map)
+  WhenFull when_full = WhenFull::kDropOldest;
+};
+
 /// Fault injection on one logical sensor's LGM (algorithms.md §9.1).
 struct FaultConfig {
   enum class Mode { kEmpty, kFull, kShift };
@@ -83,6 +96,7 @@ struct SessionConfig {
   std::vector<InstanceConfig> drivers;
   std::vector<InstanceConfig> logical_sensors;
   std::vector<InstanceConfig> fusion;
+  std::vector<SinkConfig> sinks;
   std::vector<FaultConfig> faults;
   /// Which scans each listed logical sensor maps, and their faults (set by evaluation designs
   /// on logs; a session file has none).
@@ -99,9 +113,11 @@ struct SessionConfig {
 /// @throws ConfigError.
 GRIDFUSE_API SessionConfig parseSession(const ConfigNode& root);
 
-/// Loads a session file, applies `--set key.path=value` overrides, and parses it.
-/// @throws ConfigError.
-GRIDFUSE_API SessionConfig loadSession(const std::filesystem::path& file,
-                                       const std::vector<std::string>& overrides = {});
+/// Loads a session file, appends `extra_sinks` (entries the command line made, such as `--live`'s,
+/// each with the option that made it) to its `sinks:`, applies `--set key.path=value` overrides,
+/// and parses it. @throws ConfigError.
+GRIDFUSE_API SessionConfig
+loadSession(const std::filesystem::path& file, const std::vector<std::string>& overrides = {},
+            const std::vector<std::pair<YAML::Node, std::string>>& extra_sinks = {});
 
 }  // namespace gridfuse
