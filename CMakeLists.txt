@@ -88,6 +88,7 @@ if(NOT DEFINED GRIDFUSE_TEST_DATA_DIR)
   set(GRIDFUSE_TEST_DATA_DIR "${_data}" CACHE PATH "Folder of the public robot logs for the real-data tests")
 endif()
 
+include(GridFuseRos1)
 add_subdirectory(core)
 add_subdirectory(apps/report)
 add_subdirectory(plugins)

@@ -10,6 +10,8 @@ packages=(
   librosbag-storage-dev pluginlib-dev libclass-loader-dev librcpputils-dev libament-index-cpp-dev
   python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib
   libsqlite3-dev sqlite3 slurm-wlm munge
+  libroscpp-dev libnav-msgs-dev libsensor-msgs-dev libtf2-msgs-dev
+  python3-rosmaster python3-rostopic python3-roslaunch rosout python3-rosbag python3-nav-msgs
   clang-format clang-tidy
   chromium
 )

@@ -121,3 +121,10 @@ else()
   message(STATUS "GridFuse: node/npm not found; the live_foxglove test is not built "
                  "(scripts/install-deps.sh installs them)")
 endif()
+
+# The ros1 driver and ros1_map sink on a real ROS 1 master fed by rosbag play (skipped without
+# ROS 1 or the UoB bag).
+add_test(NAME ros1_live
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ros1_test.sh $<TARGET_FILE:gridfuse>
+                 ${PROJECT_SOURCE_DIR} "${GRIDFUSE_TEST_DATA_DIR}" ${CMAKE_BINARY_DIR}/ros1-test)
+set_tests_properties(ros1_live PROPERTIES TIMEOUT 400 SKIP_RETURN_CODE 77)

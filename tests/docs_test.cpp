@@ -31,7 +31,9 @@ TEST(Docs, PluginReadmesListEveryParameterWithItsDefault) {
                                                   {"sim_lab", "drivers/sim_lab"},
                                                   {"carmen_log", "drivers/carmen_log"},
                                                   {"rosbag1", "drivers/rosbag1"},
-                                                  {"foxglove", "plugins/foxglove"}};
+                                                  {"foxglove", "plugins/foxglove"},
+                                                  {"ros1", "drivers/ros1"},
+                                                  {"ros1_map", "plugins/ros1_map"}};
   PluginRegistry reg({GRIDFUSE_BUILD_PLUGIN_DIR});
   int checked = 0;
   for (const PluginEntry& e : reg.plugins()) {

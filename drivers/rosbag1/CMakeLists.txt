@@ -11,6 +11,7 @@ set(_libs rosbag_storage roscpp_serialization rostime cpp_common console_bridge 
 if(GRIDFUSE_ROSBAG_INCLUDE AND GRIDFUSE_PLUGINLIB_INCLUDE AND GRIDFUSE_CLASS_LOADER_INCLUDE AND
    GRIDFUSE_RCPPUTILS_INCLUDE AND GRIDFUSE_AMENT_INCLUDE AND GRIDFUSE_ROSBAG_LIB)
   gridfuse_add_plugin(gridfuse_rosbag1 SOURCES src/rosbag1.cpp src/bag_check.cpp LIBRARIES ${_libs})
+  target_include_directories(gridfuse_rosbag1_obj PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../common)
   target_include_directories(gridfuse_rosbag1_obj SYSTEM PRIVATE ${GRIDFUSE_PLUGINLIB_INCLUDE}
     ${GRIDFUSE_CLASS_LOADER_INCLUDE} ${GRIDFUSE_RCPPUTILS_INCLUDE} ${GRIDFUSE_RCUTILS_INCLUDE} ${GRIDFUSE_AMENT_INCLUDE})
   target_compile_options(gridfuse_rosbag1_obj PRIVATE -Wno-shadow -Wno-conversion -Wno-pedantic)

@@ -119,6 +119,27 @@ Pgm readPgm(const std::filesystem::path& file) {
 
 }  // namespace
 
+std::vector<std::int8_t> occupancyData(const Grid& decision, const WeightGrid* probability) {
+  const GridGeometry& g = decision.geometry();
+  std::vector<std::int8_t> out(static_cast<std::size_t>(g.cells()));
+  const auto& d = decision.data();
+  std::size_t k = 0;
+  for (int j = 0; j < g.cols(); ++j) {
+    for (int i = 0; i < g.rows(); ++i, ++k) {
+      const std::int32_t v = d(i, j);
+      if (v == kUnknown) {
+        out[k] = -1;
+      } else if (probability) {
+        const float q = std::clamp(probability->data()(i, j), 0.0f, 1.0f);
+        out[k] = static_cast<std::int8_t>(std::lround(q * 100.0f));
+      } else {
+        out[k] = v > 0 ? 100 : 0;
+      }
+    }
+  }
+  return out;
+}
+
 std::string encodeMapPgm(const Grid& grid) {
   return encodePgm(grid.rows(), grid.cols(), [&](int x, int col) {
     const std::int32_t v = grid(x, col);

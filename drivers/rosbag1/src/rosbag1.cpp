@@ -1,6 +1,7 @@
 #include "rosbag1.hpp"
 
 #include "bag_check.hpp"
+#include "ros_conventions.hpp"
 
 #include <ros/serialization.h>
 #include <rosbag/bag.h>
@@ -59,15 +60,8 @@ void RosReader::need(std::size_t n) const {
   if (static_cast<std::size_t>(end_ - p_) < n) throw DataError("truncated ROS message");
 }
 
-namespace {
-
-std::string strip(std::string s) { return !s.empty() && s.front() == '/' ? s.substr(1) : s; }
-
-Pose2D planar(double x, double y, double qx, double qy, double qz, double qw) {
-  return {x * 100.0, y * 100.0, std::atan2(2 * (qw * qz + qx * qy), 1 - 2 * (qy * qy + qz * qz))};
-}
-
-}  // namespace
+using rosconv::planar;
+using rosconv::stripFrame;
 
 BagScan decodeLaserScan(const std::uint8_t* data, std::size_t size) {
   RosReader r(data, size);
@@ -83,19 +77,8 @@ BagScan decodeLaserScan(const std::uint8_t* data, std::size_t size) {
   s.max_range_cm = range_max * 100.0;
   const std::uint32_t n = r.count(sizeof(float));
   s.ranges_cm.resize(n);
-  for (std::uint32_t i = 0; i < n; ++i) {
-    const float v = r.get<float>();
-    // Non-finite readings are "no return"; readings below range_min are error codes.
-    if (std::isinf(v)) {
-      s.ranges_cm[i] = static_cast<float>(s.max_range_cm);
-    } else if (!std::isfinite(v) || v < range_min) {
-      s.ranges_cm[i] = std::nanf("");
-    } else if (v == 0) {
-      s.ranges_cm[i] = static_cast<float>(s.max_range_cm);  // some drivers use 0 for no return
-    } else {
-      s.ranges_cm[i] = v * 100.0f;
-    }
-  }
+  for (std::uint32_t i = 0; i < n; ++i)
+    s.ranges_cm[i] = rosconv::rangeCm(r.get<float>(), range_min, s.max_range_cm);
   return s;
 }
 
@@ -106,8 +89,8 @@ namespace {
 PlanarTransform readStampedPose(RosReader& r) {
   PlanarTransform t;
   t.t = r.header(t.parent);
-  t.parent = strip(t.parent);
-  t.child = strip(r.string());
+  t.parent = stripFrame(t.parent);
+  t.child = stripFrame(r.string());
   const double x = r.get<double>(), y = r.get<double>();
   (void)r.get<double>();  // z
   const double qx = r.get<double>(), qy = r.get<double>(), qz = r.get<double>(),
@@ -212,17 +195,6 @@ void RosBag1Driver::load(RosBag1Options options) {
   t0_ = scans_.front().t;
 }
 
-Pose2D RosBag1Driver::at(const std::vector<Stamped>& v, double t, bool interpolate) {
-  auto it =
-      std::lower_bound(v.begin(), v.end(), t, [](const Stamped& s, double x) { return s.t < x; });
-  if (it == v.begin()) return v.front().pose;
-  if (it == v.end()) return v.back().pose;
-  const Stamped& b = *it;
-  const Stamped& a = *(it - 1);
-  if (!interpolate) return a.pose;  // latest before t
-  return Pose2D::interpolate(a.pose, b.pose, b.t > a.t ? (t - a.t) / (b.t - a.t) : 0.0);
-}
-
 std::optional<double> RosBag1Driver::nextTime() const {
   if (next_ >= scans_.size()) return std::nullopt;
   return scans_[next_].t - t0_;
@@ -230,8 +202,8 @@ std::optional<double> RosBag1Driver::nextTime() const {
 
 void RosBag1Driver::step(DriverOutput& out) {
   const BagScan& s = scans_[next_++];
-  Pose2D robot = at(odom_, s.t, true);
-  if (options_.use_map) robot = at(map_odom_, s.t, false).compose(robot);
+  Pose2D robot = rosconv::poseAt(odom_, s.t, true);
+  if (options_.use_map) robot = rosconv::poseAt(map_odom_, s.t, false).compose(robot);
   robot.stamp = s.t - t0_;
   RangeScan scan;
   scan.pose = robot;

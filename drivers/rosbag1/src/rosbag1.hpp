@@ -7,6 +7,7 @@
 #include <gridfuse/plugin/driver.hpp>
 #include <string>
 #include <vector>
+#include "ros_conventions.hpp"
 
 namespace gridfuse::drivers {
 
@@ -115,13 +116,8 @@ class RosBag1Driver final : public Driver {
  private:
   void load(RosBag1Options options);
 
-  struct Stamped {
-    double t;
-    Pose2D pose;
-  };
-  [[nodiscard]] static Pose2D at(const std::vector<Stamped>& v, double t, bool interpolate);
   std::vector<BagScan> scans_;
-  std::vector<Stamped> odom_, map_odom_;
+  std::vector<rosconv::StampedPose> odom_, map_odom_;
   RosBag1Options options_;
   Pose2D mount_;
   double t0_ = 0;

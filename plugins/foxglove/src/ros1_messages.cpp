@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <gridfuse/io/map_server.hpp>
 
 namespace gridfuse::plugins::ros1 {
 
@@ -72,23 +73,7 @@ OccupancyGrid occupancyGrid(const SinkMap& map, Time stamp, std::uint32_t seq,
   o.height = static_cast<std::uint32_t>(g.cols());
   o.origin_x_m = g.origin().x() / 100.0;
   o.origin_y_m = g.origin().y() / 100.0;
-  o.data.resize(static_cast<std::size_t>(g.cells()));
-  const auto& d = map.decision.data();
-  const WeightGrid* p = map.probability ? &*map.probability : nullptr;
-  std::size_t k = 0;
-  for (int j = 0; j < g.cols(); ++j) {
-    for (int i = 0; i < g.rows(); ++i, ++k) {
-      const std::int32_t v = d(i, j);
-      if (v == kUnknown) {
-        o.data[k] = -1;
-      } else if (p) {
-        const float q = std::clamp(p->data()(i, j), 0.0f, 1.0f);
-        o.data[k] = static_cast<std::int8_t>(std::lround(q * 100.0f));
-      } else {
-        o.data[k] = v > 0 ? 100 : 0;
-      }
-    }
-  }
+  o.data = occupancyData(map.decision, map.probability ? &*map.probability : nullptr);
   return o;
 }
 

@@ -5,8 +5,10 @@
 // pair and probability layers as `scale` pairs, and reads any pair (for scoring against a
 // reference map and for truth maps).
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "gridfuse/export.hpp"
 #include "gridfuse/grid/grid.hpp"
@@ -28,6 +30,11 @@ GRIDFUSE_API std::string encodeMapPgm(const Grid& grid);
 /// Binary PGM of a probability layer (map_server `scale`): pixel = round(255 · (1 − p)), so
 /// that map_server reads back p (to within 1/255).
 GRIDFUSE_API std::string encodeProbabilityPgm(const WeightGrid& probability);
+/// A map as the `data` of a ROS `nav_msgs/OccupancyGrid` (width = rows, height = columns): x (our
+/// rows) fastest, then y; −1 where `decision` is unknown; elsewhere P(occupied) in percent when a
+/// `probability` layer is given, else 100 for occupied and 0 for free.
+GRIDFUSE_API std::vector<std::int8_t> occupancyData(const Grid& decision,
+                                                    const WeightGrid* probability = nullptr);
 /// map_server YAML for `image` next to it: resolution and origin in metres, `negate: 0`,
 /// `occupied_thresh: 0.65`, `free_thresh: 0.196` (map_saver's values, which read the trinary
 /// pixels back exactly) and `mode`.

@@ -1,0 +1,5 @@
+if(TARGET gridfuse_ros1_bridge)
+  gridfuse_add_plugin(gridfuse_ros1 SOURCES src/ros1_driver.cpp LIBRARIES gridfuse_ros1_bridge)
+  target_include_directories(gridfuse_ros1_obj PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../common)
+  gridfuse_add_plugin_test(gridfuse_ros1 SOURCES test/ros1_driver_test.cpp)
+endif()
