@@ -115,7 +115,8 @@ find_program(GRIDFUSE_NPM NAMES npm)
 if(GRIDFUSE_NODE AND GRIDFUSE_NPM)
   add_test(NAME live_foxglove
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/live/run.sh ${CMAKE_BINARY_DIR}/live-test
-                   $<TARGET_FILE:gridfuse> ${PROJECT_SOURCE_DIR}/configs/thesis_lab.yaml)
+                   $<TARGET_FILE:gridfuse> ${PROJECT_SOURCE_DIR}/configs/thesis_lab.yaml
+                   ${PROJECT_SOURCE_DIR}/configs/live/foxglove_layout.json)
   set_tests_properties(live_foxglove PROPERTIES TIMEOUT 400)
 else()
   message(STATUS "GridFuse: node/npm not found; the live_foxglove test is not built "

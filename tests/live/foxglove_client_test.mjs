@@ -4,7 +4,10 @@
 // with the schema the server advertised. The last map must equal the map the run wrote.
 // A second run is recorded with Foxglove's mcap-record and read back with @mcap/core.
 //
-// Usage: node foxglove_client_test.mjs GRIDFUSE SESSION WORKDIR
+// The shipped Foxglove layout must name only topics the server advertises and message paths the
+// measures messages have.
+//
+// Usage: node foxglove_client_test.mjs GRIDFUSE SESSION WORKDIR [LAYOUT.json]
 import { spawn } from "node:child_process";
 import fs from "node:fs";
 import path from "node:path";
@@ -16,7 +19,7 @@ const { FoxgloveClient } = require("@foxglove/ws-protocol");
 const { parse: parseDefinition } = require("@foxglove/rosmsg");
 const { MessageReader } = require("@foxglove/rosmsg-serialization");
 const { McapIndexedReader } = require("@mcap/core");
-const [gridfuse, session, work] = process.argv.slice(2);
+const [gridfuse, session, work, layoutFile] = process.argv.slice(2);
 if (!work) {
   console.error("usage: node foxglove_client_test.mjs GRIDFUSE SESSION WORKDIR");
   process.exit(2);
@@ -139,6 +142,19 @@ async function liveClientRun() {
     typeof m.fusion.AdpWA1.US1.weight === "number" && typeof m.fusion.OR.US1.um === "number",
   "measures hold every fusion instance and sensor, with UM and the weight used");
 
+  if (layoutFile) {
+    const layout = JSON.parse(fs.readFileSync(layoutFile, "utf8"));
+    for (const [id, config] of Object.entries(layout.configById)) {
+      for (const topic of Object.keys(config.topics ?? {}))
+        check(topics.includes(topic), `layout ${id} shows ${topic}, which the server advertises`);
+      for (const { value } of config.paths ?? []) {
+        const [topic, ...fields] = value.split(".");
+        let v = topic === "/gridfuse/measures" ? m : undefined;
+        for (const f of fields) v = v?.[f];
+        check(typeof v === "number", `layout ${id} plots ${value} (${v} in the last message)`);
+      }
+    }
+  }
   check(seen.close?.code === 1000, `the server closed with a close handshake (code ${seen.close?.code})`);
   const sink = manifest.sinks?.[0];
   check(sink?.failed === false && sink?.frames_delivered === manifest.cycles && sink?.counters?.clients >= 1,
