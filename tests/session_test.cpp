@@ -345,13 +345,23 @@ TEST_F(SinkTest, AFailingSinkIsSwitchedOffAndTheRunCompletes) {
 }
 
 TEST_F(SinkTest, ASlowSinkLosesTheOldestFramesButGetsTheFinalMaps) {
-  const auto m = runAndManifest(withSink("delay_ms: 30", ", queue: 1"), "o");
+  const auto m = runAndManifest(withSink("delay_ms: 100", ", queue: 1"), "o");
   const auto& k = m["sinks"][0];
   EXPECT_GT(k["frames_dropped"].get<int>(), 0);
   EXPECT_EQ(k["frames_offered"], 14);
   EXPECT_EQ(k["frames_delivered"].get<int>() + k["frames_dropped"].get<int>(), 14);
   const auto lines = sinkLog();
   ASSERT_GE(lines.size(), 2u);
+  EXPECT_EQ(lines[lines.size() - 2].rfind("cycle 14 ", 0), 0u);
+  EXPECT_EQ(lines.back(), "end 14 input exhausted");
+}
+
+TEST_F(SinkTest, DroppingTheNewestStillDeliversTheFinalMaps) {
+  const auto m =
+      runAndManifest(withSink("delay_ms: 100", ", queue: 1, when_full: drop_newest"), "o");
+  EXPECT_GT(m["sinks"][0]["frames_dropped"].get<int>(), 0);
+  const auto lines = sinkLog();
+  ASSERT_GE(lines.size(), 2u);  // the final frame replaces what waits in the full queue
   EXPECT_EQ(lines[lines.size() - 2].rfind("cycle 14 ", 0), 0u);
   EXPECT_EQ(lines.back(), "end 14 input exhausted");
 }

@@ -124,10 +124,14 @@ class SinkWorker {
   void start();
   /// Whether the sink takes a frame of this cycle (false once it has failed).
   [[nodiscard]] bool wants(int cycle, double time_s);
-  /// Queues a frame (the same frame may go to several sinks).
-  void offer(std::shared_ptr<const SinkFrame> frame);
-  /// The cycle of the last frame offered (0 before the first).
-  [[nodiscard]] int lastOffered() const { return last_offered_; }
+  /// Queues a frame (the same frame may go to several sinks); the `last` frame of a run is never
+  /// the one dropped.
+  void offer(std::shared_ptr<const SinkFrame> frame, bool last = false);
+  /// The cycle of the last frame queued (0 before the first): a newer frame only ever replaces it.
+  [[nodiscard]] int lastQueued() const {
+    const std::lock_guard lock(mutex_);
+    return last_queued_;
+  }
   /// Queues `summary` after the frames and waits until the sink has taken everything.
   void finish(const SinkSummary& summary);
   /// Counters, whether it failed and why, for the manifest.
@@ -143,7 +147,6 @@ class SinkWorker {
   Instance<Sink> inst_;
   const std::size_t capacity_;
   const SinkConfig::WhenFull when_full_;
-  int last_offered_ = 0;
 
   mutable std::mutex mutex_;
   std::condition_variable changed_;
@@ -154,6 +157,7 @@ class SinkWorker {
   bool closing_ = false;
   bool failed_ = false;
   std::string error_;
+  int last_queued_ = 0;
   std::uint64_t offered_ = 0, delivered_ = 0, dropped_ = 0, declined_ = 0;
   double waited_s_ = 0.0;  ///< time the session waited for a full queue (`wait`)
   std::thread thread_;

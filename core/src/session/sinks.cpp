@@ -49,8 +49,7 @@ bool SinkWorker::wants(int cycle, double time_s) {
   return false;
 }
 
-void SinkWorker::offer(std::shared_ptr<const SinkFrame> frame) {
-  last_offered_ = frame->cycle;
+void SinkWorker::offer(std::shared_ptr<const SinkFrame> frame, bool last) {
   std::unique_lock lock(mutex_);
   ++offered_;
   if (failed_) {
@@ -66,14 +65,15 @@ void SinkWorker::offer(std::shared_ptr<const SinkFrame> frame) {
         ++dropped_;
         return;
       }
-    } else if (when_full_ == SinkConfig::WhenFull::kDropNewest) {
+    } else if (when_full_ == SinkConfig::WhenFull::kDropNewest && !last) {
       ++dropped_;
       return;
-    } else {
+    } else {  // drop_oldest, and the final frame under drop_newest: the final maps always arrive
       queue_.pop_front();
       ++dropped_;
     }
   }
+  last_queued_ = frame->cycle;
   queue_.push_back(std::move(frame));
   lock.unlock();
   changed_.notify_all();
@@ -202,9 +202,9 @@ void Session::Impl::finishSinks(const detail::RunState& st) {
   const SinkSummary summary{st.cycle, st.result.sim_time_s, st.result.distance_cm,
                             st.result.end_reason};
   for (const auto& sink : sinks) {
-    if (st.cycle > 0 && sink->lastOffered() != st.cycle) {
+    if (st.cycle > 0 && sink->lastQueued() != st.cycle) {
       if (!last) last = frame(st, st.result.sim_time_s);
-      sink->offer(last);
+      sink->offer(last, true);
     }
     sink->finish(summary);
   }
