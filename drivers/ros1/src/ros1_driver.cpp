@@ -107,8 +107,8 @@ void Ros1Driver::connect() const {
            std::abs(p.x) <= 1e8 && std::abs(p.y) <= 1e8;
   };
   if (!options_.odom_topic.empty()) {
-    subscriptions_.push_back(
-        node_->onOdometry(options_.odom_topic, [this, touched, pose, valid](ros1bridge::Stamped s) {
+    subscriptions_.push_back(node_->onOdometry(
+        options_.odom_topic, [this, touched, pose, valid](const ros1bridge::Stamped& s) {
           const std::lock_guard lock(mutex_);
           const Pose2D p = pose(s);
           if (valid(p)) {
@@ -120,7 +120,7 @@ void Ros1Driver::connect() const {
         }));
   }
   subscriptions_.push_back(node_->onTf(
-      options_.tf_topic, [this, touched, pose, valid](std::vector<ros1bridge::Stamped> v) {
+      options_.tf_topic, [this, touched, pose, valid](const std::vector<ros1bridge::Stamped>& v) {
         const std::lock_guard lock(mutex_);
         for (const ros1bridge::Stamped& s : v) {
           const Pose2D p = pose(s);
