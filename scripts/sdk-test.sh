@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The plugin SDK as an outside author sees it: install GridFuse to a temporary prefix, build the
 # example plugin, the custom-reading example (a driver and a logical sensor exchanging a reading
-# type of their own) and the three `new-plugin` skeletons against the installed package only, run
+# type of their own) and the four `new-plugin` skeletons against the installed package only, run
 # their tests and sessions with the installed CLI, and check that nothing of the installed core
 # was rebuilt or changed.  Usage: scripts/sdk-test.sh [build-dir]
 set -euo pipefail
@@ -42,7 +42,7 @@ fi
 grep -q "carries example.PointCloud2D v1 but plugin 'example_cloud_grid' reads example.PointCloud2D v2" \
   "$work/v2.log" || { echo "sdk-test: unexpected version-mismatch message:"; cat "$work/v2.log"; exit 1; }
 
-for kind in fusion logical-sensor driver; do
+for kind in fusion logical-sensor driver sink; do
   name="my_${kind//-/_}"
   "$gf" new-plugin --kind "$kind" "$name" --dir "$work/skeletons" > /dev/null
   cmake -S "$work/skeletons/$name" -B "$work/skeletons/$name/build" -G Ninja -DCMAKE_PREFIX_PATH="$prefix" > "$work/sk.log"
@@ -86,4 +86,4 @@ core_hashes > "$work/after.txt"
 if ! cmp -s "$work/before.txt" "$work/after.txt"; then
   echo "sdk-test: installed core files changed:"; diff "$work/before.txt" "$work/after.txt" || true; exit 1
 fi
-echo "sdk-test: ok (installed package, example plugin and session, a custom reading type, 3 new-plugin skeletons, installed real-data config${data:+ with GRIDFUSE_DATA_PATH}${python_note:-}, installed core unchanged)"
+echo "sdk-test: ok (installed package, example plugin and session, a custom reading type, 4 new-plugin skeletons, installed real-data config${data:+ with GRIDFUSE_DATA_PATH}${python_note:-}, installed core unchanged)"

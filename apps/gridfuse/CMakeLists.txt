@@ -5,7 +5,8 @@ set(_templates
   fusion/plugin.hpp.in fusion/plugin.cpp.in fusion/plugin_test.cpp.in fusion/README.md.in
   logical_sensor/plugin.hpp.in logical_sensor/plugin.cpp.in logical_sensor/plugin_test.cpp.in
   logical_sensor/README.md.in
-  driver/plugin.hpp.in driver/plugin.cpp.in driver/plugin_test.cpp.in driver/README.md.in)
+  driver/plugin.hpp.in driver/plugin.cpp.in driver/plugin_test.cpp.in driver/README.md.in
+  sink/plugin.hpp.in sink/plugin.cpp.in sink/plugin_test.cpp.in sink/README.md.in)
 gridfuse_embed_files(${CMAKE_CURRENT_BINARY_DIR}/templates.cpp NAMESPACE gridfuse::cli::templates
                      BASE ${CMAKE_CURRENT_SOURCE_DIR}/templates FILES ${_templates})
 
@@ -22,7 +23,7 @@ install(TARGETS gridfuse EXPORT GridFuseTargets RUNTIME DESTINATION ${CMAKE_INST
 # The skeletons compile and pass their tests in every build (as plugins of this tree); the SDK
 # test builds them again from an installed package (scripts/sdk-test.sh).
 if(GRIDFUSE_BUILD_TESTS)
-  foreach(kind fusion logical_sensor driver)
+  foreach(kind fusion logical_sensor driver sink)
     set(NAME template_${kind})
     string(REPLACE "_" ";" _parts ${NAME})
     set(CLASS "")

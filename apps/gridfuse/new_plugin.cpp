@@ -84,8 +84,8 @@ fs::path writeSkeleton(const std::string& kind, const std::string& name, const f
     throw ConfigError("plugin name '" + name +
                       "' must be a lower-case C identifier (e.g. my_fusion)");
   }
-  if (kind != "fusion" && kind != "logical-sensor" && kind != "driver")
-    throw ConfigError("--kind must be fusion, logical-sensor or driver, got '" + kind + "'");
+  if (kind != "fusion" && kind != "logical-sensor" && kind != "driver" && kind != "sink")
+    throw ConfigError("--kind must be fusion, logical-sensor, driver or sink, got '" + kind + "'");
   fs::path root = dir / name;
   if (fs::exists(root)) throw ConfigError(root.string() + " already exists; not overwriting it");
   const std::string folder = kind == "logical-sensor" ? "logical_sensor" : kind;
@@ -113,7 +113,7 @@ class NewPluginCommand final : public Command {
       : app_(parent.add_subcommand("new-plugin",
                                    "Write a buildable plugin skeleton (interface, options, test, "
                                    "README, CMake)")) {
-    app_->add_option("--kind", kind_, "fusion, logical-sensor or driver")->required();
+    app_->add_option("--kind", kind_, "fusion, logical-sensor, driver or sink")->required();
     app_->add_option("name", name_, "Plugin name: a lower-case C identifier")->required();
     app_->add_option("--dir", dir_, "Parent folder of the new plugin folder (default: .)");
   }
