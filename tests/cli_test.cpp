@@ -405,6 +405,40 @@ TEST(Cli, SetOverridesAndSaveCycles) {
   fs::remove_all(dir);
 }
 
+TEST(Cli, LiveAddsAFoxgloveSinkAndItsErrorsAreLocated) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("gridfuse_cli_live_" + std::to_string(::getpid()));
+  Result r = gridfuse("run " + kLab + " --live nonsense --out " + dir.string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--live nonsense: expected [HOST:]PORT"), std::string::npos) << r.out;
+  // The entry is the session's like any other: --set reaches it, errors inside it name --live.
+  r = gridfuse("run " + kLab + " --live 127.0.0.1:0 --set 'sinks[live].params.max_rate_hz=-1'" +
+               " --out " + dir.string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(
+      r.out.find("--set sinks[live].params.max_rate_hz: sinks[0].params.max_rate_hz: value -1"),
+      std::string::npos)
+      << r.out;
+  r = gridfuse("run " + kLab + " --live 999.0.0.1:0 --out " + dir.string());
+  EXPECT_EQ(r.code, 4) << r.out;
+  EXPECT_NE(r.out.find("instance 'live' (plugin 'foxglove') failed in start: '999.0.0.1' is not "
+                       "an IP address"),
+            std::string::npos)
+      << r.out;
+  EXPECT_FALSE(fs::exists(dir / "manifest.json"));
+  // With nobody watching, the run is the run without the sink, plus the sink in the manifest.
+  r = gridfuse("run " + kLab + " --live 127.0.0.1:0 --set 'session.end={cycles: 3}' --out " +
+               dir.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("live view 'live': ws://127.0.0.1:"), std::string::npos) << r.out;
+  const auto m = nlohmann::json::parse(slurp(dir / "manifest.json"));
+  EXPECT_EQ(m["sinks"][0]["name"], "live");
+  EXPECT_EQ(m["sinks"][0]["cycles_declined"], 3);
+  EXPECT_EQ(m["sinks"][0]["frames_offered"], 1);  // the final maps are always sent
+  EXPECT_EQ(m["sinks"][0]["frames_delivered"], 1);
+  fs::remove_all(dir);
+}
+
 TEST(Cli, PluginsListsEveryShippedPlugin) {
   const Result r = gridfuse("plugins --json");
   ASSERT_EQ(r.code, 0) << r.out;
@@ -412,7 +446,7 @@ TEST(Cli, PluginsListsEveryShippedPlugin) {
   std::vector<std::string> names;
   for (const auto& p : j["plugins"]) names.push_back(p["name"]);
   std::sort(names.begin(), names.end());
-  for (const char* n : {"adpwa", "afl", "camera_blobs", "carmen_log", "evidential",
+  for (const char* n : {"adpwa", "afl", "camera_blobs", "carmen_log", "evidential", "foxglove",
                         "laser_endpoints", "log_odds", "sim_lab", "sonar_grid", "vote"}) {
     EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
   }

@@ -144,11 +144,17 @@ std::filesystem::path ConfigNode::file() const { return source_ ? source_->file 
 
 std::string ConfigNode::location() const {
   if (source_) {
+    // The most specific override wins: `--set sinks[live].params.port=…` inside `--live`'s entry.
+    const std::string* best = nullptr;
+    std::size_t best_length = 0;
     for (const auto& [p, given] : source_->overridden) {
-      if (path_ == p || path_.starts_with(p + ".") || path_.starts_with(p + "[")) {
-        return given;
+      const bool inside = path_ == p || path_.starts_with(p + ".") || path_.starts_with(p + "[");
+      if (inside && (!best || p.size() > best_length)) {
+        best = &given;
+        best_length = p.size();
       }
     }
+    if (best) return *best;
   }
   std::string file = source_ ? source_->file.string() : "<config>";
   if (mark_.is_null()) return file;
