@@ -180,10 +180,10 @@ bool Session::step(const RunOptions& options) {
     detail::RunState& st = *im.run;
     st.inputs.assign(im.sensors.size(), Grid(config_.local_grid));
     st.fresh.assign(im.sensors.size(), 0);
-    st.wall0 = Clock::now();
     st.progress = std::make_shared<Progress>(options.progress);
     im.path.clear();
     for (const auto& sink : im.sinks) sink->start();
+    st.wall0 = Clock::now();  // after the sinks' start: waiting for a viewer is not the run's time
   }
   detail::RunState& st = *im.run;
   if (st.ended) return false;
