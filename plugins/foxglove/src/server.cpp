@@ -126,6 +126,14 @@ class Connection : public std::enable_shared_from_this<Connection> {
                     [self = shared_from_this()](beast::error_code) {});
   }
 
+  // Ends the connection without a handshake (the client did not answer the close frame in time).
+  void abort() {
+    greeting_.cancel();
+    beast::get_lowest_layer(ws_).close();
+    forget();
+    queue_.clear();
+  }
+
   void forget() {
     for (const auto& [sub, ch] : subscriptions_) server_->subscribe(ch, -1);
     subscriptions_.clear();
@@ -399,7 +407,17 @@ void Server::close(std::chrono::duration<double> timeout) {
     if (done.wait_for(timeout) != std::future_status::ready || done.get()) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  impl_->ioc.stop();
+  // Clients that did not answer in time are cut off. Every pending operation then completes, the
+  // handlers (which hold their connections, and these the server) are released, and the loop
+  // ends on its own once the work guard is gone.
+  asio::post(impl_->ioc, [impl = impl_] {
+    for (const auto& c : std::set(impl->connections)) c->abort();
+    impl->work.reset();
+  });
+  const auto cut = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+  while (!impl_->ioc.stopped() && std::chrono::steady_clock::now() < cut)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  impl_->ioc.stop();  // a handler that still did not finish
   if (impl_->thread.joinable()) impl_->thread.join();
   impl_->connections.clear();
 }
