@@ -15,12 +15,6 @@ namespace {
 
 using Json = nlohmann::json;
 
-std::int64_t nowNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
-
 bool isLoopback(const std::string& host) { return host.rfind("127.", 0) == 0 || host == "::1"; }
 
 const char* const kMeasuresSchema = R"({
@@ -89,6 +83,7 @@ void FoxgloveSink::onConfigure(const Params& params) {
   options_.map_frame = params.text("map_frame");
   options_.robot_frame = params.text("robot_frame");
   options_.client_queue = static_cast<int>(params.integer("client_queue"));
+  rate_ = RateLimit(options_.max_rate_hz);
   if (options_.map_frame.empty()) params.fail("map_frame", "expected a frame name");
   if (options_.robot_frame.empty()) params.fail("robot_frame", "expected a frame name");
 }
@@ -112,15 +107,7 @@ void FoxgloveSink::start() {
 }
 
 bool FoxgloveSink::wants(int /*cycle*/, double /*time_s*/) const {
-  if (!server_ || !server_->subscribed()) return false;
-  const std::int64_t now = nowNs();
-  if (options_.max_rate_hz > 0 && taken_any_.load()) {
-    const auto period = static_cast<std::int64_t>(1e9 / options_.max_rate_hz);
-    if (now - last_taken_ns_.load() < period) return false;
-  }
-  last_taken_ns_.store(now);
-  taken_any_.store(true);
-  return true;
+  return server_ && server_->subscribed() && rate_.take();
 }
 
 void FoxgloveSink::consume(const SinkFrame& frame) {

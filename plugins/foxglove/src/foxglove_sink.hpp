@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include <gridfuse/plugin/rate_limit.hpp>
 #include <gridfuse/plugin/sink.hpp>
 
 #include "server.hpp"
@@ -38,7 +39,7 @@ class FoxgloveSink final : public Sink {
  public:
   FoxgloveSink() = default;
   FoxgloveSink(PluginContext context, FoxgloveOptions options)
-      : Sink(std::move(context)), options_(std::move(options)) {}
+      : Sink(std::move(context)), options_(std::move(options)), rate_(options_.max_rate_hz) {}
   ~FoxgloveSink() override;
 
   void start() override;
@@ -59,9 +60,7 @@ class FoxgloveSink final : public Sink {
   std::unique_ptr<foxglove::Server> server_;
   std::uint32_t seq_ = 0;
   bool finished_ = false;
-  /// When the last frame was taken (steady clock, ns): the rate limit.
-  mutable std::atomic<std::int64_t> last_taken_ns_{0};
-  mutable std::atomic<bool> taken_any_{false};
+  RateLimit rate_;
 };
 
 PluginInfo foxgloveInfo();

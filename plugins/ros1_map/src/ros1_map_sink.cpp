@@ -19,6 +19,7 @@ void Ros1MapSink::onConfigure(const Params& p) {
   options_.max_rate_hz = p.number("max_rate_hz");
   options_.master_timeout_s = p.number("master_timeout_s");
   options_.linger_s = p.number("linger_s");
+  rate_ = RateLimit(options_.max_rate_hz);
   const auto& fusions = context().fusions;
   if (fusions.empty()) p.fail("map_fusion", "the session has no fusion instance to publish");
   if (options_.map_fusion.empty()) options_.map_fusion = fusions.front();
@@ -40,18 +41,7 @@ void Ros1MapSink::start() {
   publishers_[""] = node_->advertiseMap(options_.map_topic);
 }
 
-bool Ros1MapSink::wants(int /*cycle*/, double /*time_s*/) const {
-  if (options_.max_rate_hz <= 0) return true;
-  const auto now = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                       std::chrono::steady_clock::now().time_since_epoch())
-                       .count();
-  if (taken_any_.load() &&
-      now - last_taken_ns_.load() < static_cast<std::int64_t>(1e9 / options_.max_rate_hz))
-    return false;
-  last_taken_ns_.store(now);
-  taken_any_.store(true);
-  return true;
-}
+bool Ros1MapSink::wants(int /*cycle*/, double /*time_s*/) const { return rate_.take(); }
 
 void Ros1MapSink::consume(const SinkFrame& frame) {
   ++seq_;

@@ -3,6 +3,7 @@
 #include <atomic>
 #include <chrono>
 #include <functional>
+#include <gridfuse/plugin/rate_limit.hpp>
 #include <gridfuse/plugin/sink.hpp>
 #include <map>
 #include <memory>
@@ -49,8 +50,7 @@ class Ros1MapSink final : public Sink {
   std::uint32_t seq_ = 0;
   std::uint64_t published_ = 0;
   bool finished_ = false;
-  mutable std::atomic<std::int64_t> last_taken_ns_{0};
-  mutable std::atomic<bool> taken_any_{false};
+  RateLimit rate_;
 };
 
 PluginInfo ros1MapInfo();
