@@ -95,6 +95,15 @@ TEST(ThesisRawData, AdpWaSetSignTestIsTable31AndSubgroupsAreAppendixXIV) {
   EXPECT_EQ(plain.algorithms[b.sign.second], "AdpWA3");
 }
 
+TEST(ExperimentSession, LeavesOutTheBaseSessionsSinks) {
+  Design d = loadDesign(kConfigs / "experiments" / "adpwa.yaml");
+  SinkConfig live;
+  live.inst.name = "live";
+  live.inst.plugin = "foxglove";
+  d.base.sinks.push_back(live);
+  EXPECT_TRUE(experimentSession(d, d.experiments.front(), 0).sinks.empty());
+}
+
 TEST(Verdict, FollowsTheDesignsOwnChecks) {
   // The thesis's AdpWA runs: p = 0.0213 with enough repetitions for every measure.
   const Design d = loadDesign(kConfigs / "experiments" / "adpwa.yaml");

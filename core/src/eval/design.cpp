@@ -469,6 +469,9 @@ SessionConfig experimentSession(const Design& design, const Experiment& experime
   }
   cfg.seed = design.seed + static_cast<std::uint64_t>(repetition);
   cfg.faults = experiment.faults;
+  // A design runs its sessions offline and several at once: a base session's live views and
+  // bridges (one port, one ROS node name) are for watching that session, not its repetitions.
+  cfg.sinks.clear();
   if (design.heldout) {
     if (log == nullptr) throw Error("the sessions of a held-out design need its log plan");
     cfg.scan_filters = scanFilters(design, experiment, repetition, cfg, *log);
