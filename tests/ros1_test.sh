@@ -28,6 +28,16 @@ for _ in $(seq 100); do $py -c "import rosgraph,sys; sys.exit(0 if rosgraph.is_m
 
 "$gridfuse" run "$src/configs/uob_trace0.yaml" --out "$work/offline" > /dev/null
 
+# Nothing publishing: a clear error naming the topic, not an empty run.
+if "$gridfuse" run "$src/configs/uob_trace0_ros1.yaml" --out "$work/silent" \
+  --set 'drivers[robot].params.first_message_s=1' > "$work/silent.log" 2>&1; then
+  echo "ros1_test: a run with no scans succeeded"; exit 1
+fi
+grep -q "no sensor_msgs/LaserScan on '/base_scan' within 1 s" "$work/silent.log" ||
+  { echo "ros1_test: unexpected message for a silent feed:"; cat "$work/silent.log"; exit 1; }
+[ ! -e "$work/silent/manifest.json" ] || { echo "ros1_test: the failed run left a manifest"; exit 1; }
+echo "ok   a silent feed is an error naming the topic"
+
 $py "$src/tests/ros1_listener.py" /map "$work/map.json" > "$work/listener.log" 2>&1 &
 pids+=($!)
 "$gridfuse" run "$src/configs/uob_trace0_ros1.yaml" --out "$work/live" \

@@ -1,6 +1,8 @@
 #include "ros1_driver.hpp"
 
 #include <cmath>
+#include <gridfuse/error.hpp>
+#include <gridfuse/io/format.hpp>
 #include <gridfuse/plugin/api.hpp>
 
 namespace gridfuse::drivers {
@@ -153,6 +155,20 @@ void Ros1Driver::waitForScan(std::unique_lock<std::mutex>& lock) const {
     changed_.wait_for(lock, std::chrono::duration<double>(std::min(0.05, limit - quiet)));
   }
   if (!ready_ && ended_) ready_ = sequencer_.next(true);
+  // A feed that never started, or scans without any odometry, is an error, not an empty run.
+  if (!ready_ && ended_ && !sequencer_.started()) {
+    throw DriverError("no sensor_msgs/LaserScan on '" + options_.scan_topic + "' within " +
+                      formatQuantity(options_.first_message_s, "s") + " (master " +
+                      node_->masterUri() + ")");
+  }
+  if (!ready_ && ended_ && sequencer_.hasPending()) {
+    throw DriverError(
+        "scans on '" + options_.scan_topic + "' but no odometry (" +
+        (options_.odom_topic.empty() ? "tf " + options_.odom_frame + "→" + options_.base_frame
+                                     : "'" + options_.odom_topic + "'") +
+        (options_.use_map ? ", or no map→" + options_.odom_frame + " transform" : "") +
+        ") before the feed went quiet");
+  }
 }
 
 std::optional<double> Ros1Driver::nextTime() const {
