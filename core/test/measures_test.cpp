@@ -1,5 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstring>
+#include <random>
+
 #include "gridfuse/measures/performance.hpp"
 
 namespace gridfuse {
@@ -25,6 +29,36 @@ TEST(TypeII, ThesisFigure4) {
   EXPECT_DOUBLE_EQ(pm[0], 1.0);
   EXPECT_NEAR(pm[1], 0.1172, 1e-4);
   EXPECT_EQ(typeIINormalized({0.0, 0.0}), (std::vector<double>{0.0, 0.0}));
+}
+
+TEST(SparseMeasures, BitForBitTheWholeGridMeasures) {
+  // Grids with many co-occupied cells whose terms are inexact (thirds, sevenths), so a different
+  // summation order would show in the last bits; sizes not a multiple of the 64-cell block.
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> cell(-3, 9);
+  for (const int rows : {1, 13, 97}) {
+    for (const int cols : {1, 63, 130}) {
+      Grid ls(GridGeometry(rows, cols, 5, {0, 0})), fused(ls.geometry());
+      for (long i = 0; i < ls.data().size(); ++i) {
+        ls.data().data()[i] = std::max(cell(rng), -1);
+        fused.data().data()[i] = std::max(cell(rng), -1);
+      }
+      const OccupiedCells occ = occupiedCells(ls);
+      EXPECT_EQ(static_cast<long>(occ.index.size()), (ls.data() > 0).count());
+      EXPECT_TRUE(std::is_sorted(occ.index.begin(), occ.index.end()));
+      EXPECT_EQ(countOccupied(fused), (fused.data() > 0).count());
+      const double dense = typeIIRaw(ls, fused), sparse = typeIIRaw(occ, ls, fused);
+      EXPECT_EQ(std::memcmp(&dense, &sparse, sizeof dense), 0) << rows << "x" << cols;
+      const TypeIRates a = typeI(ls, fused), b = typeI(occ, fused, countOccupied(fused));
+      EXPECT_EQ(a.tt, b.tt);
+      EXPECT_EQ(a.ff, b.ff);
+      EXPECT_EQ(a.tf, b.tf);
+      EXPECT_EQ(a.ft, b.ft);
+    }
+  }
+  const Grid empty(GridGeometry(5, 70, 5, {0, 0}));
+  EXPECT_TRUE(occupiedCells(empty).index.empty());
+  EXPECT_EQ(typeIIRaw(occupiedCells(empty), empty, empty), 0.0);
 }
 
 TEST(TypeI, RatesNormalisedByTheFusedClasses) {

@@ -52,6 +52,7 @@ Grid resample(const Grid& src, const GridGeometry& dst) {
 }
 
 Grid translateCells(const Grid& grid, int d_rows, int d_cols) {
+  if (d_rows == 0 && d_cols == 0) return grid;
   Grid out(grid.geometry());
   const int rows = grid.rows(), cols = grid.cols();
   const int r0 = std::max(0, d_rows), r1 = std::min(rows, rows + d_rows);
@@ -134,42 +135,97 @@ CellWindow observedWindow(const Grid& local) {
   for (int i = 0; i < local.rows(); ++i) {
     const std::int32_t* const row = d + static_cast<long>(i) * cols;
     if (std::memcmp(row, zeros.data(), row_bytes) == 0) continue;
+    // Only what could widen the window so far is searched.
     int lo = 0;
-    while (row[lo] == kUnknown) ++lo;
+    while (lo < w.col0 && row[lo] == kUnknown) ++lo;
     int hi = cols;
-    while (row[hi - 1] == kUnknown) --hi;
+    while (hi > w.col1 && row[hi - 1] == kUnknown) --hi;
     w.row0 = std::min(w.row0, i), w.row1 = i + 1;
     w.col0 = std::min(w.col0, lo), w.col1 = std::max(w.col1, hi);
   }
   return w.row1 == 0 ? CellWindow{} : w;
 }
 
-void paste(Grid& global, const Grid& local, const Pose2D& pose, PasteRule rule) {
-  std::int32_t* const dst = global.data().data();
-  const std::int32_t* const src = local.data().data();
-  // An unknown local cell changes nothing under every rule but kOverwrite.
-  const CellWindow window =
-      rule == PasteRule::kOverwrite ? CellWindow::all(local.geometry()) : observedWindow(local);
-  const auto with = [&](auto rule_constant) {
-    constexpr PasteRule kRule = decltype(rule_constant)::value;
-    forEachPastedCell(global.geometry(), local.geometry(), pose, window,
-                      [&](long g, long l) { dst[g] = apply<kRule>(dst[g], src[l]); });
-  };
+PastePlan::PastePlan(const GridGeometry& global, const GridGeometry& local, const Pose2D& pose,
+                     const CellWindow& window)
+    : global_(global), local_(local), pose_(pose), window_(window) {
+  if (local.cells() > std::numeric_limits<std::int32_t>::max())
+    throw Error("PastePlan: a local grid of " + std::to_string(local.cells()) + " cells");
+  cells_.reserve(static_cast<std::size_t>(std::max(0, window.row1 - window.row0)) *
+                 static_cast<std::size_t>(std::max(0, window.col1 - window.col0)));
+  forEachPastedCell(global, local, pose, window, [&](long g, long l) {
+    if (runs_.empty() || runs_.back().global + runs_.back().count != g)
+      runs_.push_back({g, static_cast<long>(cells_.size()), 0});
+    ++runs_.back().count;
+    cells_.push_back(static_cast<std::int32_t>(l));
+  });
+}
+
+namespace {
+
+// Steps the correspondence of `window`, or replays `plan` when it covers it; `f` must change
+// nothing for unknown local cells (every rule but kOverwrite, which never comes here).
+template <typename F>
+void forEachObserved(const Grid& global, const Grid& local, const Pose2D& pose,
+                     const CellWindow& window, const PastePlan* plan, F&& f) {
+  if (plan != nullptr && plan->covers(global.geometry(), local.geometry(), pose, window)) {
+    plan->forEach(f);
+  } else {
+    forEachPastedCell(global.geometry(), local.geometry(), pose, window, f);
+  }
+}
+
+template <typename F>
+void withRule(PasteRule rule, F&& f) {
   switch (rule) {
     case PasteRule::kOverwriteNonzero:
-      return with(std::integral_constant<PasteRule, PasteRule::kOverwriteNonzero>{});
+      return f(std::integral_constant<PasteRule, PasteRule::kOverwriteNonzero>{});
     case PasteRule::kMax:
-      return with(std::integral_constant<PasteRule, PasteRule::kMax>{});
+      return f(std::integral_constant<PasteRule, PasteRule::kMax>{});
     case PasteRule::kOverwrite:
-      return with(std::integral_constant<PasteRule, PasteRule::kOverwrite>{});
+      return f(std::integral_constant<PasteRule, PasteRule::kOverwrite>{});
     case PasteRule::kOverwriteObserved:
-      return with(std::integral_constant<PasteRule, PasteRule::kOverwriteObserved>{});
+      return f(std::integral_constant<PasteRule, PasteRule::kOverwriteObserved>{});
   }
+}
+
+}  // namespace
+
+void paste(Grid& global, const Grid& local, const Pose2D& pose, PasteRule rule) {
+  paste(global, local, pose, rule,
+        rule == PasteRule::kOverwrite ? CellWindow::all(local.geometry()) : observedWindow(local),
+        nullptr);
+}
+
+void paste(Grid& global, const Grid& local, const Pose2D& pose, PasteRule rule,
+           const CellWindow& observed, const PastePlan* plan) {
+  std::int32_t* const dst = global.data().data();
+  const std::int32_t* const src = local.data().data();
+  withRule(rule, [&](auto rule_constant) {
+    constexpr PasteRule kRule = decltype(rule_constant)::value;
+    const auto f = [&](long g, long l) { dst[g] = apply<kRule>(dst[g], src[l]); };
+    if constexpr (kRule == PasteRule::kOverwrite) {
+      // An unknown local cell overwrites too: every cell of the local grid.
+      forEachPastedCell(global.geometry(), local.geometry(), pose,
+                        CellWindow::all(local.geometry()), f);
+    } else {
+      forEachObserved(global, local, pose, observed, plan, f);
+    }
+  });
 }
 
 void pasteWithLayers(Grid& global, std::span<WeightGrid* const> global_layers, const Grid& local,
                      std::span<const WeightGrid* const> local_layers, const Pose2D& pose,
                      PasteRule rule) {
+  pasteWithLayers(
+      global, global_layers, local, local_layers, pose, rule,
+      rule == PasteRule::kOverwrite ? CellWindow::all(local.geometry()) : observedWindow(local),
+      nullptr);
+}
+
+void pasteWithLayers(Grid& global, std::span<WeightGrid* const> global_layers, const Grid& local,
+                     std::span<const WeightGrid* const> local_layers, const Pose2D& pose,
+                     PasteRule rule, const CellWindow& observed, const PastePlan* plan) {
   if (global_layers.size() != local_layers.size())
     throw Error("pasteWithLayers: " + std::to_string(local_layers.size()) + " local layers for " +
                 std::to_string(global_layers.size()) + " global ones");
@@ -180,28 +236,22 @@ void pasteWithLayers(Grid& global, std::span<WeightGrid* const> global_layers, c
   for (WeightGrid* g : global_layers) gl.push_back(g->data().data());
   for (const WeightGrid* l : local_layers) ll.push_back(l->data().data());
   const std::size_t n = gl.size();
-  const CellWindow window =
-      rule == PasteRule::kOverwrite ? CellWindow::all(local.geometry()) : observedWindow(local);
-  const auto with = [&](auto rule_constant) {
+  withRule(rule, [&](auto rule_constant) {
     constexpr PasteRule kRule = decltype(rule_constant)::value;
-    forEachPastedCell(global.geometry(), local.geometry(), pose, window, [&](long g, long l) {
+    const auto f = [&](long g, long l) {
       const std::int32_t v = src[l];
       dst[g] = apply<kRule>(dst[g], v);
       if (v != kUnknown && dst[g] == v) {
         for (std::size_t k = 0; k < n; ++k) gl[k][g] = ll[k][l];
       }
-    });
-  };
-  switch (rule) {
-    case PasteRule::kOverwriteNonzero:
-      return with(std::integral_constant<PasteRule, PasteRule::kOverwriteNonzero>{});
-    case PasteRule::kMax:
-      return with(std::integral_constant<PasteRule, PasteRule::kMax>{});
-    case PasteRule::kOverwrite:
-      return with(std::integral_constant<PasteRule, PasteRule::kOverwrite>{});
-    case PasteRule::kOverwriteObserved:
-      return with(std::integral_constant<PasteRule, PasteRule::kOverwriteObserved>{});
-  }
+    };
+    if constexpr (kRule == PasteRule::kOverwrite) {
+      forEachPastedCell(global.geometry(), local.geometry(), pose,
+                        CellWindow::all(local.geometry()), f);
+    } else {
+      forEachObserved(global, local, pose, observed, plan, f);
+    }
+  });
 }
 
 namespace {

@@ -64,6 +64,58 @@ double typeIIRaw(const Grid& sensor, const Grid& fused) {
   return both.select(((s - f) / f.max(1.0)).square(), 0.0).sum();
 }
 
+OccupiedCells occupiedCells(const Grid& sensor) {
+  OccupiedCells out;
+  const std::int32_t* const d = sensor.data().data();
+  out.cells = sensor.data().size();
+  // Blocks of 64 cells are tested with one branch (the block's maximum vectorises); the few
+  // blocks holding an occupied cell are then read cell by cell.
+  constexpr long kBlock = 64;
+  long i = 0;
+  for (; i + kBlock <= out.cells; i += kBlock) {
+    std::int32_t m = 0;
+    for (long k = 0; k < kBlock; ++k) m = std::max(m, d[i + k]);
+    if (m <= 0) continue;
+    for (long k = i; k < i + kBlock; ++k) {
+      if (d[k] > 0) out.index.push_back(k);
+    }
+  }
+  for (; i < out.cells; ++i) {
+    if (d[i] > 0) out.index.push_back(i);
+  }
+  return out;
+}
+
+long countOccupied(const Grid& grid) {
+  const std::int32_t* const d = grid.data().data();
+  const long n = grid.data().size();
+  long count = 0;
+  for (long i = 0; i < n; ++i) count += d[i] > 0 ? 1 : 0;
+  return count;
+}
+
+TypeIRates typeI(const OccupiedCells& sensor, const Grid& fused, long fused_occupied) {
+  assert(sensor.cells == fused.data().size());
+  const std::int32_t* const f = fused.data().data();
+  long both = 0;
+  for (const long i : sensor.index) both += f[i] > 0 ? 1 : 0;
+  return typeIFromCounts(
+      {both, static_cast<long>(sensor.index.size()), fused_occupied, sensor.cells});
+}
+
+double typeIIRaw(const OccupiedCells& occupied, const Grid& sensor, const Grid& fused) {
+  assert(occupied.cells == sensor.data().size() && occupied.cells == fused.data().size());
+  const std::int32_t* const s = sensor.data().data();
+  const std::int32_t* const f = fused.data().data();
+  double sum = 0.0;
+  for (const long i : occupied.index) {
+    if (f[i] <= 0) continue;
+    const double t = (static_cast<double>(s[i]) - f[i]) / static_cast<double>(f[i]);
+    sum += t * t;
+  }
+  return sum;
+}
+
 std::vector<double> typeIINormalized(const std::vector<double>& raw) {
   std::vector<double> out(raw.size(), 0.0);
   const double mx = raw.empty() ? 0.0 : *std::max_element(raw.begin(), raw.end());

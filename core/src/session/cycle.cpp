@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iterator>
+#include <optional>
 
 #include "gridfuse/grid/ops.hpp"
 #include "session_impl.hpp"
@@ -55,10 +56,23 @@ std::vector<WeightGrid*> layersLike(const InstanceConfig& inst, GlobalMap& globa
 void Session::Impl::runCycle(const SessionConfig& config, detail::RunState& st) {
   shiftInputs(config.local_grid, st.pose, st);
   applyFaults(config, st.cycle, st.inputs);
-  const FusionInput input{st.cycle, st.inputs, st.pose, st.fresh};
+  st.windows.resize(st.inputs.size());
+  CellWindow observed;
+  for (std::size_t k = 0; k < st.inputs.size(); ++k) {
+    st.windows[k] = observedWindow(st.inputs[k]);
+    observed = observed.united(st.windows[k]);
+  }
+  FusionInput input{st.cycle, st.inputs, st.pose, st.fresh, true, st.windows};
   std::vector<FusionOutput> fused = fuseAll(config.local_grid, input);
   markFree(st, fused);
   if (config.global_auto) growGlobals(config, st);
+  // A rotated paste is stepped once per cycle, for the window of cells any input observed, and
+  // replayed for every map (block pastes are cheaper stepped).
+  const GridGeometry& global = sensors.front().global.geometry();
+  std::optional<PastePlan> plan;
+  if (!observed.empty() && !isBlockPaste(global, config.local_grid, st.pose))
+    plan.emplace(global, config.local_grid, st.pose, observed);
+  input.paste = plan ? &*plan : nullptr;
   pasteAll(config, input, fused);
   measure(st.cycle, st.inputs, fused);
   publishFused(std::move(fused), st.pose, st.result.sim_time_s);
@@ -117,17 +131,32 @@ void Session::Impl::markFree(detail::RunState& st, std::vector<FusionOutput>& fu
   // do not occupy is free where some input observed it (occupied or free there), else unknown.
   if (std::all_of(fused.begin(), fused.end(), [](const FusionOutput& f) { return f.evidence; }))
     return;
-  const long cells = st.inputs.front().data().size();
-  st.observed.assign(static_cast<std::size_t>(cells), 0);
-  std::uint8_t* const seen = st.observed.data();
-  for (const Grid& g : st.inputs) {
-    const std::int32_t* const p = g.data().data();
-    for (long c = 0; c < cells; ++c) seen[c] |= p[c] != kUnknown ? 1 : 0;
-  }
-  for (FusionOutput& f : fused) {
-    if (f.evidence) continue;
-    std::int32_t* const p = f.fused.data().data();
-    for (long c = 0; c < cells; ++c) p[c] = p[c] > 0 ? p[c] : (seen[c] != 0 ? kFree : kUnknown);
+  CellWindow observed;
+  for (const CellWindow& w : st.windows) observed = observed.united(w);
+  const int rows = st.inputs.front().rows(), cols = st.inputs.front().cols();
+  // Per row: whether some input observed each cell (no input observed a cell outside the
+  // window), then every such algorithm's decisions.
+  st.observed.assign(static_cast<std::size_t>(cols), 0);
+  std::int32_t* const seen = st.observed.data();
+  for (int i = 0; i < rows; ++i) {
+    const long base = static_cast<long>(i) * cols;
+    const bool in = i >= observed.row0 && i < observed.row1;
+    if (in) {
+      std::fill(seen, seen + cols, 0);
+      for (const Grid& g : st.inputs) {
+        const std::int32_t* const p = g.data().data() + base;
+        for (int c = 0; c < cols; ++c) seen[c] |= p[c];
+      }
+    }
+    for (FusionOutput& f : fused) {
+      if (f.evidence) continue;
+      std::int32_t* const p = f.fused.data().data() + base;
+      if (in) {
+        for (int c = 0; c < cols; ++c) p[c] = p[c] > 0 ? p[c] : (seen[c] != 0 ? kFree : kUnknown);
+      } else {
+        for (int c = 0; c < cols; ++c) p[c] = std::max(p[c], kUnknown);
+      }
+    }
   }
 }
 
@@ -186,11 +215,17 @@ void Session::Impl::growGlobals(const SessionConfig& config, const detail::RunSt
 
 void Session::Impl::pasteAll(const SessionConfig& config, const FusionInput& input,
                              const std::vector<FusionOutput>& fused) {
-  for (std::size_t k = 0; k < sensors.size(); ++k)
-    paste(sensors[k].global, input.grids[k], input.pose, config.global_update);
+  for (std::size_t k = 0; k < sensors.size(); ++k) {
+    paste(sensors[k].global, input.grids[k], input.pose, config.global_update,
+          input.observedWindow(k), input.paste);
+  }
   for (std::size_t f = 0; f < fusions.size(); ++f) {
     detail::FusionSlot& slot = fusions[f];
     const FusionOutput& fo = fused[f];
+    const auto pasteWindow = [&](const Grid& g) {
+      return slot.update.paste == PasteRule::kOverwrite ? CellWindow::all(g.geometry())
+                                                        : observedWindow(g);
+    };
     if (slot.update.accumulate) {
       const GridGeometry before = slot.global.decision.geometry();
       const std::size_t layers = slot.global.layers.size();
@@ -203,7 +238,8 @@ void Session::Impl::pasteAll(const SessionConfig& config, const FusionInput& inp
                           "') changed the shape of its global map");
       }
     } else if (fo.layers.empty()) {
-      paste(slot.global.decision, fo.fused, input.pose, slot.update.paste);
+      paste(slot.global.decision, fo.fused, input.pose, slot.update.paste, pasteWindow(fo.fused),
+            input.paste);
     } else {
       const std::vector<WeightGrid*> global_layers =
           layersLike(slot.inst.cfg, slot.global, fo.layers);
@@ -217,7 +253,7 @@ void Session::Impl::pasteAll(const SessionConfig& config, const FusionInput& inp
         local_layers.push_back(&l.grid);
       }
       pasteWithLayers(slot.global.decision, global_layers, fo.fused, local_layers, input.pose,
-                      slot.update.paste);
+                      slot.update.paste, pasteWindow(fo.fused), input.paste);
     }
   }
 }
@@ -225,14 +261,21 @@ void Session::Impl::pasteAll(const SessionConfig& config, const FusionInput& inp
 void Session::Impl::measure(int cycle, const std::vector<Grid>& inputs,
                             const std::vector<FusionOutput>& fused) {
   // The host's own measures of every sensor against every fused map, next to what the algorithm
-  // reported about the sensor (the weight it used).
+  // reported about the sensor (the weight it used). Both measures read a sensor only where it is
+  // occupied: those cells are listed once per cycle.
+  std::vector<OccupiedCells> occupied;
+  occupied.reserve(inputs.size());
+  for (const Grid& g : inputs) occupied.push_back(occupiedCells(g));
   for (std::size_t f = 0; f < fusions.size(); ++f) {
     const FusionOutput& fo = fused[f];
+    const long fused_occupied = countOccupied(fo.fused);
     std::vector<double> raw2(inputs.size());
-    for (std::size_t k = 0; k < inputs.size(); ++k) raw2[k] = typeIIRaw(inputs[k], fo.fused);
+    for (std::size_t k = 0; k < inputs.size(); ++k)
+      raw2[k] = typeIIRaw(occupied[k], inputs[k], fo.fused);
     const std::vector<double> t2 = typeIINormalized(raw2);
     for (std::size_t k = 0; k < inputs.size(); ++k) {
-      fusions[f].rows.push_back({cycle, static_cast<int>(k), typeI(inputs[k], fo.fused), t2[k],
+      fusions[f].rows.push_back({cycle, static_cast<int>(k),
+                                 typeI(occupied[k], fo.fused, fused_occupied), t2[k],
                                  fo.sensors.empty() ? SensorReport{} : fo.sensors[k]});
     }
   }

@@ -176,7 +176,8 @@ struct RunState {
   std::array<std::string, 4> pose_extent_where;
   std::vector<Grid> inputs;            ///< this cycle's local grids, shifted and faulted
   std::vector<std::uint8_t> fresh;     ///< per sensor: a new local grid since the last cycle
-  std::vector<std::uint8_t> observed;  ///< per local cell: some input is not unknown there
+  std::vector<std::int32_t> observed;  ///< per local column: some input is not unknown there
+  std::vector<CellWindow> windows;     ///< per sensor: `observedWindow` of its input
   std::chrono::steady_clock::time_point wall0;  ///< when the run started
   std::shared_ptr<void> progress;               ///< the progress display (session.cpp)
   bool ended = false;                           ///< an end condition was met

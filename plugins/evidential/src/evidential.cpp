@@ -166,15 +166,30 @@ std::int32_t Evidential::decide(const Mass& m) const {
   return p > options_.threshold ? 1 : (p < options_.free_threshold ? kFree : kUnknown);
 }
 
-Mass Evidential::cellMass(std::span<const Grid> grids, long c,
-                          const std::vector<std::uint8_t>& use) const {
+namespace {
+
+// A cell's sensor states as a base-3 number: digit i is 2 (occupied), 1 (free) or 0 (unknown).
+long stateCode(std::span<const Grid> grids, long c) {
+  long code = 0;
+  for (std::size_t i = grids.size(); i-- > 0;) {
+    const std::int32_t x = grids[i].data().data()[c];
+    code = 3 * code + (x > 0 ? 2 : (x != kUnknown ? 1 : 0));
+  }
+  return code;
+}
+
+}  // namespace
+
+template <typename Value>
+Mass Evidential::massOf(Value&& value, const std::vector<std::uint8_t>& use) const {
+  const std::size_t n = options_.sensors.size();
   // Dempster and Yager stream the sources through the conjunctive rule; PCR6 needs them all only
   // where occupied and free sources meet.
   Mass m;
   bool any_o = false, any_f = false;
-  for (std::size_t i = 0; i < grids.size(); ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
     if (!use.empty() && use[i] == 0) continue;
-    const std::int32_t x = grids[i].data().data()[c];
+    const std::int32_t x = value(i);
     if (x == kUnknown) continue;
     const EvidentialOptions::Sensor& sensor = options_.sensors[i];
     const double a = r_[i] * (x > 0 ? sensor.m_occupied : sensor.m_free);
@@ -185,15 +200,39 @@ Mass Evidential::cellMass(std::span<const Grid> grids, long c,
   if (options_.rule != CombinationRule::kPcr6) return resolveConflict(m, options_.rule);
   if (!(any_o && any_f)) return m;
   std::vector<Source> sources;
-  for (std::size_t i = 0; i < grids.size(); ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
     if (!use.empty() && use[i] == 0) continue;
-    const std::int32_t x = grids[i].data().data()[c];
+    const std::int32_t x = value(i);
     if (x == kUnknown) continue;
     const EvidentialOptions::Sensor& sensor = options_.sensors[i];
     const double a = r_[i] * (x > 0 ? sensor.m_occupied : sensor.m_free);
     if (a > 0) sources.push_back({a, x > 0});
   }
   return combineSources(sources, options_.rule);
+}
+
+std::vector<Mass> Evidential::massTable(const std::vector<std::uint8_t>& use) const {
+  const std::size_t n = options_.sensors.size();
+  if (n > kTabulated) return {};
+  long states = 1;
+  for (std::size_t i = 0; i < n; ++i) states *= 3;
+  std::vector<Mass> table(static_cast<std::size_t>(states));
+  for (long code = 0; code < states; ++code) {
+    table[static_cast<std::size_t>(code)] = massOf(
+        [&](std::size_t i) {
+          long digit = code;
+          for (std::size_t k = 0; k < i; ++k) digit /= 3;
+          digit %= 3;
+          return digit == 2 ? 1 : (digit == 1 ? kFree : kUnknown);
+        },
+        use);
+  }
+  return table;
+}
+
+Mass Evidential::cellMass(std::span<const Grid> grids, long c,
+                          const std::vector<std::uint8_t>& use) const {
+  return massOf([&](std::size_t i) { return grids[i].data().data()[c]; }, use);
 }
 
 FusionOutput Evidential::fuse(const FusionInput& input) {
@@ -213,6 +252,7 @@ FusionOutput Evidential::fuse(const FusionInput& input) {
   float* const bet = input.layers ? probability.grid.data().data() : nullptr;
   float* const con = input.layers ? conflict.grid.data().data() : nullptr;
   const std::vector<std::uint8_t> all;
+  const std::vector<Mass> table = massTable(all);
   const std::vector<TypeICounts> counts =
       fuseTiles(grids, fused, options_.learn_reliability,
                 [&](const std::int32_t* const* in, long base, long m, std::int32_t* out) {
@@ -225,7 +265,8 @@ FusionOutput Evidential::fuse(const FusionInput& input) {
                       out[c] = kUnknown;  // vacuous: BetP 0.5, no conflict (the layers' fill)
                       continue;
                     }
-                    const Mass mass = cellMass(grids, base + c, all);
+                    const Mass mass = table.empty() ? cellMass(grids, base + c, all)
+                                                    : table[stateCode(grids, base + c)];
                     out[c] = decide(mass);
                     if (bet != nullptr) {
                       bet[base + c] = static_cast<float>(mass.betP());
@@ -282,19 +323,22 @@ void Evidential::accumulate(const FusionInput& input, const FusionOutput& /*loca
   float* const con = global.layers.at(3).grid.data().data();
   std::int32_t* const out = global.decision.data().data();
   const double keep = 1.0 - options_.forgetting;
+  const std::vector<Mass> table = massTable(fresh);
   // Only cells some fresh sensor observed change: visit their window.
   CellWindow window;
   for (std::size_t i = 0; i < n; ++i) {
     if (fresh[i] == 0) continue;
-    window = window.united(observedWindow(input.grids[i]));
+    window = window.united(input.observedWindow(i));
   }
-  forEachPastedCell(global.decision.geometry(), context().local_grid, input.pose, window,
-                    [&](long g, long c) {
+  // Cells no fresh sensor observed are left as they are.
+  input.forEachObservedCell(global.decision.geometry(), context().local_grid, window,
+                            [&](long g, long c) {
                       bool observed = false;
                       for (std::size_t i = 0; i < n && !observed; ++i)
                         observed = fresh[i] != 0 && input.grids[i].data().data()[c] != kUnknown;
                       if (!observed) return;
-                      const Mass now = cellMass(input.grids, c, fresh);
+                      const Mass now = table.empty() ? cellMass(input.grids, c, fresh)
+                                                     : table[stateCode(input.grids, c)];
                       const Mass stored = discount({mo[g], mf[g], 1.0 - mo[g] - mf[g], 0.0}, keep);
                       const Mass m = combinePair(stored, now, options_.rule);
                       mo[g] = static_cast<float>(m.o);
@@ -317,16 +361,18 @@ void Evidential::accumulatePerSensor(const FusionInput& input,
   CellWindow window;
   for (std::size_t i = 0; i < n; ++i) {
     if (fresh[i] == 0) continue;
-    const CellWindow w = observedWindow(input.grids[i]);
+    const CellWindow w = input.observedWindow(i);
     window = window.united(w);
     float* const mo = global.layers.at(4 + 2 * i).grid.data().data();
     float* const mf = global.layers.at(5 + 2 * i).grid.data().data();
     std::vector<std::uint8_t> only(n, 0);
     only[i] = 1;
+    const std::vector<Mass> table = massTable(only);
     const std::int32_t* const s = input.grids[i].data().data();
-    forEachPastedCell(gg, lg, input.pose, w, [&](long g, long c) {
+    input.forEachObservedCell(gg, lg, w, [&](long g, long c) {
       if (s[c] == kUnknown) return;
-      const Mass now = cellMass(input.grids, c, only);
+      const Mass now = table.empty() ? cellMass(input.grids, c, only)
+                                     : table[stateCode(input.grids, c)];
       const Mass stored = discount({mo[g], mf[g], 1.0 - mo[g] - mf[g], 0.0}, keep);
       const Mass m = combinePair(stored, now, options_.rule);
       mo[g] = static_cast<float>(m.o);
@@ -343,7 +389,7 @@ void Evidential::accumulatePerSensor(const FusionInput& input,
   float* const bet = global.layers.at(2).grid.data().data();
   float* const con = global.layers.at(3).grid.data().data();
   std::int32_t* const out = global.decision.data().data();
-  forEachPastedCell(gg, lg, input.pose, window, [&](long g, long /*c*/) {
+  input.forEachPastedCell(gg, lg, window, [&](long g, long /*c*/) {
     std::vector<Mass> maps(n);
     for (std::size_t i = 0; i < n; ++i) {
       maps[i] = {mos[i][g], mfs[i][g], 1.0 - mos[i][g] - mfs[i][g], 0.0};

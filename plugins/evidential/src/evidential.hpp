@@ -58,11 +58,19 @@ class Evidential final : public FusionAlgorithm {
 
  private:
   void setOptions(EvidentialOptions options);
-  // The combined mass of the sensors in `use` (all when empty) on cell `c`.
   void accumulatePerSensor(const FusionInput& input, const std::vector<std::uint8_t>& fresh,
                            GlobalMap& global);
+  // The combined mass of the sensors in `use` (all when empty) on cell `c`.
   [[nodiscard]] Mass cellMass(std::span<const Grid> grids, long c,
                               const std::vector<std::uint8_t>& use) const;
+  // The same from the sensors' cell values `value(i)` (only their signs matter).
+  template <typename Value>
+  [[nodiscard]] Mass massOf(Value&& value, const std::vector<std::uint8_t>& use) const;
+  // cellMass depends on a cell only through each sensor's state there (occupied, free,
+  // unknown): for up to kTabulated sensors, the mass of every combination of states, indexed by
+  // `stateCode`; empty for more sensors.
+  static constexpr std::size_t kTabulated = 6;
+  [[nodiscard]] std::vector<Mass> massTable(const std::vector<std::uint8_t>& use) const;
 
   EvidentialOptions options_;
   std::vector<SmoothedMeasure> reliability_;  // per sensor

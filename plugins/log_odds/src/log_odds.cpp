@@ -247,10 +247,11 @@ void LogOdds::accumulate(const FusionInput& input, const FusionOutput& /*local*/
     if (!input.isFresh(k)) continue;
     const std::int32_t* const s = input.grids[k].data().data();
     const float hit = hit_[k], miss = miss_[k], unknown = unknown_[k];
-    const CellWindow w = unknown == 0.0f ? observedWindow(input.grids[k]) : CellWindow::all(lg);
+    const CellWindow w = unknown == 0.0f ? input.observedWindow(k) : CellWindow::all(lg);
     changed = changed.united(w);
     float* const l = per_sensor ? global.layers.at(1 + k).grid.data().data() : fused;
-    forEachPastedCell(gg, lg, input.pose, w, [&](long g, long c) {
+    // An unknown cell adds nothing (d = 0) where w is the observed window.
+    input.forEachObservedCell(gg, lg, w, [&](long g, long c) {
       const std::int32_t x = s[c];
       const float d = x > 0 ? hit : (x < 0 ? miss : unknown);
       if (d != 0.0f) l[g] = std::min(std::max(l[g] + d, lmin), lmax);
@@ -261,7 +262,7 @@ void LogOdds::accumulate(const FusionInput& input, const FusionOutput& /*local*/
     const std::size_t n = input.grids.size();
     std::vector<const float*> maps(n);
     for (std::size_t k = 0; k < n; ++k) maps[k] = global.layers.at(1 + k).grid.data().data();
-    forEachPastedCell(gg, lg, input.pose, changed, [&](long g, long /*c*/) {
+    input.forEachPastedCell(gg, lg, changed, [&](long g, long /*c*/) {
       float sum = 0.0f;
       for (std::size_t k = 0; k < n; ++k) sum = std::min(std::max(sum + maps[k][g], lmin), lmax);
       fused[g] = sum;
@@ -273,10 +274,10 @@ void LogOdds::accumulate(const FusionInput& input, const FusionOutput& /*local*/
   // A cell left at the neutral log-odds 0 keeps its decision when 0 decides "unknown" (as it
   // does unless the thresholds exclude 0); otherwise every covered cell is decided again.
   const bool neutral_unknown = !(0.0f > t.occupied) && !(0.0f < t.free);
-  forEachPastedCell(gg, lg, input.pose, neutral_unknown ? changed : CellWindow::all(lg),
-                    [&](long g, long /*c*/) {
-                      out[g] = l[g] > t.occupied ? 1 : (l[g] < t.free ? kFree : kUnknown);
-                    });
+  input.forEachPastedCell(gg, lg, neutral_unknown ? changed : CellWindow::all(lg),
+                          [&](long g, long /*c*/) {
+                            out[g] = l[g] > t.occupied ? 1 : (l[g] < t.free ? kFree : kUnknown);
+                          });
 }
 
 }  // namespace gridfuse::plugins

@@ -60,6 +60,12 @@ GRIDFUSE_API Grid translateCells(const Grid& grid, int d_rows, int d_cols);
 /// are dropped.
 GRIDFUSE_API void paste(Grid& global, const Grid& local, const Pose2D& pose, PasteRule rule);
 
+/// Where `paste` already knows `observedWindow(local)` and may replay a `PastePlan`: the same
+/// result as `paste(global, local, pose, rule)`. The plan is used when it covers this paste (see
+/// `PastePlan::covers`); otherwise, or when `plan` is null, the window is stepped as usual.
+GRIDFUSE_API void paste(Grid& global, const Grid& local, const Pose2D& pose, PasteRule rule,
+                        const CellWindow& observed, const PastePlan* plan);
+
 /// `paste()` that also carries real-valued layers (probability, conflict): wherever a pasted
 /// decision cell takes the value of an observed (not unknown) local cell, global layer k takes
 /// local layer k's value there, so a layer always describes the decision it sits under. The spans
@@ -68,6 +74,12 @@ GRIDFUSE_API void pasteWithLayers(Grid& global, std::span<WeightGrid* const> glo
                                   const Grid& local,
                                   std::span<const WeightGrid* const> local_layers,
                                   const Pose2D& pose, PasteRule rule);
+/// The same with a known observed window and an optional plan (as for `paste`).
+GRIDFUSE_API void pasteWithLayers(Grid& global, std::span<WeightGrid* const> global_layers,
+                                  const Grid& local,
+                                  std::span<const WeightGrid* const> local_layers,
+                                  const Pose2D& pose, PasteRule rule, const CellWindow& observed,
+                                  const PastePlan* plan);
 
 /// Rows and columns (as doubles: a far or non-finite box cannot overflow) that `growToInclude`
 /// gives a grid of geometry `g` for the box [lo, hi]; infinite when the box is not finite.

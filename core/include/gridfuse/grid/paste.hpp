@@ -7,8 +7,11 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <utility>
+#include <vector>
 
+#include "gridfuse/export.hpp"
 #include "gridfuse/grid/geometry.hpp"
 #include "gridfuse/grid/pose.hpp"
 
@@ -30,6 +33,11 @@ struct CellWindow {
   [[nodiscard]] bool empty() const { return row1 <= row0 || col1 <= col0; }
   /// Every cell of `g`.
   [[nodiscard]] static CellWindow all(const GridGeometry& g) { return {0, g.rows(), 0, g.cols()}; }
+  /// Whether every cell of `o` lies in this window (an empty `o` always does).
+  [[nodiscard]] bool holds(const CellWindow& o) const {
+    return o.empty() || (row0 <= o.row0 && o.row1 <= row1 && col0 <= o.col0 && o.col1 <= col1);
+  }
+  friend bool operator==(const CellWindow&, const CellWindow&) = default;
   /// The smallest window holding both.
   [[nodiscard]] CellWindow united(const CellWindow& o) const {
     if (o.empty()) return *this;
@@ -38,6 +46,13 @@ struct CellWindow {
             std::max(col1, o.col1)};
   }
 };
+
+/// Whether the paste of `local` into `global` at `pose` is a whole-cell block (no rotation, equal
+/// cells): `forEachPastedCell` then walks rows of consecutive cells.
+[[nodiscard]] inline bool isBlockPaste(const GridGeometry& global, const GridGeometry& local,
+                                       const Pose2D& pose) {
+  return std::abs(Pose2D::normalizeAngle(pose.yaw)) < 1e-9 && local.cellCm() == global.cellCm();
+}
 
 /// Calls `f(global_cell, local_cell)` (row-major flat indices) for every cell of a `global` grid
 /// covered by a robot-frame `local` grid with the robot at `pose`: each covered global cell takes
@@ -65,7 +80,7 @@ void forEachPastedCell(const GridGeometry& global, const GridGeometry& local, co
   const Pose2D q = snapToCells(gg, pose);
   const long g_cols = gg.cols(), l_cols = lg.cols();
 
-  if (std::abs(Pose2D::normalizeAngle(pose.yaw)) < 1e-9 && lg.cellCm() == c) {
+  if (isBlockPaste(gg, lg, pose)) {
     // A whole-cell block.
     const Eigen::Vector2d corner = q.apply(lg.origin()) - gg.origin();
     const int r_off = static_cast<int>(std::lround(corner.x() / c));
@@ -118,19 +133,83 @@ void forEachPastedCell(const GridGeometry& global, const GridGeometry& local, co
   const Pose2D inv = q.inverse();
   const double ci = std::cos(inv.yaw), si = std::sin(inv.yaw);
   const Eigen::Vector2d step = Eigen::Vector2d(-si, ci) * (c / lc);  // one global column further
-  const double x0 = window.row0, x1 = window.row1, y0 = window.col0, y1 = window.col1;
+  // A global cell takes local cell (trunc x, trunc y) when x ∈ [0, rows) and y ∈ [0, cols), and
+  // counts when that cell is in the window; the window's bounds are whole cells within the grid,
+  // so both tests are x ∈ [row0, row1) and y ∈ [col0, col1).
+  const double x0 = std::max(0, window.row0), x1 = std::min<double>(rows, window.row1);
+  const double y0 = std::max(0, window.col0), y1 = std::min<double>(cols, window.col1);
   for (int i = wr0; i <= wr1; ++i) {
     Eigen::Vector2d p = (inv.apply(gg.cellCenter({i, c0})) - lg.origin()) / lc;
     const long g_row = i * g_cols;
     int j = c0;
     for (; j < wc0; ++j) p += step;
+    // Each coordinate moves monotonically along the row (a rounded sum of same-signed steps),
+    // so the cells that count are consecutive: the row ends where they end.
+    bool entered = false;
     for (; j <= wc1; ++j, p += step) {
-      if (p.x() >= 0 && p.y() >= 0 && p.x() < rows && p.y() < cols) {
-        const auto li = static_cast<long>(p.x()), lj = static_cast<long>(p.y());
-        if (li >= x0 && li < x1 && lj >= y0 && lj < y1) f(g_row + j, li * l_cols + lj);
+      if (p.x() >= x0 && p.x() < x1 && p.y() >= y0 && p.y() < y1) {
+        entered = true;
+        f(g_row + j, static_cast<long>(p.x()) * l_cols + static_cast<long>(p.y()));
+      } else if (entered) {
+        break;
       }
     }
   }
 }
+
+/// One paste correspondence, stepped once and kept: `forEach(f)` makes exactly the calls of
+/// `forEachPastedCell(global, local, pose, window, f)`, in the same order, from a list of runs
+/// (a run is a stretch of consecutive global cells of one row and the local cells they take).
+/// The host builds one per cycle for the window of cells its sensors observed, after the global
+/// maps have grown, and pastes every map through it; accumulating algorithms get it in
+/// `FusionInput::paste`. Replaying the list costs a fraction of stepping a rotated paste, which
+/// a cycle would otherwise do once per map.
+class GRIDFUSE_API PastePlan {
+ public:
+  PastePlan(const GridGeometry& global, const GridGeometry& local, const Pose2D& pose,
+            const CellWindow& window);
+
+  /// The local window the plan was built for.
+  [[nodiscard]] const CellWindow& window() const { return window_; }
+
+  /// Whether the plan is the paste of `local` into `global` at `pose` and its window holds
+  /// `window`. A caller whose `f` changes nothing for local cells outside `window` may then
+  /// use `forEach` for `forEachPastedCell(global, local, pose, window, f)`.
+  [[nodiscard]] bool covers(const GridGeometry& global, const GridGeometry& local,
+                            const Pose2D& pose, const CellWindow& window) const {
+    return global == global_ && local == local_ && pose.x == pose_.x && pose.y == pose_.y &&
+           pose.yaw == pose_.yaw && window_.holds(window);
+  }
+
+  /// Whether the plan is exactly `forEachPastedCell(global, local, pose, window, ·)`.
+  [[nodiscard]] bool is(const GridGeometry& global, const GridGeometry& local, const Pose2D& pose,
+                        const CellWindow& window) const {
+    return covers(global, local, pose, window) && window == window_;
+  }
+
+  /// Calls `f(global_cell, local_cell)` for every cell of the correspondence, in order.
+  template <typename F>
+  void forEach(F&& f) const {
+    for (const Run& r : runs_) {
+      const std::int32_t* const l = cells_.data() + r.offset;
+      for (long k = 0; k < r.count; ++k) f(r.global + k, static_cast<long>(l[k]));
+    }
+  }
+
+  /// Cells in the correspondence.
+  [[nodiscard]] long size() const { return static_cast<long>(cells_.size()); }
+
+ private:
+  struct Run {
+    long global = 0;  ///< flat index of the run's first global cell
+    long offset = 0;  ///< where its local cells start in `cells_`
+    long count = 0;
+  };
+  GridGeometry global_, local_;
+  Pose2D pose_;
+  CellWindow window_;
+  std::vector<Run> runs_;
+  std::vector<std::int32_t> cells_;  ///< local cells, flat (a local grid has < 2^31 cells)
+};
 
 }  // namespace gridfuse

@@ -54,6 +54,31 @@ GRIDFUSE_API TypeIRates typeI(const Grid& sensor, const Grid& fused);
 /// @pre both grids have the same shape.
 GRIDFUSE_API double typeIIRaw(const Grid& sensor, const Grid& fused);
 
+/// A sensor grid's occupied cells (> 0), as flat row-major indices in storage order: all that
+/// Type I and Type II read of the sensor. A laser's local grid has a few hundred of them among
+/// hundreds of thousands of cells, so measuring it against several fused maps through this list
+/// costs one pass over the sensor grid instead of one pass over both grids per fused map.
+struct OccupiedCells {
+  std::vector<long> index;
+  long cells = 0;  ///< cells of the grid
+};
+
+/// The occupied cells of `sensor`.
+GRIDFUSE_API OccupiedCells occupiedCells(const Grid& sensor);
+
+/// Cells of `grid` that are > 0.
+GRIDFUSE_API long countOccupied(const Grid& grid);
+
+/// `typeI(sensor, fused)` from the sensor's occupied cells and `countOccupied(fused)`: the same
+/// counts, so the same rates.
+GRIDFUSE_API TypeIRates typeI(const OccupiedCells& sensor, const Grid& fused, long fused_occupied);
+
+/// `typeIIRaw(sensor, fused)` from the sensor's occupied cells: bit for bit the same sum (the
+/// terms are added in storage order, as the whole-grid sum adds them; the others are +0).
+/// @pre `occupied` is `occupiedCells(sensor)`.
+GRIDFUSE_API double typeIIRaw(const OccupiedCells& occupied, const Grid& sensor,
+                              const Grid& fused);
+
 /// Type II normalised across sensors: raw / max raw (all 0 if the max is 0) (algorithms.md §5.2).
 GRIDFUSE_API std::vector<double> typeIINormalized(const std::vector<double>& raw);
 

@@ -9,6 +9,8 @@
 
 #include "gridfuse/export.hpp"
 #include "gridfuse/grid/grid.hpp"
+#include "gridfuse/grid/ops.hpp"
+#include "gridfuse/grid/paste.hpp"
 #include "gridfuse/grid/pose.hpp"
 #include "gridfuse/plugin/context.hpp"
 #include "gridfuse/plugin/params.hpp"
@@ -32,9 +34,42 @@ struct FusionInput {
   /// Whether the host uses the local layers of the output (false for an instance that
   /// accumulates its own global map: it may then skip computing them).
   bool layers = true;
+  /// Per grid, its `observedWindow` when the host knows it (empty: not known).
+  std::span<const CellWindow> observed;
+  /// In `accumulate` of a rotated cycle: the host's paste correspondence for the window of cells
+  /// that any grid observed, for the global map as grown this cycle (null otherwise). See
+  /// `forEachObservedCell`.
+  const PastePlan* paste = nullptr;
 
   [[nodiscard]] bool isFresh(std::size_t sensor) const {
     return fresh.empty() || fresh[sensor] != 0;
+  }
+  /// `observedWindow(grids[sensor])`, from `observed` when the host filled it in.
+  [[nodiscard]] CellWindow observedWindow(std::size_t sensor) const {
+    return observed.empty() ? ::gridfuse::observedWindow(grids[sensor]) : observed[sensor];
+  }
+  /// `forEachPastedCell(global, local, pose, window, f)`, replaying `paste` when it is exactly
+  /// that correspondence.
+  template <typename F>
+  void forEachPastedCell(const GridGeometry& global, const GridGeometry& local,
+                         const CellWindow& window, F&& f) const {
+    if (paste != nullptr && paste->is(global, local, pose, window)) {
+      paste->forEach(std::forward<F>(f));
+    } else {
+      ::gridfuse::forEachPastedCell(global, local, pose, window, std::forward<F>(f));
+    }
+  }
+  /// `forEachPastedCell(global, local, pose, window, f)` for an `f` that changes nothing for
+  /// local cells outside `window` (an unknown cell adds no evidence): replays `paste` when it
+  /// covers the window, which is much cheaper than stepping a rotated paste again.
+  template <typename F>
+  void forEachObservedCell(const GridGeometry& global, const GridGeometry& local,
+                           const CellWindow& window, F&& f) const {
+    if (paste != nullptr && paste->covers(global, local, pose, window)) {
+      paste->forEach(std::forward<F>(f));
+    } else {
+      ::gridfuse::forEachPastedCell(global, local, pose, window, std::forward<F>(f));
+    }
   }
 };
 
@@ -105,7 +140,8 @@ class GRIDFUSE_API FusionAlgorithm {
   /// Folds this cycle's fresh local grids into `global` (already grown to cover the local grid
   /// at `input.pose`), after `fuse(input)` returned `local`. Use `forEachPastedCell`
   /// (grid/paste.hpp) for the cell correspondence, so that accumulated maps line up with pasted
-  /// ones. Called only when `canAccumulate()`.
+  /// ones, or `input.forEachObservedCell` where only observed cells matter. Called only when
+  /// `canAccumulate()`.
   virtual void accumulate(const FusionInput& input, const FusionOutput& local, GlobalMap& global);
 
  protected:
