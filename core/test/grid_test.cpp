@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include <sstream>
 
 #include "gridfuse/error.hpp"
@@ -272,6 +274,28 @@ TEST(ObservedWindow, BoundsEveryObservedCell) {
   EXPECT_EQ(w.col1, 8);
 }
 
+TEST(ObservedWindow, MatchesABruteForceBoxOnRandomGrids) {
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 200; ++trial) {
+    Grid g(GridGeometry(1 + trial % 17, 1 + trial % 23, 5.0, {0.0, 0.0}));
+    std::bernoulli_distribution mark(0.02 + 0.01 * (trial % 5));
+    CellWindow box{g.rows(), 0, g.cols(), 0};
+    for (int i = 0; i < g.rows(); ++i)
+      for (int j = 0; j < g.cols(); ++j) {
+        if (!mark(rng)) continue;
+        g(i, j) = (i + j) % 2 == 0 ? 1 : kFree;
+        box = {std::min(box.row0, i), std::max(box.row1, i + 1), std::min(box.col0, j),
+               std::max(box.col1, j + 1)};
+      }
+    const CellWindow w = observedWindow(g);
+    if (box.row1 == 0) {
+      EXPECT_TRUE(w.empty());
+    } else {
+      EXPECT_EQ(w, box) << "trial " << trial;
+    }
+  }
+}
+
 // The windowed correspondence is exactly the whole one restricted to the window's cells, in the
 // same order, for straight and rotated poses (the rotated one steps each row's position the same
 // way).
@@ -289,6 +313,96 @@ TEST(PastedCells, AWindowVisitsExactlyTheWholePastesCellsInIt) {
     forEachPastedCell(global, local, pose, w, [&](long g, long l) { windowed.emplace_back(g, l); });
     EXPECT_FALSE(whole.empty()) << yaw;
     EXPECT_EQ(windowed, whole) << "yaw " << yaw;
+  }
+}
+
+// The rotated correspondence as it was first written: every cell of the footprint's box stepped
+// and tested, no early end of a row. The stepping shortcuts must keep exactly its calls.
+std::vector<std::pair<long, long>> referenceCells(const GridGeometry& gg, const GridGeometry& lg,
+                                                  const Pose2D& pose, const CellWindow& w) {
+  std::vector<std::pair<long, long>> out;
+  const double c = gg.cellCm(), lc = lg.cellCm();
+  const Pose2D q = snapToCells(gg, pose);
+  const Eigen::Vector2d& o = lg.origin();
+  Eigen::Vector2d lo(1e300, 1e300), hi(-1e300, -1e300);
+  for (const Eigen::Vector2d& corner :
+       {o, Eigen::Vector2d(o + Eigen::Vector2d(lg.sizeXCm(), 0)),
+        Eigen::Vector2d(o + Eigen::Vector2d(0, lg.sizeYCm())),
+        Eigen::Vector2d(o + Eigen::Vector2d(lg.sizeXCm(), lg.sizeYCm()))}) {
+    lo = lo.cwiseMin(q.apply(corner));
+    hi = hi.cwiseMax(q.apply(corner));
+  }
+  const Index a = gg.unboundedIndexOf(lo), b = gg.unboundedIndexOf(hi);
+  const int r0 = std::max(0, a.row), r1 = std::min(gg.rows() - 1, b.row);
+  const int c0 = std::max(0, a.col), c1 = std::min(gg.cols() - 1, b.col);
+  const Pose2D inv = q.inverse();
+  const Eigen::Vector2d step = Eigen::Vector2d(-std::sin(inv.yaw), std::cos(inv.yaw)) * (c / lc);
+  for (int i = r0; i <= r1; ++i) {
+    Eigen::Vector2d p = (inv.apply(gg.cellCenter({i, c0})) - o) / lc;
+    for (int j = c0; j <= c1; ++j, p += step) {
+      if (p.x() >= 0 && p.y() >= 0 && p.x() < lg.rows() && p.y() < lg.cols()) {
+        const auto li = static_cast<long>(p.x()), lj = static_cast<long>(p.y());
+        if (li >= w.row0 && li < w.row1 && lj >= w.col0 && lj < w.col1)
+          out.emplace_back(static_cast<long>(i) * gg.cols() + j, li * lg.cols() + lj);
+      }
+    }
+  }
+  return out;
+}
+
+TEST(PastedCells, RotatedStepsMakeTheReferenceCalls) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> yaw(-3.2, 3.2), xy(-300.0, 300.0);
+  const GridGeometry global(230, 190, 5.0, {-600.0, -500.0});
+  const GridGeometry local = GridGeometry::centred(400, 300, 5.0);
+  for (int trial = 0; trial < 40; ++trial) {
+    const Pose2D pose{xy(rng), xy(rng), trial == 0 ? 0.0 : yaw(rng), 0.0};
+    const CellWindow w = trial % 2 == 0 ? CellWindow::all(local)
+                                        : CellWindow{trial % 7, 50 + trial, trial % 5, 31 + trial};
+    std::vector<std::pair<long, long>> stepped, planned;
+    forEachPastedCell(global, local, pose, w, [&](long g, long l) { stepped.emplace_back(g, l); });
+    EXPECT_EQ(stepped, referenceCells(global, local, pose, w)) << "trial " << trial;
+    const PastePlan plan(global, local, pose, w);
+    plan.forEach([&](long g, long l) { planned.emplace_back(g, l); });
+    EXPECT_EQ(planned, stepped) << "trial " << trial;
+    EXPECT_EQ(plan.size(), static_cast<long>(stepped.size()));
+    EXPECT_TRUE(plan.is(global, local, pose, w));
+    EXPECT_TRUE(plan.covers(global, local, pose, CellWindow{w.row0, w.row0 + 1, w.col0, w.col1}));
+    EXPECT_FALSE(plan.covers(global, local, pose, CellWindow{0, 1, 0, 10000}));
+    EXPECT_FALSE(plan.covers(global, local, {pose.x + 1, pose.y, pose.yaw, 0.0}, w));
+    EXPECT_FALSE(plan.is(global, local, pose, CellWindow{w.row0, w.row0 + 1, w.col0, w.col1}));
+  }
+}
+
+TEST(Paste, APlanGivesTheSteppedPaste) {
+  // A plan for a wider window than the local grid's observed one: unknown cells change nothing,
+  // so the replayed paste is the stepped one, under every rule and with layers.
+  const GridGeometry gg(150, 150, 5.0, {-300.0, -300.0});
+  Grid local(GridGeometry::centred(250, 250, 5.0));
+  WeightGrid layer(local.geometry(), 0.5f);
+  for (int i = 10; i < 30; ++i)
+    for (int j = 5; j < 40; ++j) {
+      local(i, j) = (i * 7 + j) % 5 == 0 ? 3 : kFree;
+      layer(i, j) = static_cast<float>(i + j) / 100.0f;
+    }
+  const Pose2D pose{20.0, 10.0, 0.7, 0.0};
+  const PastePlan plan(gg, local.geometry(), pose, CellWindow{5, 45, 0, 50});
+  for (const PasteRule rule : {PasteRule::kOverwriteNonzero, PasteRule::kMax,
+                               PasteRule::kOverwriteObserved, PasteRule::kOverwrite}) {
+    Grid stepped(gg, 2), planned(gg, 2);
+    stepped(60, 60) = planned(60, 60) = kFree;
+    WeightGrid stepped_layer(gg, 0.5f), planned_layer(gg, 0.5f);
+    WeightGrid* const sl[] = {&stepped_layer};
+    WeightGrid* const pl[] = {&planned_layer};
+    const WeightGrid* const ll[] = {&layer};
+    pasteWithLayers(stepped, sl, local, ll, pose, rule);
+    pasteWithLayers(planned, pl, local, ll, pose, rule, observedWindow(local), &plan);
+    EXPECT_TRUE(planned == stepped) << static_cast<int>(rule);
+    EXPECT_TRUE(planned_layer == stepped_layer) << static_cast<int>(rule);
+    Grid a(gg), b(gg);
+    paste(a, local, pose, rule);
+    paste(b, local, pose, rule, observedWindow(local), &plan);
+    EXPECT_TRUE(a == b) << static_cast<int>(rule);
   }
 }
 
