@@ -147,13 +147,16 @@ CellWindow observedWindow(const Grid& local) {
 }
 
 PastePlan::PastePlan(const GridGeometry& global, const GridGeometry& local, const Pose2D& pose,
-                     const CellWindow& window)
-    : global_(global), local_(local), pose_(pose), window_(window) {
+                     const CellWindow& window, std::span<const std::uint8_t> mask)
+    : global_(global), local_(local), pose_(pose), window_(window), masked_(!mask.empty()) {
   if (local.cells() > std::numeric_limits<std::int32_t>::max())
     throw Error("PastePlan: a local grid of " + std::to_string(local.cells()) + " cells");
-  cells_.reserve(static_cast<std::size_t>(std::max(0, window.row1 - window.row0)) *
-                 static_cast<std::size_t>(std::max(0, window.col1 - window.col0)));
+  if (masked_ && static_cast<long>(mask.size()) != local.cells())
+    throw Error("PastePlan: a mask of " + std::to_string(mask.size()) + " bytes for " +
+                std::to_string(local.cells()) + " cells");
+  const std::uint8_t* const m = mask.data();
   forEachPastedCell(global, local, pose, window, [&](long g, long l) {
+    if (m != nullptr && m[l] == 0) return;
     if (runs_.empty() || runs_.back().global + runs_.back().count != g)
       runs_.push_back({g, static_cast<long>(cells_.size()), 0});
     ++runs_.back().count;

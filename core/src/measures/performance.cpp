@@ -89,8 +89,15 @@ OccupiedCells occupiedCells(const Grid& sensor) {
 long countOccupied(const Grid& grid) {
   const std::int32_t* const d = grid.data().data();
   const long n = grid.data().size();
+  // 32-bit counts per block vectorise (a 64-bit count would be widened cell by cell).
+  constexpr long kBlock = 1L << 20;
   long count = 0;
-  for (long i = 0; i < n; ++i) count += d[i] > 0 ? 1 : 0;
+  for (long b = 0; b < n; b += kBlock) {
+    const long e = std::min(n, b + kBlock);
+    std::int32_t k = 0;
+    for (long i = b; i < e; ++i) k += d[i] > 0 ? 1 : 0;
+    count += k;
+  }
   return count;
 }
 

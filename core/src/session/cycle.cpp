@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <iterator>
 #include <optional>
 
@@ -56,27 +57,65 @@ std::vector<WeightGrid*> layersLike(const InstanceConfig& inst, GlobalMap& globa
 void Session::Impl::runCycle(const SessionConfig& config, detail::RunState& st) {
   shiftInputs(config.local_grid, st.pose, st);
   applyFaults(config, st.cycle, st.inputs);
-  st.windows.resize(st.inputs.size());
-  CellWindow observed;
-  for (std::size_t k = 0; k < st.inputs.size(); ++k) {
-    st.windows[k] = observedWindow(st.inputs[k]);
-    observed = observed.united(st.windows[k]);
-  }
+  markObserved(st);
   FusionInput input{st.cycle, st.inputs, st.pose, st.fresh, true, st.windows};
   std::vector<FusionOutput> fused = fuseAll(config.local_grid, input);
   markFree(st, fused);
   if (config.global_auto) growGlobals(config, st);
-  // A rotated paste is stepped once per cycle, for the window of cells any input observed, and
-  // replayed for every map (block pastes are cheaper stepped).
+  // A rotated paste is stepped once per cycle, for the cells some input observed, and replayed
+  // for every map (block pastes are cheaper stepped).
   const GridGeometry& global = sensors.front().global.geometry();
   std::optional<PastePlan> plan;
-  if (!observed.empty() && !isBlockPaste(global, config.local_grid, st.pose))
-    plan.emplace(global, config.local_grid, st.pose, observed);
+  if (!st.observed_window.empty() && !isBlockPaste(global, config.local_grid, st.pose))
+    plan.emplace(global, config.local_grid, st.pose, st.observed_window, st.observed);
   input.paste = plan ? &*plan : nullptr;
-  pasteAll(config, input, fused);
+  pasteAll(config, input, fused, st);
   measure(st.cycle, st.inputs, fused);
   publishFused(std::move(fused), st.pose, st.result.sim_time_s);
   notify(st.cycle, st.pose, st.inputs);
+}
+
+void Session::Impl::markObserved(detail::RunState& st) const {
+  // Each input's observed window, their union, and over the union's rows whether some input
+  // observed each cell (no input observed a cell outside the union).
+  st.windows.resize(st.inputs.size());
+  st.observed_window = {};
+  for (std::size_t k = 0; k < st.inputs.size(); ++k) {
+    st.windows[k] = observedWindow(st.inputs[k]);
+    st.observed_window = st.observed_window.united(st.windows[k]);
+  }
+  const CellWindow& w = st.observed_window;
+  const int cols = st.inputs.front().cols();
+  st.observed.resize(static_cast<std::size_t>(st.inputs.front().data().size()));
+  if (w.empty()) return;
+  const long begin = static_cast<long>(w.row0) * cols, end = static_cast<long>(w.row1) * cols;
+  std::uint8_t* const seen = st.observed.data();
+  std::fill(seen + begin, seen + end, 0);
+  for (const Grid& g : st.inputs) {
+    const std::int32_t* const p = g.data().data();
+    for (long c = begin; c < end; ++c) seen[c] |= p[c] != kUnknown ? 1 : 0;
+  }
+}
+
+bool Session::Impl::withinObserved(const detail::RunState& st, const Grid& g) {
+  // Whether `g` is unknown wherever no input observed anything.
+  const CellWindow& w = st.observed_window;
+  const int rows = g.rows(), cols = g.cols();
+  const std::int32_t* const d = g.data().data();
+  const std::uint8_t* const seen = st.observed.data();
+  const std::vector<std::int32_t> zeros(static_cast<std::size_t>(cols), kUnknown);
+  const std::size_t row_bytes = static_cast<std::size_t>(cols) * sizeof(std::int32_t);
+  for (int i = 0; i < rows; ++i) {
+    const long base = static_cast<long>(i) * cols;
+    if (i < w.row0 || i >= w.row1) {
+      if (std::memcmp(d + base, zeros.data(), row_bytes) != 0) return false;
+      continue;
+    }
+    int stray = 0;
+    for (long c = base; c < base + cols; ++c) stray |= (d[c] != kUnknown) & (seen[c] == 0);
+    if (stray != 0) return false;
+  }
+  return true;
 }
 
 void Session::Impl::shiftInputs(const GridGeometry& local, const Pose2D& pose,
@@ -129,32 +168,19 @@ std::vector<FusionOutput> Session::Impl::fuseAll(const GridGeometry& local,
 void Session::Impl::markFree(detail::RunState& st, std::vector<FusionOutput>& fused) const {
   // Algorithms that decide only "occupied or not" leave free and unknown to the host: a cell they
   // do not occupy is free where some input observed it (occupied or free there), else unknown.
-  if (std::all_of(fused.begin(), fused.end(), [](const FusionOutput& f) { return f.evidence; }))
-    return;
-  CellWindow observed;
-  for (const CellWindow& w : st.windows) observed = observed.united(w);
+  const CellWindow& w = st.observed_window;
+  const std::uint8_t* const seen = st.observed.data();
   const int rows = st.inputs.front().rows(), cols = st.inputs.front().cols();
-  // Per row: whether some input observed each cell (no input observed a cell outside the
-  // window), then every such algorithm's decisions.
-  st.observed.assign(static_cast<std::size_t>(cols), 0);
-  std::int32_t* const seen = st.observed.data();
-  for (int i = 0; i < rows; ++i) {
-    const long base = static_cast<long>(i) * cols;
-    const bool in = i >= observed.row0 && i < observed.row1;
-    if (in) {
-      std::fill(seen, seen + cols, 0);
-      for (const Grid& g : st.inputs) {
-        const std::int32_t* const p = g.data().data() + base;
-        for (int c = 0; c < cols; ++c) seen[c] |= p[c];
-      }
-    }
-    for (FusionOutput& f : fused) {
-      if (f.evidence) continue;
-      std::int32_t* const p = f.fused.data().data() + base;
-      if (in) {
-        for (int c = 0; c < cols; ++c) p[c] = p[c] > 0 ? p[c] : (seen[c] != 0 ? kFree : kUnknown);
+  for (FusionOutput& f : fused) {
+    if (f.evidence) continue;
+    std::int32_t* const p = f.fused.data().data();
+    for (int i = 0; i < rows; ++i) {
+      const long base = static_cast<long>(i) * cols;
+      if (i >= w.row0 && i < w.row1) {
+        for (long c = base; c < base + cols; ++c)
+          p[c] = p[c] > 0 ? p[c] : (seen[c] != 0 ? kFree : kUnknown);
       } else {
-        for (int c = 0; c < cols; ++c) p[c] = std::max(p[c], kUnknown);
+        for (long c = base; c < base + cols; ++c) p[c] = std::max(p[c], kUnknown);
       }
     }
   }
@@ -214,7 +240,7 @@ void Session::Impl::growGlobals(const SessionConfig& config, const detail::RunSt
 }
 
 void Session::Impl::pasteAll(const SessionConfig& config, const FusionInput& input,
-                             const std::vector<FusionOutput>& fused) {
+                             const std::vector<FusionOutput>& fused, const detail::RunState& st) {
   for (std::size_t k = 0; k < sensors.size(); ++k) {
     paste(sensors[k].global, input.grids[k], input.pose, config.global_update,
           input.observedWindow(k), input.paste);
@@ -225,6 +251,11 @@ void Session::Impl::pasteAll(const SessionConfig& config, const FusionInput& inp
     const auto pasteWindow = [&](const Grid& g) {
       return slot.update.paste == PasteRule::kOverwrite ? CellWindow::all(g.geometry())
                                                         : observedWindow(g);
+    };
+    // The plan holds only the cells some input observed: a fused grid that marks others is
+    // stepped.
+    const auto planFor = [&](const Grid& g) {
+      return input.paste != nullptr && withinObserved(st, g) ? input.paste : nullptr;
     };
     if (slot.update.accumulate) {
       const GridGeometry before = slot.global.decision.geometry();
@@ -239,7 +270,7 @@ void Session::Impl::pasteAll(const SessionConfig& config, const FusionInput& inp
       }
     } else if (fo.layers.empty()) {
       paste(slot.global.decision, fo.fused, input.pose, slot.update.paste, pasteWindow(fo.fused),
-            input.paste);
+            planFor(fo.fused));
     } else {
       const std::vector<WeightGrid*> global_layers =
           layersLike(slot.inst.cfg, slot.global, fo.layers);
@@ -253,7 +284,7 @@ void Session::Impl::pasteAll(const SessionConfig& config, const FusionInput& inp
         local_layers.push_back(&l.grid);
       }
       pasteWithLayers(slot.global.decision, global_layers, fo.fused, local_layers, input.pose,
-                      slot.update.paste, pasteWindow(fo.fused), input.paste);
+                      slot.update.paste, pasteWindow(fo.fused), planFor(fo.fused));
     }
   }
 }

@@ -176,8 +176,10 @@ struct RunState {
   std::array<std::string, 4> pose_extent_where;
   std::vector<Grid> inputs;            ///< this cycle's local grids, shifted and faulted
   std::vector<std::uint8_t> fresh;     ///< per sensor: a new local grid since the last cycle
-  std::vector<std::int32_t> observed;  ///< per local column: some input is not unknown there
   std::vector<CellWindow> windows;     ///< per sensor: `observedWindow` of its input
+  CellWindow observed_window;          ///< their union
+  /// Per local cell in the rows of `observed_window`: some input is not unknown there.
+  std::vector<std::uint8_t> observed;
   std::chrono::steady_clock::time_point wall0;  ///< when the run started
   std::shared_ptr<void> progress;               ///< the progress display (session.cpp)
   bool ended = false;                           ///< an end condition was met
@@ -257,8 +259,10 @@ struct Session::Impl {
                                                   const FusionInput& input);
   void markFree(detail::RunState& state, std::vector<FusionOutput>& fused) const;
   void growGlobals(const SessionConfig& config, const detail::RunState& state);
+  void markObserved(detail::RunState& state) const;
+  [[nodiscard]] static bool withinObserved(const detail::RunState& state, const Grid& g);
   void pasteAll(const SessionConfig& config, const FusionInput& input,
-                const std::vector<FusionOutput>& fused);
+                const std::vector<FusionOutput>& fused, const detail::RunState& state);
   void measure(int cycle, const std::vector<Grid>& inputs, const std::vector<FusionOutput>& fused);
   void publishFused(std::vector<FusionOutput> fused, const Pose2D& pose, double time);
   void notify(int cycle, const Pose2D& pose, const std::vector<Grid>& inputs) const;

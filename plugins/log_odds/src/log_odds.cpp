@@ -240,6 +240,42 @@ void LogOdds::accumulate(const FusionInput& input, const FusionOutput& /*local*/
   float* const fused = global.layers.at(0).grid.data().data();
   const float lmin = options_.lmin, lmax = options_.lmax;
   const bool per_sensor = options_.per_sensor;
+  const Thresholds t = thresholds();
+  std::int32_t* const out = global.decision.data().data();
+  // A cell left at the neutral log-odds 0 keeps its decision when 0 decides "unknown" (as it
+  // does unless the thresholds exclude 0); otherwise every covered cell is decided again.
+  const bool neutral_unknown = !(0.0f > t.occupied) && !(0.0f < t.free);
+  const auto decide = [&](float l) {
+    return l > t.occupied ? 1 : (l < t.free ? kFree : kUnknown);
+  };
+  // With the host's plan, one pass over the observed cells: each fresh sensor's evidence in
+  // session order, then the cell's decision. Only observed cells change, and every other cell's
+  // decision is already that of its log-odds (both start neutral and change only here).
+  const bool unknown_adds = std::any_of(unknown_.begin(), unknown_.end(),
+                                        [](float u) { return u != 0.0f; });
+  if (!per_sensor && neutral_unknown && !unknown_adds && input.paste != nullptr &&
+      input.paste->covers(gg, lg, input.pose, CellWindow{})) {
+    std::vector<const std::int32_t*> fresh;
+    std::vector<float> hit, miss;
+    for (std::size_t k = 0; k < input.grids.size(); ++k) {
+      if (!input.isFresh(k)) continue;
+      fresh.push_back(input.grids[k].data().data());
+      hit.push_back(hit_[k]);
+      miss.push_back(miss_[k]);
+    }
+    const std::size_t n = fresh.size();
+    input.paste->forEach([&](long g, long c) {
+      float l = fused[g];
+      for (std::size_t k = 0; k < n; ++k) {
+        const std::int32_t x = fresh[k][c];
+        const float d = x > 0 ? hit[k] : (x < 0 ? miss[k] : 0.0f);
+        if (d != 0.0f) l = std::min(std::max(l + d, lmin), lmax);
+      }
+      fused[g] = l;
+      out[g] = decide(l);
+    });
+    return;
+  }
   // Where a sensor's unknown cells add nothing (the default), only its observed cells are
   // visited, and only the cells some sensor observed can change their decision.
   CellWindow changed;
@@ -268,16 +304,8 @@ void LogOdds::accumulate(const FusionInput& input, const FusionOutput& /*local*/
       fused[g] = sum;
     });
   }
-  const float* const l = fused;
-  const Thresholds t = thresholds();
-  std::int32_t* const out = global.decision.data().data();
-  // A cell left at the neutral log-odds 0 keeps its decision when 0 decides "unknown" (as it
-  // does unless the thresholds exclude 0); otherwise every covered cell is decided again.
-  const bool neutral_unknown = !(0.0f > t.occupied) && !(0.0f < t.free);
   input.forEachPastedCell(gg, lg, neutral_unknown ? changed : CellWindow::all(lg),
-                          [&](long g, long /*c*/) {
-                            out[g] = l[g] > t.occupied ? 1 : (l[g] < t.free ? kFree : kUnknown);
-                          });
+                          [&](long g, long /*c*/) { out[g] = decide(fused[g]); });
 }
 
 }  // namespace gridfuse::plugins

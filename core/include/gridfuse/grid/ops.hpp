@@ -63,6 +63,7 @@ GRIDFUSE_API void paste(Grid& global, const Grid& local, const Pose2D& pose, Pas
 /// Where `paste` already knows `observedWindow(local)` and may replay a `PastePlan`: the same
 /// result as `paste(global, local, pose, rule)`. The plan is used when it covers this paste (see
 /// `PastePlan::covers`); otherwise, or when `plan` is null, the window is stepped as usual.
+/// @pre a masked plan's mask holds every cell that `local` observes.
 GRIDFUSE_API void paste(Grid& global, const Grid& local, const Pose2D& pose, PasteRule rule,
                         const CellWindow& observed, const PastePlan* plan);
 

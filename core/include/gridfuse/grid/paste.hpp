@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -157,24 +158,30 @@ void forEachPastedCell(const GridGeometry& global, const GridGeometry& local, co
   }
 }
 
-/// One paste correspondence, stepped once and kept: `forEach(f)` makes exactly the calls of
+/// One paste correspondence, stepped once and kept: `forEach(f)` makes the calls of
 /// `forEachPastedCell(global, local, pose, window, f)`, in the same order, from a list of runs
-/// (a run is a stretch of consecutive global cells of one row and the local cells they take).
-/// The host builds one per cycle for the window of cells its sensors observed, after the global
-/// maps have grown, and pastes every map through it; accumulating algorithms get it in
-/// `FusionInput::paste`. Replaying the list costs a fraction of stepping a rotated paste, which
-/// a cycle would otherwise do once per map.
+/// (a run is a stretch of consecutive global cells of one row and the local cells they take) —
+/// with a mask (one byte per local cell), only the calls whose local cell's byte is nonzero.
+/// The host builds one per rotated cycle, after the global maps have grown, for the window of
+/// cells its sensors observed and masked to the cells some sensor observed, and pastes every map
+/// through it; accumulating algorithms get it in `FusionInput::paste`. Replaying the list costs
+/// a fraction of stepping a rotated paste, which a cycle would otherwise do once per map, and
+/// visits only the observed cells (a laser's rays cover a fraction of their bounding box).
 class GRIDFUSE_API PastePlan {
  public:
+  /// @param mask empty, or one byte per cell of `local` (only those in `window` are read).
   PastePlan(const GridGeometry& global, const GridGeometry& local, const Pose2D& pose,
-            const CellWindow& window);
+            const CellWindow& window, std::span<const std::uint8_t> mask = {});
 
   /// The local window the plan was built for.
   [[nodiscard]] const CellWindow& window() const { return window_; }
+  /// Whether only the cells of a mask are in the plan.
+  [[nodiscard]] bool masked() const { return masked_; }
 
-  /// Whether the plan is the paste of `local` into `global` at `pose` and its window holds
-  /// `window`. A caller whose `f` changes nothing for local cells outside `window` may then
-  /// use `forEach` for `forEachPastedCell(global, local, pose, window, f)`.
+  /// Whether the plan is of the paste of `local` into `global` at `pose` and its window holds
+  /// `window`. A caller whose `f` changes nothing for local cells outside `window` (nor, for a
+  /// masked plan, for cells the mask leaves out) may then use `forEach` for
+  /// `forEachPastedCell(global, local, pose, window, f)`.
   [[nodiscard]] bool covers(const GridGeometry& global, const GridGeometry& local,
                             const Pose2D& pose, const CellWindow& window) const {
     return global == global_ && local == local_ && pose.x == pose_.x && pose.y == pose_.y &&
@@ -184,7 +191,7 @@ class GRIDFUSE_API PastePlan {
   /// Whether the plan is exactly `forEachPastedCell(global, local, pose, window, ·)`.
   [[nodiscard]] bool is(const GridGeometry& global, const GridGeometry& local, const Pose2D& pose,
                         const CellWindow& window) const {
-    return covers(global, local, pose, window) && window == window_;
+    return !masked_ && covers(global, local, pose, window) && window == window_;
   }
 
   /// Calls `f(global_cell, local_cell)` for every cell of the correspondence, in order.
@@ -208,6 +215,7 @@ class GRIDFUSE_API PastePlan {
   GridGeometry global_, local_;
   Pose2D pose_;
   CellWindow window_;
+  bool masked_ = false;
   std::vector<Run> runs_;
   std::vector<std::int32_t> cells_;  ///< local cells, flat (a local grid has < 2^31 cells)
 };

@@ -36,9 +36,9 @@ struct FusionInput {
   bool layers = true;
   /// Per grid, its `observedWindow` when the host knows it (empty: not known).
   std::span<const CellWindow> observed;
-  /// In `accumulate` of a rotated cycle: the host's paste correspondence for the window of cells
-  /// that any grid observed, for the global map as grown this cycle (null otherwise). See
-  /// `forEachObservedCell`.
+  /// In `accumulate` of a rotated cycle: the host's paste correspondence for the cells that some
+  /// grid observed (a `PastePlan` for the union of their windows, masked to those cells), for the
+  /// global map as grown this cycle (null otherwise). See `forEachObservedCell`.
   const PastePlan* paste = nullptr;
 
   [[nodiscard]] bool isFresh(std::size_t sensor) const {
@@ -59,9 +59,10 @@ struct FusionInput {
       ::gridfuse::forEachPastedCell(global, local, pose, window, std::forward<F>(f));
     }
   }
-  /// `forEachPastedCell(global, local, pose, window, f)` for an `f` that changes nothing for
-  /// local cells outside `window` (an unknown cell adds no evidence): replays `paste` when it
-  /// covers the window, which is much cheaper than stepping a rotated paste again.
+  /// `forEachPastedCell(global, local, pose, window, f)` for an `f` that changes nothing for a
+  /// local cell outside `window` or unknown in every grid it reads (an unknown cell adds no
+  /// evidence): replays `paste` when it covers the window, which visits only observed cells and
+  /// is much cheaper than stepping a rotated paste again.
   template <typename F>
   void forEachObservedCell(const GridGeometry& global, const GridGeometry& local,
                            const CellWindow& window, F&& f) const {
