@@ -155,13 +155,24 @@ PastePlan::PastePlan(const GridGeometry& global, const GridGeometry& local, cons
     throw Error("PastePlan: a mask of " + std::to_string(mask.size()) + " bytes for " +
                 std::to_string(local.cells()) + " cells");
   const std::uint8_t* const m = mask.data();
-  forEachPastedCell(global, local, pose, window, [&](long g, long l) {
-    if (m != nullptr && m[l] == 0) return;
-    if (runs_.empty() || runs_.back().global + runs_.back().count != g)
-      runs_.push_back({g, static_cast<long>(cells_.size()), 0});
-    ++runs_.back().count;
-    cells_.push_back(static_cast<std::int32_t>(l));
+  // Every pair is written and kept only when its cell is in the mask: no branch on the mask,
+  // whose bytes follow the rays and would be mispredicted.
+  forEachPastedRun(global, local, pose, window, [&](long g, const long* l, long count) {
+    const auto at = static_cast<std::size_t>(size_);
+    global_cells_.resize(at + static_cast<std::size_t>(count));
+    local_cells_.resize(at + static_cast<std::size_t>(count));
+    long* __restrict__ const gs = global_cells_.data() + at;
+    std::int32_t* __restrict__ const ls = local_cells_.data() + at;
+    long n = 0;
+    for (long k = 0; k < count; ++k) {
+      gs[n] = g + k;
+      ls[n] = static_cast<std::int32_t>(l[k]);
+      n += m == nullptr || m[l[k]] != 0 ? 1 : 0;
+    }
+    size_ += n;
   });
+  global_cells_.resize(static_cast<std::size_t>(size_));
+  local_cells_.resize(static_cast<std::size_t>(size_));
 }
 
 namespace {

@@ -174,10 +174,10 @@ struct RunState {
   /// map that grows too large is blamed on.
   std::array<double, 4> pose_extent{};
   std::array<std::string, 4> pose_extent_where;
-  std::vector<Grid> inputs;            ///< this cycle's local grids, shifted and faulted
-  std::vector<std::uint8_t> fresh;     ///< per sensor: a new local grid since the last cycle
-  std::vector<CellWindow> windows;     ///< per sensor: `observedWindow` of its input
-  CellWindow observed_window;          ///< their union
+  std::vector<Grid> inputs;         ///< this cycle's local grids, shifted and faulted
+  std::vector<std::uint8_t> fresh;  ///< per sensor: a new local grid since the last cycle
+  std::vector<CellWindow> windows;  ///< per sensor: `observedWindow` of its input
+  CellWindow observed_window;       ///< their union
   /// Per local cell in the rows of `observed_window`: some input is not unknown there.
   std::vector<std::uint8_t> observed;
   std::chrono::steady_clock::time_point wall0;  ///< when the run started

@@ -173,7 +173,7 @@ long stateCode(std::span<const Grid> grids, long c) {
   long code = 0;
   for (std::size_t i = grids.size(); i-- > 0;) {
     const std::int32_t x = grids[i].data().data()[c];
-    code = 3 * code + (x > 0 ? 2 : (x != kUnknown ? 1 : 0));
+    code = 3 * code + (x > 0) + (x != kUnknown);
   }
   return code;
 }
@@ -253,29 +253,67 @@ FusionOutput Evidential::fuse(const FusionInput& input) {
   float* const con = input.layers ? conflict.grid.data().data() : nullptr;
   const std::vector<std::uint8_t> all;
   const std::vector<Mass> table = massTable(all);
-  const std::vector<TypeICounts> counts =
-      fuseTiles(grids, fused, options_.learn_reliability,
-                [&](const std::int32_t* const* in, long base, long m, std::int32_t* out) {
-                  long occupied = 0;
-                  for (long c = 0; c < m; ++c) {
-                    bool observed = false;
-                    for (std::size_t i = 0; i < n && !observed; ++i)
-                      observed = in[i][base + c] != kUnknown;
-                    if (!observed) {
-                      out[c] = kUnknown;  // vacuous: BetP 0.5, no conflict (the layers' fill)
-                      continue;
-                    }
-                    const Mass mass = table.empty() ? cellMass(grids, base + c, all)
-                                                    : table[stateCode(grids, base + c)];
-                    out[c] = decide(mass);
-                    if (bet != nullptr) {
-                      bet[base + c] = static_cast<float>(mass.betP());
-                      con[base + c] = static_cast<float>(mass.k);
-                    }
-                    occupied += out[c] > 0 ? 1 : 0;
-                  }
-                  return occupied;
-                });
+  // Cells no sensor observed are vacuous: unknown, and the layers' fill.
+  CellWindow seen;
+  for (std::size_t i = 0; i < n; ++i) seen = seen.united(input.observedWindow(i));
+  const CellRange range = rowsOf(seen, g.cols());
+  if (!table.empty()) {
+    // Each combination of sensor states decided once; cells are then a table lookup. A cell no
+    // sensor observed (state 0) stays unknown, vacuous: BetP 0.5, no conflict (the layers' fill).
+    std::vector<std::int32_t> decision(table.size(), kUnknown);
+    for (std::size_t code = 1; code < table.size(); ++code) decision[code] = decide(table[code]);
+    const std::int32_t* const dec = decision.data();
+    const std::vector<TypeICounts> counts = fuseTiles(
+        grids, fused, options_.learn_reliability,
+        [&](const std::int32_t* const* in, long base, long m, std::int32_t* out) {
+          long occupied = 0;
+          for (long c = 0; c < m; ++c) {
+            long code = 0;
+            for (std::size_t i = n; i-- > 0;) {
+              const std::int32_t x = in[i][base + c];
+              code = 3 * code + (x > 0) + (x != kUnknown);  // 2, 1 or 0, without a branch
+            }
+            out[c] = dec[code];
+            occupied += dec[code] > 0 ? 1 : 0;
+            if (bet != nullptr && code != 0) {
+              bet[base + c] = static_cast<float>(table[code].betP());
+              con[base + c] = static_cast<float>(table[code].k);
+            }
+          }
+          return occupied;
+        },
+        range);
+    for (std::size_t i = 0; i < counts.size(); ++i)
+      reliability_[i].push(typeIFromCounts(counts[i]).um());
+    FusionOutput out{std::move(fused), std::move(reports), {}, true};
+    if (input.layers) {
+      out.layers.push_back(std::move(probability));
+      out.layers.push_back(std::move(conflict));
+    }
+    return out;
+  }
+  const std::vector<TypeICounts> counts = fuseTiles(
+      grids, fused, options_.learn_reliability,
+      [&](const std::int32_t* const* in, long base, long m, std::int32_t* out) {
+        long occupied = 0;
+        for (long c = 0; c < m; ++c) {
+          bool observed = false;
+          for (std::size_t i = 0; i < n && !observed; ++i) observed = in[i][base + c] != kUnknown;
+          if (!observed) {
+            out[c] = kUnknown;  // vacuous: BetP 0.5, no conflict (the layers' fill)
+            continue;
+          }
+          const Mass mass = cellMass(grids, base + c, all);
+          out[c] = decide(mass);
+          if (bet != nullptr) {
+            bet[base + c] = static_cast<float>(mass.betP());
+            con[base + c] = static_cast<float>(mass.k);
+          }
+          occupied += out[c] > 0 ? 1 : 0;
+        }
+        return occupied;
+      },
+      range);
   for (std::size_t i = 0; i < counts.size(); ++i)
     reliability_[i].push(typeIFromCounts(counts[i]).um());
   FusionOutput out{std::move(fused), std::move(reports), {}, true};
@@ -331,22 +369,22 @@ void Evidential::accumulate(const FusionInput& input, const FusionOutput& /*loca
     window = window.united(input.observedWindow(i));
   }
   // Cells no fresh sensor observed are left as they are.
-  input.forEachObservedCell(global.decision.geometry(), context().local_grid, window,
-                            [&](long g, long c) {
-                      bool observed = false;
-                      for (std::size_t i = 0; i < n && !observed; ++i)
-                        observed = fresh[i] != 0 && input.grids[i].data().data()[c] != kUnknown;
-                      if (!observed) return;
-                      const Mass now = table.empty() ? cellMass(input.grids, c, fresh)
-                                                     : table[stateCode(input.grids, c)];
-                      const Mass stored = discount({mo[g], mf[g], 1.0 - mo[g] - mf[g], 0.0}, keep);
-                      const Mass m = combinePair(stored, now, options_.rule);
-                      mo[g] = static_cast<float>(m.o);
-                      mf[g] = static_cast<float>(m.f);
-                      bet[g] = static_cast<float>(m.betP());
-                      con[g] = static_cast<float>(m.k);
-                      out[g] = decide(m);
-                    });
+  input.forEachObservedCell(
+      global.decision.geometry(), context().local_grid, window, [&](long g, long c) {
+        bool observed = false;
+        for (std::size_t i = 0; i < n && !observed; ++i)
+          observed = fresh[i] != 0 && input.grids[i].data().data()[c] != kUnknown;
+        if (!observed) return;
+        const Mass now =
+            table.empty() ? cellMass(input.grids, c, fresh) : table[stateCode(input.grids, c)];
+        const Mass stored = discount({mo[g], mf[g], 1.0 - mo[g] - mf[g], 0.0}, keep);
+        const Mass m = combinePair(stored, now, options_.rule);
+        mo[g] = static_cast<float>(m.o);
+        mf[g] = static_cast<float>(m.f);
+        bet[g] = static_cast<float>(m.betP());
+        con[g] = static_cast<float>(m.k);
+        out[g] = decide(m);
+      });
 }
 
 void Evidential::accumulatePerSensor(const FusionInput& input,
@@ -371,8 +409,8 @@ void Evidential::accumulatePerSensor(const FusionInput& input,
     const std::int32_t* const s = input.grids[i].data().data();
     input.forEachObservedCell(gg, lg, w, [&](long g, long c) {
       if (s[c] == kUnknown) return;
-      const Mass now = table.empty() ? cellMass(input.grids, c, only)
-                                     : table[stateCode(input.grids, c)];
+      const Mass now =
+          table.empty() ? cellMass(input.grids, c, only) : table[stateCode(input.grids, c)];
       const Mass stored = discount({mo[g], mf[g], 1.0 - mo[g] - mf[g], 0.0}, keep);
       const Mass m = combinePair(stored, now, options_.rule);
       mo[g] = static_cast<float>(m.o);

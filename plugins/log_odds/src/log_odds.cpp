@@ -1,11 +1,13 @@
 #include "log_odds.hpp"
 
+#include <algorithm>
 #include <cstring>
 #include <gridfuse/grid/ops.hpp>
 #include <gridfuse/grid/paste.hpp>
 #include <gridfuse/kernels/fuse_tiles.hpp>
 #include <gridfuse/kernels/simd.hpp>
 #include <gridfuse/plugin/api.hpp>
+#include <optional>
 
 namespace gridfuse::plugins {
 
@@ -208,12 +210,25 @@ FusionOutput LogOdds::fuse(const FusionInput& input) {
   Layer layer{"log_odds", Layer::Kind::kLogOdds, 0.0f,
               WeightGrid(input.layers ? context().local_grid : GridGeometry(1, 1, 1.0, {0, 0}))};
   float* const l = input.layers ? layer.grid.data().data() : nullptr;
-  const std::vector<TypeICounts> counts =
-      fuseTiles(grids, fused, options_.online,
-                [&](const std::int32_t* const* in, long base, long m, std::int32_t* out) {
-                  return logOddsTile(in, static_cast<int>(n), base, m, hit_.data(), miss_.data(),
-                                     unknown_.data(), t, out, l ? l + base : nullptr);
-                });
+  // A cell no sensor observed keeps log-odds 0 (the layer's fill) and is unknown (the grid's)
+  // when unknown cells add nothing and 0 is neutral: only the observed rows are fused then.
+  const bool unknown_adds =
+      std::any_of(unknown_.begin(), unknown_.end(), [](float u) { return u != 0.0f; });
+  const bool zero_neutral =
+      t.lmin <= 0.0f && 0.0f <= t.lmax && !(0.0f > t.occupied) && !(0.0f < t.free);
+  std::optional<CellRange> range;
+  if (!unknown_adds && zero_neutral) {
+    CellWindow observed;
+    for (std::size_t i = 0; i < n; ++i) observed = observed.united(input.observedWindow(i));
+    range = rowsOf(observed, context().local_grid.cols());
+  }
+  const std::vector<TypeICounts> counts = fuseTiles(
+      grids, fused, options_.online,
+      [&](const std::int32_t* const* in, long base, long m, std::int32_t* out) {
+        return logOddsTile(in, static_cast<int>(n), base, m, hit_.data(), miss_.data(),
+                           unknown_.data(), t, out, l ? l + base : nullptr);
+      },
+      range);
   for (std::size_t i = 0; i < counts.size(); ++i)
     reliability_[i].push(typeIFromCounts(counts[i]).um());
   FusionOutput out{std::move(fused), std::move(reports), {}, true};
@@ -245,14 +260,12 @@ void LogOdds::accumulate(const FusionInput& input, const FusionOutput& /*local*/
   // A cell left at the neutral log-odds 0 keeps its decision when 0 decides "unknown" (as it
   // does unless the thresholds exclude 0); otherwise every covered cell is decided again.
   const bool neutral_unknown = !(0.0f > t.occupied) && !(0.0f < t.free);
-  const auto decide = [&](float l) {
-    return l > t.occupied ? 1 : (l < t.free ? kFree : kUnknown);
-  };
+  const auto decide = [&](float l) { return l > t.occupied ? 1 : (l < t.free ? kFree : kUnknown); };
   // With the host's plan, one pass over the observed cells: each fresh sensor's evidence in
   // session order, then the cell's decision. Only observed cells change, and every other cell's
   // decision is already that of its log-odds (both start neutral and change only here).
-  const bool unknown_adds = std::any_of(unknown_.begin(), unknown_.end(),
-                                        [](float u) { return u != 0.0f; });
+  const bool unknown_adds =
+      std::any_of(unknown_.begin(), unknown_.end(), [](float u) { return u != 0.0f; });
   if (!per_sensor && neutral_unknown && !unknown_adds && input.paste != nullptr &&
       input.paste->covers(gg, lg, input.pose, CellWindow{})) {
     std::vector<const std::int32_t*> fresh;

@@ -73,7 +73,14 @@ void forEachPastedCell(const GridGeometry& global, const GridGeometry& local, co
 /// cells (`observedWindow`).
 template <typename F>
 void forEachPastedCell(const GridGeometry& global, const GridGeometry& local, const Pose2D& pose,
-                       const CellWindow& window, F&& f) {
+                       const CellWindow& window, F&& f);
+
+/// The correspondence of `forEachPastedCell(global, local, pose, window, ·)` a run at a time:
+/// `run(first_global_cell, local_cells, count)` for each stretch of consecutive global cells of
+/// a row, the local cells they take in `local_cells[0, count)`; same cells, same order.
+template <typename Run>
+void forEachPastedRun(const GridGeometry& global, const GridGeometry& local, const Pose2D& pose,
+                      const CellWindow& window, Run&& run) {
   if (window.empty()) return;
   const GridGeometry& gg = global;
   const GridGeometry& lg = local;
@@ -82,15 +89,18 @@ void forEachPastedCell(const GridGeometry& global, const GridGeometry& local, co
   const long g_cols = gg.cols(), l_cols = lg.cols();
 
   if (isBlockPaste(gg, lg, pose)) {
-    // A whole-cell block.
+    // A whole-cell block: one run per row.
     const Eigen::Vector2d corner = q.apply(lg.origin()) - gg.origin();
     const int r_off = static_cast<int>(std::lround(corner.x() / c));
     const int c_off = static_cast<int>(std::lround(corner.y() / c));
     const int r0 = std::max(0, r_off + window.row0), r1 = std::min(gg.rows(), r_off + window.row1);
     const int c0 = std::max(0, c_off + window.col0), c1 = std::min(gg.cols(), c_off + window.col1);
+    if (c1 <= c0) return;
+    std::vector<long> cells(static_cast<std::size_t>(c1 - c0));
     for (int i = r0; i < r1; ++i) {
-      const long g_row = i * g_cols, l_row = static_cast<long>(i - r_off) * l_cols - c_off;
-      for (int j = c0; j < c1; ++j) f(g_row + j, l_row + j);
+      const long l_row = static_cast<long>(i - r_off) * l_cols - c_off;
+      for (int j = c0; j < c1; ++j) cells[static_cast<std::size_t>(j - c0)] = l_row + j;
+      run(i * g_cols + c0, cells.data(), static_cast<long>(c1 - c0));
     }
     return;
   }
@@ -139,31 +149,88 @@ void forEachPastedCell(const GridGeometry& global, const GridGeometry& local, co
   // so both tests are x ∈ [row0, row1) and y ∈ [col0, col1).
   const double x0 = std::max(0, window.row0), x1 = std::min<double>(rows, window.row1);
   const double y0 = std::max(0, window.col0), y1 = std::min<double>(cols, window.col1);
-  for (int i = wr0; i <= wr1; ++i) {
-    Eigen::Vector2d p = (inv.apply(gg.cellCenter({i, c0})) - lg.origin()) / lc;
-    const long g_row = i * g_cols;
-    int j = c0;
-    for (; j < wc0; ++j) p += step;
-    // Each coordinate moves monotonically along the row (a rounded sum of same-signed steps),
-    // so the cells that count are consecutive: the row ends where they end.
-    bool entered = false;
-    for (; j <= wc1; ++j, p += step) {
-      if (p.x() >= x0 && p.x() < x1 && p.y() >= y0 && p.y() < y1) {
-        entered = true;
-        f(g_row + j, static_cast<long>(p.x()) * l_cols + static_cast<long>(p.y()));
-      } else if (entered) {
-        break;
+  // Rows are stepped in groups, side by side: a row's position is a chain of additions, and
+  // the group's chains overlap. Each row's cells are collected, then handed on row by row.
+  // Each coordinate moves monotonically along a row (a rounded sum of same-signed steps), so a
+  // row's cells that count are consecutive: the group stops once every row has left them.
+  constexpr int kGroup = 4;
+  const int width = wc1 - wc0 + 1;
+  if (width <= 0) return;
+  std::vector<long> cells(static_cast<std::size_t>(kGroup) * static_cast<std::size_t>(width));
+  for (int i0 = wr0; i0 <= wr1; i0 += kGroup) {
+    const int rows_in_group = std::min(kGroup, wr1 - i0 + 1);
+    double px[kGroup], py[kGroup];
+    for (int r = 0; r < kGroup; ++r) {
+      const int i = i0 + std::min(r, rows_in_group - 1);
+      const Eigen::Vector2d p0 = (inv.apply(gg.cellCenter({i, c0})) - lg.origin()) / lc;
+      px[r] = p0.x();
+      py[r] = p0.y();
+    }
+    for (int j = c0; j < wc0; ++j) {
+      for (int r = 0; r < kGroup; ++r) {
+        px[r] += step.x();
+        py[r] += step.y();
       }
+    }
+    int first[kGroup], last[kGroup];  // each row's cells that count, as offsets from wc0
+    for (int r = 0; r < kGroup; ++r) first[r] = width, last[r] = -1;
+    for (int k = 0; k < width; ++k) {
+      for (int r = 0; r < kGroup; ++r) {
+        if (px[r] >= x0 && px[r] < x1 && py[r] >= y0 && py[r] < y1) {
+          cells[static_cast<std::size_t>(r * width + k)] =
+              static_cast<long>(px[r]) * l_cols + static_cast<long>(py[r]);
+          first[r] = std::min(first[r], k);
+          last[r] = k;
+        }
+        px[r] += step.x();
+        py[r] += step.y();
+      }
+      if ((k & 15) == 15) {
+        bool ended = true;
+        for (int r = 0; r < rows_in_group; ++r) ended = ended && last[r] >= 0 && last[r] < k;
+        if (ended) break;
+      }
+    }
+    for (int r = 0; r < rows_in_group; ++r) {
+      if (last[r] < first[r]) continue;
+      const long* const row = cells.data() + static_cast<std::size_t>(r) * width;
+      run(static_cast<long>(i0 + r) * g_cols + wc0 + first[r], row + first[r],
+          static_cast<long>(last[r] - first[r] + 1));
     }
   }
 }
 
+template <typename F>
+void forEachPastedCell(const GridGeometry& global, const GridGeometry& local, const Pose2D& pose,
+                       const CellWindow& window, F&& f) {
+  if (window.empty()) return;
+  if (isBlockPaste(global, local, pose)) {
+    // A whole-cell block.
+    const GridGeometry& gg = global;
+    const double c = gg.cellCm();
+    const Pose2D q = snapToCells(gg, pose);
+    const long g_cols = gg.cols(), l_cols = local.cols();
+    const Eigen::Vector2d corner = q.apply(local.origin()) - gg.origin();
+    const int r_off = static_cast<int>(std::lround(corner.x() / c));
+    const int c_off = static_cast<int>(std::lround(corner.y() / c));
+    const int r0 = std::max(0, r_off + window.row0), r1 = std::min(gg.rows(), r_off + window.row1);
+    const int c0 = std::max(0, c_off + window.col0), c1 = std::min(gg.cols(), c_off + window.col1);
+    for (int i = r0; i < r1; ++i) {
+      const long g_row = i * g_cols, l_row = static_cast<long>(i - r_off) * l_cols - c_off;
+      for (int j = c0; j < c1; ++j) f(g_row + j, l_row + j);
+    }
+    return;
+  }
+  forEachPastedRun(global, local, pose, window, [&](long g, const long* l, long n) {
+    for (long k = 0; k < n; ++k) f(g + k, l[k]);
+  });
+}
+
 /// One paste correspondence, stepped once and kept: `forEach(f)` makes the calls of
-/// `forEachPastedCell(global, local, pose, window, f)`, in the same order, from a list of runs
-/// (a run is a stretch of consecutive global cells of one row and the local cells they take) —
-/// with a mask (one byte per local cell), only the calls whose local cell's byte is nonzero.
-/// The host builds one per rotated cycle, after the global maps have grown, for the window of
-/// cells its sensors observed and masked to the cells some sensor observed, and pastes every map
+/// `forEachPastedCell(global, local, pose, window, f)`, in the same order, from a list of cell
+/// pairs — with a mask (one byte per local cell), only the calls whose local cell's byte is
+/// nonzero. The host builds one per rotated cycle, after the global maps have grown, for the window
+/// of cells its sensors observed and masked to the cells some sensor observed, and pastes every map
 /// through it; accumulating algorithms get it in `FusionInput::paste`. Replaying the list costs
 /// a fraction of stepping a rotated paste, which a cycle would otherwise do once per map, and
 /// visits only the observed cells (a laser's rays cover a fraction of their bounding box).
@@ -197,27 +264,22 @@ class GRIDFUSE_API PastePlan {
   /// Calls `f(global_cell, local_cell)` for every cell of the correspondence, in order.
   template <typename F>
   void forEach(F&& f) const {
-    for (const Run& r : runs_) {
-      const std::int32_t* const l = cells_.data() + r.offset;
-      for (long k = 0; k < r.count; ++k) f(r.global + k, static_cast<long>(l[k]));
-    }
+    const long* const g = global_cells_.data();
+    const std::int32_t* const l = local_cells_.data();
+    for (long k = 0; k < size_; ++k) f(g[k], static_cast<long>(l[k]));
   }
 
   /// Cells in the correspondence.
-  [[nodiscard]] long size() const { return static_cast<long>(cells_.size()); }
+  [[nodiscard]] long size() const { return size_; }
 
  private:
-  struct Run {
-    long global = 0;  ///< flat index of the run's first global cell
-    long offset = 0;  ///< where its local cells start in `cells_`
-    long count = 0;
-  };
   GridGeometry global_, local_;
   Pose2D pose_;
   CellWindow window_;
   bool masked_ = false;
-  std::vector<Run> runs_;
-  std::vector<std::int32_t> cells_;  ///< local cells, flat (a local grid has < 2^31 cells)
+  long size_ = 0;
+  std::vector<long> global_cells_;         ///< flat global cells, ascending
+  std::vector<std::int32_t> local_cells_;  ///< the local cell each takes (< 2^31 cells)
 };
 
 }  // namespace gridfuse

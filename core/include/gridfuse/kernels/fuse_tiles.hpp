@@ -4,10 +4,12 @@
 // sensor's Type I agreement with it while the tile is still in L1.
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
 #include "gridfuse/grid/grid.hpp"
+#include "gridfuse/grid/paste.hpp"
 #include "gridfuse/kernels/tiles.hpp"
 #include "gridfuse/measures/performance.hpp"
 
@@ -28,21 +30,39 @@ inline void accumulateTypeI(const std::int32_t* __restrict__ ls,
   counts.ls_occupied += marked;
 }
 
+/// Cells [begin, end) of a grid, as row-major flat indices.
+struct CellRange {
+  long begin = 0;
+  long end = 0;
+};
+
+/// The whole rows of a grid with `cols` columns that hold `window` (the cells of a local grid a
+/// fusion must decide when every other cell is unknown in every input).
+[[nodiscard]] inline CellRange rowsOf(const CellWindow& window, int cols) {
+  if (window.empty()) return {};
+  return {static_cast<long>(window.row0) * cols, static_cast<long>(window.row1) * cols};
+}
+
 /// One tiled fusion pass with Type I feedback: for each tile of `kTileCells` cells,
 /// `decide(inputs, base, m, out)` writes the fused cells [base, base + m) to `out` (reading the
 /// sensor grids through `inputs`, one base pointer per sensor) and returns how many it made
 /// occupied; then, with `feedback`, every sensor's counts against the tile are accumulated while
 /// it is still in L1. Returns the complete counts, one per sensor (empty without `feedback`).
+///
+/// With `range`, only its cells are decided: the caller guarantees that every input is unknown
+/// outside it and that `fused` already holds there what `decide` makes of such cells.
 template <typename Decide>
 std::vector<TypeICounts> fuseTiles(std::span<const Grid> grids, Grid& fused, bool feedback,
-                                   Decide&& decide) {
+                                   Decide&& decide, std::optional<CellRange> range = {}) {
   std::vector<const std::int32_t*> inputs;
   for (const Grid& g : grids) inputs.push_back(g.data().data());
   std::int32_t* const out = fused.data().data();
   const long cells = fused.data().size();
+  const CellRange r = range.value_or(CellRange{0, cells});
   std::vector<TypeICounts> counts(feedback ? grids.size() : 0);
   long occupied = 0;
-  forEachTile(cells, [&](long base, long m) {
+  forEachTile(r.end - r.begin, [&](long first, long m) {
+    const long base = r.begin + first;
     occupied += decide(inputs.data(), base, m, out + base);
     for (std::size_t i = 0; i < counts.size(); ++i)
       accumulateTypeI(inputs[i] + base, out + base, m, counts[i]);

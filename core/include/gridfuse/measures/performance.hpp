@@ -76,8 +76,7 @@ GRIDFUSE_API TypeIRates typeI(const OccupiedCells& sensor, const Grid& fused, lo
 /// `typeIIRaw(sensor, fused)` from the sensor's occupied cells: bit for bit the same sum (the
 /// terms are added in storage order, as the whole-grid sum adds them; the others are +0).
 /// @pre `occupied` is `occupiedCells(sensor)`.
-GRIDFUSE_API double typeIIRaw(const OccupiedCells& occupied, const Grid& sensor,
-                              const Grid& fused);
+GRIDFUSE_API double typeIIRaw(const OccupiedCells& occupied, const Grid& sensor, const Grid& fused);
 
 /// Type II normalised across sensors: raw / max raw (all 0 if the max is 0) (algorithms.md §5.2).
 GRIDFUSE_API std::vector<double> typeIINormalized(const std::vector<double>& raw);
