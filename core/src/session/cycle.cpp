@@ -168,21 +168,31 @@ std::vector<FusionOutput> Session::Impl::fuseAll(const GridGeometry& local,
 void Session::Impl::markFree(detail::RunState& st, std::vector<FusionOutput>& fused) const {
   // Algorithms that decide only "occupied or not" leave free and unknown to the host: a cell they
   // do not occupy is free where some input observed it (occupied or free there), else unknown.
+  // Noted on the way: whether the result is unknown wherever no input observed anything (then
+  // the cycle's plan can paste it).
   const CellWindow& w = st.observed_window;
   const std::uint8_t* const seen = st.observed.data();
   const int rows = st.inputs.front().rows(), cols = st.inputs.front().cols();
-  for (FusionOutput& f : fused) {
-    if (f.evidence) continue;
-    std::int32_t* const p = f.fused.data().data();
+  st.fused_within.assign(fused.size(), -1);
+  for (std::size_t k = 0; k < fused.size(); ++k) {
+    if (fused[k].evidence) continue;
+    std::int32_t* const p = fused[k].fused.data().data();
+    int stray = 0;
     for (int i = 0; i < rows; ++i) {
       const long base = static_cast<long>(i) * cols;
       if (i >= w.row0 && i < w.row1) {
-        for (long c = base; c < base + cols; ++c)
+        for (long c = base; c < base + cols; ++c) {
           p[c] = p[c] > 0 ? p[c] : (seen[c] != 0 ? kFree : kUnknown);
+          stray |= (p[c] > 0) & (seen[c] == 0);
+        }
       } else {
-        for (long c = base; c < base + cols; ++c) p[c] = std::max(p[c], kUnknown);
+        for (long c = base; c < base + cols; ++c) {
+          p[c] = std::max(p[c], kUnknown);
+          stray |= p[c] > 0;
+        }
       }
     }
+    st.fused_within[k] = stray == 0 ? 1 : 0;
   }
 }
 
@@ -253,9 +263,16 @@ void Session::Impl::pasteAll(const SessionConfig& config, const FusionInput& inp
                                                         : observedWindow(g);
     };
     // The plan holds only the cells some input observed: a fused grid that marks others is
-    // stepped.
+    // stepped through its own window.
     const auto planFor = [&](const Grid& g) {
-      return input.paste != nullptr && withinObserved(st, g) ? input.paste : nullptr;
+      if (input.paste == nullptr) return static_cast<const PastePlan*>(nullptr);
+      const bool within = st.fused_within.size() == fused.size() && st.fused_within[f] >= 0
+                              ? st.fused_within[f] == 1
+                              : withinObserved(st, g);
+      return within ? input.paste : nullptr;
+    };
+    const auto windowFor = [&](const Grid& g, const PastePlan* plan) {
+      return plan != nullptr ? st.observed_window : pasteWindow(g);
     };
     if (slot.update.accumulate) {
       const GridGeometry before = slot.global.decision.geometry();
@@ -269,8 +286,9 @@ void Session::Impl::pasteAll(const SessionConfig& config, const FusionInput& inp
                           "') changed the shape of its global map");
       }
     } else if (fo.layers.empty()) {
-      paste(slot.global.decision, fo.fused, input.pose, slot.update.paste, pasteWindow(fo.fused),
-            planFor(fo.fused));
+      const PastePlan* const plan = planFor(fo.fused);
+      paste(slot.global.decision, fo.fused, input.pose, slot.update.paste,
+            windowFor(fo.fused, plan), plan);
     } else {
       const std::vector<WeightGrid*> global_layers =
           layersLike(slot.inst.cfg, slot.global, fo.layers);
@@ -283,8 +301,9 @@ void Session::Impl::pasteAll(const SessionConfig& config, const FusionInput& inp
         }
         local_layers.push_back(&l.grid);
       }
+      const PastePlan* const plan = planFor(fo.fused);
       pasteWithLayers(slot.global.decision, global_layers, fo.fused, local_layers, input.pose,
-                      slot.update.paste, pasteWindow(fo.fused), planFor(fo.fused));
+                      slot.update.paste, windowFor(fo.fused, plan), plan);
     }
   }
 }

@@ -180,6 +180,9 @@ struct RunState {
   CellWindow observed_window;       ///< their union
   /// Per local cell in the rows of `observed_window`: some input is not unknown there.
   std::vector<std::uint8_t> observed;
+  /// Per fusion output, once the host marked its free cells: 1 when it is unknown wherever no
+  /// input observed anything, 0 when not, −1 when not checked (evidence-aware outputs).
+  std::vector<int> fused_within;
   std::chrono::steady_clock::time_point wall0;  ///< when the run started
   std::shared_ptr<void> progress;               ///< the progress display (session.cpp)
   bool ended = false;                           ///< an end condition was met
