@@ -177,7 +177,8 @@ void forEachPastedRun(const GridGeometry& global, const GridGeometry& local, con
     for (int k = 0; k < width; ++k) {
       for (int r = 0; r < kGroup; ++r) {
         if (px[r] >= x0 && px[r] < x1 && py[r] >= y0 && py[r] < y1) {
-          cells[static_cast<std::size_t>(r * width + k)] =
+          cells[static_cast<std::size_t>(r) * static_cast<std::size_t>(width) +
+                static_cast<std::size_t>(k)] =
               static_cast<long>(px[r]) * l_cols + static_cast<long>(py[r]);
           first[r] = std::min(first[r], k);
           last[r] = k;
@@ -195,7 +196,7 @@ void forEachPastedRun(const GridGeometry& global, const GridGeometry& local, con
       if (last[r] < first[r]) continue;
       const long* const row = cells.data() + static_cast<std::size_t>(r) * width;
       run(static_cast<long>(i0 + r) * g_cols + wc0 + first[r], row + first[r],
-          static_cast<long>(last[r] - first[r] + 1));
+          static_cast<long>(last[r]) - first[r] + 1);
     }
   }
 }
