@@ -257,13 +257,14 @@ FusionOutput Evidential::fuse(const FusionInput& input) {
   CellWindow seen;
   for (std::size_t i = 0; i < n; ++i) seen = seen.united(input.observedWindow(i));
   const CellRange range = rowsOf(seen, g.cols());
+  std::vector<TypeICounts> counts;
   if (!table.empty()) {
     // Each combination of sensor states decided once; cells are then a table lookup. A cell no
     // sensor observed (state 0) stays unknown, vacuous: BetP 0.5, no conflict (the layers' fill).
     std::vector<std::int32_t> decision(table.size(), kUnknown);
     for (std::size_t code = 1; code < table.size(); ++code) decision[code] = decide(table[code]);
     const std::int32_t* const dec = decision.data();
-    const std::vector<TypeICounts> counts = fuseTiles(
+    counts = fuseTiles(
         grids, fused, options_.learn_reliability,
         [&](const std::int32_t* const* in, long base, long m, std::int32_t* out) {
           long occupied = 0;
@@ -283,37 +284,30 @@ FusionOutput Evidential::fuse(const FusionInput& input) {
           return occupied;
         },
         range);
-    for (std::size_t i = 0; i < counts.size(); ++i)
-      reliability_[i].push(typeIFromCounts(counts[i]).um());
-    FusionOutput out{std::move(fused), std::move(reports), {}, true};
-    if (input.layers) {
-      out.layers.push_back(std::move(probability));
-      out.layers.push_back(std::move(conflict));
-    }
-    return out;
+  } else {
+    counts = fuseTiles(
+        grids, fused, options_.learn_reliability,
+        [&](const std::int32_t* const* in, long base, long m, std::int32_t* out) {
+          long occupied = 0;
+          for (long c = 0; c < m; ++c) {
+            bool observed = false;
+            for (std::size_t i = 0; i < n && !observed; ++i) observed = in[i][base + c] != kUnknown;
+            if (!observed) {
+              out[c] = kUnknown;  // vacuous: BetP 0.5, no conflict (the layers' fill)
+              continue;
+            }
+            const Mass mass = cellMass(grids, base + c, all);
+            out[c] = decide(mass);
+            if (bet != nullptr) {
+              bet[base + c] = static_cast<float>(mass.betP());
+              con[base + c] = static_cast<float>(mass.k);
+            }
+            occupied += out[c] > 0 ? 1 : 0;
+          }
+          return occupied;
+        },
+        range);
   }
-  const std::vector<TypeICounts> counts = fuseTiles(
-      grids, fused, options_.learn_reliability,
-      [&](const std::int32_t* const* in, long base, long m, std::int32_t* out) {
-        long occupied = 0;
-        for (long c = 0; c < m; ++c) {
-          bool observed = false;
-          for (std::size_t i = 0; i < n && !observed; ++i) observed = in[i][base + c] != kUnknown;
-          if (!observed) {
-            out[c] = kUnknown;  // vacuous: BetP 0.5, no conflict (the layers' fill)
-            continue;
-          }
-          const Mass mass = cellMass(grids, base + c, all);
-          out[c] = decide(mass);
-          if (bet != nullptr) {
-            bet[base + c] = static_cast<float>(mass.betP());
-            con[base + c] = static_cast<float>(mass.k);
-          }
-          occupied += out[c] > 0 ? 1 : 0;
-        }
-        return occupied;
-      },
-      range);
   for (std::size_t i = 0; i < counts.size(); ++i)
     reliability_[i].push(typeIFromCounts(counts[i]).um());
   FusionOutput out{std::move(fused), std::move(reports), {}, true};

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "evidential.hpp"
 #include "fusion_test_support.hpp"
@@ -226,6 +228,34 @@ TEST(Evidential, ConfigurationErrors) {
             "test.yaml:1:39: params.sensors.US1.reliability: must be within [0, 1]");
   EXPECT_EQ(testing::configureError<Evidential>(evidentialInfo, ctx, "{free_threshold: 0.7}"),
             "test.yaml:1:26: params.free_threshold: must not exceed threshold");
+}
+
+TEST(Evidential, TabulatedStatesGiveTheDirectMasses) {
+  // Six sensors are fused through the table of sensor states, seven directly; a seventh sensor
+  // that observes nothing adds nothing, so both must give the same bits, for every rule and with
+  // learnt reliabilities (different per sensor after a cycle).
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> cell(-1, 3);
+  const GridGeometry g(9, 13, 5.0, {0.0, 0.0});
+  std::vector<Grid> six;
+  for (int k = 0; k < 6; ++k) {
+    Grid grid(g);
+    for (long c = 0; c < grid.data().size(); ++c) grid.data().data()[c] = std::max(cell(rng), -1);
+    six.push_back(grid);
+  }
+  std::vector<Grid> seven = six;
+  seven.emplace_back(g);
+  for (const char* rule : {"dempster", "yager", "pcr6"}) {
+    const std::string yaml = std::string("{rule: ") + rule + ", discounting: type1_um}";
+    Evidential a = make(6, yaml, g), b = make(7, yaml, g);
+    for (int cycle = 0; cycle < 3; ++cycle) {
+      const FusionOutput x = a.fuse({cycle, six, {}}), y = b.fuse({cycle, seven, {}});
+      EXPECT_EQ(x.fused, y.fused) << rule << " cycle " << cycle;
+      ASSERT_EQ(x.layers.size(), y.layers.size());
+      for (std::size_t l = 0; l < x.layers.size(); ++l)
+        EXPECT_TRUE(x.layers[l].grid == y.layers[l].grid) << rule << " layer " << l;
+    }
+  }
 }
 
 TEST(Evidential, VectorLanesAndTailDecideAlike) {
