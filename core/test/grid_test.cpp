@@ -399,10 +399,18 @@ TEST(Paste, APlanGivesTheSteppedPaste) {
     pasteWithLayers(planned, pl, local, ll, pose, rule, observedWindow(local), &plan);
     EXPECT_TRUE(planned == stepped) << static_cast<int>(rule);
     EXPECT_TRUE(planned_layer == stepped_layer) << static_cast<int>(rule);
-    Grid a(gg), b(gg);
+    Grid a(gg), b(gg), c(gg);
     paste(a, local, pose, rule);
     paste(b, local, pose, rule, observedWindow(local), &plan);
     EXPECT_TRUE(a == b) << static_cast<int>(rule);
+    // Masked to the observed cells, as the host builds it: fewer cells, the same map.
+    std::vector<std::uint8_t> mask(static_cast<std::size_t>(local.data().size()));
+    for (std::size_t k = 0; k < mask.size(); ++k) mask[k] = local.data().data()[k] != kUnknown;
+    const PastePlan masked(gg, local.geometry(), pose, CellWindow{5, 45, 0, 50}, mask);
+    EXPECT_LT(masked.size(), plan.size());
+    paste(c, local, pose, rule, observedWindow(local), &masked);
+    EXPECT_TRUE(a == c) << static_cast<int>(rule);
+    EXPECT_FALSE(masked.is(gg, local.geometry(), pose, CellWindow{5, 45, 0, 50}));
   }
 }
 

@@ -230,6 +230,12 @@ std::vector<Mass> Evidential::massTable(const std::vector<std::uint8_t>& use) co
   return table;
 }
 
+Mass Evidential::massAt(const std::vector<Mass>& table, std::span<const Grid> grids, long c,
+                        const std::vector<std::uint8_t>& use) const {
+  return table.empty() ? cellMass(grids, c, use)
+                       : table[static_cast<std::size_t>(stateCode(grids, c))];
+}
+
 Mass Evidential::cellMass(std::span<const Grid> grids, long c,
                           const std::vector<std::uint8_t>& use) const {
   return massOf([&](std::size_t i) { return grids[i].data().data()[c]; }, use);
@@ -369,8 +375,7 @@ void Evidential::accumulate(const FusionInput& input, const FusionOutput& /*loca
         for (std::size_t i = 0; i < n && !observed; ++i)
           observed = fresh[i] != 0 && input.grids[i].data().data()[c] != kUnknown;
         if (!observed) return;
-        const Mass now =
-            table.empty() ? cellMass(input.grids, c, fresh) : table[stateCode(input.grids, c)];
+        const Mass now = massAt(table, input.grids, c, fresh);
         const Mass stored = discount({mo[g], mf[g], 1.0 - mo[g] - mf[g], 0.0}, keep);
         const Mass m = combinePair(stored, now, options_.rule);
         mo[g] = static_cast<float>(m.o);
@@ -403,8 +408,7 @@ void Evidential::accumulatePerSensor(const FusionInput& input,
     const std::int32_t* const s = input.grids[i].data().data();
     input.forEachObservedCell(gg, lg, w, [&](long g, long c) {
       if (s[c] == kUnknown) return;
-      const Mass now =
-          table.empty() ? cellMass(input.grids, c, only) : table[stateCode(input.grids, c)];
+      const Mass now = massAt(table, input.grids, c, only);
       const Mass stored = discount({mo[g], mf[g], 1.0 - mo[g] - mf[g], 0.0}, keep);
       const Mass m = combinePair(stored, now, options_.rule);
       mo[g] = static_cast<float>(m.o);

@@ -71,6 +71,9 @@ class Evidential final : public FusionAlgorithm {
   // `stateCode`; empty for more sensors.
   static constexpr std::size_t kTabulated = 6;
   [[nodiscard]] std::vector<Mass> massTable(const std::vector<std::uint8_t>& use) const;
+  // cellMass(grids, c, use), from `table` (massTable(use)) when there is one.
+  [[nodiscard]] Mass massAt(const std::vector<Mass>& table, std::span<const Grid> grids, long c,
+                            const std::vector<std::uint8_t>& use) const;
 
   EvidentialOptions options_;
   std::vector<SmoothedMeasure> reliability_;  // per sensor

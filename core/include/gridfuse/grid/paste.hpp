@@ -243,8 +243,6 @@ class GRIDFUSE_API PastePlan {
 
   /// The local window the plan was built for.
   [[nodiscard]] const CellWindow& window() const { return window_; }
-  /// Whether only the cells of a mask are in the plan.
-  [[nodiscard]] bool masked() const { return masked_; }
 
   /// Whether the plan is of the paste of `local` into `global` at `pose` and its window holds
   /// `window`. A caller whose `f` changes nothing for local cells outside `window` (nor, for a
