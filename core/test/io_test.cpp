@@ -1,7 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <charconv>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include <unistd.h>
 #include <sstream>
@@ -126,6 +129,26 @@ TEST(Csv, RoundTripAndLayout) {
   EXPECT_EQ(out.str(), "0,12,-3\n4,5,600\n");
   std::istringstream in(out.str());
   EXPECT_TRUE((readCsvArray(in, "x.csv") == g.data()).all());
+}
+
+TEST(Csv, WeightsAreTheShortestTextOfEachValue) {
+  // Runs of one value, values that compare equal but print differently (0 and -0), the longest
+  // texts a float has, NaN and infinities: every field is what to_chars writes for its value.
+  WeightGrid w(GridGeometry(3, 5, 5, {0, 0}), 0.5f);
+  w(0, 1) = -0.0f, w(0, 2) = 0.0f, w(0, 3) = -1.17549435e-38f, w(0, 4) = 0.1f;
+  w(1, 0) = std::numeric_limits<float>::quiet_NaN(), w(1, 1) = -INFINITY;
+  w(1, 2) = 3.4028235e38f, w(1, 3) = 1e-45f, w(2, 4) = 0.33333334f;
+  std::string expected;
+  for (int i = 0; i < w.rows(); ++i) {
+    for (int j = 0; j < w.cols(); ++j) {
+      char buf[32];
+      expected.append(j ? "," : "").append(buf, std::to_chars(buf, buf + 32, w(i, j)).ptr);
+    }
+    expected += '\n';
+  }
+  EXPECT_EQ(weightCsv(w), expected);
+  EXPECT_EQ(weightCsv(w).substr(0, 28), "0.5,-0,0,-1.1754944e-38,0.1\n");
+  EXPECT_EQ(weightCsv(WeightGrid(GridGeometry(1, 1, 5, {0, 0}), -0.0f)), "-0\n");
 }
 
 TEST(Csv, MalformedInputNamesTheLine) {

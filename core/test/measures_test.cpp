@@ -61,6 +61,24 @@ TEST(SparseMeasures, BitForBitTheWholeGridMeasures) {
   EXPECT_EQ(typeIIRaw(occupiedCells(empty), empty, empty), 0.0);
 }
 
+TEST(SparseMeasures, ARowRangeReadsOnlyItsRows) {
+  // Occupied cells in rows 3 and 5 of a 9-row grid: any range holding both rows gives the whole
+  // grid's list and count; a range leaving one out leaves its cells out; ranges are clamped.
+  Grid g(GridGeometry(9, 70, 5, {0, 0}), kFree);
+  g(3, 0) = 1, g(3, 69) = 2, g(5, 64) = 7;
+  const OccupiedCells whole = occupiedCells(g);
+  ASSERT_EQ(whole.index, (std::vector<long>{3 * 70, 3 * 70 + 69, 5 * 70 + 64}));
+  for (const auto& [r0, r1] : {std::pair{3, 6}, {0, 9}, {-4, 100}, {2, 7}}) {
+    EXPECT_EQ(occupiedCells(g, r0, r1).index, whole.index) << r0 << ".." << r1;
+    EXPECT_EQ(occupiedCells(g, r0, r1).cells, whole.cells);
+    EXPECT_EQ(countOccupied(g, r0, r1), 3);
+  }
+  EXPECT_EQ(occupiedCells(g, 4, 9).index, (std::vector<long>{5 * 70 + 64}));
+  EXPECT_EQ(countOccupied(g, 0, 5), 2);
+  EXPECT_EQ(countOccupied(g, 6, 3), 0);
+  EXPECT_TRUE(occupiedCells(g, 6, 3).index.empty());
+}
+
 TEST(TypeI, RatesNormalisedByTheFusedClasses) {
   // fused: 2 occupied, 2 empty; LS agrees on one occupied and one empty cell.
   const Grid fused = make(1, 4, {1, 3, 0, 0});

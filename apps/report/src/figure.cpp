@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <functional>
 #include <memory>
@@ -372,14 +373,18 @@ MapFrame MapFrame::around(std::span<const Grid* const> evidence, std::span<const
   // What was mapped is where the occupied cells are — free rays through windows and doors reach
   // far beyond the building — without the stray 0.2 % at either end of each axis.
   std::vector<double> xs, ys;
+  // (Storage order; the order statistics below do not depend on the order of the cells.)
   for (const Grid* g : evidence) {
     const GridGeometry& q = g->geometry();
-    for (int j = 0; j < g->cols(); ++j)
-      for (int i = 0; i < g->rows(); ++i) {
-        if ((*g)(i, j) <= 0) continue;
+    const std::int32_t* const d = g->data().data();
+    for (int i = 0; i < g->rows(); ++i) {
+      const std::int32_t* const row = d + static_cast<long>(i) * g->cols();
+      for (int j = 0; j < g->cols(); ++j) {
+        if (row[j] <= 0) continue;
         xs.push_back(q.origin().x() + i * q.cellCm());
         ys.push_back(q.origin().y() + j * q.cellCm());
       }
+    }
   }
   if (!xs.empty()) {
     const std::size_t n = xs.size();

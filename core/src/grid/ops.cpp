@@ -300,9 +300,20 @@ BasicGrid<T> grow(const BasicGrid<T>& grid, const Eigen::Vector2d& lo, const Eig
   const int grow_hi_r = static_cast<int>(add[2]), grow_hi_c = static_cast<int>(add[3]);
   const GridGeometry ng(g.rows() + grow_lo_r + grow_hi_r, g.cols() + grow_lo_c + grow_hi_c, c,
                         o - c * Eigen::Vector2d(grow_lo_r, grow_lo_c));
-  BasicGrid<T> out(ng, fill);
-  out.data().block(grow_lo_r, grow_lo_c, g.rows(), g.cols()) = grid.data();
-  return out;
+  // Row by row, the old cells copied and only the new border filled: each cell written once.
+  typename BasicGrid<T>::Array a(ng.rows(), ng.cols());
+  const long cols = ng.cols(), old_cols = g.cols();
+  T* const dst = a.data();
+  const T* const src = grid.data().data();
+  std::fill(dst, dst + grow_lo_r * cols, fill);
+  for (long i = 0; i < g.rows(); ++i) {
+    T* const row = dst + (grow_lo_r + i) * cols;
+    std::fill(row, row + grow_lo_c, fill);
+    std::copy(src + i * old_cols, src + (i + 1) * old_cols, row + grow_lo_c);
+    std::fill(row + grow_lo_c + old_cols, row + cols, fill);
+  }
+  std::fill(dst + (grow_lo_r + g.rows()) * cols, dst + a.size(), fill);
+  return BasicGrid<T>(ng, std::move(a));
 }
 
 }  // namespace

@@ -1,6 +1,9 @@
 #include "gridfuse/io/grid_csv.hpp"
 
+#include <bit>
 #include <charconv>
+#include <cstdint>
+#include <cstring>
 #include <fstream>
 #include <istream>
 #include <ostream>
@@ -12,32 +15,60 @@
 
 namespace gridfuse {
 
+namespace {
+
+// Appends row `i` of `grid` to `out` as one CSV line; `format(value, at)` writes a value of at
+// most `max_chars` characters at `at` and returns its end.
+template <typename T, typename Format>
+void appendCsvRow(std::string& out, const BasicGrid<T>& grid, int i, std::size_t max_chars,
+                  Format&& format) {
+  const std::size_t at = out.size();
+  const auto cols = static_cast<std::size_t>(grid.cols());
+  out.resize(at + cols * (max_chars + 1) + 1);
+  char* const begin = out.data() + at;
+  char* p = begin;
+  const T* const row = grid.data().data() + static_cast<long>(i) * grid.cols();
+  for (std::size_t j = 0; j < cols; ++j) {
+    if (j != 0) *p++ = ',';
+    p = format(row[j], p);
+  }
+  *p++ = '\n';
+  out.resize(at + static_cast<std::size_t>(p - begin));
+}
+
+}  // namespace
+
 void writeCsv(std::ostream& out, const Grid& grid) {
+  constexpr std::size_t kMaxChars = 11;  // -2147483648
+  const auto format = [](std::int32_t v, char* at) {
+    return std::to_chars(at, at + kMaxChars, v).ptr;
+  };
   std::string line;
-  char buf[16];
   for (int i = 0; i < grid.rows(); ++i) {
     line.clear();
-    for (int j = 0; j < grid.cols(); ++j) {
-      if (j) line.push_back(',');
-      const auto res = std::to_chars(buf, buf + sizeof buf, grid(i, j));
-      line.append(buf, res.ptr);
-    }
-    line.push_back('\n');
+    appendCsvRow(line, grid, i, kMaxChars, format);
     out << line;
   }
 }
 
 std::string weightCsv(const WeightGrid& grid) {
-  std::string out;
-  char buf[32];
-  for (int i = 0; i < grid.rows(); ++i) {
-    for (int j = 0; j < grid.cols(); ++j) {
-      if (j) out.push_back(',');
-      const auto res = std::to_chars(buf, buf + sizeof buf, grid(i, j));
-      out.append(buf, res.ptr);
+  // The shortest text that reads back as the same float; a map holds few distinct values (most
+  // cells keep the neutral one), so the text of the last value met is kept and copied.
+  constexpr std::size_t kMaxChars = 16;  // -1.17549435e-38 is 15
+  std::uint32_t last_bits = 0;
+  char last[kMaxChars];
+  std::size_t last_len = 0;
+  const auto format = [&](float v, char* at) {
+    const auto bits = std::bit_cast<std::uint32_t>(v);
+    if (last_len == 0 || bits != last_bits) {
+      last_len = static_cast<std::size_t>(std::to_chars(last, last + kMaxChars, v).ptr - last);
+      last_bits = bits;
     }
-    out.push_back('\n');
-  }
+    std::memcpy(at, last, kMaxChars);  // fixed length: one copy, the rest overwritten later
+    return at + last_len;
+  };
+  std::string out;
+  for (int i = 0; i < grid.rows(); ++i) appendCsvRow(out, grid, i, kMaxChars, format);
   return out;
 }
 

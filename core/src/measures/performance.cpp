@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <utility>
 
 namespace gridfuse {
 
@@ -64,15 +65,27 @@ double typeIIRaw(const Grid& sensor, const Grid& fused) {
   return both.select(((s - f) / f.max(1.0)).square(), 0.0).sum();
 }
 
-OccupiedCells occupiedCells(const Grid& sensor) {
+namespace {
+
+// The flat cells of rows [row0, row1) of `grid`, clamped to the grid.
+std::pair<long, long> rowCells(const Grid& grid, int row0, int row1) {
+  const long cols = grid.cols();
+  const int r0 = std::clamp(row0, 0, grid.rows()), r1 = std::clamp(row1, r0, grid.rows());
+  return {r0 * cols, r1 * cols};
+}
+
+}  // namespace
+
+OccupiedCells occupiedCells(const Grid& sensor, int row0, int row1) {
   OccupiedCells out;
   const std::int32_t* const d = sensor.data().data();
   out.cells = sensor.data().size();
+  const auto [begin, end] = rowCells(sensor, row0, row1);
   // Blocks of 64 cells are tested with one branch (the block's maximum vectorises); the few
   // blocks holding an occupied cell are then read cell by cell.
   constexpr long kBlock = 64;
-  long i = 0;
-  for (; i + kBlock <= out.cells; i += kBlock) {
+  long i = begin;
+  for (; i + kBlock <= end; i += kBlock) {
     std::int32_t m = 0;
     for (long k = 0; k < kBlock; ++k) m = std::max(m, d[i + k]);
     if (m <= 0) continue;
@@ -80,19 +93,19 @@ OccupiedCells occupiedCells(const Grid& sensor) {
       if (d[k] > 0) out.index.push_back(k);
     }
   }
-  for (; i < out.cells; ++i) {
+  for (; i < end; ++i) {
     if (d[i] > 0) out.index.push_back(i);
   }
   return out;
 }
 
-long countOccupied(const Grid& grid) {
+long countOccupied(const Grid& grid, int row0, int row1) {
   const std::int32_t* const d = grid.data().data();
-  const long n = grid.data().size();
+  const auto [first, n] = rowCells(grid, row0, row1);
   // 32-bit counts per block vectorise (a 64-bit count would be widened cell by cell).
   constexpr long kBlock = 1L << 20;
   long count = 0;
-  for (long b = 0; b < n; b += kBlock) {
+  for (long b = first; b < n; b += kBlock) {
     const long e = std::min(n, b + kBlock);
     std::int32_t k = 0;
     for (long i = b; i < e; ++i) k += d[i] > 0 ? 1 : 0;

@@ -70,7 +70,7 @@ void Session::Impl::runCycle(const SessionConfig& config, detail::RunState& st) 
     plan.emplace(global, config.local_grid, st.pose, st.observed_window, st.observed);
   input.paste = plan ? &*plan : nullptr;
   pasteAll(config, input, fused, st);
-  measure(st.cycle, st.inputs, fused);
+  measure(st, fused);
   publishFused(std::move(fused), st.pose, st.result.sim_time_s);
   notify(st.cycle, st.pose, st.inputs);
 }
@@ -171,24 +171,29 @@ void Session::Impl::markFree(detail::RunState& st, std::vector<FusionOutput>& fu
   // Noted on the way: whether the result is unknown wherever no input observed anything (then
   // the cycle's plan can paste it).
   const CellWindow& w = st.observed_window;
-  const std::uint8_t* const seen = st.observed.data();
+  const std::uint8_t* __restrict__ const seen = st.observed.data();
   const int rows = st.inputs.front().rows(), cols = st.inputs.front().cols();
   st.fused_within.assign(fused.size(), -1);
   for (std::size_t k = 0; k < fused.size(); ++k) {
     if (fused[k].evidence) continue;
-    std::int32_t* const p = fused[k].fused.data().data();
-    int stray = 0;
+    // `seen` may not alias the grid (a byte pointer could): the loops then vectorise, the
+    // choices made as selects instead of branches on the rays' cells.
+    std::int32_t* __restrict__ const p = fused[k].fused.data().data();
+    std::int32_t stray = 0;
     for (int i = 0; i < rows; ++i) {
       const long base = static_cast<long>(i) * cols;
       if (i >= w.row0 && i < w.row1) {
         for (long c = base; c < base + cols; ++c) {
-          p[c] = p[c] > 0 ? p[c] : (seen[c] != 0 ? kFree : kUnknown);
-          stray |= (p[c] > 0) & (seen[c] == 0);
+          const std::int32_t v = p[c];
+          const std::int32_t unseen = seen[c] == 0 ? 1 : 0;
+          p[c] = v > 0 ? v : (unseen != 0 ? kUnknown : kFree);
+          stray |= (v > 0 ? 1 : 0) & unseen;
         }
       } else {
         for (long c = base; c < base + cols; ++c) {
-          p[c] = std::max(p[c], kUnknown);
-          stray |= p[c] > 0;
+          const std::int32_t v = p[c];
+          p[c] = std::max(v, kUnknown);
+          stray |= v > 0 ? 1 : 0;
         }
       }
     }
@@ -308,17 +313,23 @@ void Session::Impl::pasteAll(const SessionConfig& config, const FusionInput& inp
   }
 }
 
-void Session::Impl::measure(int cycle, const std::vector<Grid>& inputs,
-                            const std::vector<FusionOutput>& fused) {
+void Session::Impl::measure(const detail::RunState& st, const std::vector<FusionOutput>& fused) {
   // The host's own measures of every sensor against every fused map, next to what the algorithm
   // reported about the sensor (the weight it used). Both measures read a sensor only where it is
-  // occupied: those cells are listed once per cycle.
+  // occupied: those cells are listed once per cycle, from the rows of its observed window. A
+  // fused grid known to mark nothing outside the observed cells is counted over their rows.
+  const std::vector<Grid>& inputs = st.inputs;
+  const int cycle = st.cycle;
   std::vector<OccupiedCells> occupied;
   occupied.reserve(inputs.size());
-  for (const Grid& g : inputs) occupied.push_back(occupiedCells(g));
+  for (std::size_t k = 0; k < inputs.size(); ++k)
+    occupied.push_back(occupiedCells(inputs[k], st.windows[k].row0, st.windows[k].row1));
   for (std::size_t f = 0; f < fusions.size(); ++f) {
     const FusionOutput& fo = fused[f];
-    const long fused_occupied = countOccupied(fo.fused);
+    const bool within = f < st.fused_within.size() && st.fused_within[f] == 1;
+    const long fused_occupied =
+        within ? countOccupied(fo.fused, st.observed_window.row0, st.observed_window.row1)
+               : countOccupied(fo.fused);
     std::vector<double> raw2(inputs.size());
     for (std::size_t k = 0; k < inputs.size(); ++k)
       raw2[k] = typeIIRaw(occupied[k], inputs[k], fo.fused);

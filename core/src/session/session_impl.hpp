@@ -266,7 +266,7 @@ struct Session::Impl {
   [[nodiscard]] static bool withinObserved(const detail::RunState& state, const Grid& g);
   void pasteAll(const SessionConfig& config, const FusionInput& input,
                 const std::vector<FusionOutput>& fused, const detail::RunState& state);
-  void measure(int cycle, const std::vector<Grid>& inputs, const std::vector<FusionOutput>& fused);
+  void measure(const detail::RunState& state, const std::vector<FusionOutput>& fused);
   void publishFused(std::vector<FusionOutput> fused, const Pose2D& pose, double time);
   void notify(int cycle, const Pose2D& pose, const std::vector<Grid>& inputs) const;
 

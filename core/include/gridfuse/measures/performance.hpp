@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string_view>
 #include <vector>
@@ -63,11 +64,15 @@ struct OccupiedCells {
   long cells = 0;  ///< cells of the grid
 };
 
-/// The occupied cells of `sensor`.
-GRIDFUSE_API OccupiedCells occupiedCells(const Grid& sensor);
+/// The occupied cells of `sensor`; with a row range, only those of rows [row0, row1) are read —
+/// the caller knows the other rows hold none (they lie outside the sensor's observed window).
+GRIDFUSE_API OccupiedCells occupiedCells(const Grid& sensor, int row0 = 0,
+                                         int row1 = std::numeric_limits<int>::max());
 
-/// Cells of `grid` that are > 0.
-GRIDFUSE_API long countOccupied(const Grid& grid);
+/// Cells of `grid` that are > 0; with a row range, those of rows [row0, row1), which the caller
+/// knows hold all of them.
+GRIDFUSE_API long countOccupied(const Grid& grid, int row0 = 0,
+                                int row1 = std::numeric_limits<int>::max());
 
 /// `typeI(sensor, fused)` from the sensor's occupied cells and `countOccupied(fused)`: the same
 /// counts, so the same rates.
