@@ -22,10 +22,18 @@ std::string encodePgm(int rows, int cols, F&& pixel) {
   std::string out = "P5\n" + std::to_string(w) + " " + std::to_string(h) + "\n255\n";
   const std::size_t header = out.size();
   out.resize(header + static_cast<std::size_t>(w) * h);
-  for (int y = 0; y < h; ++y) {
-    const int col = h - 1 - y;
-    for (int x = 0; x < w; ++x)
-      out[header + static_cast<std::size_t>(y) * w + x] = static_cast<char>(pixel(x, col));
+  // Image rows are grid columns: the transpose is walked in tiles, so that both the grid's rows
+  // and the image's rows are read and written a cache line at a time.
+  constexpr int kTile = 64;
+  for (int y0 = 0; y0 < h; y0 += kTile) {
+    for (int x0 = 0; x0 < w; x0 += kTile) {
+      for (int y = y0; y < std::min(h, y0 + kTile); ++y) {
+        const int col = h - 1 - y;
+        char* const line = out.data() + header + static_cast<std::size_t>(y) * w;
+        for (int x = x0; x < std::min(w, x0 + kTile); ++x)
+          line[x] = static_cast<char>(pixel(x, col));
+      }
+    }
   }
   return out;
 }

@@ -176,8 +176,9 @@ void Session::Impl::markFree(detail::RunState& st, std::vector<FusionOutput>& fu
   st.fused_within.assign(fused.size(), -1);
   for (std::size_t k = 0; k < fused.size(); ++k) {
     if (fused[k].evidence) continue;
-    // `seen` may not alias the grid (a byte pointer could): the loops then vectorise, the
-    // choices made as selects instead of branches on the rays' cells.
+    // `seen` may not alias the grid (a byte pointer could) and each choice is one select: the
+    // loops then vectorise instead of branching on the rays' cells.
+    static_assert(kUnknown == 0 && kFree == -1);
     std::int32_t* __restrict__ const p = fused[k].fused.data().data();
     std::int32_t stray = 0;
     for (int i = 0; i < rows; ++i) {
@@ -186,13 +187,13 @@ void Session::Impl::markFree(detail::RunState& st, std::vector<FusionOutput>& fu
         for (long c = base; c < base + cols; ++c) {
           const std::int32_t v = p[c];
           const std::int32_t unseen = seen[c] == 0 ? 1 : 0;
-          p[c] = v > 0 ? v : (unseen != 0 ? kUnknown : kFree);
+          p[c] = v > 0 ? v : unseen - 1;  // kUnknown unseen, else kFree
           stray |= (v > 0 ? 1 : 0) & unseen;
         }
       } else {
         for (long c = base; c < base + cols; ++c) {
           const std::int32_t v = p[c];
-          p[c] = std::max(v, kUnknown);
+          p[c] = v > 0 ? v : kUnknown;
           stray |= v > 0 ? 1 : 0;
         }
       }
