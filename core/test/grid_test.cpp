@@ -232,6 +232,22 @@ TEST(GrowToInclude, NewCellsAreUnknownOrTheLayersNeutralValue) {
                            (WeightGrid::Array(2, 2) << 0.5f, 0.5f, 0.9f, 0.5f).finished())));
 }
 
+TEST(GrowToInclude, EverySideKeepsTheOldCellsInPlace) {
+  // A 3 x 4 grid grown by 2 rows below, 1 above, 3 columns left and 2 right: each old cell
+  // moves by the low growth, every other cell holds the fill.
+  WeightGrid g(GridGeometry(3, 4, 5, {0, 0}));
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 4; ++j) g(i, j) = static_cast<float>(10 * i + j);
+  const WeightGrid big = growToInclude(g, {-10, -15}, {19, 29}, -1.5f);
+  ASSERT_EQ(big.geometry(), GridGeometry(6, 9, 5, {-10, -15}));
+  for (int i = 0; i < 6; ++i) {
+    for (int j = 0; j < 9; ++j) {
+      const bool old = i >= 2 && i < 5 && j >= 3 && j < 7;
+      EXPECT_EQ(big(i, j), old ? g(i - 2, j - 3) : -1.5f) << i << "," << j;
+    }
+  }
+}
+
 TEST(Paste, QuarterTurnMapsEveryCellExactlyOnce) {
   // Global 5 m square centred on the origin; robot at the origin facing +Y (90°).
   Grid g(GridGeometry(100, 100, 5, {-250, -250}));
