@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "gridfuse/session/allocator.hpp"
 #include "gridfuse/session/session.hpp"
 
 namespace {
@@ -73,6 +74,7 @@ int classOf(float p_free) { return p_free < 0.5f ? 0 : p_free > 0.5f ? 1 : 2; }
 }  // namespace
 
 int main(int argc, char** argv) {
+  gridfuse::keepFreedMapsInTheHeap();  // as the gridfuse CLI does
   if (argc < 3) {
     std::fprintf(stderr, "usage: %s SESSION.yaml PLUGIN_DIR [RUNS] [MRPT_CUT_M]\n", argv[0]);
     return 2;

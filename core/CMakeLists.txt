@@ -24,6 +24,7 @@ add_library(gridfuse_core SHARED
   src/session/session_config.cpp
   src/session/wiring.cpp
   src/session/session.cpp
+  src/session/allocator.cpp
   src/session/cycle.cpp
   src/session/scan_filter.cpp
   src/session/manifest.cpp

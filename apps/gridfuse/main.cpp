@@ -8,6 +8,7 @@
 #include "cli.hpp"
 #include "gridfuse/config/config_node.hpp"
 #include "gridfuse/error.hpp"
+#include "gridfuse/session/allocator.hpp"
 #include "gridfuse/version.hpp"
 #include "output.hpp"
 
@@ -72,6 +73,7 @@ void printError(std::string_view message) {
 
 int main(int argc, char** argv) {
   using namespace gridfuse::cli;
+  gridfuse::keepFreedMapsInTheHeap();
   handleInterrupts();
   CLI::App app{"GridFuse: multi-sensor occupancy-grid mapping and fusion-algorithm evaluation"};
   app.set_version_flag("--version", std::string(gridfuse::version()));

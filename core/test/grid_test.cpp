@@ -3,9 +3,14 @@
 #include <random>
 
 #include <sstream>
+#include <vector>
+#if __has_include(<malloc.h>)
+#include <malloc.h>
+#endif
 
 #include "gridfuse/error.hpp"
 #include "gridfuse/grid/ops.hpp"
+#include "gridfuse/session/allocator.hpp"
 
 namespace gridfuse {
 namespace {
@@ -453,6 +458,21 @@ TEST(Paste, SkippingUnknownCellsChangesNothing) {
     EXPECT_TRUE(fast == slow) << static_cast<int>(rule);
   }
 }
+
+#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
+TEST(Allocator, FreedMapsStayInTheHeap) {
+  // An 8 MiB map (a building at 5 cm) is allocated from the heap, not as its own mapping, once
+  // the settings are made; glibc's default maps it separately (above its 128 KiB threshold).
+  keepFreedMapsInTheHeap();
+  const int mapped_before = mallinfo2().hblks;
+  {
+    const WeightGrid map(GridGeometry(1448, 1448, 5, {0, 0}), 0.5f);
+    EXPECT_EQ(mallinfo2().hblks, mapped_before);
+  }
+  std::vector<char> big(40u << 20);  // beyond 32 MiB it is a mapping still
+  EXPECT_EQ(mallinfo2().hblks, mapped_before + 1);
+}
+#endif
 
 }  // namespace
 }  // namespace gridfuse
