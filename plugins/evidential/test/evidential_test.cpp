@@ -1,6 +1,5 @@
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -240,7 +239,7 @@ TEST(Evidential, TabulatedStatesGiveTheDirectMasses) {
   std::vector<Grid> six;
   for (int k = 0; k < 6; ++k) {
     Grid grid(g);
-    for (long c = 0; c < grid.data().size(); ++c) grid.data().data()[c] = std::max(cell(rng), -1);
+    for (long c = 0; c < grid.data().size(); ++c) grid.data().data()[c] = cell(rng);
     six.push_back(grid);
   }
   std::vector<Grid> seven = six;
