@@ -571,8 +571,8 @@ FusionOutput AdpWa::fuse(const FusionInput& input) {
 
   // One tiled pass: per tile, accumulate sum / count / weighted sum over the sensors (algorithms.md
   // §6.3), decide the tile's cells, then accumulate each sensor's feedback against them. Every
-  // input is read once from memory; the tile's accumulators stay in L1.
-  Grid fused(context().local_grid);
+  // input is read once from memory; the tile's accumulators stay in L1. Every cell is written.
+  Grid fused = Grid::uninitialized(context().local_grid);
   std::int32_t* out = fused.data().data();
   const long cells = fused.data().size();
   std::vector<TypeICounts> t1(n);

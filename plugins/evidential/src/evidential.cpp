@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <gridfuse/grid/ops.hpp>
 #include <gridfuse/grid/paste.hpp>
 #include <gridfuse/kernels/fuse_tiles.hpp>
+#include <gridfuse/kernels/simd.hpp>
 #include <gridfuse/plugin/api.hpp>
 
 namespace gridfuse::plugins {
@@ -178,6 +180,42 @@ long stateCode(std::span<const Grid> grids, long c) {
   return code;
 }
 
+// A tile of `m` cells decided by their state codes (`stateCode`'s digits, eight cells at a time
+// without a branch): `out[c] = decision[code]`, the codes kept in `codes`. Returns how many cells
+// it made occupied.
+GRIDFUSE_SIMD_CLONES __attribute__((noinline)) long decideByStates(
+    const std::int32_t* const* __restrict__ in, int n, long base, long m,
+    const std::int32_t* __restrict__ decision, std::int32_t* __restrict__ out,
+    std::int32_t* __restrict__ codes) {
+  using simd::I8;
+  const I8 zero = {};
+  long c = 0;
+  for (; c + simd::kLanes <= m; c += simd::kLanes) {
+    I8 code = zero;
+    for (int i = n; i-- > 0;) {
+      I8 x;
+      std::memcpy(&x, in[i] + base + c, sizeof x);
+      code = code * 3 - (x > zero) - (x != zero);  // comparisons give −1 where true
+    }
+    std::memcpy(codes + c, &code, sizeof code);
+  }
+  for (; c < m; ++c) {
+    std::int32_t code = 0;
+    for (int i = n; i-- > 0;) {
+      const std::int32_t x = in[i][base + c];
+      code = 3 * code + (x > 0) + (x != kUnknown);
+    }
+    codes[c] = code;
+  }
+  long occupied = 0;
+  for (c = 0; c < m; ++c) {
+    const std::int32_t d = decision[codes[c]];
+    out[c] = d;
+    occupied += d > 0 ? 1 : 0;
+  }
+  return occupied;
+}
+
 }  // namespace
 
 template <typename Value>
@@ -250,7 +288,6 @@ FusionOutput Evidential::fuse(const FusionInput& input) {
     reports[i].weight = r_[i];
   }
   const GridGeometry& g = context().local_grid;
-  Grid fused(g);
   // The local layers only when the host pastes them (not for an accumulating instance).
   const GridGeometry& lg = input.layers ? g : GridGeometry(1, 1, 1.0, {0, 0});
   Layer probability{"probability", Layer::Kind::kProbability, 0.5f, WeightGrid(lg, 0.5f)};
@@ -263,6 +300,7 @@ FusionOutput Evidential::fuse(const FusionInput& input) {
   CellWindow seen;
   for (std::size_t i = 0; i < n; ++i) seen = seen.united(input.observedWindow(i));
   const CellRange range = rowsOf(seen, g.cols());
+  Grid fused = fusedGridFor(g, range);
   std::vector<TypeICounts> counts;
   if (!table.empty()) {
     // Each combination of sensor states decided once; cells are then a table lookup. A cell no
@@ -273,19 +311,13 @@ FusionOutput Evidential::fuse(const FusionInput& input) {
     counts = fuseTiles(
         grids, fused, options_.learn_reliability,
         [&](const std::int32_t* const* in, long base, long m, std::int32_t* out) {
-          long occupied = 0;
-          for (long c = 0; c < m; ++c) {
-            long code = 0;
-            for (std::size_t i = n; i-- > 0;) {
-              const std::int32_t x = in[i][base + c];
-              code = 3 * code + (x > 0) + (x != kUnknown);  // 2, 1 or 0, without a branch
-            }
-            out[c] = dec[code];
-            occupied += dec[code] > 0 ? 1 : 0;
-            if (bet != nullptr && code != 0) {
-              bet[base + c] = static_cast<float>(table[code].betP());
-              con[base + c] = static_cast<float>(table[code].k);
-            }
+          alignas(64) std::int32_t codes[kTileCells];
+          const long occupied = decideByStates(in, static_cast<int>(n), base, m, dec, out, codes);
+          for (long c = 0; bet != nullptr && c < m; ++c) {
+            const auto code = static_cast<std::size_t>(codes[c]);
+            if (code == 0) continue;
+            bet[base + c] = static_cast<float>(table[code].betP());
+            con[base + c] = static_cast<float>(table[code].k);
           }
           return occupied;
         },
@@ -368,14 +400,23 @@ void Evidential::accumulate(const FusionInput& input, const FusionOutput& /*loca
     if (fresh[i] == 0) continue;
     window = window.united(input.observedWindow(i));
   }
-  // Cells no fresh sensor observed are left as they are.
+  // Cells no fresh sensor observed are left as they are. The cell's state code (`stateCode`) and
+  // whether a fresh sensor observed it come from one pass over the sensors (the code is used only
+  // with a table, i.e. for few sensors; unsigned, it cannot overflow for many).
+  std::vector<const std::int32_t*> grids(n);
+  for (std::size_t i = 0; i < n; ++i) grids[i] = input.grids[i].data().data();
   input.forEachObservedCell(
       global.decision.geometry(), context().local_grid, window, [&](long g, long c) {
+        std::size_t code = 0;
         bool observed = false;
-        for (std::size_t i = 0; i < n && !observed; ++i)
-          observed = fresh[i] != 0 && input.grids[i].data().data()[c] != kUnknown;
+        for (std::size_t i = n; i-- > 0;) {
+          const std::int32_t x = grids[i][c];
+          code = 3 * code + (x > 0 ? 1 : 0) + (x != kUnknown ? 1 : 0);
+          observed = observed || (fresh[i] != 0 && x != kUnknown);
+        }
         if (!observed) return;
-        const Mass now = massAt(table, input.grids, c, fresh);
+        const Mass now = table.empty() ? cellMass(input.grids, c, fresh)
+                                       : table[code];
         const Mass stored = discount({mo[g], mf[g], 1.0 - mo[g] - mf[g], 0.0}, keep);
         const Mass m = combinePair(stored, now, options_.rule);
         mo[g] = static_cast<float>(m.o);

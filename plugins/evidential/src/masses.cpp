@@ -4,26 +4,6 @@
 
 namespace gridfuse::plugins {
 
-namespace {
-
-// Below this the remaining mass is taken as zero (total conflict).
-constexpr double kTotalConflict = 1e-12;
-
-}  // namespace
-
-Mass resolveConflict(const Mass& in, CombinationRule rule) {
-  Mass m = in;
-  if (rule == CombinationRule::kPcr6) return m;
-  if (rule == CombinationRule::kYager) {
-    m.u += m.k;
-    return m;
-  }
-  // Dempster.
-  const double rest = 1.0 - m.k;
-  if (rest <= kTotalConflict) return {0.0, 0.0, 1.0, 1.0};  // nothing left to normalise
-  return {m.o / rest, m.f / rest, m.u / rest, m.k};
-}
-
 Mass combineSources(std::span<const Source> sources, CombinationRule rule) {
   // Conjunctive combination, one simple support source after the other.
   Mass m;
@@ -72,26 +52,6 @@ Mass combineSources(std::span<const Source> sources, CombinationRule rule) {
   return p;
 }
 
-Mass combinePair(const Mass& a, const Mass& b, CombinationRule rule) {
-  Mass m;
-  m.o = a.o * b.o + a.o * b.u + a.u * b.o;
-  m.f = a.f * b.f + a.f * b.u + a.u * b.f;
-  m.u = a.u * b.u;
-  const double of = a.o * b.f, fo = a.f * b.o;
-  m.k = of + fo;
-  if (rule != CombinationRule::kPcr6) return resolveConflict(m, rule);
-  // PCR5 = PCR6 for two sources: each partial conflict back to its two elements.
-  if (of > 0) {
-    m.o += a.o * of / (a.o + b.f);
-    m.f += b.f * of / (a.o + b.f);
-  }
-  if (fo > 0) {
-    m.f += a.f * fo / (a.f + b.o);
-    m.o += b.o * fo / (a.f + b.o);
-  }
-  return m;
-}
-
 Mass combineMaps(std::span<const Mass> maps, CombinationRule rule) {
   if (maps.empty()) return {};
   if (rule == CombinationRule::kPcr6) {
@@ -108,11 +68,6 @@ Mass combineMaps(std::span<const Mass> maps, CombinationRule rule) {
     m.k = a.k + a.o * b.f + a.f * b.o;
   }
   return resolveConflict(m, rule);
-}
-
-Mass discount(const Mass& m, double reliability) {
-  const double r = std::clamp(reliability, 0.0, 1.0);
-  return {r * m.o, r * m.f, 1.0 - r * (m.o + m.f), m.k};
 }
 
 }  // namespace gridfuse::plugins

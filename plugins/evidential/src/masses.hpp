@@ -5,6 +5,7 @@
 // the conflict K is the mass the conjunctive combination gives to the empty set before a rule
 // redistributes it.
 
+#include <algorithm>
 #include <cstdint>
 #include <span>
 
@@ -49,8 +50,24 @@ inline void conjoin(Mass& m, double a, bool occupied) {
   m.u *= c;
 }
 
+/// Below this the mass left after the conflict is taken as zero (total conflict).
+inline constexpr double kTotalConflict = 1e-12;
+
 /// Applies Dempster's or Yager's rule to a conjunctive result (PCR6: returns `m` unchanged).
-[[nodiscard]] Mass resolveConflict(const Mass& m, CombinationRule rule);
+/// Inline, as are the pairwise rules below: the accumulating map applies them to every observed
+/// cell of every cycle.
+[[nodiscard]] inline Mass resolveConflict(const Mass& in, CombinationRule rule) {
+  Mass m = in;
+  if (rule == CombinationRule::kPcr6) return m;
+  if (rule == CombinationRule::kYager) {
+    m.u += m.k;
+    return m;
+  }
+  // Dempster.
+  const double rest = 1.0 - m.k;
+  if (rest <= kTotalConflict) return {0.0, 0.0, 1.0, 1.0};  // nothing left to normalise
+  return {m.o / rest, m.f / rest, m.u / rest, m.k};
+}
 
 /// Combines any number of simple support sources on one cell with `rule` (n-source rules: the
 /// conjunctive part is associative; PCR6 enumerates the 2^n products on cells where occupied
@@ -59,7 +76,25 @@ inline void conjoin(Mass& m, double a, bool occupied) {
 inline constexpr int kMaxPcr6Sources = 16;
 
 /// Combines two general mass functions (the accumulated map and a cycle's evidence) with `rule`.
-[[nodiscard]] Mass combinePair(const Mass& a, const Mass& b, CombinationRule rule);
+[[nodiscard]] inline Mass combinePair(const Mass& a, const Mass& b, CombinationRule rule) {
+  Mass m;
+  m.o = a.o * b.o + a.o * b.u + a.u * b.o;
+  m.f = a.f * b.f + a.f * b.u + a.u * b.f;
+  m.u = a.u * b.u;
+  const double of = a.o * b.f, fo = a.f * b.o;
+  m.k = of + fo;
+  if (rule != CombinationRule::kPcr6) return resolveConflict(m, rule);
+  // PCR5 = PCR6 for two sources: each partial conflict back to its two elements.
+  if (of > 0) {
+    m.o += a.o * of / (a.o + b.f);
+    m.f += b.f * of / (a.o + b.f);
+  }
+  if (fo > 0) {
+    m.f += a.f * fo / (a.f + b.o);
+    m.o += b.o * fo / (a.f + b.o);
+  }
+  return m;
+}
 
 /// Combines general mass functions (one per sensor's map) with `rule`: Dempster and Yager take the
 /// conjunctive combination of all of them and resolve its conflict once; PCR6 combines them
@@ -68,6 +103,9 @@ inline constexpr int kMaxPcr6Sources = 16;
 
 /// Shafer's discounting of `m` by reliability r ∈ [0, 1]: every focal mass scaled by r, the rest
 /// to Ω.
-[[nodiscard]] Mass discount(const Mass& m, double reliability);
+[[nodiscard]] inline Mass discount(const Mass& m, double reliability) {
+  const double r = std::clamp(reliability, 0.0, 1.0);
+  return {r * m.o, r * m.f, 1.0 - r * (m.o + m.f), m.k};
+}
 
 }  // namespace gridfuse::plugins

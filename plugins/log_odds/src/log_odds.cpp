@@ -205,7 +205,6 @@ FusionOutput LogOdds::fuse(const FusionInput& input) {
     reports[i].weight = w;
   }
   const Thresholds t = thresholds();
-  Grid fused(context().local_grid);
   // The local log-odds layer only when the host pastes it (not for an accumulating instance).
   Layer layer{"log_odds", Layer::Kind::kLogOdds, 0.0f,
               WeightGrid(input.layers ? context().local_grid : GridGeometry(1, 1, 1.0, {0, 0}))};
@@ -222,6 +221,7 @@ FusionOutput LogOdds::fuse(const FusionInput& input) {
     for (std::size_t i = 0; i < n; ++i) observed = observed.united(input.observedWindow(i));
     range = rowsOf(observed, context().local_grid.cols());
   }
+  Grid fused = fusedGridFor(context().local_grid, range);
   const std::vector<TypeICounts> counts = fuseTiles(
       grids, fused, options_.online,
       [&](const std::int32_t* const* in, long base, long m, std::int32_t* out) {

@@ -75,13 +75,13 @@ GRIDFUSE_SIMD_CLONES void voteKernel(const std::int32_t* const* __restrict__ inp
 }  // namespace
 
 FusionOutput Vote::fuse(const FusionInput& input) {
-  Grid fused(context().local_grid);
+  if (input.grids.empty()) return {Grid(context().local_grid), {}};
+  // The kernel writes every cell.
+  Grid fused = Grid::uninitialized(context().local_grid);
   std::vector<const std::int32_t*> in;
   for (const Grid& g : input.grids) in.push_back(g.data().data());
-  if (!in.empty()) {
-    voteKernel(in.data(), static_cast<int>(in.size()), fused.data().size(), options_.votes_needed,
-               fused.data().data());
-  }
+  voteKernel(in.data(), static_cast<int>(in.size()), fused.data().size(), options_.votes_needed,
+             fused.data().data());
   return {std::move(fused), {}};
 }
 

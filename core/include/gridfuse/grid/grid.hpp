@@ -29,6 +29,13 @@ class BasicGrid {
     assert(data_.rows() == geometry_.rows() && data_.cols() == geometry_.cols());
   }
 
+  /// A grid whose cells hold no defined value yet: for a pass that writes every cell before any
+  /// is read (fusion kernels), so that the cells are not filled twice.
+  [[nodiscard]] static BasicGrid uninitialized(GridGeometry geometry) {
+    Array data(geometry.rows(), geometry.cols());
+    return BasicGrid(std::move(geometry), std::move(data));
+  }
+
   [[nodiscard]] const GridGeometry& geometry() const { return geometry_; }
   [[nodiscard]] int rows() const { return geometry_.rows(); }
   [[nodiscard]] int cols() const { return geometry_.cols(); }

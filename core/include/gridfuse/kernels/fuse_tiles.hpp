@@ -3,6 +3,7 @@
 // The tile loop that cell-wise fusion plugins share: decide a tile of cells, then count every
 // sensor's Type I agreement with it while the tile is still in L1.
 
+#include <algorithm>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -41,6 +42,20 @@ struct CellRange {
 [[nodiscard]] inline CellRange rowsOf(const CellWindow& window, int cols) {
   if (window.empty()) return {};
   return {static_cast<long>(window.row0) * cols, static_cast<long>(window.row1) * cols};
+}
+
+/// The fused grid of a pass that decides the cells of `range` (every cell without one): the cells
+/// outside the range hold `outside`, those inside are left for the pass, which writes each of them.
+[[nodiscard]] inline Grid fusedGridFor(const GridGeometry& geometry,
+                                       const std::optional<CellRange>& range,
+                                       std::int32_t outside = kUnknown) {
+  Grid fused = Grid::uninitialized(geometry);
+  std::int32_t* const d = fused.data().data();
+  const long cells = fused.data().size();
+  const CellRange r = range.value_or(CellRange{0, cells});
+  std::fill(d, d + r.begin, outside);
+  std::fill(d + r.end, d + cells, outside);
+  return fused;
 }
 
 /// One tiled fusion pass with Type I feedback: for each tile of `kTileCells` cells,
