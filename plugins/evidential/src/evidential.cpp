@@ -415,8 +415,7 @@ void Evidential::accumulate(const FusionInput& input, const FusionOutput& /*loca
           observed = observed || (fresh[i] != 0 && x != kUnknown);
         }
         if (!observed) return;
-        const Mass now = table.empty() ? cellMass(input.grids, c, fresh)
-                                       : table[code];
+        const Mass now = table.empty() ? cellMass(input.grids, c, fresh) : table[code];
         const Mass stored = discount({mo[g], mf[g], 1.0 - mo[g] - mf[g], 0.0}, keep);
         const Mass m = combinePair(stored, now, options_.rule);
         mo[g] = static_cast<float>(m.o);
