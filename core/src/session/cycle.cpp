@@ -169,11 +169,12 @@ void Session::Impl::markFree(detail::RunState& st, std::vector<FusionOutput>& fu
   // Algorithms that decide only "occupied or not" leave free and unknown to the host: a cell they
   // do not occupy is free where some input observed it (occupied or free there), else unknown.
   // Noted on the way: whether the result is unknown wherever no input observed anything (then
-  // the cycle's plan can paste it).
+  // the cycle's plan can paste it), and how many cells it occupies (for the measures).
   const CellWindow& w = st.observed_window;
   const std::uint8_t* __restrict__ const seen = st.observed.data();
   const int rows = st.inputs.front().rows(), cols = st.inputs.front().cols();
   st.fused_within.assign(fused.size(), -1);
+  st.fused_occupied.assign(fused.size(), -1);
   for (std::size_t k = 0; k < fused.size(); ++k) {
     if (fused[k].evidence) continue;
     // `seen` may not alias the grid (a byte pointer could) and each choice is one select: the
@@ -181,24 +182,30 @@ void Session::Impl::markFree(detail::RunState& st, std::vector<FusionOutput>& fu
     static_assert(kUnknown == 0 && kFree == -1);
     std::int32_t* __restrict__ const p = fused[k].fused.data().data();
     std::int32_t stray = 0;
+    long occupied = 0;
     for (int i = 0; i < rows; ++i) {
       const long base = static_cast<long>(i) * cols;
+      std::int32_t row_occupied = 0;  // a 32-bit count vectorises
       if (i >= w.row0 && i < w.row1) {
         for (long c = base; c < base + cols; ++c) {
           const std::int32_t v = p[c];
           const std::int32_t unseen = seen[c] == 0 ? 1 : 0;
           p[c] = v > 0 ? v : unseen - 1;  // kUnknown unseen, else kFree
           stray |= (v > 0 ? 1 : 0) & unseen;
+          row_occupied += v > 0 ? 1 : 0;
         }
       } else {
         for (long c = base; c < base + cols; ++c) {
           const std::int32_t v = p[c];
           p[c] = v > 0 ? v : kUnknown;
           stray |= v > 0 ? 1 : 0;
+          row_occupied += v > 0 ? 1 : 0;
         }
       }
+      occupied += row_occupied;
     }
     st.fused_within[k] = stray == 0 ? 1 : 0;
+    st.fused_occupied[k] = occupied;
   }
 }
 
@@ -318,7 +325,7 @@ void Session::Impl::measure(const detail::RunState& st, const std::vector<Fusion
   // The host's own measures of every sensor against every fused map, next to what the algorithm
   // reported about the sensor (the weight it used). Both measures read a sensor only where it is
   // occupied: those cells are listed once per cycle, from the rows of its observed window. A
-  // fused grid known to mark nothing outside the observed cells is counted over their rows.
+  // fused grid whose free cells the host marked was counted then.
   const std::vector<Grid>& inputs = st.inputs;
   const int cycle = st.cycle;
   std::vector<OccupiedCells> occupied;
@@ -327,10 +334,9 @@ void Session::Impl::measure(const detail::RunState& st, const std::vector<Fusion
     occupied.push_back(occupiedCells(inputs[k], st.windows[k].row0, st.windows[k].row1));
   for (std::size_t f = 0; f < fusions.size(); ++f) {
     const FusionOutput& fo = fused[f];
-    const bool within = f < st.fused_within.size() && st.fused_within[f] == 1;
-    const long fused_occupied =
-        within ? countOccupied(fo.fused, st.observed_window.row0, st.observed_window.row1)
-               : countOccupied(fo.fused);
+    const long fused_occupied = f < st.fused_occupied.size() && st.fused_occupied[f] >= 0
+                                    ? st.fused_occupied[f]
+                                    : countOccupied(fo.fused);
     std::vector<double> raw2(inputs.size());
     for (std::size_t k = 0; k < inputs.size(); ++k)
       raw2[k] = typeIIRaw(occupied[k], inputs[k], fo.fused);

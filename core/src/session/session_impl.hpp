@@ -183,6 +183,9 @@ struct RunState {
   /// Per fusion output, once the host marked its free cells: 1 when it is unknown wherever no
   /// input observed anything, 0 when not, −1 when not checked (evidence-aware outputs).
   std::vector<int> fused_within;
+  /// Per fusion output, its occupied cells counted while marking its free cells (−1: not
+  /// counted, evidence-aware outputs).
+  std::vector<long> fused_occupied;
   std::chrono::steady_clock::time_point wall0;  ///< when the run started
   std::shared_ptr<void> progress;               ///< the progress display (session.cpp)
   bool ended = false;                           ///< an end condition was met

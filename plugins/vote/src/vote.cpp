@@ -1,8 +1,10 @@
 #include "vote.hpp"
 
 #include <cstring>
+#include <gridfuse/kernels/fuse_tiles.hpp>
 #include <gridfuse/kernels/simd.hpp>
 #include <gridfuse/plugin/api.hpp>
+#include <optional>
 
 namespace gridfuse::plugins {
 
@@ -76,12 +78,21 @@ GRIDFUSE_SIMD_CLONES void voteKernel(const std::int32_t* const* __restrict__ inp
 
 FusionOutput Vote::fuse(const FusionInput& input) {
   if (input.grids.empty()) return {Grid(context().local_grid), {}};
-  // The kernel writes every cell.
-  Grid fused = Grid::uninitialized(context().local_grid);
+  // A cell no input observed has no votes, and at least one is needed: when the host knows the
+  // inputs' observed windows, only the rows holding them are voted on, the rest stays 0.
+  std::optional<CellRange> range;
+  if (!input.observed.empty()) {
+    CellWindow observed;
+    for (std::size_t i = 0; i < input.grids.size(); ++i)
+      observed = observed.united(input.observedWindow(i));
+    range = rowsOf(observed, context().local_grid.cols());
+  }
+  Grid fused = fusedGridFor(context().local_grid, range, 0);
+  const CellRange r = range.value_or(CellRange{0, fused.data().size()});
   std::vector<const std::int32_t*> in;
-  for (const Grid& g : input.grids) in.push_back(g.data().data());
-  voteKernel(in.data(), static_cast<int>(in.size()), fused.data().size(), options_.votes_needed,
-             fused.data().data());
+  for (const Grid& g : input.grids) in.push_back(g.data().data() + r.begin);
+  voteKernel(in.data(), static_cast<int>(in.size()), r.end - r.begin, options_.votes_needed,
+             fused.data().data() + r.begin);
   return {std::move(fused), {}};
 }
 
