@@ -4,10 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "gridfuse/grid/ops.hpp"
 #include "gridfuse/plugin/fusion_algorithm.hpp"
 #include "plugin_test_support.hpp"
 
@@ -43,6 +45,51 @@ void expectFusionIndependentOfCellPosition(InfoFn info, const std::vector<std::s
   ASSERT_GT((a.data() > 0).count(), 0) << "the inputs should fuse to something";
   for (int c = 0; c < g.cols(); ++c)
     EXPECT_EQ(a(0, c), b(0, (c + shift) % g.cols())) << "cell " << c << ", seed 2024";
+}
+
+/// Telling a fusion algorithm its inputs' observed windows (`FusionInput::observed`, as the host
+/// does) must change nothing: an algorithm may then skip the cells no input observed, but its
+/// fused maps, layers and reports must be bit for bit those it makes without the windows. Fuses
+/// random inputs that observe only a block of a 23 × 19 grid (each sensor a different part of
+/// it) for four cycles, the same on two instances, one told the windows. Fixed seed.
+template <typename Plugin, typename InfoFn>
+void expectObservedWindowsChangeNothing(InfoFn info, const std::vector<std::string>& sensors,
+                                        const std::string& yaml) {
+  const GridGeometry g(23, 19, 5, {0, 0});
+  std::mt19937 rng(77);  // fixed seed
+  Plugin told, untold;
+  told.configure(contextFor(g, sensors), paramsFrom(info().params, yaml));
+  untold.configure(contextFor(g, sensors), paramsFrom(info().params, yaml));
+  for (int cycle = 0; cycle < 4; ++cycle) {
+    std::vector<Grid> in;
+    std::vector<CellWindow> windows;
+    for (std::size_t k = 0; k < sensors.size(); ++k) {
+      Grid x(g);
+      const int r0 = 4 + static_cast<int>(k) + cycle, c0 = 3 + 2 * static_cast<int>(k);
+      for (int r = r0; r < r0 + 9; ++r) {
+        for (int c = c0; c < c0 + 9; ++c) {
+          const unsigned v = rng() % 3;
+          x(r, c) = v == 0 ? 1 + static_cast<int>(rng() % 9) : (v == 1 ? kFree : kUnknown);
+        }
+      }
+      windows.push_back(observedWindow(x));
+      in.push_back(x);
+    }
+    FusionInput with{cycle, in, {}};
+    with.observed = windows;
+    const FusionOutput a = told.fuse(with), b = untold.fuse({cycle, in, {}});
+    EXPECT_TRUE(a.fused == b.fused) << "cycle " << cycle;
+    ASSERT_EQ(a.layers.size(), b.layers.size());
+    for (std::size_t l = 0; l < a.layers.size(); ++l)
+      EXPECT_TRUE(a.layers[l].grid == b.layers[l].grid) << "cycle " << cycle << " layer " << l;
+    ASSERT_EQ(a.sensors.size(), b.sensors.size());
+    for (std::size_t k = 0; k < a.sensors.size(); ++k) {
+      // Bit for bit (a NaN weight, "none", equals itself).
+      EXPECT_EQ(std::memcmp(&a.sensors[k].weight, &b.sensors[k].weight, sizeof(double)), 0)
+          << "cycle " << cycle << " sensor " << k;
+      EXPECT_EQ(a.sensors[k].values, b.sensors[k].values) << "cycle " << cycle << " sensor " << k;
+    }
+  }
 }
 
 }  // namespace gridfuse::testing

@@ -6,6 +6,7 @@
 #include <gridfuse/kernels/fuse_tiles.hpp>
 #include <gridfuse/kernels/simd.hpp>
 #include <gridfuse/plugin/api.hpp>
+#include <optional>
 #include <utility>
 
 namespace gridfuse::plugins {
@@ -571,10 +572,22 @@ FusionOutput AdpWa::fuse(const FusionInput& input) {
 
   // One tiled pass: per tile, accumulate sum / count / weighted sum over the sensors (algorithms.md
   // §6.3), decide the tile's cells, then accumulate each sensor's feedback against them. Every
-  // input is read once from memory; the tile's accumulators stay in L1. Every cell is written.
-  Grid fused = Grid::uninitialized(context().local_grid);
+  // input is read once from memory; the tile's accumulators stay in L1. A cell no input marks is
+  // left unoccupied by every rule and adds nothing to Type I counts: with that measure, without
+  // enhancement and with the host's observed windows, only the rows holding them are fused (the
+  // rest stays 0; Type II and agreement sums group their float additions by tile, so they take
+  // every cell).
+  const Measure measure = options_.measure;
+  std::optional<CellRange> range;
+  if (measure == Measure::kType1 && !options_.enhancement && !input.observed.empty()) {
+    CellWindow observed;
+    for (std::size_t i = 0; i < n; ++i) observed = observed.united(input.observedWindow(i));
+    range = rowsOf(observed, context().local_grid.cols());
+  }
+  Grid fused = fusedGridFor(context().local_grid, range, 0);
   std::int32_t* out = fused.data().data();
   const long cells = fused.data().size();
+  const CellRange fused_range = range.value_or(CellRange{0, cells});
   std::vector<TypeICounts> t1(n);
   std::vector<double> t2(n, 0.0);
   std::vector<AgreementSums> ag(n);
@@ -582,8 +595,8 @@ FusionOutput AdpWa::fuse(const FusionInput& input) {
   int rule = options_.keep == Keep::kWeightedAtLeastAverage ? kWeightedAtLeast : kAverageAbove;
   if (first && rule == kWeightedAtLeast && options_.first_cycle == FirstCycle::kStrict)
     rule = kWeightedAbove;
-  const Measure measure = options_.measure;
-  forEachTile(cells, [&](long base, long m) {
+  forEachTile(fused_range.end - fused_range.begin, [&](long offset, long m) {
+    const long base = fused_range.begin + offset;
     alignas(64) float fused_f[kTileCells], inv_f[kTileCells];
     const bool fused_type1 = measure == Measure::kType1 && n >= 1 && n <= 8;
     if (n >= 1 && n <= 8) {

@@ -252,5 +252,18 @@ TEST(AdpWa, VectorLanesAndTailDecideAlike) {
                                                         "{initial_weights: {" + weights + "}}");
 }
 
+TEST(AdpWa, ObservedWindowsChangeNothing) {
+  // Type I without enhancement fuses only the observed rows; the others take every cell.
+  for (const char* options : {"performance_measure: type1",
+                              "performance_measure: type1, "
+                              "keep: average_above_weighted",
+                              "performance_measure: type2", "performance_measure: agreement",
+                              "performance_measure: type1, enhancement: true"}) {
+    testing::expectObservedWindowsChangeNothing<AdpWa>(
+        adpwaInfo, {"A", "B", "C"},
+        std::string("{") + options + ", initial_weights: {A: 1, B: 0.4, C: 0.7}}");
+  }
+}
+
 }  // namespace
 }  // namespace gridfuse::plugins

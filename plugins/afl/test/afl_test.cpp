@@ -186,5 +186,11 @@ TEST(Afl, VectorLanesAndTailDecideAlike) {
   testing::expectFusionIndependentOfCellPosition<Afl>(aflInfo, {"A", "B", "C"}, kInit3);
 }
 
+TEST(Afl, ObservedWindowsChangeNothing) {
+  testing::expectObservedWindowsChangeNothing<Afl>(
+      aflInfo, {"A", "B", "C"},
+      "{initial: {A: {tt: 0.9, ff: 0.9}, B: {tt: 0.2, ff: 0.2}, C: {tt: 0.6, ff: 0.4}}}");
+}
+
 }  // namespace
 }  // namespace gridfuse::plugins

@@ -264,5 +264,12 @@ TEST(Evidential, VectorLanesAndTailDecideAlike) {
   }
 }
 
+TEST(Evidential, ObservedWindowsChangeNothing) {
+  testing::expectObservedWindowsChangeNothing<Evidential>(evidentialInfo, {"A", "B", "C"},
+                                                          "{rule: dempster}");
+  testing::expectObservedWindowsChangeNothing<Evidential>(evidentialInfo, {"A", "B", "C"},
+                                                          "{rule: pcr6, discounting: type1_um}");
+}
+
 }  // namespace
 }  // namespace gridfuse::plugins

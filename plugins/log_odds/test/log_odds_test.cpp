@@ -211,5 +211,13 @@ TEST(LogOdds, VectorLanesAndTailDecideAlike) {
                                                           "{p_miss: 0.45}");
 }
 
+TEST(LogOdds, ObservedWindowsChangeNothing) {
+  testing::expectObservedWindowsChangeNothing<LogOdds>(logOddsInfo, {"A", "B", "C"}, "{}");
+  testing::expectObservedWindowsChangeNothing<LogOdds>(logOddsInfo, {"A", "B", "C"},
+                                                       "{unknown_as: miss}");
+  testing::expectObservedWindowsChangeNothing<LogOdds>(logOddsInfo, {"A", "B", "C"},
+                                                       "{reliability: type1_um}");
+}
+
 }  // namespace
 }  // namespace gridfuse::plugins

@@ -94,5 +94,10 @@ TEST(Vote, VectorLanesAndTailDecideAlike) {
   testing::expectFusionIndependentOfCellPosition<Vote>(voteInfo, names(3), "{min_votes: 1}");
 }
 
+TEST(Vote, ObservedWindowsChangeNothing) {
+  testing::expectObservedWindowsChangeNothing<Vote>(voteInfo, {"A", "B", "C"}, "{min_votes: 1}");
+  testing::expectObservedWindowsChangeNothing<Vote>(voteInfo, {"A", "B", "C"}, "{min_votes: 2}");
+}
+
 }  // namespace
 }  // namespace gridfuse::plugins
