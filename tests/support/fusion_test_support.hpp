@@ -63,6 +63,8 @@ void expectObservedWindowsChangeNothing(InfoFn info, const std::vector<std::stri
   for (int cycle = 0; cycle < 4; ++cycle) {
     std::vector<Grid> in;
     std::vector<CellWindow> windows;
+    in.reserve(sensors.size());
+    windows.reserve(sensors.size());
     for (std::size_t k = 0; k < sensors.size(); ++k) {
       Grid x(g);
       const int r0 = 4 + static_cast<int>(k) + cycle, c0 = 3 + 2 * static_cast<int>(k);
