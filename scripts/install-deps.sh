@@ -12,6 +12,7 @@ packages=(
   libsqlite3-dev sqlite3 slurm-wlm munge
   libroscpp-dev libnav-msgs-dev libsensor-msgs-dev libtf2-msgs-dev
   python3-rosmaster python3-rostopic python3-roslaunch rosout python3-rosbag python3-nav-msgs
+  python3-geometry-msgs
   clang-format clang-tidy
   chromium
 )

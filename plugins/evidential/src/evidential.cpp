@@ -402,7 +402,7 @@ void Evidential::accumulate(const FusionInput& input, const FusionOutput& /*loca
   }
   // Cells no fresh sensor observed are left as they are. The cell's state code (`stateCode`) and
   // whether a fresh sensor observed it come from one pass over the sensors (the code is used only
-  // with a table, i.e. for few sensors; unsigned, it cannot overflow for many).
+  // with a table, i.e. for few sensors; for many it wraps around, defined for an unsigned).
   std::vector<const std::int32_t*> grids(n);
   for (std::size_t i = 0; i < n; ++i) grids[i] = input.grids[i].data().data();
   input.forEachObservedCell(

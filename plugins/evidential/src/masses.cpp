@@ -1,7 +1,5 @@
 #include "masses.hpp"
 
-#include <algorithm>
-
 namespace gridfuse::plugins {
 
 Mass combineSources(std::span<const Source> sources, CombinationRule rule) {
