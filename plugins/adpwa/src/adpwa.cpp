@@ -579,11 +579,8 @@ FusionOutput AdpWa::fuse(const FusionInput& input) {
   // every cell).
   const Measure measure = options_.measure;
   std::optional<CellRange> range;
-  if (measure == Measure::kType1 && !options_.enhancement && !input.observed.empty()) {
-    CellWindow observed;
-    for (std::size_t i = 0; i < n; ++i) observed = observed.united(input.observedWindow(i));
-    range = rowsOf(observed, context().local_grid.cols());
-  }
+  if (measure == Measure::kType1 && !options_.enhancement && !input.observed.empty())
+    range = rowsOf(input.unitedObservedWindow(), context().local_grid.cols());
   Grid fused = fusedGridFor(context().local_grid, range, 0);
   std::int32_t* out = fused.data().data();
   const long cells = fused.data().size();

@@ -173,7 +173,7 @@ FusionOutput Afl::fuse(const FusionInput& input) {
                          {"ff_used", used.ff},     {"tf_used", used.tf},   {"ft_used", used.ft}};
   }
   // Per cell only a sum over sensors, then the feedback counts, in one tiled pass.
-  Grid fused = fusedGridFor(context().local_grid, {});
+  Grid fused = Grid::uninitialized(context().local_grid);  // the tiles write every cell
   const std::vector<TypeICounts> counts = fuseTiles(
       grids, fused, true, [&](const std::int32_t* const* in, long base, long m, std::int32_t* out) {
         return aflTile(in, static_cast<int>(n), base, m, occ.data(), emp.data(), out);

@@ -297,9 +297,7 @@ FusionOutput Evidential::fuse(const FusionInput& input) {
   const std::vector<std::uint8_t> all;
   const std::vector<Mass> table = massTable(all);
   // Cells no sensor observed are vacuous: unknown, and the layers' fill.
-  CellWindow seen;
-  for (std::size_t i = 0; i < n; ++i) seen = seen.united(input.observedWindow(i));
-  const CellRange range = rowsOf(seen, g.cols());
+  const CellRange range = rowsOf(input.unitedObservedWindow(), g.cols());
   Grid fused = fusedGridFor(g, range);
   std::vector<TypeICounts> counts;
   if (!table.empty()) {

@@ -257,6 +257,40 @@ TEST(Evidential, TabulatedStatesGiveTheDirectMasses) {
   }
 }
 
+TEST(Evidential, TabulatedStatesAccumulateTheDirectMasses) {
+  // The accumulating map, fed through the table (six sensors) and directly (a seventh that
+  // observes nothing), with some sensors stale: the same bits in every layer and the decision.
+  std::mt19937 rng(9);
+  std::uniform_int_distribution<int> cell(-1, 2);
+  const GridGeometry g(9, 13, 5.0, {0.0, 0.0});
+  for (const char* rule : {"dempster", "yager", "pcr6"}) {
+    const std::string yaml = std::string("{rule: ") + rule + ", forgetting: 0.2}";
+    Evidential a = make(6, yaml, g), b = make(7, yaml, g);
+    GlobalMap ga{Grid(g), a.globalLayers()}, gb{Grid(g), b.globalLayers()};
+    for (Layer& l : ga.layers) l.grid = WeightGrid(g, l.neutral);
+    for (Layer& l : gb.layers) l.grid = WeightGrid(g, l.neutral);
+    for (int cycle = 0; cycle < 4; ++cycle) {
+      std::vector<Grid> six;
+      for (int k = 0; k < 6; ++k) {
+        Grid grid(g);
+        for (long c = 0; c < grid.data().size(); ++c) grid.data().data()[c] = cell(rng);
+        six.push_back(grid);
+      }
+      std::vector<Grid> seven = six;
+      seven.emplace_back(g);
+      const std::vector<std::uint8_t> fresh6{1, 0, 1, 1, static_cast<std::uint8_t>(cycle % 2), 1};
+      std::vector<std::uint8_t> fresh7 = fresh6;
+      fresh7.push_back(1);
+      const FusionInput x{cycle, six, {}, fresh6}, y{cycle, seven, {}, fresh7};
+      a.accumulate(x, a.fuse(x), ga);
+      b.accumulate(y, b.fuse(y), gb);
+      EXPECT_TRUE(ga.decision == gb.decision) << rule << " cycle " << cycle;
+      for (std::size_t l = 0; l < ga.layers.size(); ++l)
+        EXPECT_TRUE(ga.layers[l].grid == gb.layers[l].grid) << rule << " layer " << l;
+    }
+  }
+}
+
 TEST(Evidential, VectorLanesAndTailDecideAlike) {
   for (const char* rule : {"{rule: dempster}", "{rule: yager}", "{rule: pcr6}"}) {
     testing::expectFusionIndependentOfCellPosition<Evidential>(evidentialInfo,

@@ -216,11 +216,8 @@ FusionOutput LogOdds::fuse(const FusionInput& input) {
   const bool zero_neutral =
       t.lmin <= 0.0f && 0.0f <= t.lmax && !(0.0f > t.occupied) && !(0.0f < t.free);
   std::optional<CellRange> range;
-  if (!unknown_adds && zero_neutral) {
-    CellWindow observed;
-    for (std::size_t i = 0; i < n; ++i) observed = observed.united(input.observedWindow(i));
-    range = rowsOf(observed, context().local_grid.cols());
-  }
+  if (!unknown_adds && zero_neutral)
+    range = rowsOf(input.unitedObservedWindow(), context().local_grid.cols());
   Grid fused = fusedGridFor(context().local_grid, range);
   const std::vector<TypeICounts> counts = fuseTiles(
       grids, fused, options_.online,

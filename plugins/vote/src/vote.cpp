@@ -81,12 +81,8 @@ FusionOutput Vote::fuse(const FusionInput& input) {
   // A cell no input observed has no votes, and at least one is needed: when the host knows the
   // inputs' observed windows, only the rows holding them are voted on, the rest stays 0.
   std::optional<CellRange> range;
-  if (!input.observed.empty()) {
-    CellWindow observed;
-    for (std::size_t i = 0; i < input.grids.size(); ++i)
-      observed = observed.united(input.observedWindow(i));
-    range = rowsOf(observed, context().local_grid.cols());
-  }
+  if (!input.observed.empty())
+    range = rowsOf(input.unitedObservedWindow(), context().local_grid.cols());
   Grid fused = fusedGridFor(context().local_grid, range, 0);
   const CellRange r = range.value_or(CellRange{0, fused.data().size()});
   std::vector<const std::int32_t*> in;

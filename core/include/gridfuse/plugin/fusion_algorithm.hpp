@@ -48,6 +48,12 @@ struct FusionInput {
   [[nodiscard]] CellWindow observedWindow(std::size_t sensor) const {
     return observed.empty() ? ::gridfuse::observedWindow(grids[sensor]) : observed[sensor];
   }
+  /// The smallest window holding every grid's `observedWindow`: no grid observed a cell outside.
+  [[nodiscard]] CellWindow unitedObservedWindow() const {
+    CellWindow w;
+    for (std::size_t i = 0; i < grids.size(); ++i) w = w.united(observedWindow(i));
+    return w;
+  }
   /// `forEachPastedCell(global, local, pose, window, f)`, replaying `paste` when it is exactly
   /// that correspondence.
   template <typename F>
