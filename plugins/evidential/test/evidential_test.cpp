@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <random>
+#include <utility>
 
 #include "evidential.hpp"
 #include "fusion_test_support.hpp"
@@ -229,13 +230,11 @@ TEST(Evidential, ConfigurationErrors) {
             "test.yaml:1:26: params.free_threshold: must not exceed threshold");
 }
 
-TEST(Evidential, TabulatedStatesGiveTheDirectMasses) {
-  // Six sensors are fused through the table of sensor states, seven directly; a seventh sensor
-  // that observes nothing adds nothing, so both must give the same bits, for every rule and with
-  // learnt reliabilities (different per sensor after a cycle).
-  std::mt19937 rng(5);
-  std::uniform_int_distribution<int> cell(-1, 3);
-  const GridGeometry g(9, 13, 5.0, {0.0, 0.0});
+// Six random grids (cells from kFree to `max_count`) and the same six with a seventh that observes
+// nothing: the first take the table of sensor states, the second the direct masses.
+std::pair<std::vector<Grid>, std::vector<Grid>> sixAndSeven(std::mt19937& rng, int max_count,
+                                                            const GridGeometry& g) {
+  std::uniform_int_distribution<int> cell(kFree, max_count);
   std::vector<Grid> six;
   for (int k = 0; k < 6; ++k) {
     Grid grid(g);
@@ -244,6 +243,16 @@ TEST(Evidential, TabulatedStatesGiveTheDirectMasses) {
   }
   std::vector<Grid> seven = six;
   seven.emplace_back(g);
+  return {six, seven};
+}
+
+TEST(Evidential, TabulatedStatesGiveTheDirectMasses) {
+  // Six sensors are fused through the table of sensor states, seven directly; a seventh sensor
+  // that observes nothing adds nothing, so both must give the same bits, for every rule and with
+  // learnt reliabilities (different per sensor after a cycle).
+  std::mt19937 rng(5);
+  const GridGeometry g(9, 13, 5.0, {0.0, 0.0});
+  const auto [six, seven] = sixAndSeven(rng, 3, g);
   for (const char* rule : {"dempster", "yager", "pcr6"}) {
     const std::string yaml = std::string("{rule: ") + rule + ", discounting: type1_um}";
     Evidential a = make(6, yaml, g), b = make(7, yaml, g);
@@ -261,7 +270,6 @@ TEST(Evidential, TabulatedStatesAccumulateTheDirectMasses) {
   // The accumulating map, fed through the table (six sensors) and directly (a seventh that
   // observes nothing), with some sensors stale: the same bits in every layer and the decision.
   std::mt19937 rng(9);
-  std::uniform_int_distribution<int> cell(-1, 2);
   const GridGeometry g(9, 13, 5.0, {0.0, 0.0});
   for (const char* rule : {"dempster", "yager", "pcr6"}) {
     const std::string yaml = std::string("{rule: ") + rule + ", forgetting: 0.2}";
@@ -270,14 +278,7 @@ TEST(Evidential, TabulatedStatesAccumulateTheDirectMasses) {
     for (Layer& l : ga.layers) l.grid = WeightGrid(g, l.neutral);
     for (Layer& l : gb.layers) l.grid = WeightGrid(g, l.neutral);
     for (int cycle = 0; cycle < 4; ++cycle) {
-      std::vector<Grid> six;
-      for (int k = 0; k < 6; ++k) {
-        Grid grid(g);
-        for (long c = 0; c < grid.data().size(); ++c) grid.data().data()[c] = cell(rng);
-        six.push_back(grid);
-      }
-      std::vector<Grid> seven = six;
-      seven.emplace_back(g);
+      const auto [six, seven] = sixAndSeven(rng, 2, g);
       const std::vector<std::uint8_t> fresh6{1, 0, 1, 1, static_cast<std::uint8_t>(cycle % 2), 1};
       std::vector<std::uint8_t> fresh7 = fresh6;
       fresh7.push_back(1);
