@@ -107,6 +107,35 @@ TEST(RigidShift, ComposesPoseDifferencesNotAbsolutePoses) {
   EXPECT_EQ(s(18, 24), 5);
 }
 
+TEST(RigidShiftInto, EqualsTheShiftAndItsWindowWhileReusingTheBuffer) {
+  // A kept buffer through still, moved and turned poses, blobs appearing and vanishing at the
+  // edges, empty grids, and once a buffer of another shape: after each call it is the shifted
+  // grid, bit for bit, and the returned window is its observed window.
+  std::mt19937 rng(11);
+  const GridGeometry g = lab();
+  Grid out(g);
+  CellWindow window;
+  const Pose2D to{30, -20, 0.4};
+  for (int call = 0; call < 60; ++call) {
+    Grid src(g);
+    const int blobs = call % 7 == 3 ? 0 : 1 + static_cast<int>(rng() % 4);
+    for (int b = 0; b < blobs; ++b) {
+      const int r = static_cast<int>(rng() % g.rows()), c = static_cast<int>(rng() % g.cols());
+      for (int i = r; i < std::min(g.rows(), r + 3); ++i)
+        for (int j = c; j < std::min(g.cols(), c + 5); ++j) src(i, j) = rng() % 3 == 0 ? -1 : 2;
+    }
+    const Pose2D from = call % 5 == 0   ? to.compose({12, 0, 0})
+                        : call % 5 == 1 ? to.compose({0, 0, 0.3})
+                        : call % 5 == 2 ? to.compose({3, -2, 0})  // less than a cell: still
+                                        : to;
+    if (call == 40) out = Grid(GridGeometry::centred(100, 100, 5));
+    window = rigidShiftInto(src, from, to, out, window);
+    const Grid expected = rigidShift(src, from, to);
+    ASSERT_EQ(out, expected) << "call " << call;
+    EXPECT_EQ(window, observedWindow(expected)) << "call " << call;
+  }
+}
+
 TEST(TranslateCells, MovesContentAndZeroesVacatedCells) {
   const Grid src = numbered(lab());
   const Grid t = translateCells(src, 8, -8);

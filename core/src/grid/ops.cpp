@@ -74,6 +74,17 @@ bool noRotation(double yaw) { return std::abs(Pose2D::normalizeAngle(yaw)) < 1e-
 constexpr double kCellEps = 1e-9;
 double truncCells(double v) { return std::trunc(v + (v > 0 ? kCellEps : -kCellEps)); }
 
+// Widens `w` (rows so far from the top) by row `i`, which holds an observed cell: only what could
+// widen the window so far is searched.
+void widenBy(CellWindow& w, const std::int32_t* row, int i, int cols) {
+  int lo = 0;
+  while (lo < w.col0 && row[lo] == kUnknown) ++lo;
+  int hi = cols;
+  while (hi > w.col1 && row[hi - 1] == kUnknown) --hi;
+  w.row0 = std::min(w.row0, i), w.row1 = i + 1;
+  w.col0 = std::min(w.col0, lo), w.col1 = std::max(w.col1, hi);
+}
+
 }  // namespace
 
 Grid rigidShift(const Grid& grid, const Pose2D& from, const Pose2D& to) {
@@ -97,6 +108,38 @@ Grid rigidShift(const Grid& grid, const Pose2D& from, const Pose2D& to) {
     }
   }
   return out;
+}
+
+CellWindow rigidShiftInto(const Grid& grid, const Pose2D& from, const Pose2D& to, Grid& out,
+                          const CellWindow& out_window) {
+  const Pose2D delta = from.between(to);
+  const double c = grid.geometry().cellCm();
+  const bool still = noRotation(delta.yaw) && truncCells(delta.x / c) == 0 &&
+                     truncCells(delta.y / c) == 0 && out.geometry() == grid.geometry();
+  if (!still) {
+    out = rigidShift(grid, from, to);
+    return observedWindow(out);
+  }
+  // Row by row: an unobserved row clears what `out` held there, an observed one is copied and
+  // widens the window by its first and last observed cells.
+  static_assert(kUnknown == 0);
+  const int rows = grid.rows(), cols = grid.cols();
+  const std::int32_t* const src = grid.data().data();
+  std::int32_t* const dst = out.data().data();
+  const std::vector<std::int32_t> zeros(static_cast<std::size_t>(cols), 0);
+  const std::size_t row_bytes = static_cast<std::size_t>(cols) * sizeof(std::int32_t);
+  CellWindow w{rows, 0, cols, 0};
+  for (int i = 0; i < rows; ++i) {
+    const std::int32_t* const s = src + static_cast<long>(i) * cols;
+    std::int32_t* const d = dst + static_cast<long>(i) * cols;
+    if (std::memcmp(s, zeros.data(), row_bytes) == 0) {
+      if (i >= out_window.row0 && i < out_window.row1) std::memset(d, 0, row_bytes);
+      continue;
+    }
+    std::memcpy(d, s, row_bytes);
+    widenBy(w, s, i, cols);
+  }
+  return w.row1 == 0 ? CellWindow{} : w;
 }
 
 namespace {
@@ -134,14 +177,7 @@ CellWindow observedWindow(const Grid& local) {
   const std::size_t row_bytes = static_cast<std::size_t>(cols) * sizeof(std::int32_t);
   for (int i = 0; i < local.rows(); ++i) {
     const std::int32_t* const row = d + static_cast<long>(i) * cols;
-    if (std::memcmp(row, zeros.data(), row_bytes) == 0) continue;
-    // Only what could widen the window so far is searched.
-    int lo = 0;
-    while (lo < w.col0 && row[lo] == kUnknown) ++lo;
-    int hi = cols;
-    while (hi > w.col1 && row[hi - 1] == kUnknown) --hi;
-    w.row0 = std::min(w.row0, i), w.row1 = i + 1;
-    w.col0 = std::min(w.col0, lo), w.col1 = std::max(w.col1, hi);
+    if (std::memcmp(row, zeros.data(), row_bytes) != 0) widenBy(w, row, i, cols);
   }
   return w.row1 == 0 ? CellWindow{} : w;
 }

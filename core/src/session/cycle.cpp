@@ -56,7 +56,7 @@ std::vector<WeightGrid*> layersLike(const InstanceConfig& inst, GlobalMap& globa
 
 void Session::Impl::runCycle(const SessionConfig& config, detail::RunState& st) {
   shiftInputs(config.local_grid, st.pose, st);
-  applyFaults(config, st.cycle, st.inputs);
+  applyFaults(config, st);
   markObserved(st);
   FusionInput input{st.cycle, st.inputs, st.pose, st.fresh, true, st.windows};
   std::vector<FusionOutput> fused = fuseAll(config.local_grid, input);
@@ -76,14 +76,10 @@ void Session::Impl::runCycle(const SessionConfig& config, detail::RunState& st) 
 }
 
 void Session::Impl::markObserved(detail::RunState& st) const {
-  // Each input's observed window, their union, and over the union's rows whether some input
-  // observed each cell (no input observed a cell outside the union).
-  st.windows.resize(st.inputs.size());
+  // The union of the inputs' observed windows, and over its rows whether some input observed
+  // each cell (no input observed a cell outside the union).
   st.observed_window = {};
-  for (std::size_t k = 0; k < st.inputs.size(); ++k) {
-    st.windows[k] = observedWindow(st.inputs[k]);
-    st.observed_window = st.observed_window.united(st.windows[k]);
-  }
+  for (const CellWindow& w : st.windows) st.observed_window = st.observed_window.united(w);
   const CellWindow& w = st.observed_window;
   const int cols = st.inputs.front().cols();
   st.observed.resize(static_cast<std::size_t>(st.inputs.front().data().size()));
@@ -121,23 +117,31 @@ bool Session::Impl::withinObserved(const detail::RunState& st, const Grid& g) {
 void Session::Impl::shiftInputs(const GridGeometry& local, const Pose2D& pose,
                                 detail::RunState& st) {
   // Every sensor's latest local grid, re-expressed at the current pose (a sensor that has not
-  // mapped anything yet contributes an all-unknown grid); fresh if it is new since last cycle.
+  // mapped anything yet contributes an all-unknown grid), and its observed window; fresh if it is
+  // new since last cycle. The inputs' buffers are kept from cycle to cycle.
+  st.windows.resize(sensors.size());
   for (std::size_t k = 0; k < sensors.size(); ++k) {
     detail::SensorSlot& s = sensors[k];
     const LocalGrid* latest = board.latestAs<LocalGrid>(s.channel);
-    st.inputs[k] = latest ? rigidShift(latest->grid, latest->pose, pose) : Grid(local);
+    if (latest != nullptr) {
+      st.windows[k] = rigidShiftInto(latest->grid, latest->pose, pose, st.inputs[k], st.windows[k]);
+    } else {
+      st.inputs[k] = Grid(local);
+      st.windows[k] = {};
+    }
     const std::uint64_t seq = board.stamp(s.channel).seq;
     st.fresh[k] = seq > s.fused ? 1 : 0;
     s.fused = seq;
   }
 }
 
-void Session::Impl::applyFaults(const SessionConfig& config, int cycle,
-                                std::vector<Grid>& inputs) const {
+void Session::Impl::applyFaults(const SessionConfig& config, detail::RunState& st) const {
   for (const FaultConfig& f : config.faults) {
-    if (!f.activeAt(cycle)) continue;
+    if (!f.activeAt(st.cycle)) continue;
     for (std::size_t k = 0; k < sensors.size(); ++k) {
-      if (sensors[k].inst.cfg.name == f.sensor) inputs[k] = applyFault(inputs[k], f);
+      if (sensors[k].inst.cfg.name != f.sensor) continue;
+      st.inputs[k] = applyFault(st.inputs[k], f);
+      st.windows[k] = observedWindow(st.inputs[k]);
     }
   }
 }

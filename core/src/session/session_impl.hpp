@@ -176,7 +176,7 @@ struct RunState {
   std::array<std::string, 4> pose_extent_where;
   std::vector<Grid> inputs;         ///< this cycle's local grids, shifted and faulted
   std::vector<std::uint8_t> fresh;  ///< per sensor: a new local grid since the last cycle
-  std::vector<CellWindow> windows;  ///< per sensor: `observedWindow` of its input
+  std::vector<CellWindow> windows;  ///< per sensor: `observedWindow` of its input (kept with it)
   CellWindow observed_window;       ///< their union
   /// Per local cell in the rows of `observed_window`: some input is not unknown there.
   std::vector<std::uint8_t> observed;
@@ -260,7 +260,7 @@ struct Session::Impl {
   // One fusion cycle (cycle.cpp): shift → faults → fuse → grow → paste → measures.
   void runCycle(const SessionConfig& config, detail::RunState& state);
   void shiftInputs(const GridGeometry& local, const Pose2D& pose, detail::RunState& state);
-  void applyFaults(const SessionConfig& config, int cycle, std::vector<Grid>& inputs) const;
+  void applyFaults(const SessionConfig& config, detail::RunState& state) const;
   [[nodiscard]] std::vector<FusionOutput> fuseAll(const GridGeometry& local,
                                                   const FusionInput& input);
   void markFree(detail::RunState& state, std::vector<FusionOutput>& fused) const;

@@ -15,6 +15,7 @@ using testing::paramsFrom;
 
 std::vector<std::string> names(int n) {
   std::vector<std::string> v;
+  v.reserve(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) v.push_back("S" + std::to_string(i));
   return v;
 }
