@@ -31,7 +31,8 @@ class ThesisLab : public ::testing::Test {
   static void SetUpTestSuite() {
     dir_ = new fs::path(fs::temp_directory_path() / ("gridfuse_cli_" + std::to_string(::getpid())));
     fs::remove_all(*dir_);
-    const Result r = gridfuse("run " + kLab + " --out " + (*dir_ / "a").string());
+    // On four threads: `SameSeedGivesByteIdenticalOutputs` repeats the run on one.
+    const Result r = gridfuse("run " + kLab + " --threads 4 --out " + (*dir_ / "a").string());
     ASSERT_EQ(r.code, 0) << r.out;
     world_ = new World(loadWorld(GRIDFUSE_SOURCE_DIR "/configs/worlds/thesis_lab.yaml"));
   }
@@ -97,7 +98,8 @@ TEST_F(ThesisLab, RunsTo400cmWithAboutThirtyEightCycles) {
 }
 
 TEST_F(ThesisLab, SameSeedGivesByteIdenticalOutputs) {
-  ASSERT_EQ(gridfuse("run " + kLab + " --out " + (*dir_ / "b").string()).code, 0);
+  // Whatever the number of threads.
+  ASSERT_EQ(gridfuse("run " + kLab + " --threads 1 --out " + (*dir_ / "b").string()).code, 0);
   int compared = 0;
   for (const auto& e : fs::recursive_directory_iterator(*dir_ / "a")) {
     if (!e.is_regular_file() || e.path().filename() == "manifest.json") continue;

@@ -104,5 +104,28 @@ TEST_F(Replay, RotatedScanIsPastedAtItsWorldPosition) {
   EXPECT_LT(std::hypot(cx - 201, cy - 401), 5 * std::sqrt(2.0)) << cx << ", " << cy;
 }
 
+TEST_F(Replay, TheNumberOfThreadsChangesNoOutput) {
+  // The shipped Intel session (two lasers, OR, accumulating LogOdds and Evidential, AdpWA1,
+  // growing maps, rotated pastes) on the excerpt: one thread and four write the same bytes.
+  const std::string run =
+      "run " GRIDFUSE_SOURCE_DIR
+      "/configs/intel_lab.yaml --set drivers[log].params.file=" GRIDFUSE_SOURCE_DIR
+      "/tests/data/intel_excerpt.log";
+  for (const char* threads : {"1", "4"}) {
+    const Result r =
+        gridfuse(run + " --threads " + threads + " --out " + (dir_ / threads).string());
+    ASSERT_EQ(r.code, 0) << r.out;
+  }
+  int compared = 0;
+  for (const auto& e : fs::recursive_directory_iterator(dir_ / "1")) {
+    if (!e.is_regular_file() || e.path().filename() == "manifest.json") continue;
+    ASSERT_EQ(slurp(e.path()), slurp(dir_ / "4" / fs::relative(e.path(), dir_ / "1"))) << e.path();
+    ++compared;
+  }
+  EXPECT_GT(compared, 25);
+  const auto m = nlohmann::json::parse(slurp(dir_ / "4" / "manifest.json"));
+  EXPECT_EQ(m["cycles"], 28);
+}
+
 }  // namespace
 }  // namespace gridfuse

@@ -69,6 +69,12 @@ class RunCommand final : public Command {
     app_->add_option("--live", live_,
                      "Serve a live view for Foxglove on [HOST:]PORT (a 'foxglove' sink named "
                      "'live'; HOST defaults to 127.0.0.1, PORT 0 picks a free one)");
+    app_->add_option("--threads", threads_,
+                     "Threads for the cycle's independent parts (each fusion algorithm, each map's "
+                     "paste, the measures) and for writing the outputs; 0 = one per core. The "
+                     "results are the same for any number")
+        ->default_val(0)
+        ->check(CLI::NonNegativeNumber);
     app_->add_flag("--json", json_, "Print the result as JSON (progress and errors on stderr)");
     app_->add_flag("--force", force_,
                    "Replace the output folder even if it is not empty and holds no GridFuse run");
@@ -88,8 +94,9 @@ class RunCommand final : public Command {
     RunOptions options;
     options.progress = !json_;
     options.realtime = realtime_;
+    options.threads = threads_;
     RunResult r = session.run(options);
-    report::writeSessionOutputs(session, r, dir->staging());
+    report::writeSessionOutputs(session, r, dir->staging(), threads_);
     dir->commit();
     for (const std::string& why : session.sinkFailures()) std::cerr << "warning: " << why << "\n";
     if (json_) {
@@ -122,6 +129,7 @@ class RunCommand final : public Command {
   std::vector<std::string> plugin_paths_, overrides_;
   std::optional<std::uint64_t> seed_;
   std::optional<std::string> live_;
+  int threads_ = 0;
   bool strict_ = false, save_cycles_ = false, realtime_ = false, force_ = false, json_ = false;
 };
 

@@ -4,8 +4,10 @@
 #include <charconv>
 #include <chrono>
 #include <cstdio>
+#include <functional>
 #include <sstream>
 
+#include "gridfuse/error.hpp"
 #include "gridfuse/io/atomic_file.hpp"
 #include "gridfuse/measures/map_quality.hpp"
 #include "gridfuse/report/figure.hpp"
@@ -73,7 +75,7 @@ std::string sessionSummary(const Session& session, const RunResult& result) {
   return md.str();
 }
 
-void writeSessionPictures(const Session& session, const fs::path& out) {
+void writeSessionPictures(const Session& session, const fs::path& out, TaskPool* pool) {
   const bool png = hasFormat(session.config(), "png");
   const std::optional<Grid> truth = evaluationTruth(session.config());
   if (!png && !truth) return;
@@ -85,33 +87,56 @@ void writeSessionPictures(const Session& session, const fs::path& out) {
   if (maps.empty() && known.empty()) return;
   const std::span<const Pose2D> path = session.path();
   const MapFrame frame = MapFrame::around(maps, known, path);
+  // Every picture is a job of its own.
+  std::vector<std::function<void()>> jobs;
   if (png) {
     for (const std::string& f : session.fusionNames()) {
-      writeFileAtomic(out / "global" / (f + ".png"),
-                      drawCountMap(session.fusedGlobal(f), frame, {"fusion " + f, {}, path}));
+      jobs.emplace_back([&, f] {
+        writeFileAtomic(out / "global" / (f + ".png"),
+                        drawCountMap(session.fusedGlobal(f), frame, {"fusion " + f, {}, path}));
+      });
       for (const Layer& l : session.fusedLayers(f)) {
         if (l.kind != Layer::Kind::kFraction) continue;
-        writeFileAtomic(
-            out / "global" / (f + "." + l.name + ".png"),
-            drawFractionMap(l.grid, frame, {"fusion " + f + ": " + l.name, {}, path}, l.name));
+        jobs.emplace_back([&, f] {
+          writeFileAtomic(
+              out / "global" / (f + "." + l.name + ".png"),
+              drawFractionMap(l.grid, frame, {"fusion " + f + ": " + l.name, {}, path}, l.name));
+        });
       }
     }
     for (const std::string& s : session.sensorNames()) {
-      writeFileAtomic(out / "ls" / (s + ".png"), drawCountMap(session.sensorGlobal(s), frame,
-                                                              {"logical sensor " + s, {}, path}));
+      jobs.emplace_back([&, s] {
+        writeFileAtomic(out / "ls" / (s + ".png"), drawCountMap(session.sensorGlobal(s), frame,
+                                                                {"logical sensor " + s, {}, path}));
+      });
     }
   }
   // The truth map goes with summary.md whatever the formats.
   if (truth) {
-    writeFileAtomic(out / "truth.png",
-                    drawCountMap(*truth, frame, {"truth map", Background::kKnown, path}));
+    jobs.emplace_back([&] {
+      writeFileAtomic(out / "truth.png",
+                      drawCountMap(*truth, frame, {"truth map", Background::kKnown, path}));
+    });
+  }
+  for (const char* folder : {"global", "ls"}) {
+    std::error_code ec;
+    fs::create_directories(out / folder, ec);
+    if (ec) throw Error("cannot create folder " + (out / folder).string() + ": " + ec.message());
+  }
+  const auto job = [&](std::size_t i) { jobs[i](); };
+  if (pool != nullptr) {
+    pool->run(jobs.size(), job);
+  } else {
+    for (std::size_t i = 0; i < jobs.size(); ++i) job(i);
   }
 }
 
-void writeSessionOutputs(const Session& session, RunResult& result, const fs::path& out) {
+void writeSessionOutputs(const Session& session, RunResult& result, const fs::path& out,
+                         int threads) {
   const auto t0 = std::chrono::steady_clock::now();
-  writeSessionData(session, out);
-  writeSessionPictures(session, out);
+  TaskPool pool(threads);
+  writeSessionData(session, out, &pool);
+  writeSessionPictures(session, out, &pool);
   writeFileAtomic(out / "summary.md", sessionSummary(session, result));
   result.output_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   writeManifest(session, result, out);

@@ -59,8 +59,7 @@ void Session::Impl::runCycle(const SessionConfig& config, detail::RunState& st) 
   applyFaults(config, st);
   markObserved(st);
   FusionInput input{st.cycle, st.inputs, st.pose, st.fresh, true, st.windows};
-  std::vector<FusionOutput> fused = fuseAll(config.local_grid, input);
-  markFree(st, fused);
+  std::vector<FusionOutput> fused = fuseAll(config.local_grid, input, st);
   if (config.global_auto) growGlobals(config, st);
   // A rotated paste is stepped once per cycle, for the cells some input observed, and replayed
   // for every map (block pastes are cheaper stepped).
@@ -69,8 +68,7 @@ void Session::Impl::runCycle(const SessionConfig& config, detail::RunState& st) 
   if (!st.observed_window.empty() && !isBlockPaste(global, config.local_grid, st.pose))
     plan.emplace(global, config.local_grid, st.pose, st.observed_window, st.observed);
   input.paste = plan ? &*plan : nullptr;
-  pasteAll(config, input, fused, st);
-  measure(st, fused);
+  pasteAndMeasure(config, input, fused, st);
   publishFused(std::move(fused), st.pose, st.result.sim_time_s);
   notify(st.cycle, st.pose, st.inputs);
 }
@@ -147,10 +145,21 @@ void Session::Impl::applyFaults(const SessionConfig& config, detail::RunState& s
 }
 
 std::vector<FusionOutput> Session::Impl::fuseAll(const GridGeometry& local,
-                                                 const FusionInput& input) {
-  std::vector<FusionOutput> out;
-  out.reserve(fusions.size());
-  for (detail::FusionSlot& f : fusions) {
+                                                 const FusionInput& input, detail::RunState& st) {
+  const std::size_t n = fusions.size(), sensors_n = st.inputs.size();
+  std::vector<std::optional<FusionOutput>> done(n);
+  st.fused_within.assign(n, -1);
+  st.fused_occupied.assign(n, -1);
+  st.occupied.resize(sensors_n);
+  st.pool->run(n + sensors_n, [&](std::size_t t) {
+    if (t >= n) {
+      // Both measures read a sensor only where it is occupied: its cells, from the rows of its
+      // observed window.
+      const std::size_t k = t - n;
+      st.occupied[k] = occupiedCells(st.inputs[k], st.windows[k].row0, st.windows[k].row1);
+      return;
+    }
+    detail::FusionSlot& f = fusions[t];
     FusionInput in = input;
     in.layers = !f.update.accumulate;
     FusionOutput fo = f.inst.call("fuse", [&](FusionAlgorithm& p) { return p.fuse(in); });
@@ -164,12 +173,16 @@ std::vector<FusionOutput> Session::Impl::fuseAll(const GridGeometry& local,
                         std::to_string(fo.sensors.size()) + " sensors, the session has " +
                         std::to_string(input.grids.size()));
     }
-    out.push_back(std::move(fo));
-  }
+    if (!fo.evidence) markFree(st, t, fo);
+    done[t] = std::move(fo);
+  });
+  std::vector<FusionOutput> out;
+  out.reserve(n);
+  for (std::optional<FusionOutput>& fo : done) out.push_back(std::move(*fo));
   return out;
 }
 
-void Session::Impl::markFree(detail::RunState& st, std::vector<FusionOutput>& fused) const {
+void Session::Impl::markFree(detail::RunState& st, std::size_t k, FusionOutput& fused) const {
   // Algorithms that decide only "occupied or not" leave free and unknown to the host: a cell they
   // do not occupy is free where some input observed it (occupied or free there), else unknown.
   // Noted on the way: whether the result is unknown wherever no input observed anything (then
@@ -177,43 +190,38 @@ void Session::Impl::markFree(detail::RunState& st, std::vector<FusionOutput>& fu
   const CellWindow& w = st.observed_window;
   const std::uint8_t* __restrict__ const seen = st.observed.data();
   const int rows = st.inputs.front().rows(), cols = st.inputs.front().cols();
-  st.fused_within.assign(fused.size(), -1);
-  st.fused_occupied.assign(fused.size(), -1);
-  for (std::size_t k = 0; k < fused.size(); ++k) {
-    if (fused[k].evidence) continue;
-    // `seen` may not alias the grid (a byte pointer could) and each choice is one select: the
-    // loops then vectorise instead of branching on the rays' cells.
-    static_assert(kUnknown == 0 && kFree == -1);
-    std::int32_t* __restrict__ const p = fused[k].fused.data().data();
-    std::int32_t stray = 0;
-    long occupied = 0;
-    for (int i = 0; i < rows; ++i) {
-      const long base = static_cast<long>(i) * cols;
-      std::int32_t row_occupied = 0;  // a 32-bit count vectorises
-      if (i >= w.row0 && i < w.row1) {
-        for (long c = base; c < base + cols; ++c) {
-          const std::int32_t v = p[c];
-          const std::int32_t unseen = seen[c] == 0 ? 1 : 0;
-          p[c] = v > 0 ? v : unseen - 1;  // kUnknown unseen, else kFree
-          stray |= (v > 0 ? 1 : 0) & unseen;
-          row_occupied += v > 0 ? 1 : 0;
-        }
-      } else {
-        for (long c = base; c < base + cols; ++c) {
-          const std::int32_t v = p[c];
-          p[c] = v > 0 ? v : kUnknown;
-          stray |= v > 0 ? 1 : 0;
-          row_occupied += v > 0 ? 1 : 0;
-        }
+  // `seen` may not alias the grid (a byte pointer could) and each choice is one select: the
+  // loops then vectorise instead of branching on the rays' cells.
+  static_assert(kUnknown == 0 && kFree == -1);
+  std::int32_t* __restrict__ const p = fused.fused.data().data();
+  std::int32_t stray = 0;
+  long occupied = 0;
+  for (int i = 0; i < rows; ++i) {
+    const long base = static_cast<long>(i) * cols;
+    std::int32_t row_occupied = 0;  // a 32-bit count vectorises
+    if (i >= w.row0 && i < w.row1) {
+      for (long c = base; c < base + cols; ++c) {
+        const std::int32_t v = p[c];
+        const std::int32_t unseen = seen[c] == 0 ? 1 : 0;
+        p[c] = v > 0 ? v : unseen - 1;  // kUnknown unseen, else kFree
+        stray |= (v > 0 ? 1 : 0) & unseen;
+        row_occupied += v > 0 ? 1 : 0;
       }
-      occupied += row_occupied;
+    } else {
+      for (long c = base; c < base + cols; ++c) {
+        const std::int32_t v = p[c];
+        p[c] = v > 0 ? v : kUnknown;
+        stray |= v > 0 ? 1 : 0;
+        row_occupied += v > 0 ? 1 : 0;
+      }
     }
-    st.fused_within[k] = stray == 0 ? 1 : 0;
-    st.fused_occupied[k] = occupied;
+    occupied += row_occupied;
   }
+  st.fused_within[k] = stray == 0 ? 1 : 0;
+  st.fused_occupied[k] = occupied;
 }
 
-void Session::Impl::growGlobals(const SessionConfig& config, const detail::RunState& st) {
+void Session::Impl::growGlobals(const SessionConfig& config, detail::RunState& st) {
   // `size: auto`: every global map grows to cover this cycle's footprint, in steps of at least
   // 5 m so that a building-sized map is reallocated only a few times.
   const Pose2D& pose = st.pose;
@@ -259,97 +267,103 @@ void Session::Impl::growGlobals(const SessionConfig& config, const detail::RunSt
     throw DataError(text + std::string(k == 0 ? "x" : "y") + " from " + extreme(k) + " to " +
                     extreme(k + 1));
   }
-  for (auto& s : sensors) s.global = growToInclude(s.global, lo, hi);
+  // Each map on a task of its own.
+  std::vector<Grid*> grids;
+  std::vector<Layer*> layers;
+  for (auto& s : sensors) grids.push_back(&s.global);
   for (auto& f : fusions) {
-    f.global.decision = growToInclude(f.global.decision, lo, hi);
-    for (Layer& l : f.global.layers) l.grid = growToInclude(l.grid, lo, hi, l.neutral);
+    grids.push_back(&f.global.decision);
+    for (Layer& l : f.global.layers) layers.push_back(&l);
   }
-}
-
-void Session::Impl::pasteAll(const SessionConfig& config, const FusionInput& input,
-                             const std::vector<FusionOutput>& fused, const detail::RunState& st) {
-  for (std::size_t k = 0; k < sensors.size(); ++k) {
-    paste(sensors[k].global, input.grids[k], input.pose, config.global_update,
-          input.observedWindow(k), input.paste);
-  }
-  for (std::size_t f = 0; f < fusions.size(); ++f) {
-    detail::FusionSlot& slot = fusions[f];
-    const FusionOutput& fo = fused[f];
-    const auto pasteWindow = [&](const Grid& g) {
-      return slot.update.paste == PasteRule::kOverwrite ? CellWindow::all(g.geometry())
-                                                        : observedWindow(g);
-    };
-    // The plan holds only the cells some input observed: a fused grid that marks others is
-    // stepped through its own window.
-    const auto planFor = [&](const Grid& g) {
-      if (input.paste == nullptr) return static_cast<const PastePlan*>(nullptr);
-      const bool within = st.fused_within.size() == fused.size() && st.fused_within[f] >= 0
-                              ? st.fused_within[f] == 1
-                              : withinObserved(st, g);
-      return within ? input.paste : nullptr;
-    };
-    const auto windowFor = [&](const Grid& g, const PastePlan* plan) {
-      return plan != nullptr ? st.observed_window : pasteWindow(g);
-    };
-    if (slot.update.accumulate) {
-      const GridGeometry before = slot.global.decision.geometry();
-      const std::size_t layers = slot.global.layers.size();
-      slot.inst.call("accumulate",
-                     [&](FusionAlgorithm& p) { p.accumulate(input, fo, slot.global); });
-      bool same = slot.global.decision.geometry() == before && slot.global.layers.size() == layers;
-      for (const Layer& l : slot.global.layers) same = same && l.grid.geometry() == before;
-      if (!same) {
-        throw PluginError("instance '" + slot.inst.cfg.name + "' (plugin '" + slot.inst.cfg.plugin +
-                          "') changed the shape of its global map");
-      }
-    } else if (fo.layers.empty()) {
-      const PastePlan* const plan = planFor(fo.fused);
-      paste(slot.global.decision, fo.fused, input.pose, slot.update.paste,
-            windowFor(fo.fused, plan), plan);
+  st.pool->run(grids.size() + layers.size(), [&](std::size_t t) {
+    if (t < grids.size()) {
+      *grids[t] = growToInclude(*grids[t], lo, hi);
     } else {
-      const std::vector<WeightGrid*> global_layers =
-          layersLike(slot.inst.cfg, slot.global, fo.layers);
-      std::vector<const WeightGrid*> local_layers;
-      for (const Layer& l : fo.layers) {
-        if (!(l.grid.geometry() == fo.fused.geometry())) {
-          throw PluginError("instance '" + slot.inst.cfg.name + "' (plugin '" +
-                            slot.inst.cfg.plugin + "') returned layer '" + l.name +
-                            "' that does not match the local grid");
-        }
-        local_layers.push_back(&l.grid);
-      }
-      const PastePlan* const plan = planFor(fo.fused);
-      pasteWithLayers(slot.global.decision, global_layers, fo.fused, local_layers, input.pose,
-                      slot.update.paste, windowFor(fo.fused, plan), plan);
+      Layer& l = *layers[t - grids.size()];
+      l.grid = growToInclude(l.grid, lo, hi, l.neutral);
     }
+  });
+}
+
+void Session::Impl::pasteAndMeasure(const SessionConfig& config, const FusionInput& input,
+                                    const std::vector<FusionOutput>& fused, detail::RunState& st) {
+  // Each map is written by its own task only; the measures read the fused grids and the inputs.
+  const std::size_t s_n = sensors.size(), f_n = fusions.size();
+  st.pool->run(s_n + 2 * f_n, [&](std::size_t t) {
+    if (t < s_n) {
+      paste(sensors[t].global, input.grids[t], input.pose, config.global_update,
+            input.observedWindow(t), input.paste);
+    } else if (t < s_n + f_n) {
+      pasteFused(input, t - s_n, fused[t - s_n], st);
+    } else {
+      measure(st, t - s_n - f_n, fused[t - s_n - f_n]);
+    }
+  });
+}
+
+void Session::Impl::pasteFused(const FusionInput& input, std::size_t f, const FusionOutput& fo,
+                               const detail::RunState& st) {
+  detail::FusionSlot& slot = fusions[f];
+  const auto pasteWindow = [&](const Grid& g) {
+    return slot.update.paste == PasteRule::kOverwrite ? CellWindow::all(g.geometry())
+                                                      : observedWindow(g);
+  };
+  // The plan holds only the cells some input observed: a fused grid that marks others is
+  // stepped through its own window.
+  const auto planFor = [&](const Grid& g) {
+    if (input.paste == nullptr) return static_cast<const PastePlan*>(nullptr);
+    const bool within = st.fused_within[f] >= 0 ? st.fused_within[f] == 1 : withinObserved(st, g);
+    return within ? input.paste : nullptr;
+  };
+  const auto windowFor = [&](const Grid& g, const PastePlan* plan) {
+    return plan != nullptr ? st.observed_window : pasteWindow(g);
+  };
+  if (slot.update.accumulate) {
+    const GridGeometry before = slot.global.decision.geometry();
+    const std::size_t layers = slot.global.layers.size();
+    slot.inst.call("accumulate", [&](FusionAlgorithm& p) { p.accumulate(input, fo, slot.global); });
+    bool same = slot.global.decision.geometry() == before && slot.global.layers.size() == layers;
+    for (const Layer& l : slot.global.layers) same = same && l.grid.geometry() == before;
+    if (!same) {
+      throw PluginError("instance '" + slot.inst.cfg.name + "' (plugin '" + slot.inst.cfg.plugin +
+                        "') changed the shape of its global map");
+    }
+  } else if (fo.layers.empty()) {
+    const PastePlan* const plan = planFor(fo.fused);
+    paste(slot.global.decision, fo.fused, input.pose, slot.update.paste, windowFor(fo.fused, plan),
+          plan);
+  } else {
+    const std::vector<WeightGrid*> global_layers =
+        layersLike(slot.inst.cfg, slot.global, fo.layers);
+    std::vector<const WeightGrid*> local_layers;
+    for (const Layer& l : fo.layers) {
+      if (!(l.grid.geometry() == fo.fused.geometry())) {
+        throw PluginError("instance '" + slot.inst.cfg.name + "' (plugin '" + slot.inst.cfg.plugin +
+                          "') returned layer '" + l.name + "' that does not match the local grid");
+      }
+      local_layers.push_back(&l.grid);
+    }
+    const PastePlan* const plan = planFor(fo.fused);
+    pasteWithLayers(slot.global.decision, global_layers, fo.fused, local_layers, input.pose,
+                    slot.update.paste, windowFor(fo.fused, plan), plan);
   }
 }
 
-void Session::Impl::measure(const detail::RunState& st, const std::vector<FusionOutput>& fused) {
-  // The host's own measures of every sensor against every fused map, next to what the algorithm
-  // reported about the sensor (the weight it used). Both measures read a sensor only where it is
-  // occupied: those cells are listed once per cycle, from the rows of its observed window. A
-  // fused grid whose free cells the host marked was counted then.
+void Session::Impl::measure(const detail::RunState& st, std::size_t f, const FusionOutput& fo) {
+  // The host's own measures of every sensor against a fused map, next to what the algorithm
+  // reported about the sensor (the weight it used). A fused grid whose free cells the host marked
+  // was counted then.
   const std::vector<Grid>& inputs = st.inputs;
-  const int cycle = st.cycle;
-  std::vector<OccupiedCells> occupied;
-  occupied.reserve(inputs.size());
+  const long fused_occupied =
+      st.fused_occupied[f] >= 0 ? st.fused_occupied[f] : countOccupied(fo.fused);
+  std::vector<double> raw2(inputs.size());
   for (std::size_t k = 0; k < inputs.size(); ++k)
-    occupied.push_back(occupiedCells(inputs[k], st.windows[k].row0, st.windows[k].row1));
-  for (std::size_t f = 0; f < fusions.size(); ++f) {
-    const FusionOutput& fo = fused[f];
-    const long fused_occupied = f < st.fused_occupied.size() && st.fused_occupied[f] >= 0
-                                    ? st.fused_occupied[f]
-                                    : countOccupied(fo.fused);
-    std::vector<double> raw2(inputs.size());
-    for (std::size_t k = 0; k < inputs.size(); ++k)
-      raw2[k] = typeIIRaw(occupied[k], inputs[k], fo.fused);
-    const std::vector<double> t2 = typeIINormalized(raw2);
-    for (std::size_t k = 0; k < inputs.size(); ++k) {
-      fusions[f].rows.push_back({cycle, static_cast<int>(k),
-                                 typeI(occupied[k], fo.fused, fused_occupied), t2[k],
-                                 fo.sensors.empty() ? SensorReport{} : fo.sensors[k]});
-    }
+    raw2[k] = typeIIRaw(st.occupied[k], inputs[k], fo.fused);
+  const std::vector<double> t2 = typeIINormalized(raw2);
+  for (std::size_t k = 0; k < inputs.size(); ++k) {
+    fusions[f].rows.push_back({st.cycle, static_cast<int>(k),
+                               typeI(st.occupied[k], fo.fused, fused_occupied), t2[k],
+                               fo.sensors.empty() ? SensorReport{} : fo.sensors[k]});
   }
 }
 

@@ -84,31 +84,50 @@ std::string layerFileName(const Layer& layer) {
   return layer.kind == Layer::Kind::kLogOdds ? "probability" : layer.name;
 }
 
-void writeSessionData(const Session& session, const fs::path& out) {
+void writeSessionData(const Session& session, const fs::path& out, TaskPool* pool) {
   const SessionConfig& c = session.config();
   const bool csv = hasFormat(c, "csv"), pgm = hasFormat(c, "pgm");
+  // Every file is a job of its own; they write different files from maps no one changes now.
+  std::vector<std::function<void()>> jobs;
   for (const std::string& f : session.fusionNames()) {
-    writeMap(session.fusedGlobal(f), out / "global" / f, csv, pgm);
+    jobs.emplace_back([&, f] { writeMap(session.fusedGlobal(f), out / "global" / f, csv, pgm); });
     // Probability layers as CSV and map_server `scale` pairs; fractions (conflict) as CSV (their
     // pictures are drawn by the report); internal state is not written.
     for (const Layer& l : session.fusedLayers(f)) {
       if (l.kind == Layer::Kind::kState) continue;
-      const std::string name = f + "." + layerFileName(l);
-      const fs::path base = out / "global" / name;
-      const WeightGrid values = layerProbability(l);
-      if (csv) writeFileAtomic(base.string() + ".csv", weightCsv(values));
-      if (pgm && l.kind != Layer::Kind::kFraction) {
-        writeFileAtomic(base.string() + ".pgm", encodeProbabilityPgm(values));
-        writeFileAtomic(base.string() + ".yaml",
-                        mapServerYaml(values.geometry(), name + ".pgm", MapMode::kScale));
-      }
+      jobs.emplace_back([&, f] {
+        const std::string name = f + "." + layerFileName(l);
+        const fs::path base = out / "global" / name;
+        const WeightGrid values = layerProbability(l);
+        if (csv) writeFileAtomic(base.string() + ".csv", weightCsv(values));
+        if (pgm && l.kind != Layer::Kind::kFraction) {
+          writeFileAtomic(base.string() + ".pgm", encodeProbabilityPgm(values));
+          writeFileAtomic(base.string() + ".yaml",
+                          mapServerYaml(values.geometry(), name + ".pgm", MapMode::kScale));
+        }
+      });
     }
-    writeFileAtomic(out / "measures" / (f + ".csv"),
-                    measuresCsv(session.measures(f), session.sensorNames()));
+    jobs.emplace_back([&, f] {
+      writeFileAtomic(out / "measures" / (f + ".csv"),
+                      measuresCsv(session.measures(f), session.sensorNames()));
+    });
   }
   for (const std::string& s : session.sensorNames())
-    writeMap(session.sensorGlobal(s), out / "ls" / s, csv, pgm);
-  if (const auto truth = evaluationTruth(c)) writeFileAtomic(out / "truth.csv", gridCsv(*truth));
+    jobs.emplace_back([&, s] { writeMap(session.sensorGlobal(s), out / "ls" / s, csv, pgm); });
+  if (const auto truth = evaluationTruth(c)) {
+    jobs.emplace_back([&out, t = *truth] { writeFileAtomic(out / "truth.csv", gridCsv(t)); });
+  }
+  for (const char* folder : {"global", "measures", "ls"}) {
+    std::error_code ec;
+    fs::create_directories(out / folder, ec);
+    if (ec) throw Error("cannot create folder " + (out / folder).string() + ": " + ec.message());
+  }
+  const auto job = [&](std::size_t i) { jobs[i](); };
+  if (pool != nullptr) {
+    pool->run(jobs.size(), job);
+  } else {
+    for (std::size_t i = 0; i < jobs.size(); ++i) job(i);
+  }
 }
 
 void writeManifest(const Session& session, const RunResult& result, const fs::path& out) {

@@ -179,6 +179,7 @@ bool Session::step(const RunOptions& options) {
     im.run = std::make_unique<detail::RunState>();
     detail::RunState& st = *im.run;
     st.inputs.assign(im.sensors.size(), Grid(config_.local_grid));
+    st.pool = std::make_unique<TaskPool>(options.threads);
     st.fresh.assign(im.sensors.size(), 0);
     st.progress = std::make_shared<Progress>(options.progress);
     im.path.clear();

@@ -19,12 +19,14 @@
 
 #include "gridfuse/blackboard/blackboard.hpp"
 #include "gridfuse/error.hpp"
+#include "gridfuse/measures/performance.hpp"
 #include "gridfuse/plugin/driver.hpp"
 #include "gridfuse/plugin/fusion_algorithm.hpp"
 #include "gridfuse/plugin/logical_sensor.hpp"
 #include "gridfuse/plugin/sink.hpp"
 #include "gridfuse/session/scan_filter.hpp"
 #include "gridfuse/session/session.hpp"
+#include "gridfuse/session/task_pool.hpp"
 
 namespace gridfuse::detail {
 
@@ -186,6 +188,10 @@ struct RunState {
   /// Per fusion output, its occupied cells counted while marking its free cells (−1: not
   /// counted, evidence-aware outputs).
   std::vector<long> fused_occupied;
+  /// Per sensor, the cells its input occupies (listed once per cycle for the measures).
+  std::vector<OccupiedCells> occupied;
+  /// The threads of `RunOptions::threads`: the cycle's independent parts run on them.
+  std::unique_ptr<TaskPool> pool;
   std::chrono::steady_clock::time_point wall0;  ///< when the run started
   std::shared_ptr<void> progress;               ///< the progress display (session.cpp)
   bool ended = false;                           ///< an end condition was met
@@ -257,19 +263,25 @@ struct Session::Impl {
                   detail::RunState& state) const;
   [[nodiscard]] bool updateSensors(const GridGeometry& local, double time);
 
-  // One fusion cycle (cycle.cpp): shift → faults → fuse → grow → paste → measures.
+  // One fusion cycle (cycle.cpp): shift → faults → fuse → grow → paste and measure.
   void runCycle(const SessionConfig& config, detail::RunState& state);
   void shiftInputs(const GridGeometry& local, const Pose2D& pose, detail::RunState& state);
   void applyFaults(const SessionConfig& config, detail::RunState& state) const;
+  /// Fuses with every algorithm, marks the free cells of each fused grid that needs it, and
+  /// lists each input's occupied cells: one task per algorithm and per input.
   [[nodiscard]] std::vector<FusionOutput> fuseAll(const GridGeometry& local,
-                                                  const FusionInput& input);
-  void markFree(detail::RunState& state, std::vector<FusionOutput>& fused) const;
-  void growGlobals(const SessionConfig& config, const detail::RunState& state);
+                                                  const FusionInput& input,
+                                                  detail::RunState& state);
+  void markFree(detail::RunState& state, std::size_t k, FusionOutput& fused) const;
+  void growGlobals(const SessionConfig& config, detail::RunState& state);
   void markObserved(detail::RunState& state) const;
   [[nodiscard]] static bool withinObserved(const detail::RunState& state, const Grid& g);
-  void pasteAll(const SessionConfig& config, const FusionInput& input,
-                const std::vector<FusionOutput>& fused, const detail::RunState& state);
-  void measure(const detail::RunState& state, const std::vector<FusionOutput>& fused);
+  /// Pastes every map and measures every fused grid: one task per map and per fused grid.
+  void pasteAndMeasure(const SessionConfig& config, const FusionInput& input,
+                       const std::vector<FusionOutput>& fused, detail::RunState& state);
+  void pasteFused(const FusionInput& input, std::size_t f, const FusionOutput& fused,
+                  const detail::RunState& state);
+  void measure(const detail::RunState& state, std::size_t f, const FusionOutput& fused);
   void publishFused(std::vector<FusionOutput> fused, const Pose2D& pose, double time);
   void notify(int cycle, const Pose2D& pose, const std::vector<Grid>& inputs) const;
 

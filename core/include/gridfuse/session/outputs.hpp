@@ -7,6 +7,7 @@
 
 #include "gridfuse/export.hpp"
 #include "gridfuse/session/session.hpp"
+#include "gridfuse/session/task_pool.hpp"
 
 namespace gridfuse {
 
@@ -14,9 +15,11 @@ namespace gridfuse {
 /// `outputs.formats` select: the decision maps `global/<fusion>.csv` and `ls/<sensor>.csv`
 /// (evidence grids) with their trinary map_server pairs (`.pgm` + `.yaml`), every written layer
 /// as `global/<fusion>.<layer>.csv` (probability layers also as `scale` map_server pairs),
-/// `measures/<fusion>.csv` and, with an evaluation world, `truth.csv`.
-/// @throws Error on I/O failure.
-GRIDFUSE_API void writeSessionData(const Session& session, const std::filesystem::path& out);
+/// `measures/<fusion>.csv` and, with an evaluation world, `truth.csv`. With a `pool`, the files
+/// are encoded and written on its threads (the same bytes).
+/// @throws Error on I/O failure (the first failed file's, in the order above).
+GRIDFUSE_API void writeSessionData(const Session& session, const std::filesystem::path& out,
+                                   TaskPool* pool = nullptr);
 
 /// A layer's values as the probability or fraction they stand for (log-odds are converted).
 GRIDFUSE_API WeightGrid layerProbability(const Layer& layer);

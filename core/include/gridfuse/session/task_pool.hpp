@@ -1,0 +1,41 @@
+#pragma once
+
+// A small fixed pool of threads for the independent parts of a cycle and of writing outputs.
+
+#include <cstddef>
+#include <functional>
+#include <memory>
+
+#include "gridfuse/export.hpp"
+
+namespace gridfuse {
+
+/// `threads` threads in all — the caller of `run` and `threads − 1` workers — running batches
+/// of independent tasks. `run(n, task)` calls `task(0)` … `task(n − 1)`, each once, spread over
+/// the threads, and returns when all have returned. Tasks must not depend on their order: a
+/// result that may not depend on the number of threads is one each task writes to a place of its
+/// own. A task that throws does not stop the others; once all have finished, the exception of
+/// the lowest-numbered task that threw is rethrown, so which error is reported does not depend on
+/// the scheduling either. With one thread every task runs on the caller, in order. Not
+/// reentrant: a task must not call `run` on its own pool.
+class GRIDFUSE_API TaskPool {
+ public:
+  /// @param threads ≥ 1; 0 means one per core (`std::thread::hardware_concurrency`).
+  explicit TaskPool(int threads);
+  ~TaskPool();
+  TaskPool(const TaskPool&) = delete;
+  TaskPool& operator=(const TaskPool&) = delete;
+
+  [[nodiscard]] int threads() const { return threads_; }
+  void run(std::size_t n, const std::function<void(std::size_t)>& task);
+
+  /// What `threads == 0` becomes on this machine.
+  [[nodiscard]] static int allCores();
+
+ private:
+  struct Shared;
+  int threads_ = 1;
+  std::unique_ptr<Shared> shared_;
+};
+
+}  // namespace gridfuse
