@@ -27,8 +27,10 @@ def test_plugins_lists_every_kind_with_parameters():
 
 
 def test_stepped_session_writes_what_the_cli_writes(lab, run_cli, tmp_path):
-    run_cli("run", lab, "--out", tmp_path / "cli", "--seed", 7, "--set", f"session.end.cycles={CYCLES}")
-    s = gridfuse.Session(lab, seed=7, overrides={"session.end.cycles": CYCLES})
+    # One thread against three: the same bytes either way.
+    run_cli("run", lab, "--out", tmp_path / "cli", "--seed", 7, "--set", f"session.end.cycles={CYCLES}",
+            "--threads", 1)
+    s = gridfuse.Session(lab, seed=7, overrides={"session.end.cycles": CYCLES}, threads=3)
     cycles = 0
     while s.step():
         cycles += 1

@@ -85,6 +85,8 @@ class Session:
     ``{"fusion[AdpWA1].params.smoothing": "exponential"}``, or a whole ``"fusion"`` list of
     dicts). ``plugin_path`` adds plugin folders (searched first). ``strict`` turns recoverable
     input problems (bad log lines) into errors; ``progress`` prints the CLI's progress line.
+    ``threads`` spreads each cycle's independent parts and the writing of outputs over that many
+    threads, like ``gridfuse run --threads`` (0: one per core); the results do not depend on it.
 
     The same file, seed and overrides give byte-identical outputs to ``gridfuse run``. While C++
     runs cycles the GIL is released, so other Python threads keep running.
@@ -98,10 +100,11 @@ class Session:
         plugin_path: Union[None, PathLike, Iterable[PathLike]] = None,
         strict: bool = False,
         progress: bool = False,
+        threads: int = 1,
     ) -> None:
         self._s = _core.Session(
             os.fspath(config_path), seed, _overrides(overrides), _paths(plugin_path), strict,
-            progress)
+            progress, threads)
 
     def step(self) -> bool:
         """Runs up to the end of the next fusion cycle. Returns True when a cycle ran, False when

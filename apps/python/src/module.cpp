@@ -33,11 +33,14 @@ class PySession {
  public:
   PySession(const fs::path& file, std::optional<std::uint64_t> seed,
             const std::vector<std::string>& overrides, const std::vector<fs::path>& plugin_path,
-            bool strict, bool progress)
+            bool strict, bool progress, int threads)
       : config_(load(file, seed, overrides)),
         registry_(SearchPath{plugin_path, config_.plugin_paths}.resolve()),
         session_(std::make_unique<Session>(config_, registry_, strict)) {
+    if (threads < 0)
+      throw Error("threads must be 0 (one per core) or more, got " + std::to_string(threads));
     options_.progress = progress;
+    options_.threads = threads;
   }
 
   bool step() {
@@ -59,7 +62,7 @@ class PySession {
     RunResult result = session_->result();
     py::gil_scoped_release release;
     OutputDir dir(out, "run", force);
-    report::writeSessionOutputs(*session_, result, dir.staging());
+    report::writeSessionOutputs(*session_, result, dir.staging(), options_.threads);
     dir.commit();
   }
 
@@ -210,9 +213,10 @@ PYBIND11_MODULE(_core, m) {
 
   py::class_<PySession>(m, "Session")
       .def(py::init<const fs::path&, std::optional<std::uint64_t>, const std::vector<std::string>&,
-                    const std::vector<fs::path>&, bool, bool>(),
+                    const std::vector<fs::path>&, bool, bool, int>(),
            py::arg("config_path"), py::arg("seed"), py::arg("overrides"), py::arg("plugin_path"),
-           py::arg("strict"), py::arg("progress"), py::call_guard<py::gil_scoped_release>())
+           py::arg("strict"), py::arg("progress"), py::arg("threads"),
+           py::call_guard<py::gil_scoped_release>())
       .def("step", &PySession::step)
       .def("run", &PySession::run)
       .def("write", &PySession::write, py::arg("out"), py::arg("force"))
