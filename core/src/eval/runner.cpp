@@ -12,6 +12,7 @@
 
 #include "gridfuse/error.hpp"
 #include "gridfuse/grid/ops.hpp"
+#include "gridfuse/session/task_pool.hpp"
 #include "gridfuse/world/world.hpp"
 
 namespace gridfuse {
@@ -171,8 +172,7 @@ void runSessions(const Design& design, const EvaluateOptions& options, Evaluatio
   std::atomic<std::size_t> next{0}, done{0};
   std::mutex error_mutex, yaml_lock, finished_lock;
   std::exception_ptr error;
-  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-  const int jobs = std::max(1, std::min<int>(options.jobs > 0 ? options.jobs : static_cast<int>(hw),
+  const int jobs = std::max(1, std::min<int>(options.jobs > 0 ? options.jobs : TaskPool::allCores(),
                                              static_cast<int>(sessions.size())));
   const bool show = options.progress && ::isatty(STDERR_FILENO);
   auto worker = [&] {

@@ -1,5 +1,9 @@
 #include "gridfuse/session/task_pool.hpp"
 
+#if defined(__linux__)
+#include <sched.h>
+#endif
+
 #include <algorithm>
 #include <atomic>
 #include <condition_variable>
@@ -59,6 +63,12 @@ struct TaskPool::Shared {
 };
 
 int TaskPool::allCores() {
+#if defined(__linux__)
+  // The cores this process may run on (taskset, Slurm, containers), not all the machine has.
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
+#endif
   return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 

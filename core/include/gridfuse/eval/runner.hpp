@@ -18,7 +18,7 @@ namespace gridfuse {
 
 /// How to run a design.
 struct EvaluateOptions {
-  int jobs = 0;                                     ///< worker threads; 0 = all cores
+  int jobs = 0;  ///< worker threads; 0 = one per core this process may use (`TaskPool::allCores`)
   std::vector<std::string> experiments;             ///< names to run; empty = all
   int repetitions = 0;                              ///< 0 = the design's
   std::vector<std::filesystem::path> plugin_paths;  ///< searched before the default folders

@@ -20,7 +20,7 @@ namespace gridfuse {
 /// reentrant: a task must not call `run` on its own pool.
 class GRIDFUSE_API TaskPool {
  public:
-  /// @param threads ≥ 1; 0 means one per core (`std::thread::hardware_concurrency`).
+  /// @param threads ≥ 1; 0 means one per core this process may run on (`allCores`).
   explicit TaskPool(int threads);
   ~TaskPool();
   TaskPool(const TaskPool&) = delete;
@@ -29,7 +29,8 @@ class GRIDFUSE_API TaskPool {
   [[nodiscard]] int threads() const { return threads_; }
   void run(std::size_t n, const std::function<void(std::size_t)>& task);
 
-  /// What `threads == 0` becomes on this machine.
+  /// What `threads == 0` becomes: the cores in this process's CPU affinity mask (what `taskset`,
+  /// Slurm or a container allow; elsewhere `std::thread::hardware_concurrency`), at least 1.
   [[nodiscard]] static int allCores();
 
  private:
