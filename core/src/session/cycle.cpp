@@ -268,6 +268,7 @@ void Session::Impl::growGlobals(const SessionConfig& config, detail::RunState& s
                     extreme(k + 1));
   }
   // Each map on a task of its own.
+  const Eigen::Vector2d box_lo = lo, box_hi = hi;  // clang 14 cannot capture a structured binding
   std::vector<Grid*> grids;
   std::vector<Layer*> layers;
   for (auto& s : sensors) grids.push_back(&s.global);
@@ -277,10 +278,10 @@ void Session::Impl::growGlobals(const SessionConfig& config, detail::RunState& s
   }
   st.pool->run(grids.size() + layers.size(), [&](std::size_t t) {
     if (t < grids.size()) {
-      *grids[t] = growToInclude(*grids[t], lo, hi);
+      *grids[t] = growToInclude(*grids[t], box_lo, box_hi);
     } else {
       Layer& l = *layers[t - grids.size()];
-      l.grid = growToInclude(l.grid, lo, hi, l.neutral);
+      l.grid = growToInclude(l.grid, box_lo, box_hi, l.neutral);
     }
   });
 }
