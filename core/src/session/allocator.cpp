@@ -13,6 +13,10 @@ void keepFreedMapsInTheHeap() {
   // the default kept); setting it also turns off glibc's own sliding threshold.
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  // One heap for every thread: a map freed on one thread serves the next map wherever it is
+  // allocated (with an arena per thread, the Intel replay on two threads peaked 30 % higher).
+  // The allocations are few and large, so sharing one lock costs nothing measurable.
+  mallopt(M_ARENA_MAX, 1);
 #endif
 }
 

@@ -10,7 +10,8 @@ namespace gridfuse {
 /// up to 32 MiB in the heap and to keep up to 1 GiB of freed memory at the heap's top instead of
 /// returning it to the system. A session's global maps grow by reallocation: by default each new
 /// map of more than a few MiB is a fresh mapping whose every page faults on first touch, and the
-/// old one is unmapped. Kept in the heap, the freed maps' pages serve the next ones. Call once at
+/// old one is unmapped. Kept in the heap, the freed maps' pages serve the next ones — one heap for
+/// all threads, so that this holds when the maps are grown and written on several. Call once at
 /// the start of a program's `main` (the `gridfuse` CLI and the benchmarks do); the price is a
 /// higher resident size after big maps are freed. A library loaded into someone else's process
 /// (the Python module) leaves the allocator alone.
