@@ -69,10 +69,11 @@ class RunCommand final : public Command {
     app_->add_option("--live", live_,
                      "Serve a live view for Foxglove on [HOST:]PORT (a 'foxglove' sink named "
                      "'live'; HOST defaults to 127.0.0.1, PORT 0 picks a free one)");
-    app_->add_option("--threads", threads_,
-                     "Threads for the cycle's independent parts (each fusion algorithm, each map's "
-                     "paste, the measures) and for writing the outputs; 0 = one per core. The "
-                     "results are the same for any number")
+    app_->add_option(
+            "--threads", threads_,
+            "Threads for the cycle's independent parts (each fusion algorithm, each map's "
+            "paste, the measures) and for writing the outputs; 0 = one per core this process "
+            "may use. The results are the same for any number")
         ->default_val(0)
         ->check(CLI::NonNegativeNumber);
     app_->add_flag("--json", json_, "Print the result as JSON (progress and errors on stderr)");
