@@ -7,7 +7,6 @@
 #include <functional>
 #include <sstream>
 
-#include "gridfuse/error.hpp"
 #include "gridfuse/io/atomic_file.hpp"
 #include "gridfuse/measures/map_quality.hpp"
 #include "gridfuse/report/figure.hpp"
@@ -118,17 +117,8 @@ void writeSessionPictures(const Session& session, const fs::path& out, TaskPool*
                       drawCountMap(*truth, frame, {"truth map", Background::kKnown, path}));
     });
   }
-  for (const char* folder : {"global", "ls"}) {
-    std::error_code ec;
-    fs::create_directories(out / folder, ec);
-    if (ec) throw Error("cannot create folder " + (out / folder).string() + ": " + ec.message());
-  }
-  const auto job = [&](std::size_t i) { jobs[i](); };
-  if (pool != nullptr) {
-    pool->run(jobs.size(), job);
-  } else {
-    for (std::size_t i = 0; i < jobs.size(); ++i) job(i);
-  }
+  TaskPool one(1);
+  (pool != nullptr ? *pool : one).run(jobs);
 }
 
 void writeSessionOutputs(const Session& session, RunResult& result, const fs::path& out,

@@ -221,7 +221,7 @@ void Session::Impl::markFree(detail::RunState& st, std::size_t k, FusionOutput& 
   st.fused_occupied[k] = occupied;
 }
 
-void Session::Impl::growGlobals(const SessionConfig& config, detail::RunState& st) {
+void Session::Impl::growGlobals(const SessionConfig& config, const detail::RunState& st) {
   // `size: auto`: every global map grows to cover this cycle's footprint, in steps of at least
   // 5 m so that a building-sized map is reallocated only a few times.
   const Pose2D& pose = st.pose;
@@ -287,7 +287,8 @@ void Session::Impl::growGlobals(const SessionConfig& config, detail::RunState& s
 }
 
 void Session::Impl::pasteAndMeasure(const SessionConfig& config, const FusionInput& input,
-                                    const std::vector<FusionOutput>& fused, detail::RunState& st) {
+                                    const std::vector<FusionOutput>& fused,
+                                    const detail::RunState& st) {
   // Each map is written by its own task only; the measures read the fused grids and the inputs.
   const std::size_t s_n = sensors.size(), f_n = fusions.size();
   st.pool->run(s_n + 2 * f_n, [&](std::size_t t) {

@@ -117,17 +117,8 @@ void writeSessionData(const Session& session, const fs::path& out, TaskPool* poo
   if (const auto truth = evaluationTruth(c)) {
     jobs.emplace_back([&out, t = *truth] { writeFileAtomic(out / "truth.csv", gridCsv(t)); });
   }
-  for (const char* folder : {"global", "measures", "ls"}) {
-    std::error_code ec;
-    fs::create_directories(out / folder, ec);
-    if (ec) throw Error("cannot create folder " + (out / folder).string() + ": " + ec.message());
-  }
-  const auto job = [&](std::size_t i) { jobs[i](); };
-  if (pool != nullptr) {
-    pool->run(jobs.size(), job);
-  } else {
-    for (std::size_t i = 0; i < jobs.size(); ++i) job(i);
-  }
+  TaskPool one(1);
+  (pool != nullptr ? *pool : one).run(jobs);
 }
 
 void writeManifest(const Session& session, const RunResult& result, const fs::path& out) {

@@ -273,12 +273,12 @@ struct Session::Impl {
                                                   const FusionInput& input,
                                                   detail::RunState& state);
   void markFree(detail::RunState& state, std::size_t k, FusionOutput& fused) const;
-  void growGlobals(const SessionConfig& config, detail::RunState& state);
+  void growGlobals(const SessionConfig& config, const detail::RunState& state);
   void markObserved(detail::RunState& state) const;
   [[nodiscard]] static bool withinObserved(const detail::RunState& state, const Grid& g);
   /// Pastes every map and measures every fused grid: one task per map and per fused grid.
   void pasteAndMeasure(const SessionConfig& config, const FusionInput& input,
-                       const std::vector<FusionOutput>& fused, detail::RunState& state);
+                       const std::vector<FusionOutput>& fused, const detail::RunState& state);
   void pasteFused(const FusionInput& input, std::size_t f, const FusionOutput& fused,
                   const detail::RunState& state);
   void measure(const detail::RunState& state, std::size_t f, const FusionOutput& fused);

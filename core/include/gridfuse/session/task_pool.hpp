@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <functional>
 #include <memory>
+#include <vector>
 
 #include "gridfuse/export.hpp"
 
@@ -28,6 +29,10 @@ class GRIDFUSE_API TaskPool {
 
   [[nodiscard]] int threads() const { return threads_; }
   void run(std::size_t n, const std::function<void(std::size_t)>& task);
+  /// `run` over a list: every job once.
+  void run(const std::vector<std::function<void()>>& jobs) {
+    run(jobs.size(), [&](std::size_t i) { jobs[i](); });
+  }
 
   /// What `threads == 0` becomes: the cores in this process's CPU affinity mask (what `taskset`,
   /// Slurm or a container allow; elsewhere `std::thread::hardware_concurrency`), at least 1.
