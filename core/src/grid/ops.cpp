@@ -182,33 +182,37 @@ CellWindow observedWindow(const Grid& local) {
   return w.row1 == 0 ? CellWindow{} : w;
 }
 
-PastePlan::PastePlan(const GridGeometry& global, const GridGeometry& local, const Pose2D& pose,
-                     const CellWindow& window, std::span<const std::uint8_t> mask)
-    : global_(global), local_(local), pose_(pose), window_(window), masked_(!mask.empty()) {
-  if (local.cells() > std::numeric_limits<std::int32_t>::max())
-    throw Error("PastePlan: a local grid of " + std::to_string(local.cells()) + " cells");
-  if (masked_ && static_cast<long>(mask.size()) != local.cells())
+void PastePlan::check(std::span<const std::uint8_t> mask) const {
+  if (local_.cells() > std::numeric_limits<std::int32_t>::max())
+    throw Error("PastePlan: a local grid of " + std::to_string(local_.cells()) + " cells");
+  if (masked_ && static_cast<long>(mask.size()) != local_.cells())
     throw Error("PastePlan: a mask of " + std::to_string(mask.size()) + " bytes for " +
-                std::to_string(local.cells()) + " cells");
+                std::to_string(local_.cells()) + " cells");
+}
+
+void PastePlan::step(std::size_t k, std::span<const std::uint8_t> mask) {
+  Band& band = bands_[k];
   const std::uint8_t* const m = mask.data();
+  long size = 0;
   // Every pair is written and kept only when its cell is in the mask: no branch on the mask,
   // whose bytes follow the rays and would be mispredicted.
-  forEachPastedRun(global, local, pose, window, [&](long g, const long* l, long count) {
-    const auto at = static_cast<std::size_t>(size_);
-    global_cells_.resize(at + static_cast<std::size_t>(count));
-    local_cells_.resize(at + static_cast<std::size_t>(count));
-    long* __restrict__ const gs = global_cells_.data() + at;
-    std::int32_t* __restrict__ const ls = local_cells_.data() + at;
+  const auto run = [&](long g, const long* l, long count) {
+    const auto at = static_cast<std::size_t>(size);
+    band.global_cells.resize(at + static_cast<std::size_t>(count));
+    band.local_cells.resize(at + static_cast<std::size_t>(count));
+    long* __restrict__ const gs = band.global_cells.data() + at;
+    std::int32_t* __restrict__ const ls = band.local_cells.data() + at;
     long n = 0;
-    for (long k = 0; k < count; ++k) {
-      gs[n] = g + k;
-      ls[n] = static_cast<std::int32_t>(l[k]);
-      n += m == nullptr || m[l[k]] != 0 ? 1 : 0;
+    for (long c = 0; c < count; ++c) {
+      gs[n] = g + c;
+      ls[n] = static_cast<std::int32_t>(l[c]);
+      n += m == nullptr || m[l[c]] != 0 ? 1 : 0;
     }
-    size_ += n;
-  });
-  global_cells_.resize(static_cast<std::size_t>(size_));
-  local_cells_.resize(static_cast<std::size_t>(size_));
+    size += n;
+  };
+  forEachPastedRun(global_, local_, pose_, window_, run, RowBand{k, bands_.size()});
+  band.global_cells.resize(static_cast<std::size_t>(size));
+  band.local_cells.resize(static_cast<std::size_t>(size));
 }
 
 namespace {

@@ -65,8 +65,12 @@ void Session::Impl::runCycle(const SessionConfig& config, detail::RunState& st) 
   // for every map (block pastes are cheaper stepped).
   const GridGeometry& global = sensors.front().global.geometry();
   std::optional<PastePlan> plan;
-  if (!st.observed_window.empty() && !isBlockPaste(global, config.local_grid, st.pose))
-    plan.emplace(global, config.local_grid, st.pose, st.observed_window, st.observed);
+  if (!st.observed_window.empty() && !isBlockPaste(global, config.local_grid, st.pose)) {
+    // In one band of global rows per thread, side by side.
+    plan.emplace(global, config.local_grid, st.pose, st.observed_window, st.observed,
+                 static_cast<std::size_t>(st.pool->threads()),
+                 [&](std::size_t n, const auto& band) { st.pool->run(n, band); });
+  }
   input.paste = plan ? &*plan : nullptr;
   pasteAndMeasure(config, input, fused, st);
   publishFused(std::move(fused), st.pose, st.result.sim_time_s);
@@ -82,13 +86,18 @@ void Session::Impl::markObserved(detail::RunState& st) const {
   const int cols = st.inputs.front().cols();
   st.observed.resize(static_cast<std::size_t>(st.inputs.front().data().size()));
   if (w.empty()) return;
-  const long begin = static_cast<long>(w.row0) * cols, end = static_cast<long>(w.row1) * cols;
+  // In one band of rows per thread.
   std::uint8_t* const seen = st.observed.data();
-  std::fill(seen + begin, seen + end, 0);
-  for (const Grid& g : st.inputs) {
-    const std::int32_t* const p = g.data().data();
-    for (long c = begin; c < end; ++c) seen[c] |= p[c] != kUnknown ? 1 : 0;
-  }
+  const auto parts = static_cast<std::size_t>(st.pool->threads());
+  st.pool->run(parts, [&](std::size_t k) {
+    const auto [row0, row1] = RowBand{k, parts}.of(w.row0, w.row1);
+    const long begin = static_cast<long>(row0) * cols, end = static_cast<long>(row1) * cols;
+    std::fill(seen + begin, seen + end, 0);
+    for (const Grid& g : st.inputs) {
+      const std::int32_t* const p = g.data().data();
+      for (long c = begin; c < end; ++c) seen[c] |= p[c] != kUnknown ? 1 : 0;
+    }
+  });
 }
 
 bool Session::Impl::withinObserved(const detail::RunState& st, const Grid& g) {
@@ -117,20 +126,26 @@ void Session::Impl::shiftInputs(const GridGeometry& local, const Pose2D& pose,
   // Every sensor's latest local grid, re-expressed at the current pose (a sensor that has not
   // mapped anything yet contributes an all-unknown grid), and its observed window; fresh if it is
   // new since last cycle. The inputs' buffers are kept from cycle to cycle.
-  st.windows.resize(sensors.size());
-  for (std::size_t k = 0; k < sensors.size(); ++k) {
+  // Each sensor's shift on a task of its own.
+  const std::size_t n = sensors.size();
+  st.windows.resize(n);
+  std::vector<const LocalGrid*> latest(n);
+  for (std::size_t k = 0; k < n; ++k) {
     detail::SensorSlot& s = sensors[k];
-    const LocalGrid* latest = board.latestAs<LocalGrid>(s.channel);
-    if (latest != nullptr) {
-      st.windows[k] = rigidShiftInto(latest->grid, latest->pose, pose, st.inputs[k], st.windows[k]);
-    } else {
-      st.inputs[k] = Grid(local);
-      st.windows[k] = {};
-    }
+    latest[k] = board.latestAs<LocalGrid>(s.channel);
     const std::uint64_t seq = board.stamp(s.channel).seq;
     st.fresh[k] = seq > s.fused ? 1 : 0;
     s.fused = seq;
   }
+  st.pool->run(n, [&](std::size_t k) {
+    if (latest[k] != nullptr) {
+      st.windows[k] =
+          rigidShiftInto(latest[k]->grid, latest[k]->pose, pose, st.inputs[k], st.windows[k]);
+    } else {
+      st.inputs[k] = Grid(local);
+      st.windows[k] = {};
+    }
+  });
 }
 
 void Session::Impl::applyFaults(const SessionConfig& config, detail::RunState& st) const {

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <span>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -75,12 +76,28 @@ template <typename F>
 void forEachPastedCell(const GridGeometry& global, const GridGeometry& local, const Pose2D& pose,
                        const CellWindow& window, F&& f);
 
+/// Part `index` of `count` of a paste's global rows: the rows it can cover, cut into `count`
+/// consecutive bands of (nearly) equal height. Each global row's cells are found independently of
+/// the others, so the bands' calls, in band order, are the whole paste's.
+struct RowBand {
+  std::size_t index = 0, count = 1;
+  /// This band of the rows [first, last).
+  [[nodiscard]] std::pair<int, int> of(int first, int last) const {
+    const long n = std::max(0, last - first);
+    const auto at = [&](std::size_t k) {
+      return first + static_cast<int>(n * static_cast<long>(k) / static_cast<long>(count));
+    };
+    return {at(index), at(index + 1)};
+  }
+};
+
 /// The correspondence of `forEachPastedCell(global, local, pose, window, ·)` a run at a time:
 /// `run(first_global_cell, local_cells, count)` for each stretch of consecutive global cells of
-/// a row, the local cells they take in `local_cells[0, count)`; same cells, same order.
+/// a row, the local cells they take in `local_cells[0, count)`; same cells, same order. With a
+/// `band`, only the runs of that band of global rows.
 template <typename Run>
 void forEachPastedRun(const GridGeometry& global, const GridGeometry& local, const Pose2D& pose,
-                      const CellWindow& window, Run&& run) {
+                      const CellWindow& window, Run&& run, RowBand band = {}) {
   if (window.empty()) return;
   const GridGeometry& gg = global;
   const GridGeometry& lg = local;
@@ -93,7 +110,8 @@ void forEachPastedRun(const GridGeometry& global, const GridGeometry& local, con
     const Eigen::Vector2d corner = q.apply(lg.origin()) - gg.origin();
     const int r_off = static_cast<int>(std::lround(corner.x() / c));
     const int c_off = static_cast<int>(std::lround(corner.y() / c));
-    const int r0 = std::max(0, r_off + window.row0), r1 = std::min(gg.rows(), r_off + window.row1);
+    const auto [r0, r1] = band.of(std::max(0, r_off + window.row0),
+                                  std::min(gg.rows(), r_off + window.row1));
     const int c0 = std::max(0, c_off + window.col0), c1 = std::min(gg.cols(), c_off + window.col1);
     if (c1 <= c0) return;
     std::vector<long> cells(static_cast<std::size_t>(c1 - c0));
@@ -141,6 +159,8 @@ void forEachPastedRun(const GridGeometry& global, const GridGeometry& local, con
     wr0 = std::max(r0, wa.row - 1), wr1 = std::min(r1, wb.row + 1);
     wc0 = std::max(c0, wa.col - 1), wc1 = std::min(c1, wb.col + 1);
   }
+  std::tie(wr0, wr1) = band.of(wr0, wr1 + 1);
+  --wr1;  // the band's last row
   const Pose2D inv = q.inverse();
   const double ci = std::cos(inv.yaw), si = std::sin(inv.yaw);
   const Eigen::Vector2d step = Eigen::Vector2d(-si, ci) * (c / lc);  // one global column further
@@ -239,7 +259,23 @@ class GRIDFUSE_API PastePlan {
  public:
   /// @param mask empty, or one byte per cell of `local` (only those in `window` are read).
   PastePlan(const GridGeometry& global, const GridGeometry& local, const Pose2D& pose,
-            const CellWindow& window, std::span<const std::uint8_t> mask = {});
+            const CellWindow& window, std::span<const std::uint8_t> mask = {})
+      : PastePlan(global, local, pose, window, mask, 1, [](std::size_t n, const auto& build) {
+          for (std::size_t k = 0; k < n; ++k) build(k);
+        }) {}
+
+  /// The same plan, stepped in `bands` bands of global rows (`RowBand`): `run(n, build)` must
+  /// call `build(0)` … `build(n − 1)` once each and may run them side by side (`TaskPool::run`).
+  template <typename Run>
+  PastePlan(const GridGeometry& global, const GridGeometry& local, const Pose2D& pose,
+            const CellWindow& window, std::span<const std::uint8_t> mask, std::size_t bands,
+            Run&& run)
+      : global_(global), local_(local), pose_(pose), window_(window), masked_(!mask.empty()) {
+    check(mask);
+    bands_.resize(std::max<std::size_t>(1, bands));
+    run(bands_.size(), [this, mask](std::size_t k) { step(k, mask); });
+    for (const Band& b : bands_) size_ += static_cast<long>(b.global_cells.size());
+  }
 
   /// The local window the plan was built for.
   [[nodiscard]] const CellWindow& window() const { return window_; }
@@ -263,22 +299,32 @@ class GRIDFUSE_API PastePlan {
   /// Calls `f(global_cell, local_cell)` for every cell of the correspondence, in order.
   template <typename F>
   void forEach(F&& f) const {
-    const long* const g = global_cells_.data();
-    const std::int32_t* const l = local_cells_.data();
-    for (long k = 0; k < size_; ++k) f(g[k], static_cast<long>(l[k]));
+    for (const Band& b : bands_) {
+      const long* const g = b.global_cells.data();
+      const std::int32_t* const l = b.local_cells.data();
+      const long n = static_cast<long>(b.global_cells.size());
+      for (long k = 0; k < n; ++k) f(g[k], static_cast<long>(l[k]));
+    }
   }
 
   /// Cells in the correspondence.
   [[nodiscard]] long size() const { return size_; }
 
  private:
+  struct Band {
+    std::vector<long> global_cells;         ///< flat global cells, ascending
+    std::vector<std::int32_t> local_cells;  ///< the local cell each takes (< 2^31 cells)
+  };
+  void check(std::span<const std::uint8_t> mask) const;
+  /// Steps band `k` of `bands_` into it.
+  void step(std::size_t k, std::span<const std::uint8_t> mask);
+
   GridGeometry global_, local_;
   Pose2D pose_;
   CellWindow window_;
   bool masked_ = false;
   long size_ = 0;
-  std::vector<long> global_cells_;         ///< flat global cells, ascending
-  std::vector<std::int32_t> local_cells_;  ///< the local cell each takes (< 2^31 cells)
+  std::vector<Band> bands_;  ///< in order of their global rows
 };
 
 }  // namespace gridfuse
