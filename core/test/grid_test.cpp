@@ -421,7 +421,35 @@ TEST(PastedCells, RotatedStepsMakeTheReferenceCalls) {
     EXPECT_FALSE(plan.covers(global, local, pose, CellWindow{0, 1, 0, 10000}));
     EXPECT_FALSE(plan.covers(global, local, {pose.x + 1, pose.y, pose.yaw, 0.0}, w));
     EXPECT_FALSE(plan.is(global, local, pose, CellWindow{w.row0, w.row0 + 1, w.col0, w.col1}));
+    // Stepped in bands of global rows, the bands built in reverse order: the same calls.
+    for (const std::size_t bands : {2u, 3u, 7u, 500u}) {
+      const PastePlan banded(global, local, pose, w, {}, bands, [](std::size_t n, const auto& b) {
+        for (std::size_t k = n; k-- > 0;) b(k);
+      });
+      std::vector<std::pair<long, long>> in_bands;
+      banded.forEach([&](long g, long l) { in_bands.emplace_back(g, l); });
+      EXPECT_EQ(in_bands, stepped) << "trial " << trial << ", " << bands << " bands";
+      EXPECT_EQ(banded.size(), plan.size());
+      EXPECT_TRUE(banded.is(global, local, pose, w));
+    }
   }
+}
+
+TEST(RowBand, CutsTheRowsIntoConsecutiveBandsOfNearlyEqualHeight) {
+  for (const int rows : {0, 1, 5, 17, 400}) {
+    for (const std::size_t count : {1u, 2u, 3u, 8u}) {
+      int next = -3;
+      for (std::size_t k = 0; k < count; ++k) {
+        const auto [first, last] = RowBand{k, count}.of(-3, rows - 3);
+        EXPECT_EQ(first, next) << rows << " rows, band " << k << " of " << count;
+        EXPECT_LE(last - first, rows / static_cast<int>(count) + 1);
+        EXPECT_GE(last - first, rows / static_cast<int>(count));
+        next = last;
+      }
+      EXPECT_EQ(next, rows - 3);
+    }
+  }
+  EXPECT_EQ(RowBand{}.of(4, 2), (std::pair<int, int>{4, 4}));  // an empty range stays empty
 }
 
 TEST(Paste, APlanGivesTheSteppedPaste) {
@@ -461,6 +489,14 @@ TEST(Paste, APlanGivesTheSteppedPaste) {
     paste(c, local, pose, rule, observedWindow(local), &masked);
     EXPECT_TRUE(a == c) << static_cast<int>(rule);
     EXPECT_FALSE(masked.is(gg, local.geometry(), pose, CellWindow{5, 45, 0, 50}));
+    const PastePlan masked_bands(gg, local.geometry(), pose, CellWindow{5, 45, 0, 50}, mask, 4,
+                                 [](std::size_t n, const auto& b) {
+                                   for (std::size_t k = 0; k < n; ++k) b(k);
+                                 });
+    EXPECT_EQ(masked_bands.size(), masked.size());
+    Grid d(gg);
+    paste(d, local, pose, rule, observedWindow(local), &masked_bands);
+    EXPECT_TRUE(a == d) << static_cast<int>(rule);
   }
 }
 

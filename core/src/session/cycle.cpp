@@ -86,15 +86,16 @@ void Session::Impl::markObserved(detail::RunState& st) const {
   const int cols = st.inputs.front().cols();
   st.observed.resize(static_cast<std::size_t>(st.inputs.front().data().size()));
   if (w.empty()) return;
-  // In one band of rows per thread.
-  std::uint8_t* const seen = st.observed.data();
+  // In one band of rows per thread. The mask's bytes could alias anything the loop reads through
+  // the task's captures: it works on local, unaliased pointers, so the loop vectorises.
   const auto parts = static_cast<std::size_t>(st.pool->threads());
   st.pool->run(parts, [&](std::size_t k) {
     const auto [row0, row1] = RowBand{k, parts}.of(w.row0, w.row1);
     const long begin = static_cast<long>(row0) * cols, end = static_cast<long>(row1) * cols;
+    std::uint8_t* __restrict__ const seen = st.observed.data();
     std::fill(seen + begin, seen + end, 0);
     for (const Grid& g : st.inputs) {
-      const std::int32_t* const p = g.data().data();
+      const std::int32_t* __restrict__ const p = g.data().data();
       for (long c = begin; c < end; ++c) seen[c] |= p[c] != kUnknown ? 1 : 0;
     }
   });

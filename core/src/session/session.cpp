@@ -144,32 +144,62 @@ void Session::Impl::updatePose(const std::string& pose_channel, std::size_t driv
   st.have_pose = true;
 }
 
-bool Session::Impl::updateSensors(const GridGeometry& local, double time) {
+std::optional<LocalGrid> Session::Impl::mapReading(detail::SensorSlot& s, const Reading& reading,
+                                                   const GridGeometry& local, double time) {
+  std::optional<LocalGrid> grid;
+  if (s.filter) {
+    std::optional<RangeScan> scan = s.filter->apply(reading.as<RangeScan>(), s.scans++, time);
+    if (!scan) return grid;
+    const Reading filtered = Reading::of(std::move(*scan));
+    grid = s.inst.call("update", [&](LogicalSensor& p) { return p.update(filtered); });
+  } else {
+    grid = s.inst.call("update", [&](LogicalSensor& p) { return p.update(reading); });
+  }
+  if (grid && !(grid->grid.geometry() == local)) {
+    throw PluginError("instance '" + s.inst.cfg.name + "' (plugin '" + s.inst.cfg.plugin +
+                      "') returned a " + std::to_string(grid->grid.rows()) + " x " +
+                      std::to_string(grid->grid.cols()) + " grid; the local grid is " +
+                      std::to_string(local.rows()) + " x " + std::to_string(local.cols()));
+  }
+  return grid;
+}
+
+bool Session::Impl::updateSensors(const GridGeometry& local, double time, TaskPool& pool) {
+  // Every sensor whose input has a new reading maps it. When no sensor reads another's output,
+  // they map side by side (each instance on one task) and publish in order; otherwise in order,
+  // each publishing before the next reads.
+  const std::size_t n = sensors.size();
+  bool chained = false;
+  for (const detail::SensorSlot& a : sensors) {
+    for (const detail::SensorSlot& b : sensors) chained = chained || a.inst.cfg.input == b.channel;
+  }
+  const auto due = [&](detail::SensorSlot& s) -> const Reading* {
+    if (!board.newerThan(s.inst.cfg.input, s.seen)) return nullptr;
+    s.seen = board.stamp(s.inst.cfg.input).seq;
+    return board.latest(s.inst.cfg.input);
+  };
   bool fresh = false;
-  for (detail::SensorSlot& s : sensors) {
-    const std::string& input = s.inst.cfg.input;
-    if (!board.newerThan(input, s.seen)) continue;
-    s.seen = board.stamp(input).seq;
-    const Reading& reading = *board.latest(input);
-    std::optional<LocalGrid> grid;
-    if (s.filter) {
-      std::optional<RangeScan> scan = s.filter->apply(reading.as<RangeScan>(), s.scans++, time);
-      if (!scan) continue;
-      const Reading filtered = Reading::of(std::move(*scan));
-      grid = s.inst.call("update", [&](LogicalSensor& p) { return p.update(filtered); });
-    } else {
-      grid = s.inst.call("update", [&](LogicalSensor& p) { return p.update(reading); });
-    }
-    if (!grid) continue;
-    if (!(grid->grid.geometry() == local)) {
-      throw PluginError("instance '" + s.inst.cfg.name + "' (plugin '" + s.inst.cfg.plugin +
-                        "') returned a " + std::to_string(grid->grid.rows()) + " x " +
-                        std::to_string(grid->grid.cols()) + " grid; the local grid is " +
-                        std::to_string(local.rows()) + " x " + std::to_string(local.cols()));
-    }
+  const auto publish = [&](detail::SensorSlot& s, std::optional<LocalGrid>& grid) {
+    if (!grid) return;
     board.write(s.channel, Reading::of(std::move(*grid)), time);
     fresh = true;
+  };
+  if (chained) {
+    for (detail::SensorSlot& s : sensors) {
+      const Reading* reading = due(s);
+      if (reading == nullptr) continue;
+      std::optional<LocalGrid> grid = mapReading(s, *reading, local, time);
+      publish(s, grid);
+    }
+    return fresh;
   }
+  std::vector<const Reading*> readings(n);
+  for (std::size_t k = 0; k < n; ++k) readings[k] = due(sensors[k]);
+  std::vector<std::optional<LocalGrid>> grids(n);
+  pool.run(n, [&](std::size_t k) {
+    if (readings[k] != nullptr) grids[k] = mapReading(sensors[k], *readings[k], local, time);
+  });
+  for (std::size_t k = 0; k < n; ++k) publish(sensors[k], grids[k]);
   return fresh;
 }
 
@@ -217,7 +247,7 @@ bool Session::step(const RunOptions& options) {
     if (config_.end.distance_cm && result.distance_cm >= *config_.end.distance_cm) {
       return finish("distance");
     }
-    const bool fresh = im.updateSensors(config_.local_grid, t);
+    const bool fresh = im.updateSensors(config_.local_grid, t, *st.pool);
     const auto t2 = Clock::now();
     result.sensors_s += seconds(t1, t2);
     if (!fresh) continue;

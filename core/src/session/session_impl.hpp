@@ -261,7 +261,11 @@ struct Session::Impl {
                                                    const RunResult& result) const;
   void updatePose(const std::string& pose_channel, std::size_t driver,
                   detail::RunState& state) const;
-  [[nodiscard]] bool updateSensors(const GridGeometry& local, double time);
+  [[nodiscard]] bool updateSensors(const GridGeometry& local, double time, TaskPool& pool);
+  /// One sensor's map of `reading` (through its scan filter, if any), checked against `local`.
+  [[nodiscard]] static std::optional<LocalGrid> mapReading(detail::SensorSlot& s,
+                                                           const Reading& reading,
+                                                           const GridGeometry& local, double time);
 
   // One fusion cycle (cycle.cpp): shift → faults → fuse → grow → paste and measure.
   void runCycle(const SessionConfig& config, detail::RunState& state);

@@ -110,8 +110,8 @@ void forEachPastedRun(const GridGeometry& global, const GridGeometry& local, con
     const Eigen::Vector2d corner = q.apply(lg.origin()) - gg.origin();
     const int r_off = static_cast<int>(std::lround(corner.x() / c));
     const int c_off = static_cast<int>(std::lround(corner.y() / c));
-    const auto [r0, r1] = band.of(std::max(0, r_off + window.row0),
-                                  std::min(gg.rows(), r_off + window.row1));
+    const auto [r0, r1] =
+        band.of(std::max(0, r_off + window.row0), std::min(gg.rows(), r_off + window.row1));
     const int c0 = std::max(0, c_off + window.col0), c1 = std::min(gg.cols(), c_off + window.col1);
     if (c1 <= c0) return;
     std::vector<long> cells(static_cast<std::size_t>(c1 - c0));
