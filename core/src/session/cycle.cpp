@@ -52,6 +52,15 @@ std::vector<WeightGrid*> layersLike(const InstanceConfig& inst, GlobalMap& globa
   return out;
 }
 
+// Marks in `seen[begin, end)` the cells some input observed.
+void markSeen(std::uint8_t* const seen, const std::vector<Grid>& inputs, long begin, long end) {
+  std::fill(seen + begin, seen + end, 0);
+  for (const Grid& g : inputs) {
+    const std::int32_t* const p = g.data().data();
+    for (long c = begin; c < end; ++c) seen[c] |= p[c] != kUnknown ? 1 : 0;
+  }
+}
+
 }  // namespace
 
 void Session::Impl::runCycle(const SessionConfig& config, detail::RunState& st) {
@@ -86,18 +95,12 @@ void Session::Impl::markObserved(detail::RunState& st) const {
   const int cols = st.inputs.front().cols();
   st.observed.resize(static_cast<std::size_t>(st.inputs.front().data().size()));
   if (w.empty()) return;
-  // In one band of rows per thread. The mask's bytes could alias anything the loop reads through
-  // the task's captures: it works on local, unaliased pointers, so the loop vectorises.
+  // In one band of rows per thread.
   const auto parts = static_cast<std::size_t>(st.pool->threads());
   st.pool->run(parts, [&](std::size_t k) {
     const auto [row0, row1] = RowBand{k, parts}.of(w.row0, w.row1);
-    const long begin = static_cast<long>(row0) * cols, end = static_cast<long>(row1) * cols;
-    std::uint8_t* __restrict__ const seen = st.observed.data();
-    std::fill(seen + begin, seen + end, 0);
-    for (const Grid& g : st.inputs) {
-      const std::int32_t* __restrict__ const p = g.data().data();
-      for (long c = begin; c < end; ++c) seen[c] |= p[c] != kUnknown ? 1 : 0;
-    }
+    markSeen(st.observed.data(), st.inputs, static_cast<long>(row0) * cols,
+             static_cast<long>(row1) * cols);
   });
 }
 
@@ -127,26 +130,20 @@ void Session::Impl::shiftInputs(const GridGeometry& local, const Pose2D& pose,
   // Every sensor's latest local grid, re-expressed at the current pose (a sensor that has not
   // mapped anything yet contributes an all-unknown grid), and its observed window; fresh if it is
   // new since last cycle. The inputs' buffers are kept from cycle to cycle.
-  // Each sensor's shift on a task of its own.
-  const std::size_t n = sensors.size();
-  st.windows.resize(n);
-  std::vector<const LocalGrid*> latest(n);
-  for (std::size_t k = 0; k < n; ++k) {
+  st.windows.resize(sensors.size());
+  for (std::size_t k = 0; k < sensors.size(); ++k) {
     detail::SensorSlot& s = sensors[k];
-    latest[k] = board.latestAs<LocalGrid>(s.channel);
-    const std::uint64_t seq = board.stamp(s.channel).seq;
-    st.fresh[k] = seq > s.fused ? 1 : 0;
-    s.fused = seq;
-  }
-  st.pool->run(n, [&](std::size_t k) {
-    if (latest[k] != nullptr) {
-      st.windows[k] =
-          rigidShiftInto(latest[k]->grid, latest[k]->pose, pose, st.inputs[k], st.windows[k]);
+    const LocalGrid* latest = board.latestAs<LocalGrid>(s.channel);
+    if (latest != nullptr) {
+      st.windows[k] = rigidShiftInto(latest->grid, latest->pose, pose, st.inputs[k], st.windows[k]);
     } else {
       st.inputs[k] = Grid(local);
       st.windows[k] = {};
     }
-  });
+    const std::uint64_t seq = board.stamp(s.channel).seq;
+    st.fresh[k] = seq > s.fused ? 1 : 0;
+    s.fused = seq;
+  }
 }
 
 void Session::Impl::applyFaults(const SessionConfig& config, detail::RunState& st) const {
