@@ -97,6 +97,32 @@ TEST_F(SessionTest, OneCycleForEveryNewLocalGridInTimeOrder) {
   EXPECT_EQ(xs, (std::vector<double>{0, 0, 10, 20, 30, 30, 40, 50, 50, 60, 70, 80, 80, 90}));
 }
 
+TEST_F(SessionTest, ASensorReadingAnothersOutputSeesItInTheSameStepOnAnyThreads) {
+  // LC maps LA's local grids: they run one after another, LA publishing before LC reads, so
+  // every cycle's LC input already holds LA's mark of that step (side by side, LC would see
+  // nothing in the first cycle and every grid one step late).
+  const std::string yaml = replace(
+      replace(kBase,
+              "  - {name: b, plugin: test_fake_driver, params: {period_s: 2.5, offset_s: "
+              "0.5, count: 4}}\n",
+              ""),
+      "{name: LB, plugin: test_fake_sensor, input: b/scan, params: {row: 20, col: 30, value: 5}}",
+      "{name: LC, plugin: test_fake_sensor, input: ls/LA, params: {row: 20, col: 30, value: 5, "
+      "reads_local_grid: true}}");
+  for (const int threads : {1, 2}) {
+    auto s = open(yaml);
+    std::vector<int> both;  // per cycle: whether LC's input holds LA's mark and its own
+    s->addObserver([&](const CycleView& v) {
+      both.push_back(v.inputs[1](2, 10) == 1 && v.inputs[1](20, 30) == 5 ? 1 : 0);
+    });
+    RunOptions options;
+    options.threads = threads;
+    const RunResult r = s->run(options);
+    EXPECT_EQ(r.cycles, 10) << threads << " threads";
+    EXPECT_EQ(both, std::vector<int>(10, 1)) << threads << " threads";
+  }
+}
+
 TEST_F(SessionTest, StaleGridsAreShiftedByTheMotionSinceTheyWereMade) {
   auto s = open(kBase);
   std::vector<int> lb_row;  // row of LB's mark in each cycle's input (−1: none)

@@ -1,5 +1,6 @@
 // Contract-test logical sensor: marks the cell at (row, col) of the local grid with `value`
-// for every reading; `skip_every` > 0 drops every n-th reading (returns no grid).
+// for every reading; `skip_every` > 0 drops every n-th reading (returns no grid). With
+// `reads_local_grid` it maps another sensor's local grids instead of scans: a copy of each, marked.
 #include <gridfuse/plugin/api.hpp>
 
 namespace {
@@ -7,15 +8,20 @@ namespace {
 class FakeSensor final : public gridfuse::LogicalSensor {
  public:
   gridfuse::ReadingType inputType() const override {
-    return gridfuse::readingType<gridfuse::RangeScan>();
+    return reads_local_grid_ ? gridfuse::readingType<gridfuse::LocalGrid>()
+                             : gridfuse::readingType<gridfuse::RangeScan>();
   }
   std::optional<gridfuse::LocalGrid> update(const gridfuse::Reading& reading) override {
-    const auto& scan = reading.as<gridfuse::RangeScan>();
     ++n_;
     if (skip_ > 0 && n_ % skip_ == 0) return std::nullopt;
+    if (reads_local_grid_) {
+      gridfuse::LocalGrid out = reading.as<gridfuse::LocalGrid>();
+      out.grid(row_, col_) = value_;
+      return out;
+    }
     gridfuse::Grid g(context().local_grid);
     g(row_, col_) = value_;
-    return gridfuse::LocalGrid{g, scan.pose};
+    return gridfuse::LocalGrid{g, reading.as<gridfuse::RangeScan>().pose};
   }
 
  protected:
@@ -24,6 +30,7 @@ class FakeSensor final : public gridfuse::LogicalSensor {
     col_ = static_cast<int>(p.integer("col"));
     value_ = static_cast<int>(p.integer("value"));
     skip_ = p.integer("skip_every");
+    reads_local_grid_ = p.boolean("reads_local_grid");
     if (row_ >= context().local_grid.rows()) p.fail("row", "outside the local grid");
     if (col_ >= context().local_grid.cols()) p.fail("col", "outside the local grid");
   }
@@ -31,6 +38,7 @@ class FakeSensor final : public gridfuse::LogicalSensor {
  private:
   int row_ = 0, col_ = 0, value_ = 1;
   long skip_ = 0, n_ = 0;
+  bool reads_local_grid_ = false;
 };
 
 gridfuse::PluginInfo info() {
@@ -57,7 +65,11 @@ gridfuse::PluginInfo info() {
                       .type = ParamType::kInt,
                       .default_value = "0",
                       .min = 0,
-                      .description = "drop every n-th reading"}}};
+                      .description = "drop every n-th reading"},
+                     {.name = "reads_local_grid",
+                      .type = ParamType::kBool,
+                      .default_value = "false",
+                      .description = "map another sensor's local grids instead of scans"}}};
 }
 
 }  // namespace
