@@ -169,10 +169,6 @@ bool Session::Impl::updateSensors(const GridGeometry& local, double time, TaskPo
   // they map side by side (each instance on one task) and publish in order; otherwise in order,
   // each publishing before the next reads.
   const std::size_t n = sensors.size();
-  bool chained = false;
-  for (const detail::SensorSlot& a : sensors) {
-    for (const detail::SensorSlot& b : sensors) chained = chained || a.inst.cfg.input == b.channel;
-  }
   const auto due = [&](detail::SensorSlot& s) -> const Reading* {
     if (!board.newerThan(s.inst.cfg.input, s.seen)) return nullptr;
     s.seen = board.stamp(s.inst.cfg.input).seq;
@@ -184,7 +180,7 @@ bool Session::Impl::updateSensors(const GridGeometry& local, double time, TaskPo
     board.write(s.channel, Reading::of(std::move(*grid)), time);
     fresh = true;
   };
-  if (chained) {
+  if (chained_sensors) {
     for (detail::SensorSlot& s : sensors) {
       const Reading* reading = due(s);
       if (reading == nullptr) continue;

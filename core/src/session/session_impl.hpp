@@ -227,6 +227,7 @@ struct Session::Impl {
   // the code that made them.
   std::vector<detail::DriverSlot> drivers;
   std::vector<detail::SensorSlot> sensors;
+  bool chained_sensors = false;  ///< some logical sensor reads another's local grids (wiring)
   std::vector<detail::FusionSlot> fusions;
   std::vector<std::unique_ptr<detail::SinkWorker>> sinks;
   std::vector<std::function<void(const CycleView&)>> observers;

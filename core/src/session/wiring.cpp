@@ -144,6 +144,10 @@ void Session::Impl::wireSensors(const SessionConfig& config, PluginRegistry& reg
     const bool from_failed = failed_drivers.count(cfg.input.substr(0, cfg.input.find('/'))) > 0;
     errors.attempt([&] { wireSensor(config, registry, base, cfg, !from_failed); });
   }
+  for (const detail::SensorSlot& a : sensors) {
+    for (const detail::SensorSlot& b : sensors)
+      chained_sensors = chained_sensors || a.inst.cfg.input == b.channel;
+  }
 }
 
 void Session::Impl::wireSensor(const SessionConfig& config, PluginRegistry& registry,
