@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The whole test suite on a fresh Debian 12 machine: install packages, check formatting, build,
 # run clang-tidy, test the plugin SDK against an installed copy, run every test of the build, then
-# fuzz the CLI's inputs for seven minutes under the sanitizers.
+# fuzz the CLI's inputs for four minutes under the sanitizers.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
