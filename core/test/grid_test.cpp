@@ -326,9 +326,12 @@ TEST(ObservedWindow, BoundsEveryObservedCell) {
 
 TEST(ObservedWindow, MatchesABruteForceBoxOnRandomGrids) {
   std::mt19937 rng(11);
-  for (int trial = 0; trial < 200; ++trial) {
-    Grid g(GridGeometry(1 + trial % 17, 1 + trial % 23, 5.0, {0.0, 0.0}));
-    std::bernoulli_distribution mark(0.02 + 0.01 * (trial % 5));
+  // Narrow grids, then rows of 16 to 111 cells with few marks (the search skips 16 at a time).
+  for (int trial = 0; trial < 400; ++trial) {
+    const bool wide = trial >= 200;
+    Grid g(GridGeometry(1 + trial % 17, wide ? 16 + (trial * 7) % 96 : 1 + trial % 23, 5.0,
+                        {0.0, 0.0}));
+    std::bernoulli_distribution mark(wide ? 0.004 * (1 + trial % 5) : 0.02 + 0.01 * (trial % 5));
     CellWindow box{g.rows(), 0, g.cols(), 0};
     for (int i = 0; i < g.rows(); ++i)
       for (int j = 0; j < g.cols(); ++j) {

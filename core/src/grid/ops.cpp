@@ -74,12 +74,24 @@ bool noRotation(double yaw) { return std::abs(Pose2D::normalizeAngle(yaw)) < 1e-
 constexpr double kCellEps = 1e-9;
 double truncCells(double v) { return std::trunc(v + (v > 0 ? kCellEps : -kCellEps)); }
 
+// Whether the `kSpan` cells from `cells` on are all unknown: one OR over a fixed count, which
+// vectorises (a loop that stops at the first observed cell is compiled one cell at a time).
+constexpr int kSpan = 16;
+bool unknownSpan(const std::int32_t* cells) {
+  static_assert(kUnknown == 0);
+  std::int32_t any = 0;
+  for (int k = 0; k < kSpan; ++k) any |= cells[k];
+  return any == 0;
+}
+
 // Widens `w` (rows so far from the top) by row `i`, which holds an observed cell: only what could
-// widen the window so far is searched.
+// widen the window so far is searched, a span of cells at a time, then cell by cell.
 void widenBy(CellWindow& w, const std::int32_t* row, int i, int cols) {
   int lo = 0;
+  while (lo + kSpan <= w.col0 && unknownSpan(row + lo)) lo += kSpan;
   while (lo < w.col0 && row[lo] == kUnknown) ++lo;
   int hi = cols;
+  while (hi - kSpan >= w.col1 && unknownSpan(row + hi - kSpan)) hi -= kSpan;
   while (hi > w.col1 && row[hi - 1] == kUnknown) --hi;
   w.row0 = std::min(w.row0, i), w.row1 = i + 1;
   w.col0 = std::min(w.col0, lo), w.col1 = std::max(w.col1, hi);
