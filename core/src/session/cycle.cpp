@@ -186,7 +186,12 @@ std::vector<FusionOutput> Session::Impl::fuseAll(const GridGeometry& local,
                         std::to_string(fo.sensors.size()) + " sensors, the session has " +
                         std::to_string(input.grids.size()));
     }
-    if (!fo.evidence) markFree(st, t, fo);
+    // The measures' count of its occupied cells is taken here, while the grid is in the cache.
+    if (fo.evidence) {
+      st.fused_occupied[t] = countOccupied(fo.fused);
+    } else {
+      markFree(st, t, fo);
+    }
     done[t] = std::move(fo);
   });
   std::vector<FusionOutput> out;
@@ -369,8 +374,7 @@ void Session::Impl::measure(const detail::RunState& st, std::size_t f, const Fus
   // reported about the sensor (the weight it used). A fused grid whose free cells the host marked
   // was counted then.
   const std::vector<Grid>& inputs = st.inputs;
-  const long fused_occupied =
-      st.fused_occupied[f] >= 0 ? st.fused_occupied[f] : countOccupied(fo.fused);
+  const long fused_occupied = st.fused_occupied[f];
   std::vector<double> raw2(inputs.size());
   for (std::size_t k = 0; k < inputs.size(); ++k)
     raw2[k] = typeIIRaw(st.occupied[k], inputs[k], fo.fused);

@@ -185,8 +185,8 @@ struct RunState {
   /// Per fusion output, once the host marked its free cells: 1 when it is unknown wherever no
   /// input observed anything, 0 when not, −1 when not checked (evidence-aware outputs).
   std::vector<int> fused_within;
-  /// Per fusion output, its occupied cells counted while marking its free cells (−1: not
-  /// counted, evidence-aware outputs).
+  /// Per fusion output, its occupied cells: counted while marking its free cells, or (an
+  /// evidence-aware output) right after it was fused, in the same task.
   std::vector<long> fused_occupied;
   /// Per sensor, the cells its input occupies (listed once per cycle for the measures).
   std::vector<OccupiedCells> occupied;
