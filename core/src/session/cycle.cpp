@@ -371,8 +371,8 @@ void Session::Impl::pasteFused(const FusionInput& input, std::size_t f, const Fu
 
 void Session::Impl::measure(const detail::RunState& st, std::size_t f, const FusionOutput& fo) {
   // The host's own measures of every sensor against a fused map, next to what the algorithm
-  // reported about the sensor (the weight it used). A fused grid whose free cells the host marked
-  // was counted then.
+  // reported about the sensor (the weight it used). The fused grid's occupied cells were counted
+  // in its fuse task.
   const std::vector<Grid>& inputs = st.inputs;
   const long fused_occupied = st.fused_occupied[f];
   std::vector<double> raw2(inputs.size());
