@@ -2,12 +2,14 @@
 #include <unistd.h>
 
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "gridfuse/error.hpp"
 #include "gridfuse/io/grid_csv.hpp"
 #include "gridfuse/io/output_dir.hpp"
+#include "gridfuse/measures/performance.hpp"
 #include "gridfuse/report/session_report.hpp"
 #include "gridfuse/session/outputs.hpp"
 #include "gridfuse/session/session.hpp"
@@ -120,6 +122,35 @@ TEST_F(SessionTest, ASensorReadingAnothersOutputSeesItInTheSameStepOnAnyThreads)
     const RunResult r = s->run(options);
     EXPECT_EQ(r.cycles, 10) << threads << " threads";
     EXPECT_EQ(both, std::vector<int>(10, 1)) << threads << " threads";
+  }
+}
+
+TEST_F(SessionTest, TheHostsTypeIMeasuresAreThoseOfTheWholeGridsForBothKindsOfFusedGrid) {
+  // The host counts a fused grid's occupied cells while marking its free cells, or, for a grid
+  // that carries evidence itself, in the task that fused it: either way the measures are the
+  // plain whole-grid rates of each cycle's input against its fused grid.
+  for (const char* evidence : {"false", "true"}) {
+    auto s = open(replace(
+        kBase, "{name: F, plugin: test_fake_fusion}",
+        std::string("{name: F, plugin: test_fake_fusion, params: {evidence: ") + evidence + "}}"));
+    std::map<int, std::pair<std::vector<Grid>, Grid>> cycles;
+    s->addObserver([&](const CycleView& v) {
+      cycles.emplace(v.cycle, std::pair{std::vector<Grid>(v.inputs.begin(), v.inputs.end()),
+                                        *v.fused.at(0).second});
+    });
+    s->run({});
+    const std::vector<MeasureRow>& rows = s->measures("F");
+    ASSERT_EQ(rows.size(), 2 * cycles.size()) << evidence;
+    for (const MeasureRow& r : rows) {
+      const auto& [inputs, fused] = cycles.at(r.cycle);
+      const TypeIRates want = typeI(inputs.at(static_cast<std::size_t>(r.sensor)), fused);
+      const std::string where = std::string("evidence ") + evidence + ", cycle " +
+                                std::to_string(r.cycle) + ", sensor " + std::to_string(r.sensor);
+      EXPECT_DOUBLE_EQ(r.type1.tt, want.tt) << where;
+      EXPECT_DOUBLE_EQ(r.type1.ff, want.ff) << where;
+      EXPECT_DOUBLE_EQ(r.type1.tf, want.tf) << where;
+      EXPECT_DOUBLE_EQ(r.type1.ft, want.ft) << where;
+    }
   }
 }
 

@@ -1,5 +1,6 @@
-// Contract-test fusion: cell-wise maximum of the inputs. Throws on request, in configure or
-// in a given cycle, so the host's error handling at the plugin boundary can be tested.
+// Contract-test fusion: cell-wise maximum of the inputs, as an occupied-only grid or (evidence)
+// as one that carries free and unknown cells itself. Throws on request, in configure or in a given
+// cycle, so the host's error handling at the plugin boundary can be tested.
 #include <gridfuse/plugin/api.hpp>
 #include <stdexcept>
 
@@ -19,7 +20,7 @@ class FakeFusion final : public gridfuse::FusionAlgorithm {
       r.values = {{"sum", static_cast<double>(g.data().sum())}};
       reports.push_back(r);
     }
-    return {out, reports};
+    return {out, reports, {}, evidence_};
   }
 
  protected:
@@ -27,10 +28,12 @@ class FakeFusion final : public gridfuse::FusionAlgorithm {
     if (p.boolean("throw_in_configure"))
       throw std::runtime_error("deliberate failure in configure");
     throw_at_ = p.integer("throw_at_cycle");
+    evidence_ = p.boolean("evidence");
   }
 
  private:
   long throw_at_ = -1;
+  bool evidence_ = false;
 };
 
 gridfuse::PluginInfo info() {
@@ -47,6 +50,10 @@ gridfuse::PluginInfo info() {
                       .default_value = "-1",
                       .min = -1,
                       .description = "fail in this cycle"},
+                     {.name = "evidence",
+                      .type = ParamType::kBool,
+                      .default_value = "false",
+                      .description = "say the fused grid carries free and unknown cells itself"},
                      {.name = "mode",
                       .type = ParamType::kChoice,
                       .default_value = "max",
