@@ -282,6 +282,22 @@ TEST(GrowToInclude, EverySideKeepsTheOldCellsInPlace) {
   }
 }
 
+TEST(GrowToInclude, AMapOfManyMegabytesIsGrownLikeASmallOne) {
+  // 1200 x 1300 cells (6.2 MB): the new buffer is asked to be backed by 2 MiB pages before it is
+  // written; the old cells must still land in place and every new one hold the fill.
+  Grid g(GridGeometry(3, 4, 5, {0, 0}));
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 4; ++j) g(i, j) = 10 * i + j + 1;
+  const Grid big = growToInclude(g, {-5000, -3000}, {999, 3499});
+  ASSERT_EQ(big.geometry(), GridGeometry(1200, 1300, 5, {-5000, -3000}));
+  EXPECT_EQ((big.data() != kUnknown).count(), 12);
+  EXPECT_TRUE((big.data().block(1000, 600, 3, 4) == g.data()).all());
+  const WeightGrid w =
+      growToInclude(WeightGrid(g.geometry(), 0.25f), {-5000, -3000}, {999, 3499}, 0.5f);
+  EXPECT_EQ((w.data() == 0.5f).count(), 1200L * 1300 - 12);
+  EXPECT_EQ((w.data().block(1000, 600, 3, 4) == 0.25f).count(), 12);
+}
+
 TEST(Paste, QuarterTurnMapsEveryCellExactlyOnce) {
   // Global 5 m square centred on the origin; robot at the origin facing +Y (90°).
   Grid g(GridGeometry(100, 100, 5, {-250, -250}));

@@ -50,9 +50,11 @@ std::string encodePng(int width, int height, const std::vector<std::uint8_t>& rg
   try {
     if (info == nullptr) png_error(png, "out of memory");
     png_set_write_fn(png, &out, appendBytes, noFlush);
-    // Level 6 with adaptive filters: maps are mostly runs of one colour and shrink by two orders
-    // of magnitude; the bytes depend only on the pixels and libpng/zlib's versions.
-    png_set_compression_level(png, 6);
+    // Level 3 with the "up" filter: maps are mostly runs of one colour and shrink by two orders
+    // of magnitude; on the Intel replay's pictures level 3 compresses 2.5x faster than level 6
+    // for 3.6 % more bytes (docs/performance.md). The bytes depend only on the pixels and
+    // libpng/zlib's versions.
+    png_set_compression_level(png, 3);
     png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
     png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8,
                  PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,

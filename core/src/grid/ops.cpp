@@ -1,5 +1,8 @@
 #include "gridfuse/grid/ops.hpp"
 
+#include <sys/mman.h>
+
+#include <cstdint>
 #include <cstring>
 
 #include <algorithm>
@@ -335,6 +338,25 @@ Eigen::Vector4d growth(const GridGeometry& g, const Eigen::Vector2d& lo,
           std::max(0.0, std::ceil((hi.y() - end.y()) / c))};
 }
 
+// A global map is written every cycle in a footprint of a few hundred scattered rows, one or more
+// 4 KiB pages each: backed by 2 MiB pages (transparent huge pages, which many kernels give only on
+// request), a footprint needs a few TLB entries per map instead of hundreds, and a new map faults
+// in 512 times fewer pages. Asked for before the first write, which is when the kernel decides;
+// only the 2 MiB-aligned middle of the buffer can be so backed. Advice only: if the kernel does
+// not take it, nothing else changes.
+void adviseHugePages(void* data, std::size_t bytes) {
+#ifdef MADV_HUGEPAGE
+  constexpr std::size_t kHuge = std::size_t{2} << 20;
+  char* const p = static_cast<char*>(data);
+  const std::size_t skip = (kHuge - reinterpret_cast<std::uintptr_t>(p) % kHuge) % kHuge;
+  const std::size_t length = bytes > skip ? (bytes - skip) / kHuge * kHuge : 0;
+  if (length > 0) madvise(p + skip, length, MADV_HUGEPAGE);
+#else
+  (void)data;
+  (void)bytes;
+#endif
+}
+
 template <typename T>
 BasicGrid<T> grow(const BasicGrid<T>& grid, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi,
                   T fill) {
@@ -356,6 +378,7 @@ BasicGrid<T> grow(const BasicGrid<T>& grid, const Eigen::Vector2d& lo, const Eig
   typename BasicGrid<T>::Array a(ng.rows(), ng.cols());
   const long cols = ng.cols(), old_cols = g.cols();
   T* const dst = a.data();
+  adviseHugePages(dst, static_cast<std::size_t>(a.size()) * sizeof(T));
   const T* const src = grid.data().data();
   std::fill(dst, dst + grow_lo_r * cols, fill);
   for (long i = 0; i < g.rows(); ++i) {
