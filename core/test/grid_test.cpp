@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <array>
 #include <random>
 
 #include <sstream>
@@ -450,6 +451,41 @@ TEST(PastedCells, RotatedStepsMakeTheReferenceCalls) {
       EXPECT_EQ(in_bands, stepped) << "trial " << trial << ", " << bands << " bands";
       EXPECT_EQ(banded.size(), plan.size());
       EXPECT_TRUE(banded.is(global, local, pose, w));
+    }
+  }
+}
+
+TEST(PastePlan, MaskedBandedPlansOfAnyCellRatioAreTheSteppedPasteFiltered) {
+  // A plan is stepped on vectors where the CPU has them (eight rows side by side) and by
+  // `forEachPastedRun` otherwise: for local cells finer, equal and coarser than the global ones,
+  // windows cut anywhere (a partial last group of rows, rows with no cell) and random masks, a
+  // plan is exactly the stepped pairs whose local cell the mask keeps, in order.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> yaw(-3.2, 3.2), xy(-400.0, 400.0);
+  const GridGeometry global(173, 211, 5.0, {-520.0, -610.0});
+  for (int trial = 0; trial < 60; ++trial) {
+    const double lc = std::array{2.5, 5.0, 10.0, 4.0}[trial % 4];
+    const GridGeometry local = GridGeometry::centred((97 + trial) * lc, (131 - trial) * lc, lc);
+    const Pose2D pose{xy(rng), xy(rng), yaw(rng), 0.0};
+    std::uniform_int_distribution<int> row(0, local.rows()), col(0, local.cols());
+    auto [r0, r1] = std::minmax(row(rng), row(rng));
+    auto [c0, c1] = std::minmax(col(rng), col(rng));
+    const CellWindow w = trial % 5 == 0 ? CellWindow::all(local) : CellWindow{r0, r1, c0, c1};
+    std::vector<std::uint8_t> mask(static_cast<std::size_t>(local.cells()));
+    std::bernoulli_distribution keep(trial % 3 == 0 ? 1.0 : 0.4);
+    for (auto& m : mask) m = keep(rng) ? 1 : 0;
+    std::vector<std::pair<long, long>> expected;
+    forEachPastedCell(global, local, pose, w, [&](long g, long l) {
+      if (mask[static_cast<std::size_t>(l)] != 0) expected.emplace_back(g, l);
+    });
+    for (const std::size_t bands : {1u, 3u, 64u}) {
+      const PastePlan plan(global, local, pose, w, mask, bands, [](std::size_t n, const auto& b) {
+        for (std::size_t k = 0; k < n; ++k) b(k);
+      });
+      std::vector<std::pair<long, long>> planned;
+      plan.forEach([&](long g, long l) { planned.emplace_back(g, l); });
+      EXPECT_EQ(planned, expected) << "trial " << trial << ", " << bands << " bands";
+      EXPECT_EQ(plan.size(), static_cast<long>(expected.size()));
     }
   }
 }

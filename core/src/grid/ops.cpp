@@ -205,27 +205,175 @@ void PastePlan::check(std::span<const std::uint8_t> mask) const {
                 std::to_string(local_.cells()) + " cells");
 }
 
+namespace {
+
+// Appends one row's run to a band's cells: global cells g, g + 1, … taking local cells l[0],
+// l[stride], …, each pair kept only when its local cell is in the mask (no branch on the mask,
+// whose bytes follow the rays and would be mispredicted).
+template <typename L>
+long appendRun(std::vector<long>& global_cells, std::vector<std::int32_t>& local_cells, long size,
+               long g, const L* l, long stride, long count, const std::uint8_t* mask) {
+  const auto at = static_cast<std::size_t>(size);
+  global_cells.resize(at + static_cast<std::size_t>(count));
+  local_cells.resize(at + static_cast<std::size_t>(count));
+  long* __restrict__ const gs = global_cells.data() + at;
+  std::int32_t* __restrict__ const ls = local_cells.data() + at;
+  long n = 0;
+  for (long c = 0; c < count; ++c) {
+    const auto cell = static_cast<std::int32_t>(l[c * stride]);
+    gs[n] = g + c;
+    ls[n] = cell;
+    n += mask == nullptr || mask[cell] != 0 ? 1 : 0;
+  }
+  return size + n;
+}
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(GRIDFUSE_NO_SIMD_CLONES)
+#define GRIDFUSE_PLAN_AVX2 1
+}  // namespace
+}  // namespace gridfuse
+#include <immintrin.h>
+namespace gridfuse {
+namespace {
+
+// Whether this CPU runs `stepRowsAvx2`; asked once.
+bool haveAvx2() {
+  static const bool yes = __builtin_cpu_supports("avx2") != 0;
+  return yes;
+}
+
+namespace avx2 {
+
+#define GRIDFUSE_AVX2_INLINE __attribute__((target("avx2"), always_inline)) inline
+
+// Lanes whose position lies in [x0, x1) × [y0, y1).
+GRIDFUSE_AVX2_INLINE __m256d inside(__m256d x, __m256d y, __m256d x0, __m256d x1, __m256d y0,
+                                    __m256d y1) {
+  return _mm256_and_pd(
+      _mm256_and_pd(_mm256_cmp_pd(x, x0, _CMP_GE_OQ), _mm256_cmp_pd(x, x1, _CMP_LT_OQ)),
+      _mm256_and_pd(_mm256_cmp_pd(y, y0, _CMP_GE_OQ), _mm256_cmp_pd(y, y1, _CMP_LT_OQ)));
+}
+
+// The flat local cell (trunc x) · cols + trunc y of each lane.
+GRIDFUSE_AVX2_INLINE __m128i cell(__m256d x, __m256d y, __m128i cols) {
+  return _mm_add_epi32(_mm_mullo_epi32(_mm256_cvttpd_epi32(x), cols), _mm256_cvttpd_epi32(y));
+}
+
+// The lanes whose row has had counted cells and is past them at column `k`.
+GRIDFUSE_AVX2_INLINE int ended(__m256d last, __m256d k) {
+  return _mm256_movemask_pd(_mm256_and_pd(_mm256_cmp_pd(last, _mm256_setzero_pd(), _CMP_GE_OQ),
+                                          _mm256_cmp_pd(last, k, _CMP_LT_OQ)));
+}
+
+#undef GRIDFUSE_AVX2_INLINE
+
+}  // namespace avx2
+
+// `forEachPastedRun`'s rotated stepping of `rr` eight rows at a time, on AVX2 vectors of four
+// rows each, appended to a band's cells as `PastePlan::step` does: the same IEEE additions,
+// comparisons and truncations in the same order for every row, hence the same cells (neither clone
+// may contract into an FMA, and AVX2 does not enable one). The rows' starting positions come from
+// the caller (`start`, one per row of the band), computed by the baseline code.
+__attribute__((target("avx2"))) long stepRowsAvx2(const detail::RotatedRows& rr,
+                                                  const double* start_x, const double* start_y,
+                                                  const std::uint8_t* mask, long g_cols,
+                                                  std::vector<long>& global_cells,
+                                                  std::vector<std::int32_t>& local_cells) {
+  constexpr int kGroup = 8;
+  const int width = rr.width, rows = rr.row1 - rr.row0 + 1;
+  const auto l_cols = static_cast<int>(rr.local->cols());
+  std::vector<std::int32_t> cells(static_cast<std::size_t>(kGroup) *
+                                  static_cast<std::size_t>(width));  // column-major: [k][r]
+  const __m256d sx = _mm256_set1_pd(rr.step.x()), sy = _mm256_set1_pd(rr.step.y());
+  const __m256d x0 = _mm256_set1_pd(rr.x0), x1 = _mm256_set1_pd(rr.x1);
+  const __m256d y0 = _mm256_set1_pd(rr.y0), y1 = _mm256_set1_pd(rr.y1);
+  const __m256d none = _mm256_set1_pd(width), minus_one = _mm256_set1_pd(-1.0);
+  const __m256d one = _mm256_set1_pd(1.0);
+  const __m128i l_cols4 = _mm_set1_epi32(l_cols);
+  long size = 0;
+  for (int i0 = 0; i0 < rows; i0 += kGroup) {
+    const int in_group = std::min(kGroup, rows - i0);
+    alignas(32) double px[kGroup], py[kGroup];
+    for (int r = 0; r < kGroup; ++r) {
+      const int i = i0 + std::min(r, in_group - 1);
+      px[r] = start_x[i];
+      py[r] = start_y[i];
+    }
+    __m256d ax = _mm256_load_pd(px), bx = _mm256_load_pd(px + 4);
+    __m256d ay = _mm256_load_pd(py), by = _mm256_load_pd(py + 4);
+    for (int j = rr.col0; j < rr.window_col0; ++j) {
+      ax = _mm256_add_pd(ax, sx), bx = _mm256_add_pd(bx, sx);
+      ay = _mm256_add_pd(ay, sy), by = _mm256_add_pd(by, sy);
+    }
+    // Each row's first and last counted column (as doubles, exact), blended lane-wise.
+    __m256d first_a = none, first_b = none, last_a = minus_one, last_b = minus_one;
+    __m256d kv = _mm256_setzero_pd();
+    const int live = (1 << in_group) - 1;  // the lanes of real rows (the rest repeat the last)
+    for (int k = 0; k < width; ++k) {
+      const __m256d ma = avx2::inside(ax, ay, x0, x1, y0, y1);
+      const __m256d mb = avx2::inside(bx, by, x0, x1, y0, y1);
+      auto* const at =
+          reinterpret_cast<__m128i*>(cells.data() + static_cast<std::size_t>(k) * kGroup);
+      _mm_storeu_si128(at, avx2::cell(ax, ay, l_cols4));  // every lane: the counted ones are read
+      _mm_storeu_si128(at + 1, avx2::cell(bx, by, l_cols4));
+      first_a = _mm256_min_pd(first_a, _mm256_blendv_pd(none, kv, ma));
+      first_b = _mm256_min_pd(first_b, _mm256_blendv_pd(none, kv, mb));
+      last_a = _mm256_blendv_pd(last_a, kv, ma);
+      last_b = _mm256_blendv_pd(last_b, kv, mb);
+      ax = _mm256_add_pd(ax, sx), bx = _mm256_add_pd(bx, sx);
+      ay = _mm256_add_pd(ay, sy), by = _mm256_add_pd(by, sy);
+      if ((k & 15) == 15) {
+        const int ended = avx2::ended(last_a, kv) | avx2::ended(last_b, kv) << 4;
+        if ((ended & live) == live) break;
+      }
+      kv = _mm256_add_pd(kv, one);
+    }
+    alignas(32) double first[kGroup], last[kGroup];
+    _mm256_store_pd(first, first_a), _mm256_store_pd(first + 4, first_b);
+    _mm256_store_pd(last, last_a), _mm256_store_pd(last + 4, last_b);
+    for (int r = 0; r < in_group; ++r) {
+      if (last[r] < first[r]) continue;
+      const auto f = static_cast<long>(first[r]), l = static_cast<long>(last[r]);
+      size = appendRun(global_cells, local_cells, size,
+                       static_cast<long>(rr.row0 + i0 + r) * g_cols + rr.window_col0 + f,
+                       cells.data() + f * kGroup + r, kGroup, l - f + 1, mask);
+    }
+  }
+  return size;
+}
+#endif
+
+}  // namespace
+
 void PastePlan::step(std::size_t k, std::span<const std::uint8_t> mask) {
   Band& band = bands_[k];
   const std::uint8_t* const m = mask.data();
   long size = 0;
-  // Every pair is written and kept only when its cell is in the mask: no branch on the mask,
-  // whose bytes follow the rays and would be mispredicted.
-  const auto run = [&](long g, const long* l, long count) {
-    const auto at = static_cast<std::size_t>(size);
-    band.global_cells.resize(at + static_cast<std::size_t>(count));
-    band.local_cells.resize(at + static_cast<std::size_t>(count));
-    long* __restrict__ const gs = band.global_cells.data() + at;
-    std::int32_t* __restrict__ const ls = band.local_cells.data() + at;
-    long n = 0;
-    for (long c = 0; c < count; ++c) {
-      gs[n] = g + c;
-      ls[n] = static_cast<std::int32_t>(l[c]);
-      n += m == nullptr || m[l[c]] != 0 ? 1 : 0;
+#ifdef GRIDFUSE_PLAN_AVX2
+  if (haveAvx2() && !isBlockPaste(global_, local_, pose_)) {
+    const std::optional<detail::RotatedRows> rr =
+        detail::rotatedRows(global_, local_, pose_, window_, RowBand{k, bands_.size()});
+    if (rr && rr->row1 >= rr->row0) {
+      std::vector<double> start_x, start_y;
+      for (int i = rr->row0; i <= rr->row1; ++i) {
+        const Eigen::Vector2d p = rr->start(i);
+        start_x.push_back(p.x());
+        start_y.push_back(p.y());
+      }
+      size = stepRowsAvx2(*rr, start_x.data(), start_y.data(), m, global_.cols(), band.global_cells,
+                          band.local_cells);
     }
-    size += n;
-  };
-  forEachPastedRun(global_, local_, pose_, window_, run, RowBand{k, bands_.size()});
+    band.global_cells.resize(static_cast<std::size_t>(size));
+    band.local_cells.resize(static_cast<std::size_t>(size));
+    return;
+  }
+#endif
+  forEachPastedRun(
+      global_, local_, pose_, window_,
+      [&](long g, const long* l, long count) {
+        size = appendRun(band.global_cells, band.local_cells, size, g, l, 1, count, m);
+      },
+      RowBand{k, bands_.size()});
   band.global_cells.resize(static_cast<std::size_t>(size));
   band.local_cells.resize(static_cast<std::size_t>(size));
 }

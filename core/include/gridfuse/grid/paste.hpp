@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <tuple>
 #include <utility>
@@ -91,38 +92,32 @@ struct RowBand {
   }
 };
 
-/// The correspondence of `forEachPastedCell(global, local, pose, window, ·)` a run at a time:
-/// `run(first_global_cell, local_cells, count)` for each stretch of consecutive global cells of
-/// a row, the local cells they take in `local_cells[0, count)`; same cells, same order. With a
-/// `band`, only the runs of that band of global rows.
-template <typename Run>
-void forEachPastedRun(const GridGeometry& global, const GridGeometry& local, const Pose2D& pose,
-                      const CellWindow& window, Run&& run, RowBand band = {}) {
-  if (window.empty()) return;
-  const GridGeometry& gg = global;
-  const GridGeometry& lg = local;
-  const double c = gg.cellCm();
-  const Pose2D q = snapToCells(gg, pose);
-  const long g_cols = gg.cols(), l_cols = lg.cols();
+namespace detail {
 
-  if (isBlockPaste(gg, lg, pose)) {
-    // A whole-cell block: one run per row.
-    const Eigen::Vector2d corner = q.apply(lg.origin()) - gg.origin();
-    const int r_off = static_cast<int>(std::lround(corner.x() / c));
-    const int c_off = static_cast<int>(std::lround(corner.y() / c));
-    const auto [r0, r1] =
-        band.of(std::max(0, r_off + window.row0), std::min(gg.rows(), r_off + window.row1));
-    const int c0 = std::max(0, c_off + window.col0), c1 = std::min(gg.cols(), c_off + window.col1);
-    if (c1 <= c0) return;
-    std::vector<long> cells(static_cast<std::size_t>(c1 - c0));
-    for (int i = r0; i < r1; ++i) {
-      const long l_row = static_cast<long>(i - r_off) * l_cols - c_off;
-      for (int j = c0; j < c1; ++j) cells[static_cast<std::size_t>(j - c0)] = l_row + j;
-      run(i * g_cols + c0, cells.data(), static_cast<long>(c1 - c0));
-    }
-    return;
+/// How a rotated paste steps its rows (`forEachPastedRun`'s general case; `PastePlan` steps the
+/// same rows with vector instructions where the CPU has them): global rows [row0, row1], each
+/// row's local position started at column `col0` by `start(i)` and moved by `step` per column,
+/// and counted in columns [window_col0, window_col0 + width) when it lies in [x0, x1) × [y0, y1).
+struct RotatedRows {
+  const GridGeometry* global = nullptr;
+  const GridGeometry* local = nullptr;
+  Pose2D inv;  ///< the snapped pose, inverted
+  int row0 = 0, row1 = -1, col0 = 0, window_col0 = 0, width = 0;
+  Eigen::Vector2d step;  ///< one global column further, in local cells
+  double x0 = 0, x1 = 0, y0 = 0, y1 = 0;
+  /// Row `i`'s local position (in local cells) at the centre of its cell in column `col0`.
+  [[nodiscard]] Eigen::Vector2d start(int i) const {
+    return (inv.apply(global->cellCenter({i, col0})) - local->origin()) / local->cellCm();
   }
+};
 
+/// The rows of `band` of the rotated paste of `window` of `local` into `global` at `pose`; none
+/// when no global column can take a cell.
+inline std::optional<RotatedRows> rotatedRows(const GridGeometry& gg, const GridGeometry& lg,
+                                              const Pose2D& pose, const CellWindow& window,
+                                              RowBand band) {
+  const Pose2D q = snapToCells(gg, pose);
+  const double c = gg.cellCm();
   // General SE(2): the bounding box of the transformed local extent, then every global cell
   // centre in it is mapped back into the local frame. The inverse transform is affine, so the
   // local position is stepped along a row in local cell units: no trigonometry or division per
@@ -169,20 +164,62 @@ void forEachPastedRun(const GridGeometry& global, const GridGeometry& local, con
   // so both tests are x ∈ [row0, row1) and y ∈ [col0, col1).
   const double x0 = std::max(0, window.row0), x1 = std::min<double>(rows, window.row1);
   const double y0 = std::max(0, window.col0), y1 = std::min<double>(cols, window.col1);
+  if (wc1 - wc0 + 1 <= 0) return std::nullopt;
+  return RotatedRows{&gg, &lg, inv, wr0, wr1, c0, wc0, wc1 - wc0 + 1, step, x0, x1, y0, y1};
+}
+
+}  // namespace detail
+
+/// The correspondence of `forEachPastedCell(global, local, pose, window, ·)` a run at a time:
+/// `run(first_global_cell, local_cells, count)` for each stretch of consecutive global cells of
+/// a row, the local cells they take in `local_cells[0, count)`; same cells, same order. With a
+/// `band`, only the runs of that band of global rows.
+template <typename Run>
+void forEachPastedRun(const GridGeometry& global, const GridGeometry& local, const Pose2D& pose,
+                      const CellWindow& window, Run&& run, RowBand band = {}) {
+  if (window.empty()) return;
+  const GridGeometry& gg = global;
+  const GridGeometry& lg = local;
+  const double c = gg.cellCm();
+  const Pose2D q = snapToCells(gg, pose);
+  const long g_cols = gg.cols(), l_cols = lg.cols();
+
+  if (isBlockPaste(gg, lg, pose)) {
+    // A whole-cell block: one run per row.
+    const Eigen::Vector2d corner = q.apply(lg.origin()) - gg.origin();
+    const int r_off = static_cast<int>(std::lround(corner.x() / c));
+    const int c_off = static_cast<int>(std::lround(corner.y() / c));
+    const auto [r0, r1] =
+        band.of(std::max(0, r_off + window.row0), std::min(gg.rows(), r_off + window.row1));
+    const int c0 = std::max(0, c_off + window.col0), c1 = std::min(gg.cols(), c_off + window.col1);
+    if (c1 <= c0) return;
+    std::vector<long> cells(static_cast<std::size_t>(c1 - c0));
+    for (int i = r0; i < r1; ++i) {
+      const long l_row = static_cast<long>(i - r_off) * l_cols - c_off;
+      for (int j = c0; j < c1; ++j) cells[static_cast<std::size_t>(j - c0)] = l_row + j;
+      run(i * g_cols + c0, cells.data(), static_cast<long>(c1 - c0));
+    }
+    return;
+  }
+
+  const std::optional<detail::RotatedRows> rr = detail::rotatedRows(gg, lg, pose, window, band);
+  if (!rr) return;
+  const int wr0 = rr->row0, wr1 = rr->row1, c0 = rr->col0, wc0 = rr->window_col0;
+  const int width = rr->width;
+  const Eigen::Vector2d step = rr->step;
+  const double x0 = rr->x0, x1 = rr->x1, y0 = rr->y0, y1 = rr->y1;
   // Rows are stepped in groups, side by side: a row's position is a chain of additions, and
   // the group's chains overlap. Each row's cells are collected, then handed on row by row.
   // Each coordinate moves monotonically along a row (a rounded sum of same-signed steps), so a
   // row's cells that count are consecutive: the group stops once every row has left them.
   constexpr int kGroup = 4;
-  const int width = wc1 - wc0 + 1;
-  if (width <= 0) return;
   std::vector<long> cells(static_cast<std::size_t>(kGroup) * static_cast<std::size_t>(width));
   for (int i0 = wr0; i0 <= wr1; i0 += kGroup) {
     const int rows_in_group = std::min(kGroup, wr1 - i0 + 1);
     double px[kGroup], py[kGroup];
     for (int r = 0; r < kGroup; ++r) {
       const int i = i0 + std::min(r, rows_in_group - 1);
-      const Eigen::Vector2d p0 = (inv.apply(gg.cellCenter({i, c0})) - lg.origin()) / lc;
+      const Eigen::Vector2d p0 = rr->start(i);
       px[r] = p0.x();
       py[r] = p0.y();
     }
