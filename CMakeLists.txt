@@ -10,7 +10,7 @@ endif()
 option(GRIDFUSE_SANITIZE "Build with address, undefined-behaviour and float-cast sanitizers" OFF)
 option(GRIDFUSE_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
 option(GRIDFUSE_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
-option(GRIDFUSE_SIMD_CLONES "Also compile cell-wise kernels for AVX2, chosen at load time" ON)
+option(GRIDFUSE_SIMD_CLONES "Also compile cell-wise kernels and the paste plans' stepping for AVX2, chosen at run time" ON)
 
 # The language standard comes from gridfuse::core (cxx_std_20) to everything that links it.
 set(CMAKE_CXX_EXTENSIONS OFF)

@@ -25,3 +25,7 @@ if(mrpt-maps_FOUND AND mrpt-obs_FOUND)
 else()
   message(STATUS "MRPT not found: gridfuse_mappers_bench is not built")
 endif()
+
+# Building a rotated paste's plan against the baseline stepping, same run.
+add_executable(gridfuse_paste_bench paste_bench.cpp)
+target_link_libraries(gridfuse_paste_bench PRIVATE benchmark::benchmark gridfuse::core)

@@ -1,6 +1,9 @@
 #include "gridfuse/grid/ops.hpp"
 
 #include <sys/mman.h>
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 #include <cstdint>
 #include <cstring>
@@ -230,17 +233,6 @@ long appendRun(std::vector<long>& global_cells, std::vector<std::int32_t>& local
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(GRIDFUSE_NO_SIMD_CLONES)
 #define GRIDFUSE_PLAN_AVX2 1
-}  // namespace
-}  // namespace gridfuse
-#include <immintrin.h>
-namespace gridfuse {
-namespace {
-
-// Whether this CPU runs `stepRowsAvx2`; asked once.
-bool haveAvx2() {
-  static const bool yes = __builtin_cpu_supports("avx2") != 0;
-  return yes;
-}
 
 namespace avx2 {
 
@@ -271,9 +263,10 @@ GRIDFUSE_AVX2_INLINE int ended(__m256d last, __m256d k) {
 
 // `forEachPastedRun`'s rotated stepping of `rr` eight rows at a time, on AVX2 vectors of four
 // rows each, appended to a band's cells as `PastePlan::step` does: the same IEEE additions,
-// comparisons and truncations in the same order for every row, hence the same cells (neither clone
-// may contract into an FMA, and AVX2 does not enable one). The rows' starting positions come from
-// the caller (`start`, one per row of the band), computed by the baseline code.
+// comparisons and truncations in the same order for every row, hence the same cells (no
+// multiply-add is contracted into an FMA: AVX2 does not enable one, nor does -ffp-contract=off).
+// The rows' starting positions come from the caller (`start`, one per row of the band), computed by
+// the baseline code.
 __attribute__((target("avx2"))) long stepRowsAvx2(const detail::RotatedRows& rr,
                                                   const double* start_x, const double* start_y,
                                                   const std::uint8_t* mask, long g_cols,
@@ -348,12 +341,19 @@ __attribute__((target("avx2"))) long stepRowsAvx2(const detail::RotatedRows& rr,
 void PastePlan::step(std::size_t k, std::span<const std::uint8_t> mask) {
   Band& band = bands_[k];
   const std::uint8_t* const m = mask.data();
+  const RowBand rows{k, bands_.size()};
   long size = 0;
-#ifdef GRIDFUSE_PLAN_AVX2
-  if (haveAvx2() && !isBlockPaste(global_, local_, pose_)) {
+  if (!isBlockPaste(global_, local_, pose_)) {
     const std::optional<detail::RotatedRows> rr =
-        detail::rotatedRows(global_, local_, pose_, window_, RowBand{k, bands_.size()});
-    if (rr && rr->row1 >= rr->row0) {
+        detail::rotatedRows(global_, local_, pose_, window_, rows);
+    if (!rr || rr->row1 < rr->row0) return;
+    // At most every cell of the rows' window columns: one allocation, no regrowth.
+    const auto most =
+        static_cast<std::size_t>(rr->row1 - rr->row0 + 1) * static_cast<std::size_t>(rr->width);
+    band.global_cells.reserve(most);
+    band.local_cells.reserve(most);
+#ifdef GRIDFUSE_PLAN_AVX2
+    if (__builtin_cpu_supports("avx2") != 0) {
       std::vector<double> start_x, start_y;
       for (int i = rr->row0; i <= rr->row1; ++i) {
         const Eigen::Vector2d p = rr->start(i);
@@ -362,18 +362,18 @@ void PastePlan::step(std::size_t k, std::span<const std::uint8_t> mask) {
       }
       size = stepRowsAvx2(*rr, start_x.data(), start_y.data(), m, global_.cols(), band.global_cells,
                           band.local_cells);
+      band.global_cells.resize(static_cast<std::size_t>(size));
+      band.local_cells.resize(static_cast<std::size_t>(size));
+      return;
     }
-    band.global_cells.resize(static_cast<std::size_t>(size));
-    band.local_cells.resize(static_cast<std::size_t>(size));
-    return;
-  }
 #endif
+  }
   forEachPastedRun(
       global_, local_, pose_, window_,
       [&](long g, const long* l, long count) {
         size = appendRun(band.global_cells, band.local_cells, size, g, l, 1, count, m);
       },
-      RowBand{k, bands_.size()});
+      rows);
   band.global_cells.resize(static_cast<std::size_t>(size));
   band.local_cells.resize(static_cast<std::size_t>(size));
 }
