@@ -403,8 +403,11 @@ void Evidential::accumulate(const FusionInput& input, const FusionOutput& /*loca
   // with a table, i.e. for few sensors; for many it wraps around, defined for an unsigned).
   std::vector<const std::int32_t*> grids(n);
   for (std::size_t i = 0; i < n; ++i) grids[i] = input.grids[i].data().data();
+  // Inlined into both loops (the replayed plan and the stepped paste): not inlined, the call per
+  // cell took about a tenth of the accumulation's time on the Intel replay.
   input.forEachObservedCell(
-      global.decision.geometry(), context().local_grid, window, [&](long g, long c) {
+      global.decision.geometry(), context().local_grid,
+      window, [&](long g, long c) __attribute__((always_inline)) {
         std::size_t code = 0;
         bool observed = false;
         for (std::size_t i = n; i-- > 0;) {
