@@ -261,18 +261,19 @@ GRIDFUSE_AVX2_INLINE int ended(__m256d last, __m256d k) {
 
 }  // namespace avx2
 
-// `forEachPastedRun`'s rotated stepping of `rr` eight rows at a time, on AVX2 vectors of four
-// rows each, appended to a band's cells as `PastePlan::step` does: the same IEEE additions,
-// comparisons and truncations in the same order for every row, hence the same cells (no
-// multiply-add is contracted into an FMA: AVX2 does not enable one, nor does -ffp-contract=off).
-// The rows' starting positions come from the caller (`start`, one per row of the band), computed by
-// the baseline code.
+// `forEachPastedRun`'s rotated stepping of `rr` 4 · kVectors rows at a time, on AVX2 vectors of
+// four rows each (one to four vectors built 64 plans in the same time, bench/paste_bench.cpp),
+// appended to a band's cells as `PastePlan::step` does: the same IEEE additions, comparisons and
+// truncations in the same order for every row, hence the same cells (no multiply-add is contracted
+// into an FMA: AVX2 does not enable one, nor does -ffp-contract=off). The rows' starting positions
+// come from the caller (`start`, one per row of the band), computed by the baseline code.
+template <int kVectors>
 __attribute__((target("avx2"))) long stepRowsAvx2(const detail::RotatedRows& rr,
                                                   const double* start_x, const double* start_y,
                                                   const std::uint8_t* mask, long g_cols,
                                                   std::vector<long>& global_cells,
                                                   std::vector<std::int32_t>& local_cells) {
-  constexpr int kGroup = 8;
+  constexpr int kGroup = 4 * kVectors;
   const int width = rr.width, rows = rr.row1 - rr.row0 + 1;
   const auto l_cols = static_cast<int>(rr.local->cols());
   std::vector<std::int32_t> cells(static_cast<std::size_t>(kGroup) *
@@ -292,41 +293,49 @@ __attribute__((target("avx2"))) long stepRowsAvx2(const detail::RotatedRows& rr,
       px[r] = start_x[i];
       py[r] = start_y[i];
     }
-    __m256d ax = _mm256_load_pd(px), bx = _mm256_load_pd(px + 4);
-    __m256d ay = _mm256_load_pd(py), by = _mm256_load_pd(py + 4);
+    __m256d x[kVectors], y[kVectors], first[kVectors], last[kVectors];
+    for (int v = 0; v < kVectors; ++v) {
+      x[v] = _mm256_load_pd(px + 4 * v);
+      y[v] = _mm256_load_pd(py + 4 * v);
+      first[v] = none;
+      last[v] = minus_one;
+    }
     for (int j = rr.col0; j < rr.window_col0; ++j) {
-      ax = _mm256_add_pd(ax, sx), bx = _mm256_add_pd(bx, sx);
-      ay = _mm256_add_pd(ay, sy), by = _mm256_add_pd(by, sy);
+      for (int v = 0; v < kVectors; ++v) {
+        x[v] = _mm256_add_pd(x[v], sx);
+        y[v] = _mm256_add_pd(y[v], sy);
+      }
     }
     // Each row's first and last counted column (as doubles, exact), blended lane-wise.
-    __m256d first_a = none, first_b = none, last_a = minus_one, last_b = minus_one;
     __m256d kv = _mm256_setzero_pd();
-    const int live = (1 << in_group) - 1;  // the lanes of real rows (the rest repeat the last)
+    const long live = (1L << in_group) - 1;  // the lanes of real rows (the rest repeat the last)
     for (int k = 0; k < width; ++k) {
-      const __m256d ma = avx2::inside(ax, ay, x0, x1, y0, y1);
-      const __m256d mb = avx2::inside(bx, by, x0, x1, y0, y1);
       auto* const at =
           reinterpret_cast<__m128i*>(cells.data() + static_cast<std::size_t>(k) * kGroup);
-      _mm_storeu_si128(at, avx2::cell(ax, ay, l_cols4));  // every lane: the counted ones are read
-      _mm_storeu_si128(at + 1, avx2::cell(bx, by, l_cols4));
-      first_a = _mm256_min_pd(first_a, _mm256_blendv_pd(none, kv, ma));
-      first_b = _mm256_min_pd(first_b, _mm256_blendv_pd(none, kv, mb));
-      last_a = _mm256_blendv_pd(last_a, kv, ma);
-      last_b = _mm256_blendv_pd(last_b, kv, mb);
-      ax = _mm256_add_pd(ax, sx), bx = _mm256_add_pd(bx, sx);
-      ay = _mm256_add_pd(ay, sy), by = _mm256_add_pd(by, sy);
+      for (int v = 0; v < kVectors; ++v) {
+        const __m256d m = avx2::inside(x[v], y[v], x0, x1, y0, y1);
+        _mm_storeu_si128(at + v, avx2::cell(x[v], y[v], l_cols4));  // the counted lanes are read
+        first[v] = _mm256_min_pd(first[v], _mm256_blendv_pd(none, kv, m));
+        last[v] = _mm256_blendv_pd(last[v], kv, m);
+        x[v] = _mm256_add_pd(x[v], sx);
+        y[v] = _mm256_add_pd(y[v], sy);
+      }
       if ((k & 15) == 15) {
-        const int ended = avx2::ended(last_a, kv) | avx2::ended(last_b, kv) << 4;
+        long ended = 0;
+        for (int v = 0; v < kVectors; ++v)
+          ended |= static_cast<long>(avx2::ended(last[v], kv)) << (4 * v);
         if ((ended & live) == live) break;
       }
       kv = _mm256_add_pd(kv, one);
     }
-    alignas(32) double first[kGroup], last[kGroup];
-    _mm256_store_pd(first, first_a), _mm256_store_pd(first + 4, first_b);
-    _mm256_store_pd(last, last_a), _mm256_store_pd(last + 4, last_b);
+    alignas(32) double f_at[kGroup], l_at[kGroup];
+    for (int v = 0; v < kVectors; ++v) {
+      _mm256_store_pd(f_at + 4 * v, first[v]);
+      _mm256_store_pd(l_at + 4 * v, last[v]);
+    }
     for (int r = 0; r < in_group; ++r) {
-      if (last[r] < first[r]) continue;
-      const auto f = static_cast<long>(first[r]), l = static_cast<long>(last[r]);
+      if (l_at[r] < f_at[r]) continue;
+      const auto f = static_cast<long>(f_at[r]), l = static_cast<long>(l_at[r]);
       size = appendRun(global_cells, local_cells, size,
                        static_cast<long>(rr.row0 + i0 + r) * g_cols + rr.window_col0 + f,
                        cells.data() + f * kGroup + r, kGroup, l - f + 1, mask);
@@ -360,8 +369,8 @@ void PastePlan::step(std::size_t k, std::span<const std::uint8_t> mask) {
         start_x.push_back(p.x());
         start_y.push_back(p.y());
       }
-      size = stepRowsAvx2(*rr, start_x.data(), start_y.data(), m, global_.cols(), band.global_cells,
-                          band.local_cells);
+      size = stepRowsAvx2<2>(*rr, start_x.data(), start_y.data(), m, global_.cols(),
+                             band.global_cells, band.local_cells);
       band.global_cells.resize(static_cast<std::size_t>(size));
       band.local_cells.resize(static_cast<std::size_t>(size));
       return;
