@@ -262,7 +262,7 @@ GRIDFUSE_AVX2_INLINE int ended(__m256d last, __m256d k) {
 }  // namespace avx2
 
 // `forEachPastedRun`'s rotated stepping of `rr` 4 · kVectors rows at a time, on AVX2 vectors of
-// four rows each (one to four vectors built 64 plans in the same time, bench/paste_bench.cpp),
+// four rows each (one, two or four built 64 plans in the same time, bench/paste_bench.cpp),
 // appended to a band's cells as `PastePlan::step` does: the same IEEE additions, comparisons and
 // truncations in the same order for every row, hence the same cells (no multiply-add is contracted
 // into an FMA: AVX2 does not enable one, nor does -ffp-contract=off). The rows' starting positions
