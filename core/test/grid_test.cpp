@@ -468,8 +468,9 @@ TEST(PastePlan, MaskedBandedPlansOfAnyCellRatioAreTheSteppedPasteFiltered) {
     const GridGeometry local = GridGeometry::centred((97 + trial) * lc, (131 - trial) * lc, lc);
     const Pose2D pose{xy(rng), xy(rng), yaw(rng), 0.0};
     std::uniform_int_distribution<int> row(0, local.rows()), col(0, local.cols());
-    auto [r0, r1] = std::minmax(row(rng), row(rng));
-    auto [c0, c1] = std::minmax(col(rng), col(rng));
+    const int ra = row(rng), rb = row(rng), ca = col(rng), cb = col(rng);
+    const int r0 = std::min(ra, rb), r1 = std::max(ra, rb);
+    const int c0 = std::min(ca, cb), c1 = std::max(ca, cb);
     const CellWindow w = trial % 5 == 0 ? CellWindow::all(local) : CellWindow{r0, r1, c0, c1};
     std::vector<std::uint8_t> mask(static_cast<std::size_t>(local.cells()));
     std::bernoulli_distribution keep(trial % 3 == 0 ? 1.0 : 0.4);
