@@ -348,8 +348,9 @@ __attribute__((target("avx2"))) long stepRowsAvx2(const detail::RotatedRows& rr,
 }  // namespace
 
 void PastePlan::step(std::size_t k, std::span<const std::uint8_t> mask) {
+  if (window_.empty()) return;
   Band& band = bands_[k];
-  const std::uint8_t* const m = mask.data();
+  const std::uint8_t* const m = mask.empty() ? nullptr : mask.data();
   const RowBand rows{k, bands_.size()};
   long size = 0;
   if (!isBlockPaste(global_, local_, pose_)) {
