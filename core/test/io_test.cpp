@@ -1,10 +1,13 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <utility>
+#include <vector>
 
 #include <unistd.h>
 #include <sstream>
@@ -31,6 +34,53 @@ TEST(Pgm, MapServerOrientationAndTrinaryValues) {
   EXPECT_EQ(mapServerYaml(g.geometry(), "m.pgm"),
             "image: m.pgm\nresolution: 0.05\norigin: [0, -0.05, 0.0]\nnegate: 0\n"
             "occupied_thresh: 0.65\nfree_thresh: 0.196\nmode: trinary\n");
+}
+
+TEST(Pgm, LargeMapsAreTransposedCellForCell) {
+  // Sizes that are not multiples of the encoder's tiles: every pixel (x, y) shows cell
+  // (x, cols − 1 − y).
+  for (const auto& [rows, cols] : {std::pair{131, 70}, std::pair{64, 129}, std::pair{1, 200}}) {
+    Grid g(GridGeometry(rows, cols, 5, {0, 0}));
+    for (int i = 0; i < rows; ++i)
+      for (int j = 0; j < cols; ++j)
+        g(i, j) = (i * 7 + j * 3) % 5 == 0 ? 2 : ((i + j) % 3 == 0 ? kFree : kUnknown);
+    const std::string pgm = encodeMapPgm(g);
+    const std::size_t header = pgm.size() - static_cast<std::size_t>(rows) * cols;
+    for (int y = 0; y < cols; ++y)
+      for (int x = 0; x < rows; ++x) {
+        const std::int32_t v = g(x, cols - 1 - y);
+        const int want = v > 0 ? kPgmOccupied : (v == kFree ? kPgmFree : kPgmUnknown);
+        ASSERT_EQ(static_cast<std::uint8_t>(pgm[header + static_cast<std::size_t>(y) * rows + x]),
+                  want)
+            << rows << " x " << cols << " at " << x << ", " << y;
+      }
+  }
+}
+
+TEST(Pgm, ProbabilityShadesRoundHalvesAwayFromZero) {
+  // 255 (1 − p) rounded half away from zero, as std::lround does, on values next to every
+  // half-way point, both ends, out-of-range values and NaN (which std::lround maps to 0 here).
+  std::vector<float> ps{0.0f,
+                        1.0f,
+                        -1.0f,
+                        2.0f,
+                        0.5f,
+                        std::numeric_limits<float>::quiet_NaN(),
+                        std::numeric_limits<float>::infinity(),
+                        1e-30f};
+  for (int k = 0; k <= 255; ++k) {
+    const auto p = static_cast<float>(1.0 - (k + 0.5) / 255.0);
+    ps.insert(ps.end(), {p, std::nextafter(p, 0.0f), std::nextafter(p, 1.0f)});
+  }
+  WeightGrid w(GridGeometry(static_cast<int>(ps.size()), 1, 5, {0, 0}));
+  for (std::size_t i = 0; i < ps.size(); ++i) w(static_cast<int>(i), 0) = ps[i];
+  const std::string pgm = encodeProbabilityPgm(w);
+  const std::size_t header = pgm.size() - ps.size();
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    const double p = std::clamp(static_cast<double>(ps[i]), 0.0, 1.0);
+    const auto want = static_cast<std::uint8_t>(static_cast<int>(std::lround(255.0 * (1.0 - p))));
+    EXPECT_EQ(static_cast<std::uint8_t>(pgm[header + i]), want) << "p = " << ps[i];
+  }
 }
 
 class MapServerRead : public ::testing::Test {

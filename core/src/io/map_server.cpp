@@ -15,23 +15,28 @@ namespace gridfuse {
 
 namespace {
 
-// Rows of the picture run down +Y: pixel (x, y) shows grid cell (x, cols − 1 − y).
-template <typename F>
-std::string encodePgm(int rows, int cols, F&& pixel) {
-  const int w = rows, h = cols;
+// Rows of the picture run down +Y: pixel (x, y) shows grid cell (x, cols − 1 − y), shaded by
+// `shade(cell value)`.
+template <typename T, typename F>
+std::string encodePgm(const BasicGrid<T>& grid, F&& shade) {
+  const int w = grid.rows(), h = grid.cols();
   std::string out = "P5\n" + std::to_string(w) + " " + std::to_string(h) + "\n255\n";
   const std::size_t header = out.size();
   out.resize(header + static_cast<std::size_t>(w) * h);
-  // Image rows are grid columns: the transpose is walked in tiles, so that both the grid's rows
-  // and the image's rows are read and written a cache line at a time.
+  // Image rows are grid columns: the transpose is walked in tiles, and within a tile each grid
+  // row's cells are read in order (a tile's column read top to bottom touched a page per cell).
   constexpr int kTile = 64;
-  for (int y0 = 0; y0 < h; y0 += kTile) {
-    for (int x0 = 0; x0 < w; x0 += kTile) {
-      for (int y = y0; y < std::min(h, y0 + kTile); ++y) {
-        const int col = h - 1 - y;
-        char* const line = out.data() + header + static_cast<std::size_t>(y) * w;
-        for (int x = x0; x < std::min(w, x0 + kTile); ++x)
-          line[x] = static_cast<char>(pixel(x, col));
+  const T* const src = grid.data().data();
+  auto* const img = reinterpret_cast<unsigned char*>(out.data() + header);
+  for (int x0 = 0; x0 < w; x0 += kTile) {
+    const int x1 = std::min(w, x0 + kTile);
+    for (int c0 = 0; c0 < h; c0 += kTile) {
+      const int c1 = std::min(h, c0 + kTile);
+      for (int x = x0; x < x1; ++x) {
+        const T* __restrict__ const row = src + static_cast<long>(x) * h;
+        unsigned char* __restrict__ const column = img + x;
+        for (int col = c0; col < c1; ++col)
+          column[static_cast<long>(h - 1 - col) * w] = static_cast<unsigned char>(shade(row[col]));
       }
     }
   }
@@ -149,16 +154,21 @@ std::vector<std::int8_t> occupancyData(const Grid& decision, const WeightGrid* p
 }
 
 std::string encodeMapPgm(const Grid& grid) {
-  return encodePgm(grid.rows(), grid.cols(), [&](int x, int col) {
-    const std::int32_t v = grid(x, col);
+  return encodePgm(grid, [](std::int32_t v) {
     return v > 0 ? kPgmOccupied : (v == kFree ? kPgmFree : kPgmUnknown);
   });
 }
 
 std::string encodeProbabilityPgm(const WeightGrid& probability) {
-  return encodePgm(probability.rows(), probability.cols(), [&](int x, int col) {
-    const double p = std::clamp(static_cast<double>(probability(x, col)), 0.0, 1.0);
-    return static_cast<int>(std::lround(255.0 * (1.0 - p)));
+  return encodePgm(probability, [](float q) {
+    const double p = std::clamp(static_cast<double>(q), 0.0, 1.0);
+    const double v = 255.0 * (1.0 - p);
+    // std::lround without the call (over a third of this encoding's time): for v in [0.5, 256) the
+    // sum v + 0.5 never rounds up to an integer the exact sum falls short of, so truncating it
+    // rounds halves away from zero; [0, 0.5) is 0 (where 0.49999999999999994 + 0.5 would round to
+    // 1); NaN keeps lround. Every float p gives lround's byte (all 2^32 checked).
+    if (v >= 0.5) return static_cast<int>(v + 0.5);  // NOLINT(bugprone-incorrect-roundings)
+    return v >= 0.0 ? 0 : static_cast<int>(std::lround(v));
   });
 }
 
