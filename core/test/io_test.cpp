@@ -37,13 +37,14 @@ TEST(Pgm, MapServerOrientationAndTrinaryValues) {
 }
 
 TEST(Pgm, LargeMapsAreTransposedCellForCell) {
-  // Sizes that are not multiples of the encoder's tiles: every pixel (x, y) shows cell
-  // (x, cols − 1 − y).
-  for (const auto& [rows, cols] : {std::pair{131, 70}, std::pair{64, 129}, std::pair{1, 200}}) {
+  // Sizes that are not multiples of the encoder's 16 × 16 blocks and 64 × 64 tiles, counts, free
+  // and unknown cells and values no map holds: every pixel (x, y) shows cell (x, cols − 1 − y).
+  const std::int32_t values[] = {2, kFree, kUnknown, 1000, -7, kFree, kUnknown};
+  for (const auto& [rows, cols] : {std::pair{131, 70}, std::pair{64, 129}, std::pair{1, 200},
+                                   std::pair{16, 16}, std::pair{200, 1}}) {
     Grid g(GridGeometry(rows, cols, 5, {0, 0}));
     for (int i = 0; i < rows; ++i)
-      for (int j = 0; j < cols; ++j)
-        g(i, j) = (i * 7 + j * 3) % 5 == 0 ? 2 : ((i + j) % 3 == 0 ? kFree : kUnknown);
+      for (int j = 0; j < cols; ++j) g(i, j) = values[(i * 7 + j * 3) % 7];
     const std::string pgm = encodeMapPgm(g);
     const std::size_t header = pgm.size() - static_cast<std::size_t>(rows) * cols;
     for (int y = 0; y < cols; ++y)
@@ -72,14 +73,25 @@ TEST(Pgm, ProbabilityShadesRoundHalvesAwayFromZero) {
     const auto p = static_cast<float>(1.0 - (k + 0.5) / 255.0);
     ps.insert(ps.end(), {p, std::nextafter(p, 0.0f), std::nextafter(p, 1.0f)});
   }
-  WeightGrid w(GridGeometry(static_cast<int>(ps.size()), 1, 5, {0, 0}));
-  for (std::size_t i = 0; i < ps.size(); ++i) w(static_cast<int>(i), 0) = ps[i];
-  const std::string pgm = encodeProbabilityPgm(w);
-  const std::size_t header = pgm.size() - ps.size();
-  for (std::size_t i = 0; i < ps.size(); ++i) {
-    const double p = std::clamp(static_cast<double>(ps[i]), 0.0, 1.0);
-    const auto want = static_cast<std::uint8_t>(static_cast<int>(std::lround(255.0 * (1.0 - p))));
-    EXPECT_EQ(static_cast<std::uint8_t>(pgm[header + i]), want) << "p = " << ps[i];
+  // In one column (cell by cell) and in 40 columns (16 × 16 blocks, a NaN among them).
+  for (const int cols : {1, 40}) {
+    const int rows = static_cast<int>(ps.size() + cols - 1) / cols;
+    WeightGrid w(GridGeometry(rows, cols, 5, {0, 0}), 0.25f);
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      w.data().data()[i] = ps[i];  // row-major: cell (i / cols, i % cols)
+    const std::string pgm = encodeProbabilityPgm(w);
+    const std::size_t header = pgm.size() - static_cast<std::size_t>(rows) * cols;
+    for (int x = 0; x < rows; ++x)
+      for (int c = 0; c < cols; ++c) {
+        const float q = w(x, c);
+        const double p = std::clamp(static_cast<double>(q), 0.0, 1.0);
+        const auto want =
+            static_cast<std::uint8_t>(static_cast<int>(std::lround(255.0 * (1.0 - p))));
+        EXPECT_EQ(static_cast<std::uint8_t>(
+                      pgm[header + static_cast<std::size_t>(cols - 1 - c) * rows + x]),
+                  want)
+            << "p = " << q << ", " << cols << " columns";
+      }
   }
 }
 

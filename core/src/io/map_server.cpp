@@ -2,8 +2,13 @@
 
 #include <yaml-cpp/yaml.h>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <fstream>
 #include <sstream>
 #include <vector>
@@ -15,31 +20,95 @@ namespace gridfuse {
 
 namespace {
 
+#if defined(__SSE2__)
+// r[i] byte j → r[j] byte i: four rounds of interleaving pairs of rows, bytes to quadwords.
+void transpose16x16(__m128i r[16]) {
+  __m128i t[16];
+  for (std::size_t i = 0; i < 8; ++i) {
+    t[2 * i] = _mm_unpacklo_epi8(r[2 * i], r[2 * i + 1]);
+    t[2 * i + 1] = _mm_unpackhi_epi8(r[2 * i], r[2 * i + 1]);
+  }
+  __m128i u[16];
+  for (std::size_t i = 0; i < 4; ++i) {
+    u[4 * i] = _mm_unpacklo_epi16(t[4 * i], t[4 * i + 2]);
+    u[4 * i + 1] = _mm_unpackhi_epi16(t[4 * i], t[4 * i + 2]);
+    u[4 * i + 2] = _mm_unpacklo_epi16(t[4 * i + 1], t[4 * i + 3]);
+    u[4 * i + 3] = _mm_unpackhi_epi16(t[4 * i + 1], t[4 * i + 3]);
+  }
+  __m128i v[16];
+  for (std::size_t i = 0; i < 2; ++i) {
+    for (std::size_t k = 0; k < 4; ++k) {
+      v[8 * i + 2 * k] = _mm_unpacklo_epi32(u[8 * i + k], u[8 * i + 4 + k]);
+      v[8 * i + 2 * k + 1] = _mm_unpackhi_epi32(u[8 * i + k], u[8 * i + 4 + k]);
+    }
+  }
+  for (std::size_t k = 0; k < 8; ++k) {
+    r[2 * k] = _mm_unpacklo_epi64(v[k], v[8 + k]);
+    r[2 * k + 1] = _mm_unpackhi_epi64(v[k], v[8 + k]);
+  }
+}
+
+// Four shades (0–255, in 32-bit lanes) × 4 packed into 16 bytes.
+__m128i packShades(__m128i a, __m128i b, __m128i c, __m128i d) {
+  return _mm_packus_epi16(_mm_packs_epi32(a, b), _mm_packs_epi32(c, d));
+}
+#endif
+
 // Rows of the picture run down +Y: pixel (x, y) shows grid cell (x, cols − 1 − y), shaded by
-// `shade(cell value)`.
-template <typename T, typename F>
-std::string encodePgm(const BasicGrid<T>& grid, F&& shade) {
+// `shade(cell value)`. With SSE2, `shade16(cells, bytes)` shades 16 consecutive cells at once
+// (returning false for `shade` to do them instead) and the picture is made of 16 × 16 blocks
+// transposed in registers; the rest, and every cell without SSE2, one at a time.
+template <typename T, typename F, typename F16>
+std::string encodePgm(const BasicGrid<T>& grid, F&& shade, [[maybe_unused]] F16&& shade16) {
   const int w = grid.rows(), h = grid.cols();
   std::string out = "P5\n" + std::to_string(w) + " " + std::to_string(h) + "\n255\n";
   const std::size_t header = out.size();
   out.resize(header + static_cast<std::size_t>(w) * h);
-  // Image rows are grid columns: the transpose is walked in tiles, and within a tile each grid
-  // row's cells are read in order (a tile's column read top to bottom touched a page per cell).
-  constexpr int kTile = 64;
   const T* const src = grid.data().data();
   auto* const img = reinterpret_cast<unsigned char*>(out.data() + header);
-  for (int x0 = 0; x0 < w; x0 += kTile) {
-    const int x1 = std::min(w, x0 + kTile);
-    for (int c0 = 0; c0 < h; c0 += kTile) {
-      const int c1 = std::min(h, c0 + kTile);
-      for (int x = x0; x < x1; ++x) {
-        const T* __restrict__ const row = src + static_cast<long>(x) * h;
-        unsigned char* __restrict__ const column = img + x;
-        for (int col = c0; col < c1; ++col)
-          column[static_cast<long>(h - 1 - col) * w] = static_cast<unsigned char>(shade(row[col]));
+  // Image rows are grid columns: a rectangle is walked in tiles, and within a tile each grid
+  // row's cells are read in order (a tile's column read top to bottom touched a page per cell).
+  const auto rect = [&](int x_begin, int x_end, int c_begin, int c_end) {
+    constexpr int kTile = 64;
+    for (int x0 = x_begin; x0 < x_end; x0 += kTile) {
+      const int x1 = std::min(x_end, x0 + kTile);
+      for (int c0 = c_begin; c0 < c_end; c0 += kTile) {
+        const int c1 = std::min(c_end, c0 + kTile);
+        for (int x = x0; x < x1; ++x) {
+          const T* __restrict__ const row = src + static_cast<long>(x) * h;
+          unsigned char* __restrict__ const column = img + x;
+          for (int col = c0; col < c1; ++col)
+            column[static_cast<long>(h - 1 - col) * w] =
+                static_cast<unsigned char>(shade(row[col]));
+        }
+      }
+    }
+  };
+#if defined(__SSE2__)
+  const int w16 = w / 16 * 16, h16 = h / 16 * 16;
+  for (int x0 = 0; x0 < w16; x0 += 16) {
+    for (int c0 = 0; c0 < h16; c0 += 16) {
+      __m128i r[16];
+      for (int i = 0; i < 16; ++i) {
+        const T* const cells = src + static_cast<long>(x0 + i) * h + c0;
+        if (!shade16(cells, r[i])) {
+          alignas(16) unsigned char bytes[16];
+          for (int j = 0; j < 16; ++j) bytes[j] = static_cast<unsigned char>(shade(cells[j]));
+          r[i] = _mm_load_si128(reinterpret_cast<const __m128i*>(bytes));
+        }
+      }
+      transpose16x16(r);  // r[j]: column c0 + j of the 16 grid rows
+      for (int j = 0; j < 16; ++j) {
+        _mm_storeu_si128(
+            reinterpret_cast<__m128i*>(img + static_cast<long>(h - 1 - (c0 + j)) * w + x0), r[j]);
       }
     }
   }
+  rect(0, w16, h16, h);
+  rect(w16, w, 0, h);
+#else
+  rect(0, w, 0, h);
+#endif
   return out;
 }
 
@@ -154,13 +223,31 @@ std::vector<std::int8_t> occupancyData(const Grid& decision, const WeightGrid* p
 }
 
 std::string encodeMapPgm(const Grid& grid) {
-  return encodePgm(grid, [](std::int32_t v) {
+  const auto shade = [](std::int32_t v) {
     return v > 0 ? kPgmOccupied : (v == kFree ? kPgmFree : kPgmUnknown);
-  });
+  };
+#if defined(__SSE2__)
+  const auto shade16 = [](const std::int32_t* cells, __m128i& bytes) {
+    const auto four = [&](std::ptrdiff_t k) {
+      const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(cells + 4 * k));
+      const __m128i occupied = _mm_cmpgt_epi32(v, _mm_setzero_si128());
+      const __m128i free = _mm_cmpeq_epi32(v, _mm_set1_epi32(kFree));
+      const __m128i s = _mm_or_si128(_mm_andnot_si128(free, _mm_set1_epi32(kPgmUnknown)),
+                                     _mm_and_si128(free, _mm_set1_epi32(kPgmFree)));
+      return _mm_or_si128(_mm_andnot_si128(occupied, s),
+                          _mm_and_si128(occupied, _mm_set1_epi32(kPgmOccupied)));
+    };
+    bytes = packShades(four(0), four(1), four(2), four(3));
+    return true;
+  };
+#else
+  const auto shade16 = nullptr;
+#endif
+  return encodePgm(grid, shade, shade16);
 }
 
 std::string encodeProbabilityPgm(const WeightGrid& probability) {
-  return encodePgm(probability, [](float q) {
+  const auto shade = [](float q) {
     const double p = std::clamp(static_cast<double>(q), 0.0, 1.0);
     const double v = 255.0 * (1.0 - p);
     // std::lround without the call (over a third of this encoding's time): for v in [0.5, 256) the
@@ -169,7 +256,34 @@ std::string encodeProbabilityPgm(const WeightGrid& probability) {
     // 1); NaN keeps lround. Every float p gives lround's byte (all 2^32 checked).
     if (v >= 0.5) return static_cast<int>(v + 0.5);  // NOLINT(bugprone-incorrect-roundings)
     return v >= 0.0 ? 0 : static_cast<int>(std::lround(v));
-  });
+  };
+#if defined(__SSE2__)
+  // The same double arithmetic two lanes at a time (clamping by max and min equals std::clamp
+  // off NaN, −0.0 shading as 0.0); cells holding a NaN go to `shade`.
+  const auto shade16 = [](const float* cells, __m128i& bytes) {
+    const __m128d zero = _mm_setzero_pd(), one = _mm_set1_pd(1.0), half = _mm_set1_pd(0.5);
+    const __m128d scale = _mm_set1_pd(255.0);
+    const auto two = [&](__m128d q) {
+      const __m128d p = _mm_min_pd(_mm_max_pd(q, zero), one);
+      const __m128d v = _mm_mul_pd(scale, _mm_sub_pd(one, p));
+      const __m128i rounded = _mm_cvttpd_epi32(_mm_add_pd(v, half));  // in the low two lanes
+      const __m128i kept = _mm_castpd_si128(_mm_cmpge_pd(v, half));   // two 64-bit lanes
+      return _mm_and_si128(rounded, _mm_shuffle_epi32(kept, _MM_SHUFFLE(0, 0, 2, 0)));
+    };
+    __m128i four[4];
+    for (std::size_t k = 0; k < 4; ++k) {
+      const __m128 q = _mm_loadu_ps(cells + 4 * k);
+      if (_mm_movemask_ps(_mm_cmpunord_ps(q, q)) != 0) return false;
+      const __m128i lo = two(_mm_cvtps_pd(q)), hi = two(_mm_cvtps_pd(_mm_movehl_ps(q, q)));
+      four[k] = _mm_unpacklo_epi64(lo, hi);
+    }
+    bytes = packShades(four[0], four[1], four[2], four[3]);
+    return true;
+  };
+#else
+  const auto shade16 = nullptr;
+#endif
+  return encodePgm(probability, shade, shade16);
 }
 
 std::string mapServerYaml(const GridGeometry& g, const std::string& image, MapMode mode) {
