@@ -67,7 +67,7 @@ std::string encodePgm(const BasicGrid<T>& grid, F&& shade, [[maybe_unused]] F16&
   const T* const src = grid.data().data();
   auto* const img = reinterpret_cast<unsigned char*>(out.data() + header);
   // Image rows are grid columns: a rectangle is walked in tiles, and within a tile each grid
-  // row's cells are read in order (a tile's column read top to bottom touched a page per cell).
+  // row's cells are read in order (reading a tile column by column would touch a page per cell).
   const auto rect = [&](int x_begin, int x_end, int c_begin, int c_end) {
     constexpr int kTile = 64;
     for (int x0 = x_begin; x0 < x_end; x0 += kTile) {
