@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cassert>
 #include <utility>
+#include <vector>
+
+#include "gridfuse/kernels/simd.hpp"
 
 namespace gridfuse {
 
@@ -76,11 +79,15 @@ std::pair<long, long> rowCells(const Grid& grid, int row0, int row1) {
 
 }  // namespace
 
-OccupiedCells occupiedCells(const Grid& sensor, int row0, int row1) {
-  OccupiedCells out;
-  const std::int32_t* const d = sensor.data().data();
-  out.cells = sensor.data().size();
-  const auto [begin, end] = rowCells(sensor, row0, row1);
+namespace {
+
+// The host runs these two over the local grids every cycle: compiled for AVX2 as well as
+// baseline x86-64 (kernels/simd.hpp), integer operations only.
+
+// Appends to `index` the cells of [begin, end) that are > 0, in order.
+GRIDFUSE_SIMD_CLONES __attribute__((noinline)) void appendOccupied(const std::int32_t* const d,
+                                                                   long begin, long end,
+                                                                   std::vector<long>& index) {
   // Blocks of 64 cells are tested with one branch (the block's maximum vectorises); the few
   // blocks holding an occupied cell are then read cell by cell.
   constexpr long kBlock = 64;
@@ -90,28 +97,42 @@ OccupiedCells occupiedCells(const Grid& sensor, int row0, int row1) {
     for (long k = 0; k < kBlock; ++k) m = std::max(m, d[i + k]);
     if (m <= 0) continue;
     for (long k = i; k < i + kBlock; ++k) {
-      if (d[k] > 0) out.index.push_back(k);
+      if (d[k] > 0) index.push_back(k);
     }
   }
   for (; i < end; ++i) {
-    if (d[i] > 0) out.index.push_back(i);
+    if (d[i] > 0) index.push_back(i);
   }
-  return out;
 }
 
-long countOccupied(const Grid& grid, int row0, int row1) {
-  const std::int32_t* const d = grid.data().data();
-  const auto [first, n] = rowCells(grid, row0, row1);
+// How many cells of [begin, end) are > 0.
+GRIDFUSE_SIMD_CLONES __attribute__((noinline)) long countPositive(const std::int32_t* const d,
+                                                                  long begin, long end) {
   // 32-bit counts per block vectorise (a 64-bit count would be widened cell by cell).
   constexpr long kBlock = 1L << 20;
   long count = 0;
-  for (long b = first; b < n; b += kBlock) {
-    const long e = std::min(n, b + kBlock);
+  for (long b = begin; b < end; b += kBlock) {
+    const long e = std::min(end, b + kBlock);
     std::int32_t k = 0;
     for (long i = b; i < e; ++i) k += d[i] > 0 ? 1 : 0;
     count += k;
   }
   return count;
+}
+
+}  // namespace
+
+OccupiedCells occupiedCells(const Grid& sensor, int row0, int row1) {
+  OccupiedCells out;
+  out.cells = sensor.data().size();
+  const auto [begin, end] = rowCells(sensor, row0, row1);
+  appendOccupied(sensor.data().data(), begin, end, out.index);
+  return out;
+}
+
+long countOccupied(const Grid& grid, int row0, int row1) {
+  const auto [begin, end] = rowCells(grid, row0, row1);
+  return countPositive(grid.data().data(), begin, end);
 }
 
 TypeIRates typeI(const OccupiedCells& sensor, const Grid& fused, long fused_occupied) {

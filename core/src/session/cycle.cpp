@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "gridfuse/grid/ops.hpp"
+#include "gridfuse/kernels/simd.hpp"
 #include "session_impl.hpp"
 
 namespace gridfuse {
@@ -52,13 +53,57 @@ std::vector<WeightGrid*> layersLike(const InstanceConfig& inst, GlobalMap& globa
   return out;
 }
 
+// The two passes below visit every cell of the local grid each cycle: compiled for AVX2 as well
+// as baseline x86-64 (kernels/simd.hpp), integer operations only, so either gives the same cells.
+
 // Marks in `seen[begin, end)` the cells some input observed.
-void markSeen(std::uint8_t* const seen, const std::vector<Grid>& inputs, long begin, long end) {
+GRIDFUSE_SIMD_CLONES __attribute__((noinline)) void markSeen(std::uint8_t* const seen,
+                                                             const std::vector<Grid>& inputs,
+                                                             long begin, long end) {
   std::fill(seen + begin, seen + end, 0);
   for (const Grid& g : inputs) {
     const std::int32_t* const p = g.data().data();
     for (long c = begin; c < end; ++c) seen[c] |= p[c] != kUnknown ? 1 : 0;
   }
+}
+
+struct FreeMarks {
+  bool within = true;  // no occupied cell where no input observed anything
+  long occupied = 0;
+};
+
+// `markFree`'s pass over the `rows` × `cols` cells of `p`: rows [row0, row1) are those of the
+// inputs' observed window, whose cells `seen` tells apart.
+GRIDFUSE_SIMD_CLONES __attribute__((noinline)) FreeMarks markFreeCells(
+    std::int32_t* __restrict__ const p, const std::uint8_t* __restrict__ const seen, int rows,
+    int cols, int row0, int row1) {
+  // `seen` may not alias the grid (a byte pointer could) and each choice is one select: the
+  // loops then vectorise instead of branching on the rays' cells.
+  static_assert(kUnknown == 0 && kFree == -1);
+  std::int32_t stray = 0;
+  long occupied = 0;
+  for (int i = 0; i < rows; ++i) {
+    const long base = static_cast<long>(i) * cols;
+    std::int32_t row_occupied = 0;  // a 32-bit count vectorises
+    if (i >= row0 && i < row1) {
+      for (long c = base; c < base + cols; ++c) {
+        const std::int32_t v = p[c];
+        const std::int32_t unseen = seen[c] == 0 ? 1 : 0;
+        p[c] = v > 0 ? v : unseen - 1;  // kUnknown unseen, else kFree
+        stray |= (v > 0 ? 1 : 0) & unseen;
+        row_occupied += v > 0 ? 1 : 0;
+      }
+    } else {
+      for (long c = base; c < base + cols; ++c) {
+        const std::int32_t v = p[c];
+        p[c] = v > 0 ? v : kUnknown;
+        stray |= v > 0 ? 1 : 0;
+        row_occupied += v > 0 ? 1 : 0;
+      }
+    }
+    occupied += row_occupied;
+  }
+  return {stray == 0, occupied};
 }
 
 }  // namespace
@@ -206,37 +251,11 @@ void Session::Impl::markFree(detail::RunState& st, std::size_t k, FusionOutput& 
   // Noted on the way: whether the result is unknown wherever no input observed anything (then
   // the cycle's plan can paste it), and how many cells it occupies (for the measures).
   const CellWindow& w = st.observed_window;
-  const std::uint8_t* __restrict__ const seen = st.observed.data();
-  const int rows = st.inputs.front().rows(), cols = st.inputs.front().cols();
-  // `seen` may not alias the grid (a byte pointer could) and each choice is one select: the
-  // loops then vectorise instead of branching on the rays' cells.
-  static_assert(kUnknown == 0 && kFree == -1);
-  std::int32_t* __restrict__ const p = fused.fused.data().data();
-  std::int32_t stray = 0;
-  long occupied = 0;
-  for (int i = 0; i < rows; ++i) {
-    const long base = static_cast<long>(i) * cols;
-    std::int32_t row_occupied = 0;  // a 32-bit count vectorises
-    if (i >= w.row0 && i < w.row1) {
-      for (long c = base; c < base + cols; ++c) {
-        const std::int32_t v = p[c];
-        const std::int32_t unseen = seen[c] == 0 ? 1 : 0;
-        p[c] = v > 0 ? v : unseen - 1;  // kUnknown unseen, else kFree
-        stray |= (v > 0 ? 1 : 0) & unseen;
-        row_occupied += v > 0 ? 1 : 0;
-      }
-    } else {
-      for (long c = base; c < base + cols; ++c) {
-        const std::int32_t v = p[c];
-        p[c] = v > 0 ? v : kUnknown;
-        stray |= v > 0 ? 1 : 0;
-        row_occupied += v > 0 ? 1 : 0;
-      }
-    }
-    occupied += row_occupied;
-  }
-  st.fused_within[k] = stray == 0 ? 1 : 0;
-  st.fused_occupied[k] = occupied;
+  const Grid& any = st.inputs.front();
+  const FreeMarks m = markFreeCells(fused.fused.data().data(), st.observed.data(), any.rows(),
+                                    any.cols(), w.row0, w.row1);
+  st.fused_within[k] = m.within ? 1 : 0;
+  st.fused_occupied[k] = m.occupied;
 }
 
 void Session::Impl::growGlobals(const SessionConfig& config, const detail::RunState& st) {
