@@ -327,8 +327,21 @@ void Session::Impl::pasteAndMeasure(const SessionConfig& config, const FusionInp
                                     const std::vector<FusionOutput>& fused,
                                     const detail::RunState& st) {
   // Each map is written by its own task only; the measures read the fused grids and the inputs.
+  // Tasks 0 … s_n − 1 paste the sensors' maps, the next f_n the fused maps, the last f_n measure.
+  // They are handed out longest first, so that no long one starts last: the accumulating maps'
+  // updates (each a plugin's pass over its global layers), the other pastes, the measures.
   const std::size_t s_n = sensors.size(), f_n = fusions.size();
-  st.pool->run(s_n + 2 * f_n, [&](std::size_t t) {
+  std::vector<std::size_t> order;
+  order.reserve(s_n + 2 * f_n);
+  for (const bool accumulating : {true, false}) {
+    for (std::size_t f = 0; f < f_n; ++f) {
+      if (fusions[f].update.accumulate == accumulating) order.push_back(s_n + f);
+    }
+  }
+  for (std::size_t t = 0; t < s_n; ++t) order.push_back(t);
+  for (std::size_t f = 0; f < f_n; ++f) order.push_back(s_n + f_n + f);
+  st.pool->run(order.size(), [&](std::size_t k) {
+    const std::size_t t = order[k];
     if (t < s_n) {
       paste(sensors[t].global, input.grids[t], input.pose, config.global_update,
             input.observedWindow(t), input.paste);

@@ -2,6 +2,7 @@
 
 // A small fixed pool of threads for the independent parts of a cycle and of writing outputs.
 
+#include <chrono>
 #include <cstddef>
 #include <functional>
 #include <memory>
@@ -21,8 +22,14 @@ namespace gridfuse {
 /// reentrant: a task must not call `run` on its own pool.
 class GRIDFUSE_API TaskPool {
  public:
+  /// How long a thread that waits (a worker for the next batch, the caller for the workers)
+  /// spins before it sleeps.
+  static constexpr std::chrono::microseconds kSpin{300};
+
   /// @param threads ≥ 1; 0 means one per core this process may run on (`allCores`).
-  explicit TaskPool(int threads);
+  /// @param spin how long a waiting thread spins before it sleeps; 0 when there are more threads
+  ///   than `allCores`.
+  explicit TaskPool(int threads, std::chrono::microseconds spin = kSpin);
   ~TaskPool();
   TaskPool(const TaskPool&) = delete;
   TaskPool& operator=(const TaskPool&) = delete;
