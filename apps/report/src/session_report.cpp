@@ -124,7 +124,8 @@ void writeSessionPictures(const Session& session, const fs::path& out, TaskPool*
 void writeSessionOutputs(const Session& session, RunResult& result, const fs::path& out,
                          int threads) {
   const auto t0 = std::chrono::steady_clock::now();
-  TaskPool pool(threads);
+  // Two batches of long jobs (a file each): a thread that waits sleeps at once.
+  TaskPool pool(threads, std::chrono::microseconds(0));
   writeSessionData(session, out, &pool);
   writeSessionPictures(session, out, &pool);
   writeFileAtomic(out / "summary.md", sessionSummary(session, result));
