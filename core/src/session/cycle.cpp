@@ -174,21 +174,26 @@ void Session::Impl::shiftInputs(const GridGeometry& local, const Pose2D& pose,
                                 detail::RunState& st) {
   // Every sensor's latest local grid, re-expressed at the current pose (a sensor that has not
   // mapped anything yet contributes an all-unknown grid), and its observed window; fresh if it is
-  // new since last cycle. The inputs' buffers are kept from cycle to cycle.
-  st.windows.resize(sensors.size());
-  for (std::size_t k = 0; k < sensors.size(); ++k) {
+  // new since last cycle. The inputs' buffers are kept from cycle to cycle. The board is read
+  // here; the grids are copied or shifted one task per sensor.
+  const std::size_t n = sensors.size();
+  st.windows.resize(n);
+  std::vector<const LocalGrid*> latest(n);
+  for (std::size_t k = 0; k < n; ++k) {
     detail::SensorSlot& s = sensors[k];
-    const LocalGrid* latest = board.latestAs<LocalGrid>(s.channel);
-    if (latest != nullptr) {
-      st.windows[k] = rigidShiftInto(latest->grid, latest->pose, pose, st.inputs[k], st.windows[k]);
-    } else {
-      st.inputs[k] = Grid(local);
-      st.windows[k] = {};
-    }
+    latest[k] = board.latestAs<LocalGrid>(s.channel);
     const std::uint64_t seq = board.stamp(s.channel).seq;
     st.fresh[k] = seq > s.fused ? 1 : 0;
     s.fused = seq;
   }
+  st.pool->run(n, [&](std::size_t k) {
+    if (const LocalGrid* l = latest[k]) {
+      st.windows[k] = rigidShiftInto(l->grid, l->pose, pose, st.inputs[k], st.windows[k]);
+    } else {
+      st.inputs[k] = Grid(local);
+      st.windows[k] = {};
+    }
+  });
 }
 
 void Session::Impl::applyFaults(const SessionConfig& config, detail::RunState& st) const {
