@@ -18,8 +18,8 @@ namespace gridfuse {
 
 namespace {
 
-// A core's "I am spinning" hint, so a spinning thread leaves the core's other hyperthread (and
-// the memory system) free.
+// The CPU's "this is a spin loop" hint: it slows the loop down and leaves more of the core to
+// its other hyperthread.
 inline void relax() {
 #if defined(__x86_64__) || defined(__i386__)
   __builtin_ia32_pause();
