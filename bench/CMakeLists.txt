@@ -29,3 +29,7 @@ endif()
 # Building a rotated paste's plan against the baseline stepping, same run.
 add_executable(gridfuse_paste_bench paste_bench.cpp)
 target_link_libraries(gridfuse_paste_bench PRIVATE benchmark::benchmark gridfuse::core)
+
+# The task pool's batches with its threads spinning before they sleep against sleeping at once.
+add_executable(gridfuse_pool_bench pool_bench.cpp)
+target_link_libraries(gridfuse_pool_bench PRIVATE benchmark::benchmark gridfuse::core)
