@@ -77,10 +77,6 @@ std::pair<long, long> rowCells(const Grid& grid, int row0, int row1) {
   return {r0 * cols, r1 * cols};
 }
 
-}  // namespace
-
-namespace {
-
 // The host runs these two over the local grids every cycle: compiled for AVX2 as well as
 // baseline x86-64 (kernels/simd.hpp), integer operations only.
 
