@@ -72,9 +72,10 @@ class RunCommand final : public Command {
     app_->add_option(
             "--threads", threads_,
             "Threads for the cycle's independent parts (the logical sensors' updates, each "
-            "fusion algorithm, each map's paste and growth, the measures, bands of the paste "
-            "plan and of the observed mask) and for writing the outputs; 0 = one per core this "
-            "process may use. The results are the same for any number")
+            "input's shift to the current pose, each fusion algorithm, each map's paste and "
+            "growth, the measures, bands of the paste plan and of the observed mask) and for "
+            "writing the outputs; 0 = one per core this process may use. The results are the "
+            "same for any number")
         ->default_val(0)
         ->check(CLI::NonNegativeNumber);
     app_->add_flag("--json", json_, "Print the result as JSON (progress and errors on stderr)");

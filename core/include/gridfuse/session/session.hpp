@@ -25,9 +25,10 @@ struct RunOptions {
   /// the end is known), else a plain line at every tenth of the way when the end is known.
   bool progress = false;
   bool realtime = false;  ///< pace simulated time with the wall clock
-  /// Threads for the independent parts of a cycle — each fusion algorithm, each map's paste or
-  /// accumulation, each fused grid's measures, each map's growth — on different instances and
-  /// maps at once (0: one per core). The results do not depend on it.
+  /// Threads for the independent parts of a cycle — each input's shift to the current pose, each
+  /// fusion algorithm, each map's paste or accumulation, each fused grid's measures, each map's
+  /// growth — on different instances and maps at once (0: one per core). The results do not
+  /// depend on it.
   int threads = 1;
 };
 
