@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <array>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -324,6 +325,43 @@ TEST_F(SessionTest, EndConditions) {
   EXPECT_EQ(r.end_reason, "distance");
   EXPECT_DOUBLE_EQ(r.distance_cm, 40.0);
   EXPECT_EQ(r.cycles, 6);  // t = 0, 0.5, 1, 2, 3(a), 3(b); stops when a reaches x = 40
+}
+
+TEST_F(SessionTest, AGrowingMapShowsItsExtentMidRunAndAtTheEnd) {
+  // `size: auto` with robot a driving 10 cm/s along X for 300 s: the maps' extent grows whenever
+  // the footprint (X from x to x + 140 cm, Y ±120 cm) leaves it, to the footprint and 5 m
+  // beyond. First [−500, 640) × [−620, 620) cm, then at x = 510, 1020, …, 2550 to an end of
+  // x + 640: [−500, 3190) at the end, 738 × 248 cells. The storage behind the maps runs ahead of
+  // the extent; what a reader sees is the extent, mid-run as at the end of a run stopped there.
+  const std::string yaml = replace(replace(kBase, "global_grid: {size_x_cm: 800, size_y_cm: 240}",
+                                           "global_grid: {size: auto, cell_cm: 5}"),
+                                   "period_s: 1.0, count: 10", "period_s: 1.0, count: 300");
+  auto s = open(yaml);
+  const auto endedAt = [&](int cycles) {
+    auto e =
+        open(replace(yaml, "seed: 7,", "seed: 7, end: {cycles: " + std::to_string(cycles) + "},"));
+    e->run({});
+    return std::array<Grid, 3>{e->fusedGlobal("F"), e->sensorGlobal("LA"), e->sensorGlobal("LB")};
+  };
+  int cycle = 0;
+  for (const int k : {1, 60, 61, 62, 200}) {
+    while (cycle < k) {
+      ASSERT_TRUE(s->step());
+      ++cycle;
+    }
+    const std::array<Grid, 3> ended = endedAt(k);
+    EXPECT_EQ(s->fusedGlobal("F"), ended[0]) << k;
+    EXPECT_EQ(s->sensorGlobal("LA"), ended[1]) << k;
+    EXPECT_EQ(s->sensorGlobal("LB"), ended[2]) << k;
+  }
+  EXPECT_EQ(s->fusedGlobal("F").geometry().origin(), Eigen::Vector2d(-500, -620));
+  EXPECT_EQ(s->fusedGlobal("F").rows(), 228 + 102 * 3);  // cycle 200: a at x = 1950
+  const RunResult r = s->run({});
+  EXPECT_EQ(r.end_reason, "input exhausted");
+  EXPECT_EQ(s->fusedGlobal("F").geometry(), GridGeometry(738, 248, 5, {-500, -620}));
+  EXPECT_EQ(s->sensorGlobal("LA").geometry(), s->fusedGlobal("F").geometry());
+  // The fake sensor marks one cell at a fixed spot of each local grid: every pose leaves one.
+  EXPECT_EQ((s->sensorGlobal("LA").data() > 0).count(), 300);
 }
 
 // Sinks: the same session with a contract sink appended to it.

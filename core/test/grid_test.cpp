@@ -299,6 +299,33 @@ TEST(GrowToInclude, AMapOfManyMegabytesIsGrownLikeASmallOne) {
   EXPECT_EQ((w.data().block(1000, 600, 3, 4) == 0.25f).count(), 12);
 }
 
+TEST(GrowToInclude, ItsGeometryIsKnownBeforehand) {
+  const GridGeometry g(3, 4, 5, {0, 0});
+  EXPECT_EQ(grownGeometry(g, {-10, -15}, {19, 29}), GridGeometry(6, 9, 5, {-10, -15}));
+  EXPECT_EQ(grownGeometry(g, {1, 1}, {2, 2}), g);  // inside: unchanged
+}
+
+TEST(Crop, TakesThePartOnTheSameCellsAndRefusesAnyOther) {
+  WeightGrid g(GridGeometry(3, 4, 5, {-10, 20}));
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 4; ++j) g(i, j) = static_cast<float>(10 * i + j);
+  const GridGeometry part(2, 2, 5, {-5, 30});  // rows 1–2, columns 2–3
+  EXPECT_EQ(cellOffset(g.geometry(), part), (Index{1, 2}));
+  EXPECT_EQ(crop(g, part),
+            (WeightGrid(part, (WeightGrid::Array(2, 2) << 12, 13, 22, 23).finished())));
+  Grid counts(g.geometry(), 4);
+  counts(2, 3) = 9;
+  EXPECT_EQ(crop(counts, part), (Grid(part, (Grid::Array(2, 2) << 4, 4, 4, 9).finished())));
+  EXPECT_EQ(crop(counts, counts.geometry()), counts);
+  for (const GridGeometry& off : {GridGeometry(2, 2, 5, {-4, 30}),      // between cells
+                                  GridGeometry(2, 2, 2.5, {-5, 30}),    // other cells
+                                  GridGeometry(3, 2, 5, {-5, 30}),      // past the last row
+                                  GridGeometry(2, 2, 5, {-15, 30})}) {  // before the first
+    EXPECT_FALSE(cellOffset(g.geometry(), off));
+    EXPECT_THROW((void)crop(g, off), Error);
+  }
+}
+
 TEST(Paste, QuarterTurnMapsEveryCellExactlyOnce) {
   // Global 5 m square centred on the origin; robot at the origin facing +Y (90°).
   Grid g(GridGeometry(100, 100, 5, {-250, -250}));

@@ -515,12 +515,38 @@ void adviseHugePages(void* data, std::size_t bytes) {
 #endif
 }
 
+// `g` with `add` = (rows before, columns before, rows after, columns after) more cells, on the
+// same lattice.
+GridGeometry grownBy(const GridGeometry& g, const Eigen::Vector4d& add) {
+  const double c = g.cellCm();
+  const int grow_lo_r = static_cast<int>(add[0]), grow_lo_c = static_cast<int>(add[1]);
+  const int grow_hi_r = static_cast<int>(add[2]), grow_hi_c = static_cast<int>(add[3]);
+  return {g.rows() + grow_lo_r + grow_hi_r, g.cols() + grow_lo_c + grow_hi_c, c,
+          g.origin() - c * Eigen::Vector2d(grow_lo_r, grow_lo_c)};
+}
+
+template <typename T>
+BasicGrid<T> crop(const BasicGrid<T>& grid, const GridGeometry& part) {
+  const GridGeometry& g = grid.geometry();
+  const std::optional<Index> at = cellOffset(g, part);
+  if (!at) {
+    throw Error("cannot crop a " + std::to_string(g.rows()) + " x " + std::to_string(g.cols()) +
+                " grid to a " + std::to_string(part.rows()) + " x " + std::to_string(part.cols()) +
+                " part that is not on its cells");
+  }
+  typename BasicGrid<T>::Array a(part.rows(), part.cols());
+  const long cols = part.cols(), src_cols = g.cols();
+  const T* const src = grid.data().data() + static_cast<long>(at->row) * src_cols + at->col;
+  for (long i = 0; i < part.rows(); ++i) {
+    std::copy(src + i * src_cols, src + i * src_cols + cols, a.data() + i * cols);
+  }
+  return BasicGrid<T>(part, std::move(a));
+}
+
 template <typename T>
 BasicGrid<T> grow(const BasicGrid<T>& grid, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi,
                   T fill) {
   const GridGeometry& g = grid.geometry();
-  const double c = g.cellCm();
-  const Eigen::Vector2d& o = g.origin();
   const Eigen::Vector4d add = growth(g, lo, hi);
   if ((add.array() == 0).all()) return grid;
   const Eigen::Vector2d cells = grownCells(g, lo, hi);
@@ -529,9 +555,7 @@ BasicGrid<T> grow(const BasicGrid<T>& grid, const Eigen::Vector2d& lo, const Eig
                 " grid to cover a far box would exceed 2^31 cells");
   }
   const int grow_lo_r = static_cast<int>(add[0]), grow_lo_c = static_cast<int>(add[1]);
-  const int grow_hi_r = static_cast<int>(add[2]), grow_hi_c = static_cast<int>(add[3]);
-  const GridGeometry ng(g.rows() + grow_lo_r + grow_hi_r, g.cols() + grow_lo_c + grow_hi_c, c,
-                        o - c * Eigen::Vector2d(grow_lo_r, grow_lo_c));
+  const GridGeometry ng = grownBy(g, add);
   // Row by row, the old cells copied and only the new border filled: each cell written once.
   typename BasicGrid<T>::Array a(ng.rows(), ng.cols());
   const long cols = ng.cols(), old_cols = g.cols();
@@ -556,6 +580,31 @@ Eigen::Vector2d grownCells(const GridGeometry& g, const Eigen::Vector2d& lo,
   if (!lo.allFinite() || !hi.allFinite()) return {HUGE_VAL, HUGE_VAL};
   const Eigen::Vector4d add = growth(g, lo, hi);
   return {g.rows() + add[0] + add[2], g.cols() + add[1] + add[3]};
+}
+
+GridGeometry grownGeometry(const GridGeometry& g, const Eigen::Vector2d& lo,
+                           const Eigen::Vector2d& hi) {
+  return grownBy(g, growth(g, lo, hi));
+}
+
+std::optional<Index> cellOffset(const GridGeometry& g, const GridGeometry& part) {
+  const double c = g.cellCm();
+  if (part.cellCm() != c) return std::nullopt;
+  const Eigen::Vector2d d = (part.origin() - g.origin()) / c;
+  const Eigen::Vector2d r = d.array().round();
+  // A whole number of cells up to rounding in the last bits (origins on one lattice).
+  if (!((d - r).cwiseAbs().maxCoeff() <= 1e-6)) return std::nullopt;
+  if (!(r.x() >= 0 && r.y() >= 0 && r.x() + part.rows() <= g.rows() &&
+        r.y() + part.cols() <= g.cols())) {
+    return std::nullopt;
+  }
+  return Index{static_cast<int>(r.x()), static_cast<int>(r.y())};
+}
+
+Grid crop(const Grid& grid, const GridGeometry& part) { return crop<std::int32_t>(grid, part); }
+
+WeightGrid crop(const WeightGrid& grid, const GridGeometry& part) {
+  return crop<float>(grid, part);
 }
 
 Grid growToInclude(const Grid& grid, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {

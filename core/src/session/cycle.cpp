@@ -17,6 +17,9 @@ namespace gridfuse {
 
 namespace {
 
+// How far a growing map's storage runs ahead of its extent: a fraction of the extent's size.
+constexpr double kStorageSlack = 0.25;
+
 Grid applyFault(const Grid& g, const FaultConfig& f) {
   switch (f.mode) {
     case FaultConfig::Mode::kEmpty:
@@ -264,21 +267,26 @@ void Session::Impl::markFree(detail::RunState& st, std::size_t k, FusionOutput& 
 }
 
 void Session::Impl::growGlobals(const SessionConfig& config, const detail::RunState& st) {
-  // `size: auto`: every global map grows to cover this cycle's footprint, in steps of at least
-  // 5 m so that a building-sized map is reallocated only a few times.
+  // `size: auto`: the maps' extent grows to cover this cycle's footprint, in steps of at least
+  // 5 m. Their storage runs ahead of the extent: when it must grow, it takes a slack of a quarter
+  // of the extent on each side where it falls short, so that a building-sized map is reallocated a
+  // few times instead of at every step. Readers see the extent (`shown`, `settleMaps`): the same
+  // cells as maps grown step by step, since every map is pasted only within its footprint.
   const Pose2D& pose = st.pose;
   const bool first = st.cycle == 0;
   const GridGeometry& lg = config.local_grid;
   auto [lo, hi] = footprint(lg, pose);
-  const GridGeometry& cur = sensors.front().global.geometry();
-  const Eigen::Vector2d end = cur.origin() + Eigen::Vector2d(cur.sizeXCm(), cur.sizeYCm());
-  const bool outside = lo.x() < cur.origin().x() || lo.y() < cur.origin().y() || hi.x() > end.x() ||
-                       hi.y() > end.y();
-  if (!first && !outside) return;
+  if (!first) {
+    const GridGeometry& cur = *map_extent;
+    const Eigen::Vector2d end = cur.origin() + Eigen::Vector2d(cur.sizeXCm(), cur.sizeYCm());
+    const bool outside = lo.x() < cur.origin().x() || lo.y() < cur.origin().y() ||
+                         hi.x() > end.x() || hi.y() > end.y();
+    if (!outside) return;
+  }
   const Eigen::Vector2d margin(500, 500);
   if (first) {
     // The first map is anchored on the cell lattice at the first footprint's corner.
-    const double c = cur.cellCm();
+    const double c = sensors.front().global.geometry().cellCm();
     lo = (lo / c).array().floor().matrix() * c;
     const GridGeometry g0(1, 1, c, lo);
     for (auto& s : sensors) s.global = Grid(g0);
@@ -286,11 +294,13 @@ void Session::Impl::growGlobals(const SessionConfig& config, const detail::RunSt
       f.global.decision = Grid(g0);
       for (Layer& l : f.global.layers) l.grid = WeightGrid(g0, l.neutral);
     }
+    map_extent = g0;
   }
   lo -= margin;
   hi += margin;
-  const Eigen::Vector2d cells = grownCells(sensors.front().global.geometry(), lo, hi);
-  if (!(cells.x() * cells.y() <= static_cast<double>(config.limits.max_map_cells))) {
+  const auto limit = static_cast<double>(config.limits.max_map_cells);
+  const Eigen::Vector2d cells = grownCells(*map_extent, lo, hi);
+  if (!(cells.x() * cells.y() <= limit)) {
     // Blame the axis along which the robot's poses spread most, naming both ends.
     const std::array<double, 4>& e = st.pose_extent;
     const std::size_t k = e[1] - e[0] >= e[3] - e[2] ? 0 : 2;
@@ -309,8 +319,27 @@ void Session::Impl::growGlobals(const SessionConfig& config, const detail::RunSt
     throw DataError(text + std::string(k == 0 ? "x" : "y") + " from " + extreme(k) + " to " +
                     extreme(k + 1));
   }
+  const GridGeometry extent = grownGeometry(*map_extent, lo, hi);
+  map_extent = extent;
+  const GridGeometry& stored = sensors.front().global.geometry();
+  if (cellOffset(stored, extent)) return;
+  // The storage: the extent, and the slack (whole cells) on each side where the storage falls
+  // short of it; without slack if that would pass the cell limit.
+  const double c = extent.cellCm();
+  const Eigen::Vector2d& e_lo = extent.origin();
+  const Eigen::Vector2d e_hi = e_lo + Eigen::Vector2d(extent.sizeXCm(), extent.sizeYCm());
+  const Eigen::Vector2d s_lo = stored.origin();
+  const Eigen::Vector2d s_hi = s_lo + Eigen::Vector2d(stored.sizeXCm(), stored.sizeYCm());
+  const Eigen::Vector2d slack =
+      (Eigen::Vector2d(extent.rows(), extent.cols()) * kStorageSlack).array().round() * c;
+  Eigen::Vector2d box_lo = e_lo, box_hi = e_hi;
+  for (int d = 0; d < 2; ++d) {
+    if (e_lo[d] < s_lo[d]) box_lo[d] -= slack[d];
+    if (e_hi[d] > s_hi[d]) box_hi[d] += slack[d];
+  }
+  const Eigen::Vector2d with_slack = grownCells(stored, box_lo, box_hi);
+  if (!(with_slack.x() * with_slack.y() <= limit)) box_lo = e_lo, box_hi = e_hi;
   // Each map on a task of its own.
-  const Eigen::Vector2d box_lo = lo, box_hi = hi;  // clang 14 cannot capture a structured binding
   std::vector<Grid*> grids;
   std::vector<Layer*> layers;
   for (auto& s : sensors) grids.push_back(&s.global);
@@ -326,6 +355,48 @@ void Session::Impl::growGlobals(const SessionConfig& config, const detail::RunSt
       l.grid = growToInclude(l.grid, box_lo, box_hi, l.neutral);
     }
   });
+}
+
+const Grid& Session::Impl::shown(detail::SensorSlot& slot) {
+  if (!map_extent || slot.global.geometry() == *map_extent) return slot.global;
+  const std::lock_guard lock(shown_mutex);
+  const int cycle = run ? run->cycle : 0;
+  if (!slot.shown || slot.shown_cycle != cycle) {
+    slot.shown = crop(slot.global, *map_extent);
+    slot.shown_cycle = cycle;
+  }
+  return *slot.shown;
+}
+
+const GlobalMap& Session::Impl::shown(detail::FusionSlot& slot) {
+  if (!map_extent || slot.global.decision.geometry() == *map_extent) return slot.global;
+  const std::lock_guard lock(shown_mutex);
+  const int cycle = run ? run->cycle : 0;
+  if (!slot.shown || slot.shown_cycle != cycle) {
+    GlobalMap m{crop(slot.global.decision, *map_extent), {}};
+    for (const Layer& l : slot.global.layers)
+      m.layers.push_back({l.name, l.kind, l.neutral, crop(l.grid, *map_extent)});
+    slot.shown = std::move(m);
+    slot.shown_cycle = cycle;
+  }
+  return *slot.shown;
+}
+
+void Session::Impl::settleMaps() {
+  if (!map_extent) return;
+  // One map after the other: each crop can take the memory the previous map's storage freed.
+  const GridGeometry& extent = *map_extent;
+  const auto settle = [&](auto& g) {
+    if (!(g.geometry() == extent)) g = crop(g, extent);
+  };
+  for (auto& s : sensors) settle(s.global);
+  for (auto& f : fusions) {
+    settle(f.global.decision);
+    for (Layer& l : f.global.layers) settle(l.grid);
+  }
+  map_extent.reset();
+  for (auto& s : sensors) s.shown.reset();
+  for (auto& f : fusions) f.shown.reset();
 }
 
 void Session::Impl::pasteAndMeasure(const SessionConfig& config, const FusionInput& input,

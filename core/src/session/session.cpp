@@ -223,6 +223,7 @@ bool Session::step(const RunOptions& options) {
     }
     st.progress.reset();  // ends the progress line
     st.ended = true;
+    im.settleMaps();
     im.finishSinks(st);
     result.wall_s = seconds(st.wall0, Clock::now());
     return false;
@@ -301,8 +302,8 @@ std::vector<std::string> Session::fusionNames() const {
 namespace {
 
 template <typename Slots>
-const auto& slotNamed(const Slots& slots, const std::string& name, const char* what) {
-  for (const auto& s : slots) {
+auto& slotNamed(Slots& slots, const std::string& name, const char* what) {
+  for (auto& s : slots) {
     if (s.inst.cfg.name == name) return s;
   }
   throw Error(std::string("no ") + what + " '" + name + "'");
@@ -311,11 +312,11 @@ const auto& slotNamed(const Slots& slots, const std::string& name, const char* w
 }  // namespace
 
 const Grid& Session::fusedGlobal(const std::string& fusion) const {
-  return slotNamed(impl_->fusions, fusion, "fusion instance").global.decision;
+  return impl_->shown(slotNamed(impl_->fusions, fusion, "fusion instance")).decision;
 }
 
 const std::vector<Layer>& Session::fusedLayers(const std::string& fusion) const {
-  return slotNamed(impl_->fusions, fusion, "fusion instance").global.layers;
+  return impl_->shown(slotNamed(impl_->fusions, fusion, "fusion instance")).layers;
 }
 
 UpdateRule Session::fusionUpdate(const std::string& fusion) const {
@@ -323,7 +324,7 @@ UpdateRule Session::fusionUpdate(const std::string& fusion) const {
 }
 
 const Grid& Session::sensorGlobal(const std::string& sensor) const {
-  return slotNamed(impl_->sensors, sensor, "logical sensor").global;
+  return impl_->shown(slotNamed(impl_->sensors, sensor, "logical sensor"));
 }
 
 const std::vector<MeasureRow>& Session::measures(const std::string& fusion) const {

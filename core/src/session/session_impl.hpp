@@ -99,15 +99,21 @@ struct SensorSlot {
   std::uint64_t seen = 0;   ///< sequence number of the input reading last mapped
   std::uint64_t fused = 0;  ///< sequence number of the local grid the last cycle fused
   Grid global;
+  /// `global` cropped to the maps' extent, made on demand while its storage runs ahead of it
+  /// (`Session::Impl::map_extent`), for cycle `shown_cycle`.
+  std::optional<Grid> shown;
+  int shown_cycle = -1;
   std::optional<ScanFilterState> filter;  ///< which scans it maps, and their faults (designs)
   std::uint64_t scans = 0;                ///< scans of its input seen so far
 };
 
 struct FusionSlot {
   Instance<FusionAlgorithm> inst;
-  std::string channel;  ///< `fusion/<name>`: where its fused grids go
-  UpdateRule update;    ///< resolved: the entry's own, else global_grid's
-  GlobalMap global;     ///< decision grid and layers
+  std::string channel;             ///< `fusion/<name>`: where its fused grids go
+  UpdateRule update;               ///< resolved: the entry's own, else global_grid's
+  GlobalMap global;                ///< decision grid and layers
+  std::optional<GlobalMap> shown;  ///< as `SensorSlot::shown`
+  int shown_cycle = -1;
   std::vector<MeasureRow> rows;
 };
 
@@ -234,6 +240,10 @@ struct Session::Impl {
   std::vector<Pose2D> path;               ///< the pose of every fusion cycle of the last run
   std::unique_ptr<detail::RunState> run;  ///< the run, from the first `step()` on
   std::atomic<int> cycles_done{0};        ///< `run->cycle`, readable from any thread
+  /// `size: auto`: the extent the global maps have, while their storage may run ahead of it
+  /// (`growGlobals`); empty when the storage is the extent. Every reader sees the extent.
+  std::optional<GridGeometry> map_extent;
+  std::mutex shown_mutex;  ///< guards the slots' `shown` crops
   Blackboard board;
 
   // Wiring (wiring.cpp). Each instance is wired on its own and its configuration errors are
@@ -279,6 +289,17 @@ struct Session::Impl {
                                                   detail::RunState& state);
   void markFree(detail::RunState& state, std::size_t k, FusionOutput& fused) const;
   void growGlobals(const SessionConfig& config, const detail::RunState& state);
+  /// A map as readers see it: cropped to `map_extent` when the storage runs ahead of it.
+  [[nodiscard]] const Grid& shown(detail::SensorSlot& slot);
+  [[nodiscard]] const GlobalMap& shown(detail::FusionSlot& slot);
+  /// A copy of `storage` as readers see it.
+  template <typename T>
+  [[nodiscard]] BasicGrid<T> shownCopy(const BasicGrid<T>& storage) const {
+    return map_extent && !(storage.geometry() == *map_extent) ? crop(storage, *map_extent)
+                                                              : storage;
+  }
+  /// At the run's end: every map's storage cropped to the extent, which it then is.
+  void settleMaps();
   void markObserved(detail::RunState& state) const;
   [[nodiscard]] static bool withinObserved(const detail::RunState& state, const Grid& g);
   /// Pastes every map and measures every fused grid: one task per map and per fused grid.

@@ -166,10 +166,11 @@ std::shared_ptr<const SinkFrame> Session::Impl::frame(const detail::RunState& st
   f->time_s = time;
   f->pose = st.pose;
   for (const detail::FusionSlot& s : fusions) {
-    SinkMap m{s.inst.cfg.name, SinkMap::Source::kFusion, s.global.decision, std::nullopt};
+    SinkMap m{s.inst.cfg.name, SinkMap::Source::kFusion, shownCopy(s.global.decision),
+              std::nullopt};
     for (const Layer& l : s.global.layers) {
       if (l.kind == Layer::Kind::kProbability || l.kind == Layer::Kind::kLogOdds) {
-        m.probability = layerProbability(l);
+        m.probability = layerProbability({l.name, l.kind, l.neutral, shownCopy(l.grid)});
         break;
       }
     }
@@ -183,7 +184,8 @@ std::shared_ptr<const SinkFrame> Session::Impl::frame(const detail::RunState& st
     }
   }
   for (const detail::SensorSlot& s : sensors)
-    f->maps.push_back({s.inst.cfg.name, SinkMap::Source::kSensor, s.global, std::nullopt});
+    f->maps.push_back(
+        {s.inst.cfg.name, SinkMap::Source::kSensor, shownCopy(s.global), std::nullopt});
   return f;
 }
 

@@ -95,6 +95,22 @@ GRIDFUSE_API void pasteWithLayers(Grid& global, std::span<WeightGrid* const> glo
                                                       const Eigen::Vector2d& lo,
                                                       const Eigen::Vector2d& hi);
 
+/// The geometry of `growToInclude(grid, lo, hi)` for a grid of geometry `g`.
+[[nodiscard]] GRIDFUSE_API GridGeometry grownGeometry(const GridGeometry& g,
+                                                      const Eigen::Vector2d& lo,
+                                                      const Eigen::Vector2d& hi);
+
+/// Where `part` lies in `g`: the cell of `g` at `part`'s first cell, when both have the same cell
+/// size, `part`'s origin is a whole number of `g`'s cells from `g`'s and every cell of `part` is
+/// one of `g`'s; `std::nullopt` otherwise.
+[[nodiscard]] GRIDFUSE_API std::optional<Index> cellOffset(const GridGeometry& g,
+                                                           const GridGeometry& part);
+
+/// The cells of `grid` that `part` covers, with `part` as geometry. @throws Error unless
+/// `cellOffset(grid.geometry(), part)` places it.
+[[nodiscard]] GRIDFUSE_API Grid crop(const Grid& grid, const GridGeometry& part);
+[[nodiscard]] GRIDFUSE_API WeightGrid crop(const WeightGrid& grid, const GridGeometry& part);
+
 /// A copy of `grid` enlarged (never shrunk) so that it covers the box [lo, hi] [cm]; the new
 /// origin stays on the old cell lattice, existing cells keep their values and new cells are
 /// unknown.
