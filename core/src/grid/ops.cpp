@@ -213,9 +213,9 @@ namespace {
 // Appends one row's run to a band's cells: global cells g, g + 1, … taking local cells l[0],
 // l[stride], …, each pair kept only when its local cell is in the mask (no branch on the mask,
 // whose bytes follow the rays and would be mispredicted).
-template <typename L>
-long appendRun(std::vector<long>& global_cells, std::vector<std::int32_t>& local_cells, long size,
-               long g, const L* l, long stride, long count, const std::uint8_t* mask) {
+template <typename L, typename Globals, typename Locals>
+long appendRun(Globals& global_cells, Locals& local_cells, long size, long g, const L* l,
+               long stride, long count, const std::uint8_t* mask) {
   const auto at = static_cast<std::size_t>(size);
   global_cells.resize(at + static_cast<std::size_t>(count));
   local_cells.resize(at + static_cast<std::size_t>(count));
@@ -267,12 +267,11 @@ GRIDFUSE_AVX2_INLINE int ended(__m256d last, __m256d k) {
 // truncations in the same order for every row, hence the same cells (no multiply-add is contracted
 // into an FMA: AVX2 does not enable one, nor does -ffp-contract=off). The rows' starting positions
 // come from the caller (`start`, one per row of the band), computed by the baseline code.
-template <int kVectors>
+template <int kVectors, typename Globals, typename Locals>
 __attribute__((target("avx2"))) long stepRowsAvx2(const detail::RotatedRows& rr,
                                                   const double* start_x, const double* start_y,
                                                   const std::uint8_t* mask, long g_cols,
-                                                  std::vector<long>& global_cells,
-                                                  std::vector<std::int32_t>& local_cells) {
+                                                  Globals& global_cells, Locals& local_cells) {
   constexpr int kGroup = 4 * kVectors;
   const int width = rr.width, rows = rr.row1 - rr.row0 + 1;
   const auto l_cols = static_cast<int>(rr.local->cols());

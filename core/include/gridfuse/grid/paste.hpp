@@ -348,9 +348,27 @@ class GRIDFUSE_API PastePlan {
   [[nodiscard]] long size() const { return size_; }
 
  private:
+  /// A vector whose `resize` leaves new cells uninitialised: a band's cells are written right
+  /// after they are added, and zeroing them first cost a pass of its own.
+  template <typename T>
+  struct Uninitialised : std::allocator<T> {
+    template <typename U>
+    struct rebind {
+      using other = Uninitialised<U>;
+    };
+    template <typename U>
+    void construct(U* p) noexcept {
+      ::new (static_cast<void*>(p)) U;
+    }
+    template <typename U, typename... Args>
+    void construct(U* p, Args&&... args) {
+      ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+    }
+  };
   struct Band {
-    std::vector<long> global_cells;         ///< flat global cells, ascending
-    std::vector<std::int32_t> local_cells;  ///< the local cell each takes (< 2^31 cells)
+    std::vector<long, Uninitialised<long>> global_cells;  ///< flat global cells, ascending
+    /// The local cell each takes (< 2^31 cells).
+    std::vector<std::int32_t, Uninitialised<std::int32_t>> local_cells;
   };
   void check(std::span<const std::uint8_t> mask) const;
   /// Steps band `k` of `bands_` into it.
