@@ -17,39 +17,38 @@ namespace gridfuse {
 
 namespace {
 
-// Appends row `i` of `grid` to `out` as one CSV line; `format(value, at)` writes a value of at
-// most `max_chars` characters at `at` and returns its end.
+// The rows of `grid` as CSV lines; `format(value, at)` writes a value of at most `max_chars`
+// characters at `at` and returns its end. Each row is formatted in a buffer kept from row to row
+// and then appended: formatted in place at the text's end, the room for its longest form was
+// zero-filled first, a pass over cold memory several times the text's size.
 template <typename T, typename Format>
-void appendCsvRow(std::string& out, const BasicGrid<T>& grid, int i, std::size_t max_chars,
-                  Format&& format) {
-  const std::size_t at = out.size();
+std::string csvText(const BasicGrid<T>& grid, std::size_t max_chars, Format&& format) {
   const auto cols = static_cast<std::size_t>(grid.cols());
-  out.resize(at + cols * (max_chars + 1) + 1);
-  char* const begin = out.data() + at;
-  char* p = begin;
-  const T* const row = grid.data().data() + static_cast<long>(i) * grid.cols();
-  for (std::size_t j = 0; j < cols; ++j) {
-    if (j != 0) *p++ = ',';
-    p = format(row[j], p);
+  std::vector<char> line(cols * (max_chars + 1) + 1);
+  std::string out;
+  out.reserve(static_cast<std::size_t>(grid.rows()) * cols * 2);  // at least "v," per cell
+  for (int i = 0; i < grid.rows(); ++i) {
+    char* p = line.data();
+    const T* const row = grid.data().data() + static_cast<long>(i) * grid.cols();
+    for (std::size_t j = 0; j < cols; ++j) {
+      if (j != 0) *p++ = ',';
+      p = format(row[j], p);
+    }
+    *p++ = '\n';
+    out.append(line.data(), p);
   }
-  *p++ = '\n';
-  out.resize(at + static_cast<std::size_t>(p - begin));
+  return out;
+}
+
+constexpr std::size_t kMaxCountChars = 11;  // -2147483648
+
+char* formatCount(std::int32_t v, char* at) {
+  return std::to_chars(at, at + kMaxCountChars, v).ptr;
 }
 
 }  // namespace
 
-void writeCsv(std::ostream& out, const Grid& grid) {
-  constexpr std::size_t kMaxChars = 11;  // -2147483648
-  const auto format = [](std::int32_t v, char* at) {
-    return std::to_chars(at, at + kMaxChars, v).ptr;
-  };
-  std::string line;
-  for (int i = 0; i < grid.rows(); ++i) {
-    line.clear();
-    appendCsvRow(line, grid, i, kMaxChars, format);
-    out << line;
-  }
-}
+void writeCsv(std::ostream& out, const Grid& grid) { out << gridCsv(grid); }
 
 std::string weightCsv(const WeightGrid& grid) {
   // The shortest text that reads back as the same float; a map holds few distinct values (most
@@ -67,9 +66,7 @@ std::string weightCsv(const WeightGrid& grid) {
     std::memcpy(at, last, kMaxChars);  // fixed length: one copy, the rest overwritten later
     return at + last_len;
   };
-  std::string out;
-  for (int i = 0; i < grid.rows(); ++i) appendCsvRow(out, grid, i, kMaxChars, format);
-  return out;
+  return csvText(grid, kMaxChars, format);
 }
 
 Grid::Array readCsvArray(std::istream& in, const std::string& source) {
@@ -121,9 +118,9 @@ Grid::Array readCsvFile(const std::filesystem::path& path) {
 }
 
 std::string gridCsv(const Grid& grid) {
-  std::ostringstream s;
-  writeCsv(s, grid);
-  return s.str();
+  // Straight into the string: through a string stream, a map's text was copied as the stream's
+  // buffer doubled and once more at the end.
+  return csvText(grid, kMaxCountChars, formatCount);
 }
 
 }  // namespace gridfuse
