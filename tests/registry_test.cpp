@@ -31,6 +31,92 @@ bool isMapped(const std::string& file) {
   return false;
 }
 
+// A folder of copies of the test plugins under other names, removed at the end.
+class PluginFolder {
+ public:
+  PluginFolder() {
+    static int n = 0;
+    dir_ = fs::temp_directory_path() /
+           ("gridfuse_registry_" + std::to_string(::getpid()) + "_" + std::to_string(n++));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  ~PluginFolder() { fs::remove_all(dir_); }
+  PluginFolder(const PluginFolder&) = delete;
+  PluginFolder& operator=(const PluginFolder&) = delete;
+  /// Copies test plugin `plugin` (e.g. "fake_fusion") here as `file`.
+  std::string add(const std::string& plugin, const std::string& file) const {
+    const fs::path to = dir_ / file;
+    fs::copy_file(fs::path(GRIDFUSE_TEST_PLUGIN_DIR) / ("libtest_" + plugin + ".so"), to);
+    return to.string();
+  }
+  [[nodiscard]] const fs::path& dir() const { return dir_; }
+
+ private:
+  fs::path dir_;
+};
+
+TEST(Registry, LoadsALibgridfuseFileOnlyWhenItsPluginIsWanted) {
+  // libgridfuse_<name>.so holds <name>: a lookup loads only that file; a listing loads all and
+  // refuses what the full scan would have refused, in the same order.
+  const PluginFolder d;
+  const std::string fusion = d.add("fake_fusion", "libgridfuse_test_fake_fusion.so");
+  const std::string bad = d.add("bad_version", "libgridfuse_test_bad_version.so");
+  const std::string misnamed = d.add("fake_sensor", "libgridfuse_other.so");
+  const std::string driver = d.add("fake_driver", "drivers.so");  // another name: loaded now
+  PluginRegistry reg({d.dir()});
+  EXPECT_TRUE(isMapped(driver));
+  EXPECT_FALSE(isMapped(fusion));
+  EXPECT_EQ(reg.find(PluginKind::kFusion, "test_fake_fusion").file, fusion);
+  EXPECT_TRUE(isMapped(fusion));
+  EXPECT_FALSE(isMapped(bad));
+  EXPECT_FALSE(isMapped(misnamed));
+  ASSERT_EQ(reg.rejected().size(), 2u);  // in file order
+  EXPECT_EQ(reg.rejected()[1].file, bad);
+  EXPECT_EQ(reg.rejected()[1].reason, RejectReason::kApiVersion);
+  EXPECT_EQ(reg.rejected()[0].file, misnamed);
+  EXPECT_EQ(reg.rejected()[0].reason, RejectReason::kBadDescription);
+  EXPECT_EQ(reg.rejected()[0].detail,
+            "holds the plugin 'test_fake_sensor', but a file named libgridfuse_other.so must hold "
+            "the plugin 'other' (rename the file or the plugin)");
+  std::vector<std::string> names;
+  for (const auto& e : reg.plugins()) names.push_back(e.info.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"test_fake_driver", "test_fake_fusion"}));
+}
+
+TEST(Registry, ThePluginFirstInTheSearchPathWinsHoweverItsFilesAreNamed) {
+  // The same plugin in two folders, once under its libgridfuse_ name and once under another:
+  // the first folder's copy is used and the other reported as shadowed, in either order.
+  for (const bool named_first : {true, false}) {
+    const PluginFolder a, b;
+    const std::string first = named_first ? a.add("fake_fusion", "libgridfuse_test_fake_fusion.so")
+                                          : a.add("fake_fusion", "fusion.so");
+    const std::string second = named_first
+                                   ? b.add("fake_fusion", "fusion.so")
+                                   : b.add("fake_fusion", "libgridfuse_test_fake_fusion.so");
+    PluginRegistry reg({a.dir(), b.dir()});
+    EXPECT_EQ(reg.find(PluginKind::kFusion, "test_fake_fusion").file, first) << named_first;
+    ASSERT_EQ(reg.rejected().size(), 1u) << named_first;
+    EXPECT_EQ(reg.rejected()[0].file, second);
+    EXPECT_EQ(reg.rejected()[0].reason, RejectReason::kShadowed);
+  }
+}
+
+TEST(Registry, ARefusedLibgridfuseFileLeavesItsNameToTheNextFolder) {
+  const PluginFolder a, b;
+  a.add("bad_version", "libgridfuse_test_fake_fusion.so");  // refused when loaded
+  const std::string good = b.add("fake_fusion", "libgridfuse_test_fake_fusion.so");
+  PluginRegistry reg({a.dir(), b.dir()});
+  EXPECT_EQ(reg.find(PluginKind::kFusion, "test_fake_fusion").file, good);
+  try {
+    reg.find(PluginKind::kDriver, "other");
+    ADD_FAILURE();
+  } catch (const PluginLoadError& e) {
+    EXPECT_TRUE(contains(e.what(), "unknown driver plugin 'other'")) << e.what();
+    EXPECT_TRUE(contains(e.what(), "was built for plugin API version 999")) << e.what();
+  }
+}
+
 TEST(Registry, ScanFindsPluginsAndSkipsNonPlugins) {
   const PluginRegistry reg = testRegistry();
   std::vector<std::string> names;

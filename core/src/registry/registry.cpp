@@ -4,7 +4,9 @@
 #include <boost/dll/runtime_symbol_info.hpp>
 #include <boost/dll/shared_library.hpp>
 #include <cstdlib>
+#include <optional>
 #include <sstream>
+#include <string_view>
 #include <system_error>
 
 #include "elf_check.hpp"
@@ -66,20 +68,48 @@ bool looksLikeLibrary(const fs::path& p) {
   return name.size() > 3 && (name.ends_with(".so") || name.find(".so.") != std::string::npos);
 }
 
+// `<name>` of a file named `libgridfuse_<name>.so`, else empty.
+std::string presumedName(const fs::path& p) {
+  const std::string f = p.filename().string();
+  constexpr std::string_view kPrefix = "libgridfuse_", kSuffix = ".so";
+  if (f.size() <= kPrefix.size() + kSuffix.size() || !f.starts_with(kPrefix) ||
+      !f.ends_with(kSuffix)) {
+    return {};
+  }
+  return f.substr(kPrefix.size(), f.size() - kPrefix.size() - kSuffix.size());
+}
+
+// Whether `elf` says the file is ours; a damaged file is refused by name.
+std::optional<bool> isPlugin(const detail::ElfCheck& elf, const fs::path& file,
+                             std::optional<RejectedPlugin>& rejection) {
+  if (elf.verdict == detail::ElfVerdict::kNotElf) return false;  // not a shared object at all
+  if (elf.verdict == detail::ElfVerdict::kCorrupt) {
+    rejection =
+        RejectedPlugin{file, RejectReason::kNotLoadable, "is a damaged ELF file: " + elf.why};
+    return std::nullopt;
+  }
+  return elf.has_symbol;  // or another library
+}
+
+// Loads a file the ELF check found to be a plugin: the entry, or why it is refused.
+PluginRegistry::Probe load(const fs::path& file);
+
 }  // namespace
 
 PluginRegistry::Probe PluginRegistry::probe(const fs::path& file) {
-  Probe result;
   // 1. Is it ours? Read the symbol tables without loading (no code of the file runs), every
   // offset checked against the file: a damaged file is refused by name, never read out of bounds.
-  const detail::ElfCheck elf = detail::checkElf(file, kApiVersionSymbol, kSection);
-  if (elf.verdict == detail::ElfVerdict::kNotElf) return result;  // not a shared object at all
-  if (elf.verdict == detail::ElfVerdict::kCorrupt) {
-    result.rejection =
-        RejectedPlugin{file, RejectReason::kNotLoadable, "is a damaged ELF file: " + elf.why};
-    return result;
-  }
-  if (!elf.has_symbol) return result;  // another library
+  Probe result;
+  const std::optional<bool> ours =
+      isPlugin(detail::checkElf(file, kApiVersionSymbol, kSection), file, result.rejection);
+  if (!ours || !*ours) return result;
+  return load(file);
+}
+
+namespace {
+
+PluginRegistry::Probe load(const fs::path& file) {
+  PluginRegistry::Probe result;
   // 2. Load it, resolving every symbol now so a plugin with missing symbols fails here.
   auto lib = std::make_shared<dll::shared_library>();
   try {
@@ -134,6 +164,8 @@ PluginRegistry::Probe PluginRegistry::probe(const fs::path& file) {
   return result;
 }
 
+}  // namespace
+
 PluginRegistry::PluginRegistry(std::vector<fs::path> search_path) : path_(std::move(search_path)) {
   std::vector<fs::path> seen;
   for (const fs::path& dir : path_) {
@@ -148,32 +180,102 @@ PluginRegistry::PluginRegistry(std::vector<fs::path> search_path) : path_(std::m
     }
     std::sort(files.begin(), files.end());
     for (const fs::path& f : files) {
-      Probe p = probe(f);
-      if (p.rejection) {
-        rejected_.push_back(std::move(*p.rejection));
-      } else if (p.entry) {
-        const auto dup = std::find_if(plugins_.begin(), plugins_.end(), [&](const PluginEntry& e) {
-          return e.info.name == p.entry->info.name && e.info.kind == p.entry->info.kind;
-        });
-        if (dup != plugins_.end()) {
-          rejected_.push_back({f, RejectReason::kShadowed,
-                               "is shadowed by " + dup->file.string() +
-                                   " (same plugin name earlier in the search path)"});
-        } else {
-          plugins_.push_back(std::move(*p.entry));
-        }
-      }
+      Slot slot{f, {}, false, std::nullopt, std::nullopt};
+      const std::optional<bool> ours =
+          isPlugin(detail::checkElf(f, kApiVersionSymbol, kSection), f, slot.rejection);
+      if (ours && !*ours) continue;
+      slot.probed = !ours;  // a damaged file is refused as it is
+      slot.presumed = presumedName(f);
+      slots_.push_back(std::move(slot));
     }
   }
+  // Files of other names are loaded now: which plugin they hold is known only then.
+  for (std::size_t k = 0; k < slots_.size(); ++k) {
+    if (slots_[k].presumed.empty()) probeSlot(k);
+  }
+}
+
+void PluginRegistry::probeSlot(std::size_t k) const {
+  if (slots_[k].probed) return;
+  slots_[k].probed = true;
+  // Which file holds a plugin first decides which one shadows the other: every earlier file that
+  // may hold the same name is loaded before this one is judged. Files of other names were loaded
+  // when the registry was made, and a `libgridfuse_<other>.so` holds `<other>` or is refused.
+  const auto probeEarlier = [&](const std::string& name) {
+    for (std::size_t j = 0; j < k; ++j) {
+      if (!slots_[j].probed && slots_[j].presumed == name) probeSlot(j);
+    }
+  };
+  if (!slots_[k].presumed.empty()) probeEarlier(slots_[k].presumed);
+  const fs::path& file = slots_[k].file;
+  Probe p = load(file);
+  if (p.rejection) {
+    slots_[k].rejection = std::move(p.rejection);
+    return;
+  }
+  const PluginInfo& info = p.entry->info;
+  const std::string& presumed = slots_[k].presumed;
+  if (!presumed.empty() && info.name != presumed) {
+    slots_[k].rejection = RejectedPlugin{file, RejectReason::kBadDescription,
+                                         "holds the plugin '" + info.name + "', but a file named " +
+                                             file.filename().string() + " must hold the plugin '" +
+                                             presumed + "' (rename the file or the plugin)"};
+    return;
+  }
+  if (presumed.empty()) probeEarlier(info.name);
+  for (std::size_t j = 0; j < k; ++j) {
+    if (!slots_[j].entry) continue;
+    const PluginEntry& e = loaded_[*slots_[j].entry];
+    if (e.info.name == info.name && e.info.kind == info.kind) {
+      slots_[k].rejection = RejectedPlugin{
+          file, RejectReason::kShadowed,
+          "is shadowed by " + e.file.string() + " (same plugin name earlier in the search path)"};
+      return;
+    }
+  }
+  loaded_.push_back(std::move(*p.entry));
+  slots_[k].entry = loaded_.size() - 1;
+}
+
+void PluginRegistry::probeAll() const {
+  for (std::size_t k = 0; k < slots_.size(); ++k) probeSlot(k);
+  // Listed once for every state: references into the lists stay valid until a plugin is loaded.
+  if (listed_ == by_path_.size() + 1) return;
+  listed_ = by_path_.size() + 1;
+  plugins_.clear();
+  rejected_.clear();
+  for (const Slot& s : slots_) {
+    if (s.entry) plugins_.push_back(loaded_[*s.entry]);
+    if (s.rejection) rejected_.push_back(*s.rejection);
+  }
+  for (const std::size_t i : by_path_) plugins_.push_back(loaded_[i]);
+}
+
+const std::vector<PluginEntry>& PluginRegistry::plugins() const {
+  probeAll();
+  return plugins_;
+}
+
+const std::vector<RejectedPlugin>& PluginRegistry::rejected() const {
+  probeAll();
+  return rejected_;
 }
 
 const PluginEntry& PluginRegistry::find(PluginKind kind, const std::string& name) {
   const bool is_path = name.find('/') != std::string::npos || name.ends_with(".so");
   if (is_path) {
     const fs::path file = fs::absolute(name);
-    for (const PluginEntry& e : plugins_) {
+    for (std::size_t k = 0; k < slots_.size(); ++k) {
       std::error_code ec;
-      if (fs::equivalent(e.file, file, ec) && e.info.kind == kind) return e;
+      if (!fs::equivalent(slots_[k].file, file, ec)) continue;
+      probeSlot(k);
+      if (slots_[k].entry && loaded_[*slots_[k].entry].info.kind == kind)
+        return loaded_[*slots_[k].entry];
+    }
+    for (const std::size_t i : by_path_) {
+      std::error_code ec;
+      if (fs::equivalent(loaded_[i].file, file, ec) && loaded_[i].info.kind == kind)
+        return loaded_[i];
     }
     if (!fs::exists(file)) throw PluginLoadError("plugin file " + name + " does not exist");
     Probe p = probe(file);
@@ -190,12 +292,22 @@ const PluginEntry& PluginRegistry::find(PluginKind kind, const std::string& name
       throw PluginLoadError("plugin file " + name + " is a " + toString(p.entry->info.kind) +
                             " plugin, not a " + toString(kind) + " plugin");
     }
-    plugins_.push_back(std::move(*p.entry));
-    return plugins_.back();
+    loaded_.push_back(std::move(*p.entry));
+    by_path_.push_back(loaded_.size() - 1);
+    return loaded_.back();
   }
-  for (const PluginEntry& e : plugins_) {
-    if (e.info.name == name && e.info.kind == kind) return e;
+  for (std::size_t k = 0; k < slots_.size(); ++k) {
+    if (slots_[k].presumed == name) probeSlot(k);
   }
+  for (const Slot& s : slots_) {
+    if (s.entry && loaded_[*s.entry].info.name == name && loaded_[*s.entry].info.kind == kind)
+      return loaded_[*s.entry];
+  }
+  for (const std::size_t i : by_path_) {
+    if (loaded_[i].info.name == name && loaded_[i].info.kind == kind) return loaded_[i];
+  }
+  // Not found: the message lists every plugin, so every file is loaded.
+  probeAll();
   std::ostringstream msg;
   msg << "unknown " << toString(kind) << " plugin '" << name << "'";
   for (const PluginEntry& e : plugins_) {

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <deque>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -56,15 +57,23 @@ struct SearchPath {
 ///
 /// Scanning skips files that are not GridFuse plugins (no `gridfuse` section), records files
 /// that are plugins but unusable (load failure, API version or fingerprint mismatch) without
-/// calling into them, and loads the rest. Objects created here hold their library alive: it is
-/// unmapped only after the registry and the last object of the plugin are gone.
+/// calling into them, and loads the rest. A file named `libgridfuse_<name>.so` must hold the
+/// plugin `<name>` (one that describes itself otherwise is refused), so such files are loaded
+/// only when a plugin of that name is looked up or every plugin is listed: a session loads the
+/// plugins it uses, not every plugin found (each loads its own libraries: Python, OpenCV, ROS).
+/// Other files are loaded when the registry is made. Either way the same plugins are found, and
+/// the same files refused, as if all were loaded up front. Objects created here hold their
+/// library alive: it is unmapped only after the registry and the last object of the plugin are
+/// gone.
 class GRIDFUSE_API PluginRegistry {
  public:
   explicit PluginRegistry(std::vector<std::filesystem::path> search_path);
 
   [[nodiscard]] const std::vector<std::filesystem::path>& searchPath() const { return path_; }
-  [[nodiscard]] const std::vector<PluginEntry>& plugins() const { return plugins_; }
-  [[nodiscard]] const std::vector<RejectedPlugin>& rejected() const { return rejected_; }
+  /// Every usable plugin, in search-path order, then those loaded by path (loads every file).
+  [[nodiscard]] const std::vector<PluginEntry>& plugins() const;
+  /// Every refused file, in search-path order (loads every file).
+  [[nodiscard]] const std::vector<RejectedPlugin>& rejected() const;
 
   /// The plugin of `kind` called `name`, or a plugin file given by path (contains '/' or ends in
   /// `.so`), loaded on demand.
@@ -87,9 +96,27 @@ class GRIDFUSE_API PluginRegistry {
   static Probe probe(const std::filesystem::path& file);
 
  private:
+  /// A plugin file of the search path, in search order.
+  struct Slot {
+    std::filesystem::path file;
+    std::string presumed;  ///< `<name>` of a `libgridfuse_<name>.so`, empty for other names
+    bool probed = false;
+    std::optional<std::size_t> entry;  ///< in `loaded_`: a usable plugin
+    std::optional<RejectedPlugin> rejection;
+  };
+  /// Loads slot `k` (and first every earlier slot that may hold the same plugin name).
+  void probeSlot(std::size_t k) const;
+  /// Loads every slot and lists the results in `plugins_` and `rejected_`.
+  void probeAll() const;
+
   std::vector<std::filesystem::path> path_;
-  std::vector<PluginEntry> plugins_;
-  std::vector<RejectedPlugin> rejected_;
+  mutable std::vector<Slot> slots_;
+  mutable std::deque<PluginEntry> loaded_;  ///< every usable plugin loaded (references stay valid)
+  std::vector<std::size_t> by_path_;        ///< in `loaded_`: the plugins loaded by path
+  mutable std::vector<PluginEntry> plugins_;
+  mutable std::vector<RejectedPlugin> rejected_;
+  /// 1 + the plugins loaded by path when `plugins_` and `rejected_` were last listed; 0 before.
+  mutable std::size_t listed_ = 0;
 };
 
 /// Every plugin of `registry` (name, kind, version, summary, file, parameters with types, units,
