@@ -362,6 +362,16 @@ TEST_F(SessionTest, AGrowingMapShowsItsExtentMidRunAndAtTheEnd) {
   EXPECT_EQ(s->sensorGlobal("LA").geometry(), s->fusedGlobal("F").geometry());
   // The fake sensor marks one cell at a fixed spot of each local grid: every pose leaves one.
   EXPECT_EQ((s->sensorGlobal("LA").data() > 0).count(), 300);
+  // A driver that says where its poses lie (Driver::poseBox) gets room for them at once; the
+  // maps are the same, with the true box and with one that leaves poses out.
+  for (const char* box : {"[0, 2990, 0, 0]", "[0, 1000, 0, 0]", "[-50000, 50000, -50000, 50000]"}) {
+    auto b = open(replace(yaml, "period_s: 1.0, count: 300",
+                          std::string("period_s: 1.0, count: 300, pose_box_cm: ") + box));
+    b->run({});
+    EXPECT_EQ(b->fusedGlobal("F"), s->fusedGlobal("F")) << box;
+    EXPECT_EQ(b->sensorGlobal("LA"), s->sensorGlobal("LA")) << box;
+    EXPECT_EQ(b->sensorGlobal("LB"), s->sensorGlobal("LB")) << box;
+  }
 }
 
 // Sinks: the same session with a contract sink appended to it.

@@ -26,6 +26,10 @@ class FakeDriver final : public gridfuse::Driver {
     ++n_;
   }
   gridfuse::DriverStats stats() const override { return {static_cast<std::uint64_t>(n_), 3, 0}; }
+  std::optional<std::array<double, 4>> poseBox() const override {
+    if (box_.size() != 4) return std::nullopt;
+    return std::array<double, 4>{box_[0], box_[1], box_[2], box_[3]};
+  }
 
  protected:
   void onConfigure(const gridfuse::Params& p) override {
@@ -35,11 +39,13 @@ class FakeDriver final : public gridfuse::Driver {
     count_ = p.integer("count");
     range_ = p.number("range_cm");
     yaw_ = gridfuse::degToRad(p.number("yaw_deg"));
+    box_ = p.numbers("pose_box_cm");
   }
 
  private:
   double period_ = 1, offset_ = 0, speed_ = 10, range_ = 50, yaw_ = 0;
   long count_ = 10, n_ = 0;
+  std::vector<double> box_;
 };
 
 gridfuse::PluginInfo info() {
@@ -79,7 +85,13 @@ gridfuse::PluginInfo info() {
                       .type = ParamType::kNumber,
                       .unit = "deg",
                       .default_value = "0",
-                      .description = "constant heading"}}};
+                      .description = "constant heading"},
+                     {.name = "pose_box_cm",
+                      .type = ParamType::kNumberList,
+                      .unit = "cm",
+                      .default_value = "[]",
+                      .description = "what poseBox() says (x min, x max, y min, y max); empty: "
+                                     "nothing"}}};
 }
 
 }  // namespace

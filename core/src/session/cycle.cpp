@@ -324,7 +324,8 @@ void Session::Impl::growGlobals(const SessionConfig& config, const detail::RunSt
   const GridGeometry& stored = sensors.front().global.geometry();
   if (cellOffset(stored, extent)) return;
   // The storage: the extent, and the slack (whole cells) on each side where the storage falls
-  // short of it; without slack if that would pass the cell limit.
+  // short of it; without slack if that would pass the cell limit. The first, when the pose
+  // driver can tell where the robot will go, holds the footprints of all its poses.
   const double c = extent.cellCm();
   const Eigen::Vector2d& e_lo = extent.origin();
   const Eigen::Vector2d e_hi = e_lo + Eigen::Vector2d(extent.sizeXCm(), extent.sizeYCm());
@@ -337,8 +338,32 @@ void Session::Impl::growGlobals(const SessionConfig& config, const detail::RunSt
     if (e_lo[d] < s_lo[d]) box_lo[d] -= slack[d];
     if (e_hi[d] > s_hi[d]) box_hi[d] += slack[d];
   }
-  const Eigen::Vector2d with_slack = grownCells(stored, box_lo, box_hi);
-  if (!(with_slack.x() * with_slack.y() <= limit)) box_lo = e_lo, box_hi = e_hi;
+  const auto within = [&](const Eigen::Vector2d& from, const Eigen::Vector2d& to) {
+    const Eigen::Vector2d n = grownCells(stored, from, to);
+    return n.x() * n.y() <= limit;
+  };
+  if (!within(box_lo, box_hi)) box_lo = e_lo, box_hi = e_hi;
+  if (first && st.pose_box) {
+    // Room at once for every footprint the driver's poses can have: the box, the local grid's
+    // reach from the robot at any heading, the 5 m the extent grows beyond a footprint and two
+    // cells for the lattice.
+    double reach = 0;
+    const Eigen::Vector2d& o = lg.origin();
+    for (const Eigen::Vector2d& corner :
+         {o, Eigen::Vector2d(o + Eigen::Vector2d(lg.sizeXCm(), 0)),
+          Eigen::Vector2d(o + Eigen::Vector2d(0, lg.sizeYCm())),
+          Eigen::Vector2d(o + Eigen::Vector2d(lg.sizeXCm(), lg.sizeYCm()))}) {
+      reach = std::max(reach, corner.norm());
+    }
+    const std::array<double, 4>& b = *st.pose_box;
+    const double r = reach + margin.x() + 2 * c;
+    const Eigen::Vector2d lo_all = box_lo.cwiseMin(Eigen::Vector2d(b[0] - r, b[2] - r));
+    const Eigen::Vector2d hi_all = box_hi.cwiseMax(Eigen::Vector2d(b[1] + r, b[3] + r));
+    if (lo_all.allFinite() && hi_all.allFinite() && within(lo_all, hi_all)) {
+      box_lo = lo_all;
+      box_hi = hi_all;
+    }
+  }
   // Each map on a task of its own.
   std::vector<Grid*> grids;
   std::vector<Layer*> layers;

@@ -208,6 +208,11 @@ bool Session::step(const RunOptions& options) {
     st.pool = std::make_unique<TaskPool>(options.threads);
     st.fresh.assign(im.sensors.size(), 0);
     st.progress = std::make_shared<Progress>(options.progress);
+    const std::string pose_driver = pose_channel_.substr(0, pose_channel_.find('/'));
+    for (const auto& d : im.drivers) {
+      if (d.inst.cfg.name == pose_driver)
+        st.pose_box = d.inst.call("poseBox", [](Driver& p) { return p.poseBox(); });
+    }
     im.path.clear();
     for (const auto& sink : im.sinks) sink->start();
     st.wall0 = Clock::now();  // after the sinks' start: waiting for a viewer is not the run's time

@@ -182,6 +182,8 @@ struct RunState {
   /// map that grows too large is blamed on.
   std::array<double, 4> pose_extent{};
   std::array<std::string, 4> pose_extent_where;
+  /// What the pose channel's driver says of every pose it will publish (`Driver::poseBox`).
+  std::optional<std::array<double, 4>> pose_box;
   std::vector<Grid> inputs;         ///< this cycle's local grids, shifted and faulted
   std::vector<std::uint8_t> fresh;  ///< per sensor: a new local grid since the last cycle
   std::vector<CellWindow> windows;  ///< per sensor: `observedWindow` of its input (kept with it)

@@ -353,23 +353,34 @@ std::optional<double> CarmenLogDriver::nextTime() const {
   return log_.scans[next_].t - t0_;
 }
 
-void CarmenLogDriver::step(DriverOutput& out) {
-  const CarmenScan& s = log_.scans[next_++];
-  Pose2D robot;
+Pose2D CarmenLogDriver::robotPose(const CarmenScan& s) const {
   switch (options_.pose) {
     case CarmenPoseSource::kLaser:
-      robot = s.laser_pose;
-      break;
+      return s.laser_pose;
     case CarmenPoseSource::kOdomFields:
-      robot = s.odom_pose;
-      break;
+      return s.odom_pose;
     case CarmenPoseSource::kOdom:
-      robot = interpolatePose(log_.odom, s.t);
-      break;
+      return interpolatePose(log_.odom, s.t);
     case CarmenPoseSource::kTruePos:
-      robot = interpolatePose(log_.truepos, s.t);
-      break;
+      return interpolatePose(log_.truepos, s.t);
   }
+  return s.laser_pose;
+}
+
+std::optional<std::array<double, 4>> CarmenLogDriver::poseBox() const {
+  std::array<double, 4> box{HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL};
+  for (const CarmenScan& s : log_.scans) {
+    const Pose2D p = robotPose(s);
+    box = {std::min(box[0], p.x), std::max(box[1], p.x), std::min(box[2], p.y),
+           std::max(box[3], p.y)};
+  }
+  if (log_.scans.empty()) return std::nullopt;
+  return box;
+}
+
+void CarmenLogDriver::step(DriverOutput& out) {
+  const CarmenScan& s = log_.scans[next_++];
+  Pose2D robot = robotPose(s);
   robot.stamp = s.t - t0_;
   RangeScan scan;
   scan.pose = robot;

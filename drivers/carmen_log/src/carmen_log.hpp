@@ -88,12 +88,16 @@ class CarmenLogDriver final : public Driver {
   std::string where() const override {
     return options_.file.string() + ":" + std::to_string(where_);
   }
+  /// The box of every scan's robot pose: the log is read whole when the driver is configured.
+  std::optional<std::array<double, 4>> poseBox() const override;
 
  protected:
   void onConfigure(const Params& params) override { load(parseCarmenLogOptions(params)); }
 
  private:
   void load(CarmenLogOptions options);
+  /// The robot pose of scan `s`, from the configured source.
+  [[nodiscard]] Pose2D robotPose(const CarmenScan& s) const;
 
   CarmenLogOptions options_;
   CarmenLog log_;

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <array>
+#include <cmath>
 #include <fstream>
 
 #include "carmen_log.hpp"
@@ -180,6 +182,27 @@ TEST(CarmenDriver, RealExcerpt) {
   EXPECT_EQ(d.stats().skipped_lines, 0u);
   EXPECT_EQ(d.stats().ignored_lines, 30u);  // 28 NEFF lines and 2 comments
   for (const auto& v : c.laser) EXPECT_EQ(v.as<RangeScan>().ranges_cm.size(), 180u);
+}
+
+TEST(CarmenDriver, PoseBoxIsTheBoxOfEveryPublishedPose) {
+  for (const char* source : {"laser", "odom_fields"}) {
+    CarmenLogDriver d;
+    d.configure(testing::contextFor(GridGeometry::centred(140, 240, 5)),
+                testing::paramsFrom(carmenLogInfo().params, "{file: '" GRIDFUSE_TEST_DATA
+                                                            "/intel_excerpt.log', pose: " +
+                                                                std::string(source) + "}"));
+    const std::optional<std::array<double, 4>> box = d.poseBox();  // known before any step
+    Capture c;
+    while (d.nextTime()) d.step(c);
+    ASSERT_TRUE(box) << source;
+    std::array<double, 4> seen{HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL};
+    for (const Pose2D& p : c.poses) {
+      seen = {std::min(seen[0], p.x), std::max(seen[1], p.x), std::min(seen[2], p.y),
+              std::max(seen[3], p.y)};
+    }
+    EXPECT_EQ(*box, seen) << source;
+    EXPECT_GT(seen[1] - seen[0], 100.0) << source;  // the excerpt's robot moves
+  }
 }
 
 }  // namespace

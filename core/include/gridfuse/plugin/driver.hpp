@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -70,6 +71,14 @@ class GRIDFUSE_API Driver {
   /// How much of its input the driver has replayed, 0 to 1, for progress displays; empty for
   /// live or endless inputs (optional).
   [[nodiscard]] virtual std::optional<double> progress() const { return std::nullopt; }
+  /// A box [cm] — x min, x max, y min, y max — holding every pose the driver will publish, when
+  /// it knows them in advance (a replay of a whole log); empty otherwise (optional). A session
+  /// whose global maps grow with the robot (`size: auto`) gives their storage that room once
+  /// instead of reallocating it as the robot moves; the maps themselves do not depend on it (a
+  /// pose outside only costs the reallocation the box saved).
+  [[nodiscard]] virtual std::optional<std::array<double, 4>> poseBox() const {
+    return std::nullopt;
+  }
 
  protected:
   /// For plugins configured from Options directly (unit tests, embedding).
