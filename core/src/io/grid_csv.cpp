@@ -22,11 +22,12 @@ namespace {
 // and then appended: formatted in place at the text's end, the room for its longest form was
 // zero-filled first, a pass over cold memory several times the text's size.
 template <typename T, typename Format>
-std::string csvText(const BasicGrid<T>& grid, std::size_t max_chars, Format&& format) {
+std::string csvText(const BasicGrid<T>& grid, std::size_t max_chars, Format&& format,
+                    std::size_t size) {
   const auto cols = static_cast<std::size_t>(grid.cols());
   std::vector<char> line(cols * (max_chars + 1) + 1);
   std::string out;
-  out.reserve(static_cast<std::size_t>(grid.rows()) * cols * 2);  // at least "v," per cell
+  out.reserve(size);
   for (int i = 0; i < grid.rows(); ++i) {
     char* p = line.data();
     const T* const row = grid.data().data() + static_cast<long>(i) * grid.cols();
@@ -44,6 +45,25 @@ constexpr std::size_t kMaxCountChars = 11;  // -2147483648
 
 char* formatCount(std::int32_t v, char* at) {
   return std::to_chars(at, at + kMaxCountChars, v).ptr;
+}
+
+// The length of `grid`'s CSV text: one pass over the cells, so that the text is made in a buffer
+// of its size (grown by doubling, a map's text was copied once more into fresh memory).
+std::size_t countCsvSize(const Grid& grid) {
+  std::size_t chars = static_cast<std::size_t>(grid.data().size());  // a ',' or '\n' per cell
+  const std::int32_t* const d = grid.data().data();
+  for (long c = 0; c < grid.data().size(); ++c) {
+    const std::int32_t v = d[c];
+    if (v == 0) {
+      chars += 1;
+    } else if (v == kFree) {
+      chars += 2;
+    } else {
+      char text[kMaxCountChars];
+      chars += static_cast<std::size_t>(std::to_chars(text, text + kMaxCountChars, v).ptr - text);
+    }
+  }
+  return chars;
 }
 
 }  // namespace
@@ -66,7 +86,8 @@ std::string weightCsv(const WeightGrid& grid) {
     std::memcpy(at, last, kMaxChars);  // fixed length: one copy, the rest overwritten later
     return at + last_len;
   };
-  return csvText(grid, kMaxChars, format);
+  // At least "v," per cell.
+  return csvText(grid, kMaxChars, format, static_cast<std::size_t>(grid.data().size()) * 2);
 }
 
 Grid::Array readCsvArray(std::istream& in, const std::string& source) {
@@ -120,7 +141,7 @@ Grid::Array readCsvFile(const std::filesystem::path& path) {
 std::string gridCsv(const Grid& grid) {
   // Straight into the string: through a string stream, a map's text was copied as the stream's
   // buffer doubled and once more at the end.
-  return csvText(grid, kMaxCountChars, formatCount);
+  return csvText(grid, kMaxCountChars, formatCount, countCsvSize(grid));
 }
 
 }  // namespace gridfuse
