@@ -112,6 +112,7 @@ GRIDFUSE_SIMD_CLONES __attribute__((noinline)) FreeMarks markFreeCells(
 }  // namespace
 
 void Session::Impl::runCycle(const SessionConfig& config, detail::RunState& st) {
+  forgetShownMaps();  // the maps change now
   shiftInputs(config.local_grid, st.pose, st);
   applyFaults(config, st);
   markObserved(st);
@@ -385,24 +386,18 @@ void Session::Impl::growGlobals(const SessionConfig& config, const detail::RunSt
 const Grid& Session::Impl::shown(detail::SensorSlot& slot) {
   if (!map_extent || slot.global.geometry() == *map_extent) return slot.global;
   const std::lock_guard lock(shown_mutex);
-  const int cycle = run ? run->cycle : 0;
-  if (!slot.shown || slot.shown_cycle != cycle) {
-    slot.shown = crop(slot.global, *map_extent);
-    slot.shown_cycle = cycle;
-  }
+  if (!slot.shown) slot.shown = crop(slot.global, *map_extent);
   return *slot.shown;
 }
 
 const GlobalMap& Session::Impl::shown(detail::FusionSlot& slot) {
   if (!map_extent || slot.global.decision.geometry() == *map_extent) return slot.global;
   const std::lock_guard lock(shown_mutex);
-  const int cycle = run ? run->cycle : 0;
-  if (!slot.shown || slot.shown_cycle != cycle) {
+  if (!slot.shown) {
     GlobalMap m{crop(slot.global.decision, *map_extent), {}};
     for (const Layer& l : slot.global.layers)
       m.layers.push_back({l.name, l.kind, l.neutral, crop(l.grid, *map_extent)});
     slot.shown = std::move(m);
-    slot.shown_cycle = cycle;
   }
   return *slot.shown;
 }
@@ -420,6 +415,10 @@ void Session::Impl::settleMaps() {
     for (Layer& l : f.global.layers) settle(l.grid);
   }
   map_extent.reset();
+  forgetShownMaps();
+}
+
+void Session::Impl::forgetShownMaps() {
   for (auto& s : sensors) s.shown.reset();
   for (auto& f : fusions) f.shown.reset();
 }

@@ -100,9 +100,8 @@ struct SensorSlot {
   std::uint64_t fused = 0;  ///< sequence number of the local grid the last cycle fused
   Grid global;
   /// `global` cropped to the maps' extent, made on demand while its storage runs ahead of it
-  /// (`Session::Impl::map_extent`), for cycle `shown_cycle`.
+  /// (`Session::Impl::map_extent`) and forgotten when a cycle starts.
   std::optional<Grid> shown;
-  int shown_cycle = -1;
   std::optional<ScanFilterState> filter;  ///< which scans it maps, and their faults (designs)
   std::uint64_t scans = 0;                ///< scans of its input seen so far
 };
@@ -113,7 +112,6 @@ struct FusionSlot {
   UpdateRule update;               ///< resolved: the entry's own, else global_grid's
   GlobalMap global;                ///< decision grid and layers
   std::optional<GlobalMap> shown;  ///< as `SensorSlot::shown`
-  int shown_cycle = -1;
   std::vector<MeasureRow> rows;
 };
 
@@ -302,6 +300,8 @@ struct Session::Impl {
   }
   /// At the run's end: every map's storage cropped to the extent, which it then is.
   void settleMaps();
+  /// Drops the crops `shown` made.
+  void forgetShownMaps();
   void markObserved(detail::RunState& state) const;
   [[nodiscard]] static bool withinObserved(const detail::RunState& state, const Grid& g);
   /// Pastes every map and measures every fused grid: one task per map and per fused grid.

@@ -107,6 +107,8 @@ class GRIDFUSE_API Session {
   [[nodiscard]] const std::vector<std::string>& sensorNames() const { return sensor_names_; }
   [[nodiscard]] std::vector<std::string> fusionNames() const;
   /// Global map of a fusion instance / of a logical sensor. @throws Error for unknown names.
+  /// These three references are valid until the next `step()` or `run()` (a growing map's
+  /// storage may run ahead of its extent during a run: what they return is the extent).
   [[nodiscard]] const Grid& fusedGlobal(const std::string& fusion) const;
   [[nodiscard]] const Grid& sensorGlobal(const std::string& sensor) const;
   /// The layers of a fusion instance's global map (probability, conflict, internal state), in
