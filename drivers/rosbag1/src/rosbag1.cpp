@@ -200,10 +200,25 @@ std::optional<double> RosBag1Driver::nextTime() const {
   return scans_[next_].t - t0_;
 }
 
+Pose2D RosBag1Driver::robotPose(const BagScan& s) const {
+  const Pose2D robot = rosconv::poseAt(odom_, s.t, true);
+  return options_.use_map ? rosconv::poseAt(map_odom_, s.t, false).compose(robot) : robot;
+}
+
+std::optional<std::array<double, 4>> RosBag1Driver::poseBox() const {
+  if (scans_.empty()) return std::nullopt;
+  std::array<double, 4> box{HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL};
+  for (const BagScan& s : scans_) {
+    const Pose2D p = robotPose(s);
+    box = {std::min(box[0], p.x), std::max(box[1], p.x), std::min(box[2], p.y),
+           std::max(box[3], p.y)};
+  }
+  return box;
+}
+
 void RosBag1Driver::step(DriverOutput& out) {
   const BagScan& s = scans_[next_++];
-  Pose2D robot = rosconv::poseAt(odom_, s.t, true);
-  if (options_.use_map) robot = rosconv::poseAt(map_odom_, s.t, false).compose(robot);
+  Pose2D robot = robotPose(s);
   robot.stamp = s.t - t0_;
   RangeScan scan;
   scan.pose = robot;

@@ -109,12 +109,16 @@ class RosBag1Driver final : public Driver {
     return options_.file.string() + ": scan " + std::to_string(next_) + " on " +
            options_.scan_topic;
   }
+  /// The box of every scan's robot pose: the bag is read whole when the driver is configured.
+  std::optional<std::array<double, 4>> poseBox() const override;
 
  protected:
   void onConfigure(const Params& params) override { load(parseRosBag1Options(params)); }
 
  private:
   void load(RosBag1Options options);
+  /// The robot pose at scan `s`, in the configured frame.
+  [[nodiscard]] Pose2D robotPose(const BagScan& s) const;
 
   std::vector<BagScan> scans_;
   std::vector<rosconv::StampedPose> odom_, map_odom_;

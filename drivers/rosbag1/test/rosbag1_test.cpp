@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -97,8 +98,10 @@ const std::string kBag = GRIDFUSE_DATASETS "/uob_pioneer3dx_lgfloor/trace0.bag";
 
 struct Capture final : DriverOutput {
   std::vector<RangeScan> scans;
+  std::vector<Pose2D> poses;
   void publishReading(const std::string& ch, Reading v) override {
     if (ch == "laser") scans.push_back(v.as<RangeScan>());
+    if (ch == "pose") poses.push_back(v.as<Pose2D>());
   }
 };
 
@@ -110,9 +113,17 @@ TEST(RosBag1Driver, ReadsTheUobTrace) {
         testing::contextFor(GridGeometry::centred(140, 240, 5)),
         testing::paramsFrom(rosBag1Info().params,
                             "{file: '" + kBag + "', odom_topic: /odom, pose: " + pose + "}"));
+    const std::optional<std::array<double, 4>> box = d.poseBox();  // known before any step
     Capture c;
     while (d.nextTime()) d.step(c);
     ASSERT_EQ(c.scans.size(), 958u) << pose;  // the README's count
+    std::array<double, 4> seen{HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL};
+    for (const Pose2D& p : c.poses) {
+      seen = {std::min(seen[0], p.x), std::max(seen[1], p.x), std::min(seen[2], p.y),
+              std::max(seen[3], p.y)};
+    }
+    ASSERT_TRUE(box) << pose;
+    EXPECT_EQ(*box, seen) << pose;
     EXPECT_EQ(c.scans[0].ranges_cm.size(), 726u);
     EXPECT_NEAR(c.scans[0].mount.x, 13.5, 1e-6);  // base_link → laser
     EXPECT_NEAR(c.scans[0].start_angle, -2.35619, 1e-5);
