@@ -5,6 +5,7 @@ add_library(gridfuse_core SHARED
   src/version.cpp
   src/grid/geometry.cpp
   src/grid/ops.cpp
+  src/grid/huge_pages.cpp
   src/io/atomic_file.cpp
   src/io/format.cpp
   src/io/output_dir.cpp

@@ -1,9 +1,14 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <random>
 
 #include <sstream>
+#include <string>
 #include <vector>
 #if __has_include(<malloc.h>)
 #include <malloc.h>
@@ -617,8 +622,43 @@ TEST(Allocator, FreedMapsStayInTheHeap) {
     const WeightGrid map(GridGeometry(1448, 1448, 5, {0, 0}), 0.5f);
     EXPECT_EQ(mallinfo2().hblks, mapped_before);
   }
-  std::vector<char> big(40u << 20);  // beyond 32 MiB it is a mapping still
+  // Beyond 32 MiB, and more than the heap's top has room for (64 MiB), it is a mapping still.
+  std::vector<char> big(100u << 20);
   EXPECT_EQ(mallinfo2().hblks, mapped_before + 1);
+}
+#endif
+
+#if defined(__linux__)
+// The kernel's flags of the mapping holding `address` ("VmFlags:" of /proc/self/smaps).
+std::string vmFlagsAt(const void* address) {
+  std::ifstream smaps("/proc/self/smaps");
+  const auto at = reinterpret_cast<std::uintptr_t>(address);
+  bool inside = false;
+  for (std::string line; std::getline(smaps, line);) {
+    unsigned long lo = 0, hi = 0;
+    if (std::sscanf(line.c_str(), "%lx-%lx ", &lo, &hi) == 2 && line.find(':') > line.find(' ')) {
+      inside = lo <= at && at < hi;
+    } else if (inside && line.rfind("VmFlags:", 0) == 0) {
+      return line;
+    }
+  }
+  return "";
+}
+
+TEST(Allocator, LargeBuffersAreAdvisedHugePagesBeforeTheirFirstWrite) {
+  if (!std::filesystem::exists("/sys/kernel/mm/transparent_hugepage/enabled")) {
+    GTEST_SKIP() << "this kernel has no transparent huge pages";
+  }
+  keepFreedMapsInTheHeap();
+  // Two maps carved one after the other: the advice reaches past the first one's end.
+  const WeightGrid a(GridGeometry(1200, 1200, 5, {0, 0}), 0.5f);
+  const WeightGrid b(GridGeometry(1200, 1200, 5, {0, 0}), 0.5f);
+  for (const WeightGrid* g : {&a, &b}) {
+    const float* d = g->data().data();
+    for (const float* p : {d + g->data().size() / 2, d + g->data().size() - 1}) {
+      EXPECT_NE(vmFlagsAt(p).find(" hg"), std::string::npos) << vmFlagsAt(p);
+    }
+  }
 }
 #endif
 

@@ -6,9 +6,11 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <thread>
 #include <utility>
 #include <vector>
 
+#include <sys/stat.h>
 #include <unistd.h>
 #include <sstream>
 
@@ -183,6 +185,28 @@ TEST(AtomicWrite, LeavesOnlyTheFinalFile) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(ReadWholeFile, RegularFilesPipesAndFilesOfUnknownSize) {
+  const auto dir = std::filesystem::temp_directory_path() / "gridfuse_read_whole_test";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  // More than one read chunk, every byte value, no trailing newline.
+  std::string bytes;
+  for (int i = 0; i < 300000; ++i) bytes += static_cast<char>((i * 31 + i / 256) % 256);
+  writeFileAtomic(dir / "big.bin", bytes);
+  EXPECT_EQ(readWholeFile(dir / "big.bin"), bytes);
+  writeFileAtomic(dir / "empty.txt", "");
+  EXPECT_EQ(readWholeFile(dir / "empty.txt"), "");
+  // A pipe has no size: read to its end.
+  const auto fifo = dir / "pipe";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  std::thread writer([&] { std::ofstream(fifo, std::ios::binary) << bytes; });
+  EXPECT_EQ(readWholeFile(fifo), bytes);
+  writer.join();
+  // A file the system reports as empty while it has text.
+  EXPECT_NE(readWholeFile("/proc/self/status").find("Name:"), std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Csv, RoundTripAndLayout) {
   Grid g(GridGeometry(2, 3, 5, {0, 0}));
   g.data() << 0, 12, -3, 4, 5, 600;
@@ -211,6 +235,18 @@ TEST(Csv, WeightsAreTheShortestTextOfEachValue) {
   EXPECT_EQ(weightCsv(w), expected);
   EXPECT_EQ(weightCsv(w).substr(0, 28), "0.5,-0,0,-1.1754944e-38,0.1\n");
   EXPECT_EQ(weightCsv(WeightGrid(GridGeometry(1, 1, 5, {0, 0}), -0.0f)), "-0\n");
+}
+
+TEST(Csv, WeightsOfTheLongestFormFillALargeMap) {
+  // A long text in every cell (14 characters) and one short one at the end of the last row.
+  WeightGrid w(GridGeometry(300, 400, 5, {0, 0}), -1.17549435e-38f);
+  w(299, 399) = 0.25f;
+  std::string row;
+  for (int j = 0; j < w.cols(); ++j) row += j ? ",-1.1754944e-38" : "-1.1754944e-38";
+  std::string expected;
+  for (int i = 0; i + 1 < w.rows(); ++i) expected += row + '\n';
+  expected += row.substr(0, row.size() - 14) + "0.25\n";
+  EXPECT_EQ(weightCsv(w), expected);
 }
 
 TEST(Csv, MalformedInputNamesTheLine) {

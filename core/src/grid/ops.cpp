@@ -1,6 +1,5 @@
 #include "gridfuse/grid/ops.hpp"
 
-#include <sys/mman.h>
 #if defined(__x86_64__)
 #include <immintrin.h>
 #endif
@@ -495,25 +494,6 @@ Eigen::Vector4d growth(const GridGeometry& g, const Eigen::Vector2d& lo,
           std::max(0.0, std::ceil((hi.y() - end.y()) / c))};
 }
 
-// A global map is written every cycle in a footprint of a few hundred scattered rows, one or more
-// 4 KiB pages each: backed by 2 MiB pages (transparent huge pages, which many kernels give only on
-// request), a footprint needs a few TLB entries per map instead of hundreds, and a new map faults
-// in 512 times fewer pages. Asked for before the first write, which is when the kernel decides;
-// only the 2 MiB-aligned middle of the buffer can be so backed. Advice only: if the kernel does
-// not take it, nothing else changes.
-void adviseHugePages(void* data, std::size_t bytes) {
-#ifdef MADV_HUGEPAGE
-  constexpr std::size_t kHuge = std::size_t{2} << 20;
-  char* const p = static_cast<char*>(data);
-  const std::size_t skip = (kHuge - reinterpret_cast<std::uintptr_t>(p) % kHuge) % kHuge;
-  const std::size_t length = bytes > skip ? (bytes - skip) / kHuge * kHuge : 0;
-  if (length > 0) madvise(p + skip, length, MADV_HUGEPAGE);
-#else
-  (void)data;
-  (void)bytes;
-#endif
-}
-
 // `g` with `add` = (rows before, columns before, rows after, columns after) more cells, on the
 // same lattice.
 GridGeometry grownBy(const GridGeometry& g, const Eigen::Vector4d& add) {
@@ -533,7 +513,7 @@ BasicGrid<T> crop(const BasicGrid<T>& grid, const GridGeometry& part) {
                 " grid to a " + std::to_string(part.rows()) + " x " + std::to_string(part.cols()) +
                 " part that is not on its cells");
   }
-  typename BasicGrid<T>::Array a(part.rows(), part.cols());
+  typename BasicGrid<T>::Array a = BasicGrid<T>::storage(part);
   const long cols = part.cols(), src_cols = g.cols();
   const T* const src = grid.data().data() + static_cast<long>(at->row) * src_cols + at->col;
   for (long i = 0; i < part.rows(); ++i) {
@@ -556,10 +536,9 @@ BasicGrid<T> grow(const BasicGrid<T>& grid, const Eigen::Vector2d& lo, const Eig
   const int grow_lo_r = static_cast<int>(add[0]), grow_lo_c = static_cast<int>(add[1]);
   const GridGeometry ng = grownBy(g, add);
   // Row by row, the old cells copied and only the new border filled: each cell written once.
-  typename BasicGrid<T>::Array a(ng.rows(), ng.cols());
+  typename BasicGrid<T>::Array a = BasicGrid<T>::storage(ng);
   const long cols = ng.cols(), old_cols = g.cols();
   T* const dst = a.data();
-  adviseHugePages(dst, static_cast<std::size_t>(a.size()) * sizeof(T));
   const T* const src = grid.data().data();
   std::fill(dst, dst + grow_lo_r * cols, fill);
   for (long i = 0; i < g.rows(); ++i) {

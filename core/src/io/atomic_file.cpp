@@ -3,7 +3,6 @@
 #include <unistd.h>
 
 #include <fstream>
-#include <iterator>
 #include <system_error>
 
 #include "gridfuse/error.hpp"
@@ -52,7 +51,20 @@ std::string readWholeFile(const fs::path& path, const std::string& what) {
   checkReadableFile(path, what);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw DataError(path.string() + ": cannot open " + what);
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // Read at once into a string of the file's size; then whatever the size did not tell (a file
+  // still being written, one whose size is not known).
+  std::string text;
+  std::error_code ec;
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (!ec && size > 0) {
+    text.resize(static_cast<std::size_t>(size));
+    in.read(text.data(), static_cast<std::streamsize>(size));
+    text.resize(static_cast<std::size_t>(in.gcount()));
+  }
+  char more[1 << 16];
+  while (in.read(more, sizeof more) || in.gcount() > 0) {
+    text.append(more, static_cast<std::size_t>(in.gcount()));
+  }
   if (in.bad()) throw DataError(path.string() + ": cannot read " + what);
   return text;
 }

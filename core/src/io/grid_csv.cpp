@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "gridfuse/error.hpp"
+#include "gridfuse/grid/huge_pages.hpp"
 #include "gridfuse/io/atomic_file.hpp"
 
 namespace gridfuse {
@@ -28,6 +29,7 @@ std::string csvText(const BasicGrid<T>& grid, std::size_t max_chars, Format&& fo
   std::vector<char> line(cols * (max_chars + 1) + 1);
   std::string out;
   out.reserve(size);
+  adviseHugePages(out.data(), out.capacity());
   for (int i = 0; i < grid.rows(); ++i) {
     char* p = line.data();
     const T* const row = grid.data().data() + static_cast<long>(i) * grid.cols();
@@ -86,8 +88,10 @@ std::string weightCsv(const WeightGrid& grid) {
     std::memcpy(at, last, kMaxChars);  // fixed length: one copy, the rest overwritten later
     return at + last_len;
   };
-  // At least "v," per cell.
-  return csvText(grid, kMaxChars, format, static_cast<std::size_t>(grid.data().size()) * 2);
+  // Room for the longest form of every value: the pages of the room left unused are never
+  // touched (the text's length is not counted first, which would format every value twice).
+  return csvText(grid, kMaxChars, format,
+                 static_cast<std::size_t>(grid.data().size()) * (kMaxChars + 1));
 }
 
 Grid::Array readCsvArray(std::istream& in, const std::string& source) {

@@ -2,10 +2,12 @@
 
 #include <Eigen/Core>
 #include <cassert>
+#include <cstddef>
 #include <cstdint>
 #include <utility>
 
 #include "gridfuse/grid/geometry.hpp"
+#include "gridfuse/grid/huge_pages.hpp"
 
 namespace gridfuse {
 
@@ -20,8 +22,9 @@ class BasicGrid {
   using Array = Eigen::Array<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
   explicit BasicGrid(GridGeometry geometry, T fill = T{0})
-      : geometry_(std::move(geometry)),
-        data_(Array::Constant(geometry_.rows(), geometry_.cols(), fill)) {}
+      : geometry_(std::move(geometry)), data_(storage(geometry_)) {
+    data_.setConstant(fill);
+  }
 
   /// @pre `data` has `geometry.rows()` × `geometry.cols()` entries.
   BasicGrid(GridGeometry geometry, Array data)
@@ -32,9 +35,35 @@ class BasicGrid {
   /// A grid whose cells hold no defined value yet: for a pass that writes every cell before any
   /// is read (fusion kernels), so that the cells are not filled twice.
   [[nodiscard]] static BasicGrid uninitialized(GridGeometry geometry) {
-    Array data(geometry.rows(), geometry.cols());
+    Array data = storage(geometry);
     return BasicGrid(std::move(geometry), std::move(data));
   }
+
+  /// Storage for a grid over `geometry`, its cells undefined, asked to be backed by huge pages
+  /// (adviseHugePages) before anything is written to it.
+  [[nodiscard]] static Array storage(const GridGeometry& geometry) {
+    Array data(geometry.rows(), geometry.cols());
+    adviseHugePages(data.data(), static_cast<std::size_t>(data.size()) * sizeof(T));
+    return data;
+  }
+
+  BasicGrid(const BasicGrid& other) : geometry_(other.geometry_), data_(storage(geometry_)) {
+    data_ = other.data_;
+  }
+  BasicGrid& operator=(const BasicGrid& other) {
+    if (this != &other) {
+      // A grid of the same size keeps its storage.
+      if (data_.rows() != other.data_.rows() || data_.cols() != other.data_.cols()) {
+        data_ = storage(other.geometry_);
+      }
+      data_ = other.data_;
+      geometry_ = other.geometry_;
+    }
+    return *this;
+  }
+  BasicGrid(BasicGrid&&) noexcept = default;
+  BasicGrid& operator=(BasicGrid&&) noexcept = default;
+  ~BasicGrid() = default;
 
   [[nodiscard]] const GridGeometry& geometry() const { return geometry_; }
   [[nodiscard]] int rows() const { return geometry_.rows(); }
