@@ -368,14 +368,7 @@ Pose2D CarmenLogDriver::robotPose(const CarmenScan& s) const {
 }
 
 std::optional<std::array<double, 4>> CarmenLogDriver::poseBox() const {
-  std::array<double, 4> box{HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL};
-  for (const CarmenScan& s : log_.scans) {
-    const Pose2D p = robotPose(s);
-    box = {std::min(box[0], p.x), std::max(box[1], p.x), std::min(box[2], p.y),
-           std::max(box[3], p.y)};
-  }
-  if (log_.scans.empty()) return std::nullopt;
-  return box;
+  return boxOfPoses(log_.scans, [&](const CarmenScan& s) { return robotPose(s); });
 }
 
 void CarmenLogDriver::step(DriverOutput& out) {

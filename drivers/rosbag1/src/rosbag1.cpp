@@ -206,14 +206,7 @@ Pose2D RosBag1Driver::robotPose(const BagScan& s) const {
 }
 
 std::optional<std::array<double, 4>> RosBag1Driver::poseBox() const {
-  if (scans_.empty()) return std::nullopt;
-  std::array<double, 4> box{HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL};
-  for (const BagScan& s : scans_) {
-    const Pose2D p = robotPose(s);
-    box = {std::min(box[0], p.x), std::max(box[1], p.x), std::min(box[2], p.y),
-           std::max(box[3], p.y)};
-  }
-  return box;
+  return boxOfPoses(scans_, [&](const BagScan& s) { return robotPose(s); });
 }
 
 void RosBag1Driver::step(DriverOutput& out) {

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -88,5 +89,20 @@ class GRIDFUSE_API Driver {
  private:
   PluginContext context_;
 };
+
+/// What `Driver::poseBox` gives for a driver that will publish the pose `pose_of(item)` for each
+/// of `items`: their box [cm] — x min, x max, y min, y max —, empty when there are none.
+template <typename Range, typename PoseOf>
+[[nodiscard]] std::optional<std::array<double, 4>> boxOfPoses(const Range& items,
+                                                              const PoseOf& pose_of) {
+  std::optional<std::array<double, 4>> box;
+  for (const auto& item : items) {
+    const Pose2D p = pose_of(item);
+    if (!box) box = {p.x, p.x, p.y, p.y};
+    std::array<double, 4>& b = *box;
+    b = {std::min(b[0], p.x), std::max(b[1], p.x), std::min(b[2], p.y), std::max(b[3], p.y)};
+  }
+  return box;
+}
 
 }  // namespace gridfuse
