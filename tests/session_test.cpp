@@ -358,19 +358,35 @@ TEST_F(SessionTest, AGrowingMapShowsItsExtentMidRunAndAtTheEnd) {
   EXPECT_EQ(s->fusedGlobal("F").rows(), 228 + 102 * 3);  // cycle 200: a at x = 1950
   const RunResult r = s->run({});
   EXPECT_EQ(r.end_reason, "input exhausted");
+  const auto storage = [](const Session& session, const RunResult& result) {
+    const nlohmann::json m = nlohmann::json::parse(session.manifest(result))["growing_maps"];
+    return std::pair<int, long>(m["storage_allocations"], m["largest_storage_cells"]);
+  };
+  const std::pair<int, long> grown = storage(*s, r);
   EXPECT_EQ(s->fusedGlobal("F").geometry(), GridGeometry(738, 248, 5, {-500, -620}));
   EXPECT_EQ(s->sensorGlobal("LA").geometry(), s->fusedGlobal("F").geometry());
   // The fake sensor marks one cell at a fixed spot of each local grid: every pose leaves one.
   EXPECT_EQ((s->sensorGlobal("LA").data() > 0).count(), 300);
   // A driver that says where its poses lie (Driver::poseBox) gets room for them at once; the
-  // maps are the same, with the true box and with one that leaves poses out.
-  for (const char* box : {"[0, 2990, 0, 0]", "[0, 1000, 0, 0]", "[-50000, 50000, -50000, 50000]"}) {
+  // maps are the same, with the true box, with one that leaves poses out, with one past the cell
+  // limit and with one more than 16 times the first storage's cells (both ignored).
+  EXPECT_EQ(grown.first, 4);  // the first storage and three growths (the slack saved two)
+  struct Box {
+    const char* cm;
+    int allocations;  // of the maps' storage
+  };
+  for (const Box& box :
+       {Box{"[0, 2990, 0, 0]", 1}, Box{"[0, 1000, 0, 0]", 3},
+        Box{"[-50000, 50000, -50000, 50000]", 4}, Box{"[0, 2990, -6000, 6000]", 4}}) {
     auto b = open(replace(yaml, "period_s: 1.0, count: 300",
-                          std::string("period_s: 1.0, count: 300, pose_box_cm: ") + box));
-    b->run({});
-    EXPECT_EQ(b->fusedGlobal("F"), s->fusedGlobal("F")) << box;
-    EXPECT_EQ(b->sensorGlobal("LA"), s->sensorGlobal("LA")) << box;
-    EXPECT_EQ(b->sensorGlobal("LB"), s->sensorGlobal("LB")) << box;
+                          std::string("period_s: 1.0, count: 300, pose_box_cm: ") + box.cm));
+    const RunResult rb = b->run({});
+    EXPECT_EQ(b->fusedGlobal("F"), s->fusedGlobal("F")) << box.cm;
+    EXPECT_EQ(b->sensorGlobal("LA"), s->sensorGlobal("LA")) << box.cm;
+    EXPECT_EQ(b->sensorGlobal("LB"), s->sensorGlobal("LB")) << box.cm;
+    const std::pair<int, long> with_box = storage(*b, rb);
+    EXPECT_EQ(with_box.first, box.allocations) << box.cm;
+    if (box.allocations == grown.first) EXPECT_EQ(with_box.second, grown.second) << box.cm;
   }
 }
 

@@ -19,6 +19,9 @@ namespace {
 
 // How far a growing map's storage runs ahead of its extent: a fraction of the extent's size.
 constexpr double kStorageSlack = 0.25;
+// A driver's pose box is taken for the first storage only if that holds at most this many times
+// the cells the first storage would have without it.
+constexpr double kPoseBoxMaxCells = 16;
 
 Grid applyFault(const Grid& g, const FaultConfig& f) {
   switch (f.mode) {
@@ -300,8 +303,8 @@ void Session::Impl::growGlobals(const SessionConfig& config, const detail::RunSt
   lo -= margin;
   hi += margin;
   const auto limit = static_cast<double>(config.limits.max_map_cells);
-  const Eigen::Vector2d cells = grownCells(*map_extent, lo, hi);
-  if (!(cells.x() * cells.y() <= limit)) {
+  const Eigen::Vector2d extent_cells = grownCells(*map_extent, lo, hi);
+  if (!(extent_cells.x() * extent_cells.y() <= limit)) {
     // Blame the axis along which the robot's poses spread most, naming both ends.
     const std::array<double, 4>& e = st.pose_extent;
     const std::size_t k = e[1] - e[0] >= e[3] - e[2] ? 0 : 2;
@@ -315,7 +318,7 @@ void Session::Impl::growGlobals(const SessionConfig& config, const detail::RunSt
     std::snprintf(text, sizeof text,
                   "cycle %d: the global maps would grow to %.0f x %.0f cells, more than "
                   "session.limits.max_map_cells (%lld): the robot's poses span ",
-                  st.cycle, cells.x(), cells.y(),
+                  st.cycle, extent_cells.x(), extent_cells.y(),
                   static_cast<long long>(config.limits.max_map_cells));
     throw DataError(text + std::string(k == 0 ? "x" : "y") + " from " + extreme(k) + " to " +
                     extreme(k + 1));
@@ -339,9 +342,12 @@ void Session::Impl::growGlobals(const SessionConfig& config, const detail::RunSt
     if (e_lo[d] < s_lo[d]) box_lo[d] -= slack[d];
     if (e_hi[d] > s_hi[d]) box_hi[d] += slack[d];
   }
-  const auto within = [&](const Eigen::Vector2d& from, const Eigen::Vector2d& to) {
+  const auto cells = [&](const Eigen::Vector2d& from, const Eigen::Vector2d& to) {
     const Eigen::Vector2d n = grownCells(stored, from, to);
-    return n.x() * n.y() <= limit;
+    return n.x() * n.y();
+  };
+  const auto within = [&](const Eigen::Vector2d& from, const Eigen::Vector2d& to) {
+    return cells(from, to) <= limit;
   };
   if (!within(box_lo, box_hi)) box_lo = e_lo, box_hi = e_hi;
   if (first && st.pose_box) {
@@ -360,11 +366,16 @@ void Session::Impl::growGlobals(const SessionConfig& config, const detail::RunSt
     const double r = reach + margin.x() + 2 * c;
     const Eigen::Vector2d lo_all = box_lo.cwiseMin(Eigen::Vector2d(b[0] - r, b[2] - r));
     const Eigen::Vector2d hi_all = box_hi.cwiseMax(Eigen::Vector2d(b[1] + r, b[3] + r));
-    if (lo_all.allFinite() && hi_all.allFinite() && within(lo_all, hi_all)) {
+    // A box far larger than the first storage (a pose far off, a run ended long before the log
+    // is) is not worth filling up front: the maps grow as the robot goes instead.
+    if (lo_all.allFinite() && hi_all.allFinite() && within(lo_all, hi_all) &&
+        cells(lo_all, hi_all) <= kPoseBoxMaxCells * cells(box_lo, box_hi)) {
       box_lo = lo_all;
       box_hi = hi_all;
     }
   }
+  ++storage_allocations;
+  storage_cells = std::max(storage_cells, static_cast<std::int64_t>(cells(box_lo, box_hi)));
   // Each map on a task of its own.
   std::vector<Grid*> grids;
   std::vector<Layer*> layers;

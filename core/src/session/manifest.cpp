@@ -21,6 +21,12 @@ std::string Session::manifest(const RunResult& result) const {
   m["sim_time_s"] = result.sim_time_s;
   m["end_reason"] = result.end_reason;
   m["skipped_lines"] = result.skipped_lines;
+  // Only for maps that grow with the robot, so that a session of fixed-size maps keeps its
+  // manifest.
+  if (config_.global_auto) {
+    m["growing_maps"] = {{"storage_allocations", im.storage_allocations},
+                         {"largest_storage_cells", im.storage_cells}};
+  }
   Json plugins = Json::array();
   auto addPlugin = [&](const auto& inst) {
     plugins.push_back({{"instance", inst.cfg.name},

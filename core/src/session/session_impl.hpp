@@ -243,6 +243,10 @@ struct Session::Impl {
   /// `size: auto`: the extent the global maps have, while their storage may run ahead of it
   /// (`growGlobals`); empty when the storage is the extent. Every reader sees the extent.
   std::optional<GridGeometry> map_extent;
+  /// `size: auto`: how often the maps' storage was allocated, and its largest size [cells] (the
+  /// manifest's `growing_maps`).
+  int storage_allocations = 0;
+  std::int64_t storage_cells = 0;
   std::mutex shown_mutex;  ///< guards the slots' `shown` crops
   Blackboard board;
 
