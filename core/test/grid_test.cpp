@@ -331,6 +331,44 @@ TEST(Crop, TakesThePartOnTheSameCellsAndRefusesAnyOther) {
   }
 }
 
+TEST(Crop, InPlaceEqualsACropAndKeepsTheBlock) {
+  // Every part of a numbered grid, including the whole and single cells, in a small and in a
+  // multi-megabyte grid (the storage of a building-sized map): the same cells as crop, and the
+  // cells stay in the grid's own block.
+  std::mt19937 rng(5);
+  for (const auto [rows, cols] : {std::pair{7, 9}, std::pair{1300, 1700}}) {
+    Grid g(GridGeometry(rows, cols, 5, {-100, 250}));
+    for (long c = 0; c < g.data().size(); ++c) g.data().data()[c] = static_cast<std::int32_t>(c);
+    std::vector<GridGeometry> parts{g.geometry(), GridGeometry(1, 1, 5, {-100, 250})};
+    for (int k = 0; k < 20; ++k) {
+      const int r0 = std::uniform_int_distribution<int>(0, rows - 1)(rng);
+      const int c0 = std::uniform_int_distribution<int>(0, cols - 1)(rng);
+      const int nr = std::uniform_int_distribution<int>(1, rows - r0)(rng);
+      const int nc = std::uniform_int_distribution<int>(1, cols - c0)(rng);
+      parts.emplace_back(nr, nc, 5, Eigen::Vector2d(-100 + 5 * r0, 250 + 5 * c0));
+    }
+    for (const GridGeometry& part : parts) {
+      Grid in_place = g;
+      const std::int32_t* const block = in_place.data().data();
+      cropInPlace(in_place, part);
+      ASSERT_EQ(in_place, crop(g, part)) << part.rows() << " x " << part.cols();
+#if !defined(__SANITIZE_ADDRESS__)               // its allocator moves every reallocated block
+      EXPECT_EQ(in_place.data().data(), block);  // shrunk where it was
+#else
+      (void)block;
+#endif
+    }
+  }
+  WeightGrid w(GridGeometry(3, 4, 5, {-10, 20}), 0.5f);
+  w(1, 2) = 2;
+  const GridGeometry part(2, 2, 5, {-5, 30});
+  cropInPlace(w, part);
+  EXPECT_EQ(w, (WeightGrid(part, (WeightGrid::Array(2, 2) << 2, 0.5f, 0.5f, 0.5f).finished())));
+  Grid g(GridGeometry(3, 4, 5, {-10, 20}), 4);
+  EXPECT_THROW(cropInPlace(g, GridGeometry(2, 2, 5, {-4, 30})), Error);
+  EXPECT_EQ(g, Grid(GridGeometry(3, 4, 5, {-10, 20}), 4));  // unchanged
+}
+
 TEST(Paste, QuarterTurnMapsEveryCellExactlyOnce) {
   // Global 5 m square centred on the origin; robot at the origin facing +Y (90°).
   Grid g(GridGeometry(100, 100, 5, {-250, -250}));

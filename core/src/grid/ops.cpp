@@ -504,22 +504,49 @@ GridGeometry grownBy(const GridGeometry& g, const Eigen::Vector4d& add) {
           g.origin() - c * Eigen::Vector2d(grow_lo_r, grow_lo_c)};
 }
 
-template <typename T>
-BasicGrid<T> crop(const BasicGrid<T>& grid, const GridGeometry& part) {
-  const GridGeometry& g = grid.geometry();
+Index partOffset(const GridGeometry& g, const GridGeometry& part) {
   const std::optional<Index> at = cellOffset(g, part);
   if (!at) {
     throw Error("cannot crop a " + std::to_string(g.rows()) + " x " + std::to_string(g.cols()) +
                 " grid to a " + std::to_string(part.rows()) + " x " + std::to_string(part.cols()) +
                 " part that is not on its cells");
   }
+  return *at;
+}
+
+template <typename T>
+BasicGrid<T> crop(const BasicGrid<T>& grid, const GridGeometry& part) {
+  const GridGeometry& g = grid.geometry();
+  const Index at = partOffset(g, part);
   typename BasicGrid<T>::Array a = BasicGrid<T>::storage(part);
   const long cols = part.cols(), src_cols = g.cols();
-  const T* const src = grid.data().data() + static_cast<long>(at->row) * src_cols + at->col;
+  const T* const src = grid.data().data() + static_cast<long>(at.row) * src_cols + at.col;
   for (long i = 0; i < part.rows(); ++i) {
     std::copy(src + i * src_cols, src + i * src_cols + cols, a.data() + i * cols);
   }
   return BasicGrid<T>(part, std::move(a));
+}
+
+template <typename T>
+void cropInPlace(BasicGrid<T>& grid, const GridGeometry& part) {
+  const Index at = partOffset(grid.geometry(), part);
+  typename BasicGrid<T>::Array a = std::move(grid.data());
+  // Row by row to the front: a row's place never starts after its cells, nor ends after the
+  // next row's cells start, so moving them in order overwrites only cells already moved.
+  const long cols = part.cols(), src_cols = a.cols();
+  T* const d = a.data();
+  for (long i = 0; i < part.rows(); ++i) {
+    const T* const src = d + (at.row + i) * src_cols + at.col;
+    std::memmove(d + i * cols, src, static_cast<std::size_t>(cols) * sizeof(T));
+  }
+  // The cells kept are the block's start: seen as one column (same size, nothing moves), the
+  // block shrinks in place (a row-major array that keeps its columns is reallocated, not
+  // copied), then is seen as the part's rows and columns.
+  const long cells = part.rows() * cols;
+  a.resize(a.size(), 1);
+  a.conservativeResize(cells, 1);
+  a.resize(part.rows(), part.cols());
+  grid = BasicGrid<T>(part, std::move(a));
 }
 
 template <typename T>
@@ -584,6 +611,10 @@ Grid crop(const Grid& grid, const GridGeometry& part) { return crop<std::int32_t
 WeightGrid crop(const WeightGrid& grid, const GridGeometry& part) {
   return crop<float>(grid, part);
 }
+
+void cropInPlace(Grid& grid, const GridGeometry& part) { cropInPlace<std::int32_t>(grid, part); }
+
+void cropInPlace(WeightGrid& grid, const GridGeometry& part) { cropInPlace<float>(grid, part); }
 
 Grid growToInclude(const Grid& grid, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {
   return grow(grid, lo, hi, kUnknown);

@@ -415,10 +415,10 @@ const GlobalMap& Session::Impl::shown(detail::FusionSlot& slot) {
 
 void Session::Impl::settleMaps() {
   if (!map_extent) return;
-  // One map after the other: each crop can take the memory the previous map's storage freed.
+  // In place: the storage shrinks to the extent, and what it frees serves the outputs' buffers.
   const GridGeometry& extent = *map_extent;
   const auto settle = [&](auto& g) {
-    if (!(g.geometry() == extent)) g = crop(g, extent);
+    if (!(g.geometry() == extent)) cropInPlace(g, extent);
   };
   for (auto& s : sensors) settle(s.global);
   for (auto& f : fusions) {

@@ -110,6 +110,10 @@ GRIDFUSE_API void pasteWithLayers(Grid& global, std::span<WeightGrid* const> glo
 /// `cellOffset(grid.geometry(), part)` places it.
 [[nodiscard]] GRIDFUSE_API Grid crop(const Grid& grid, const GridGeometry& part);
 [[nodiscard]] GRIDFUSE_API WeightGrid crop(const WeightGrid& grid, const GridGeometry& part);
+/// `grid = crop(grid, part)` without a second buffer: the cells kept are moved to the front of
+/// the grid's storage, which then shrinks in place. @throws Error as crop (`grid` unchanged).
+GRIDFUSE_API void cropInPlace(Grid& grid, const GridGeometry& part);
+GRIDFUSE_API void cropInPlace(WeightGrid& grid, const GridGeometry& part);
 
 /// A copy of `grid` enlarged (never shrunk) so that it covers the box [lo, hi] [cm]; the new
 /// origin stays on the old cell lattice, existing cells keep their values and new cells are
