@@ -5,7 +5,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
+#include <random>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -247,6 +249,59 @@ TEST(Csv, WeightsOfTheLongestFormFillALargeMap) {
   for (int i = 0; i + 1 < w.rows(); ++i) expected += row + '\n';
   expected += row.substr(0, row.size() - 14) + "0.25\n";
   EXPECT_EQ(weightCsv(w), expected);
+}
+
+TEST(Csv, FilesHoldTheTextWrittenInPieces) {
+  // Texts of several pieces (1 MiB each) and of one, a row longer than a piece, and the files
+  // equal to the texts.
+  const auto dir = std::filesystem::temp_directory_path() / "gridfuse_csv_file_test";
+  std::filesystem::remove_all(dir);
+  std::mt19937 rng(3);
+  Grid counts(GridGeometry(900, 700, 5, {0, 0}));
+  for (long c = 0; c < counts.data().size(); ++c) {
+    counts.data().data()[c] = std::uniform_int_distribution<std::int32_t>(-1, 40)(rng);
+  }
+  WeightGrid weights(GridGeometry(300, 400, 5, {0, 0}), 0.5f);
+  for (long c = 0; c < weights.data().size(); c += 7) {
+    weights.data().data()[c] = std::uniform_real_distribution<float>(0, 1)(rng);
+  }
+  const WeightGrid wide(GridGeometry(2, 80000, 5, {0, 0}), -1.17549435e-38f);
+  const Grid one(GridGeometry(1, 1, 5, {0, 0}), 7);
+  const auto slurp = [](const std::filesystem::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  writeGridCsvFile(dir / "counts.csv", counts);
+  writeGridCsvFile(dir / "one.csv", one);
+  writeWeightCsvFile(dir / "weights.csv", weights);
+  writeWeightCsvFile(dir / "wide.csv", wide);
+  EXPECT_GT(gridCsv(counts).size(), 1u << 20);  // more than one piece
+  EXPECT_EQ(slurp(dir / "counts.csv"), gridCsv(counts));
+  EXPECT_EQ(slurp(dir / "one.csv"), "7\n");
+  EXPECT_EQ(slurp(dir / "weights.csv"), weightCsv(weights));
+  EXPECT_EQ(slurp(dir / "wide.csv"), weightCsv(wide));
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) files += e.is_regular_file();
+  EXPECT_EQ(files, 4);  // no temporary file left
+  std::filesystem::remove_all(dir);
+}
+
+TEST(AtomicWrite, AFileNotCommittedLeavesNothing) {
+  const auto dir = std::filesystem::temp_directory_path() / "gridfuse_atomic_writer_test";
+  std::filesystem::remove_all(dir);
+  {
+    AtomicFileWriter out(dir / "a.csv");
+    out.write("1,2\n");
+  }  // an error on the way: not committed
+  EXPECT_TRUE(std::filesystem::is_empty(dir));
+  {
+    AtomicFileWriter out(dir / "a.csv");
+    out.write("1,2\n");
+    out.write("3,4\n");
+    out.commit();
+  }
+  EXPECT_EQ(readWholeFile(dir / "a.csv"), "1,2\n3,4\n");
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Csv, MalformedInputNamesTheLine) {

@@ -4,6 +4,7 @@
 
 #include <fstream>
 #include <system_error>
+#include <utility>
 
 #include "gridfuse/error.hpp"
 
@@ -11,28 +12,42 @@ namespace gridfuse {
 
 namespace fs = std::filesystem;
 
-void writeFileAtomic(const fs::path& path, const std::string& content) {
+AtomicFileWriter::AtomicFileWriter(fs::path path) : path_(std::move(path)) {
   std::error_code ec;
-  if (path.has_parent_path()) fs::create_directories(path.parent_path(), ec);
-  if (ec) throw Error("cannot create folder " + path.parent_path().string() + ": " + ec.message());
-  fs::path tmp = path;
-  tmp += ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error("cannot write " + tmp.string());
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
-    out.flush();
-    if (!out) {
-      out.close();
-      fs::remove(tmp, ec);
-      throw Error("cannot write " + tmp.string() + " (disk full?)");
-    }
-  }
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw Error("cannot rename " + tmp.string() + " to " + path.string());
-  }
+  if (path_.has_parent_path()) fs::create_directories(path_.parent_path(), ec);
+  if (ec) throw Error("cannot create folder " + path_.parent_path().string() + ": " + ec.message());
+  tmp_ = path_;
+  tmp_ += ".tmp." + std::to_string(::getpid());
+  out_.open(tmp_, std::ios::binary | std::ios::trunc);
+  if (!out_) throw Error("cannot write " + tmp_.string());
+}
+
+AtomicFileWriter::~AtomicFileWriter() {
+  if (committed_) return;
+  out_.close();
+  std::error_code ec;
+  fs::remove(tmp_, ec);
+}
+
+void AtomicFileWriter::write(std::string_view bytes) {
+  out_.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  if (!out_) throw Error("cannot write " + tmp_.string() + " (disk full?)");
+}
+
+void AtomicFileWriter::commit() {
+  out_.flush();
+  out_.close();
+  if (!out_) throw Error("cannot write " + tmp_.string() + " (disk full?)");
+  std::error_code ec;
+  fs::rename(tmp_, path_, ec);
+  if (ec) throw Error("cannot rename " + tmp_.string() + " to " + path_.string());
+  committed_ = true;
+}
+
+void writeFileAtomic(const fs::path& path, const std::string& content) {
+  AtomicFileWriter out(path);
+  out.write(content);
+  out.commit();
 }
 
 void checkReadableFile(const fs::path& path, const std::string& what) {

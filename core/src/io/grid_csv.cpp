@@ -8,6 +8,7 @@
 #include <istream>
 #include <ostream>
 #include <sstream>
+#include <string_view>
 #include <vector>
 
 #include "gridfuse/error.hpp"
@@ -18,29 +19,52 @@ namespace gridfuse {
 
 namespace {
 
-// The rows of `grid` as CSV lines; `format(value, at)` writes a value of at most `max_chars`
-// characters at `at` and returns its end. Each row is formatted in a buffer kept from row to row
-// and then appended: formatted in place at the text's end, the room for its longest form was
-// zero-filled first, a pass over cold memory several times the text's size.
-template <typename T, typename Format>
-std::string csvText(const BasicGrid<T>& grid, std::size_t max_chars, Format&& format,
-                    std::size_t size) {
+// The rows of `grid` as CSV lines, handed to `take(begin, end)` in pieces of about 1 MiB;
+// `format(value, at)` writes a value of at most `max_chars` characters at `at` and returns its
+// end. The rows are formatted into one buffer kept for the whole grid, so a piece is still in
+// the cache when it is copied on.
+template <typename T, typename Format, typename Take>
+void csvPieces(const BasicGrid<T>& grid, std::size_t max_chars, Format&& format, Take&& take) {
+  constexpr std::size_t kPiece = std::size_t{1} << 20;
   const auto cols = static_cast<std::size_t>(grid.cols());
-  std::vector<char> line(cols * (max_chars + 1) + 1);
-  std::string out;
-  out.reserve(size);
-  adviseHugePages(out.data(), out.capacity());
+  std::vector<char> buffer(kPiece + cols * (max_chars + 1) + 1);
+  char* const begin = buffer.data();
+  char* p = begin;
   for (int i = 0; i < grid.rows(); ++i) {
-    char* p = line.data();
     const T* const row = grid.data().data() + static_cast<long>(i) * grid.cols();
     for (std::size_t j = 0; j < cols; ++j) {
       if (j != 0) *p++ = ',';
       p = format(row[j], p);
     }
     *p++ = '\n';
-    out.append(line.data(), p);
+    if (static_cast<std::size_t>(p - begin) >= kPiece) {
+      take(begin, p);
+      p = begin;
+    }
   }
+  if (p != begin) take(begin, p);
+}
+
+// The whole text, in a string of `size` reserved characters.
+template <typename T, typename Format>
+std::string csvText(const BasicGrid<T>& grid, std::size_t max_chars, Format&& format,
+                    std::size_t size) {
+  std::string out;
+  out.reserve(size);
+  adviseHugePages(out.data(), out.capacity());
+  csvPieces(grid, max_chars, format, [&](const char* b, const char* e) { out.append(b, e); });
   return out;
+}
+
+// The text written to `path` piece by piece (never whole in memory), as writeFileAtomic does.
+template <typename T, typename Format>
+void csvFile(const std::filesystem::path& path, const BasicGrid<T>& grid, std::size_t max_chars,
+             Format&& format) {
+  AtomicFileWriter out(path);
+  csvPieces(grid, max_chars, format, [&](const char* b, const char* e) {
+    out.write(std::string_view(b, static_cast<std::size_t>(e - b)));
+  });
+  out.commit();
 }
 
 constexpr std::size_t kMaxCountChars = 11;  // -2147483648
@@ -72,26 +96,42 @@ std::size_t countCsvSize(const Grid& grid) {
 
 void writeCsv(std::ostream& out, const Grid& grid) { out << gridCsv(grid); }
 
-std::string weightCsv(const WeightGrid& grid) {
-  // The shortest text that reads back as the same float; a map holds few distinct values (most
-  // cells keep the neutral one), so the text of the last value met is kept and copied.
-  constexpr std::size_t kMaxChars = 16;  // -1.17549435e-38 is 15
-  std::uint32_t last_bits = 0;
-  char last[kMaxChars];
-  std::size_t last_len = 0;
-  const auto format = [&](float v, char* at) {
+namespace {
+
+// The shortest text that reads back as the same float; a map holds few distinct values (most
+// cells keep the neutral one), so the text of the last value met is kept and copied.
+constexpr std::size_t kMaxWeightChars = 16;  // -1.17549435e-38 is 15
+
+class WeightFormat {
+ public:
+  char* operator()(float v, char* at) {
     const auto bits = std::bit_cast<std::uint32_t>(v);
-    if (last_len == 0 || bits != last_bits) {
-      last_len = static_cast<std::size_t>(std::to_chars(last, last + kMaxChars, v).ptr - last);
-      last_bits = bits;
+    if (last_len_ == 0 || bits != last_bits_) {
+      last_len_ =
+          static_cast<std::size_t>(std::to_chars(last_, last_ + kMaxWeightChars, v).ptr - last_);
+      last_bits_ = bits;
     }
-    std::memcpy(at, last, kMaxChars);  // fixed length: one copy, the rest overwritten later
-    return at + last_len;
-  };
+    std::memcpy(at, last_, kMaxWeightChars);  // fixed length: one copy, the rest overwritten later
+    return at + last_len_;
+  }
+
+ private:
+  std::uint32_t last_bits_ = 0;
+  char last_[kMaxWeightChars] = {};
+  std::size_t last_len_ = 0;
+};
+
+}  // namespace
+
+std::string weightCsv(const WeightGrid& grid) {
   // Room for the longest form of every value: the pages of the room left unused are never
   // touched (the text's length is not counted first, which would format every value twice).
-  return csvText(grid, kMaxChars, format,
-                 static_cast<std::size_t>(grid.data().size()) * (kMaxChars + 1));
+  return csvText(grid, kMaxWeightChars, WeightFormat(),
+                 static_cast<std::size_t>(grid.data().size()) * (kMaxWeightChars + 1));
+}
+
+void writeWeightCsvFile(const std::filesystem::path& path, const WeightGrid& grid) {
+  csvFile(path, grid, kMaxWeightChars, WeightFormat());
 }
 
 Grid::Array readCsvArray(std::istream& in, const std::string& source) {
@@ -146,6 +186,10 @@ std::string gridCsv(const Grid& grid) {
   // Straight into the string: through a string stream, a map's text was copied as the stream's
   // buffer doubled and once more at the end.
   return csvText(grid, kMaxCountChars, formatCount, countCsvSize(grid));
+}
+
+void writeGridCsvFile(const std::filesystem::path& path, const Grid& grid) {
+  csvFile(path, grid, kMaxCountChars, formatCount);
 }
 
 }  // namespace gridfuse

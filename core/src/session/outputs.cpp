@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include "gridfuse/error.hpp"
 #include "gridfuse/io/atomic_file.hpp"
@@ -63,7 +64,7 @@ namespace {
 
 // A decision map's map_server pair (trinary) and CSV, as `base`.{pgm,yaml,csv}.
 void writeMap(const Grid& g, const fs::path& base, bool csv, bool pgm) {
-  if (csv) writeFileAtomic(base.string() + ".csv", gridCsv(g));
+  if (csv) writeGridCsvFile(base.string() + ".csv", g);
   if (pgm) {
     writeFileAtomic(base.string() + ".pgm", encodeMapPgm(g));
     writeFileAtomic(base.string() + ".yaml",
@@ -98,8 +99,11 @@ void writeSessionData(const Session& session, const fs::path& out, TaskPool* poo
       jobs.emplace_back([&, f] {
         const std::string name = f + "." + layerFileName(l);
         const fs::path base = out / "global" / name;
-        const WeightGrid values = layerProbability(l);
-        if (csv) writeFileAtomic(base.string() + ".csv", weightCsv(values));
+        // Only a log-odds layer is turned into probabilities; the others are written as they are.
+        std::optional<WeightGrid> probability;
+        const WeightGrid& values =
+            l.kind == Layer::Kind::kLogOdds ? probability.emplace(layerProbability(l)) : l.grid;
+        if (csv) writeWeightCsvFile(base.string() + ".csv", values);
         if (pgm && l.kind != Layer::Kind::kFraction) {
           writeFileAtomic(base.string() + ".pgm", encodeProbabilityPgm(values));
           writeFileAtomic(base.string() + ".yaml",
@@ -115,7 +119,7 @@ void writeSessionData(const Session& session, const fs::path& out, TaskPool* poo
   for (const std::string& s : session.sensorNames())
     jobs.emplace_back([&, s] { writeMap(session.sensorGlobal(s), out / "ls" / s, csv, pgm); });
   if (const auto truth = evaluationTruth(c)) {
-    jobs.emplace_back([&out, t = *truth] { writeFileAtomic(out / "truth.csv", gridCsv(t)); });
+    jobs.emplace_back([&out, t = *truth] { writeGridCsvFile(out / "truth.csv", t); });
   }
   TaskPool one(1);
   (pool != nullptr ? *pool : one).run(jobs);
@@ -132,9 +136,9 @@ std::function<void(const CycleView&)> cycleWriter(fs::path out,
     std::snprintf(dir, sizeof dir, "%04d", v.cycle);
     const fs::path d = out / "cycles" / dir;
     for (const auto& [name, grid] : v.fused)
-      writeFileAtomic(d / ("fused_" + name + ".csv"), gridCsv(*grid));
+      writeGridCsvFile(d / ("fused_" + name + ".csv"), *grid);
     for (std::size_t k = 0; k < v.inputs.size(); ++k)
-      writeFileAtomic(d / ("ls_" + names[k] + ".csv"), gridCsv(v.inputs[k]));
+      writeGridCsvFile(d / ("ls_" + names[k] + ".csv"), v.inputs[k]);
   };
 }
 

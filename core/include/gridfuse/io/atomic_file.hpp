@@ -1,7 +1,9 @@
 #pragma once
 
 #include <filesystem>
+#include <fstream>
 #include <string>
+#include <string_view>
 
 #include "gridfuse/export.hpp"
 
@@ -10,6 +12,28 @@ namespace gridfuse {
 /// Writes `content` to `path` via a temporary file in the same folder and a rename, so readers
 /// never see a half-written file. Creates parent folders. @throws Error on I/O failure.
 GRIDFUSE_API void writeFileAtomic(const std::filesystem::path& path, const std::string& content);
+
+/// A file written in pieces the way writeFileAtomic writes it: into a temporary file beside
+/// `path`, renamed to `path` by `commit()`. Destroyed without `commit()` (an error on the way),
+/// it removes the temporary file, so a partial file never looks complete. @throws Error on I/O
+/// failure, from every member but the destructor.
+class GRIDFUSE_API AtomicFileWriter {
+ public:
+  /// Creates the parent folders and the temporary file.
+  explicit AtomicFileWriter(std::filesystem::path path);
+  AtomicFileWriter(const AtomicFileWriter&) = delete;
+  AtomicFileWriter& operator=(const AtomicFileWriter&) = delete;
+  ~AtomicFileWriter();
+
+  void write(std::string_view bytes);
+  /// Flushes, closes and renames the file into place.
+  void commit();
+
+ private:
+  std::filesystem::path path_, tmp_;
+  std::ofstream out_;
+  bool committed_ = false;
+};
 
 /// Copies `from` to `to` as writeFileAtomic does. @throws Error as readWholeFile and
 /// writeFileAtomic.

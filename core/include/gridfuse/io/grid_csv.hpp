@@ -24,4 +24,10 @@ GRIDFUSE_API std::string gridCsv(const Grid& grid);
 /// the same float per cell.
 GRIDFUSE_API std::string weightCsv(const WeightGrid& grid);
 
+/// Writes `gridCsv(grid)` to `path` as writeFileAtomic does, in pieces: the text is never whole
+/// in memory. @throws Error as writeFileAtomic.
+GRIDFUSE_API void writeGridCsvFile(const std::filesystem::path& path, const Grid& grid);
+/// Writes `weightCsv(grid)` to `path` likewise.
+GRIDFUSE_API void writeWeightCsvFile(const std::filesystem::path& path, const WeightGrid& grid);
+
 }  // namespace gridfuse
