@@ -15,9 +15,11 @@ namespace gridfuse {
 /// The kernel backs a 2 MiB span with one page only if all of it was advised and none of it has
 /// been written yet. The allocator writes its bookkeeping just past a block when it carves the
 /// block from the top of the heap, before the caller can advise it; so the advice covers the
-/// spans the buffer touches and the 32 MiB after them, where the next blocks will be carved.
-/// Buffers under 2 MiB are left alone. Advice only: whatever the kernel does with it, the memory
-/// holds the same bytes (Linux; elsewhere this does nothing).
+/// spans the buffer touches and the 32 MiB after them, where the next blocks will be carved (in a
+/// program that has the heap grow ahead, `keepFreedMapsInTheHeap`; in another, whatever lies
+/// there may be backed by huge pages too). Buffers under 2 MiB are left alone. Advice only:
+/// whatever the kernel does with it, the memory holds the same bytes (Linux; elsewhere this does
+/// nothing).
 GRIDFUSE_API void adviseHugePages(void* data, std::size_t bytes) noexcept;
 
 }  // namespace gridfuse
