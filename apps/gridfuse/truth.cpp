@@ -41,7 +41,7 @@ class TruthCommand final : public Command {
         writeFileAtomic(pgm, encodeMapPgm(t));
         writeFileAtomic(out, mapServerYaml(t.geometry(), pgm.filename().string()));
       } else {
-        writeFileAtomic(out, gridCsv(t));
+        writeGridCsvFile(out, t);
       }
     }
     return emit({{"rows", t.rows()},

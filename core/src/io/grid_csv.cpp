@@ -12,7 +12,6 @@
 #include <vector>
 
 #include "gridfuse/error.hpp"
-#include "gridfuse/grid/huge_pages.hpp"
 #include "gridfuse/io/atomic_file.hpp"
 
 namespace gridfuse {
@@ -45,13 +44,10 @@ void csvPieces(const BasicGrid<T>& grid, std::size_t max_chars, Format&& format,
   if (p != begin) take(begin, p);
 }
 
-// The whole text, in a string of `size` reserved characters.
+// The whole text, in one string.
 template <typename T, typename Format>
-std::string csvText(const BasicGrid<T>& grid, std::size_t max_chars, Format&& format,
-                    std::size_t size) {
+std::string csvText(const BasicGrid<T>& grid, std::size_t max_chars, Format&& format) {
   std::string out;
-  out.reserve(size);
-  adviseHugePages(out.data(), out.capacity());
   csvPieces(grid, max_chars, format, [&](const char* b, const char* e) { out.append(b, e); });
   return out;
 }
@@ -72,31 +68,6 @@ constexpr std::size_t kMaxCountChars = 11;  // -2147483648
 char* formatCount(std::int32_t v, char* at) {
   return std::to_chars(at, at + kMaxCountChars, v).ptr;
 }
-
-// The length of `grid`'s CSV text: one pass over the cells, so that the text is made in a buffer
-// of its size (grown by doubling, a map's text was copied once more into fresh memory).
-std::size_t countCsvSize(const Grid& grid) {
-  std::size_t chars = static_cast<std::size_t>(grid.data().size());  // a ',' or '\n' per cell
-  const std::int32_t* const d = grid.data().data();
-  for (long c = 0; c < grid.data().size(); ++c) {
-    const std::int32_t v = d[c];
-    if (v == 0) {
-      chars += 1;
-    } else if (v == kFree) {
-      chars += 2;
-    } else {
-      char text[kMaxCountChars];
-      chars += static_cast<std::size_t>(std::to_chars(text, text + kMaxCountChars, v).ptr - text);
-    }
-  }
-  return chars;
-}
-
-}  // namespace
-
-void writeCsv(std::ostream& out, const Grid& grid) { out << gridCsv(grid); }
-
-namespace {
 
 // The shortest text that reads back as the same float; a map holds few distinct values (most
 // cells keep the neutral one), so the text of the last value met is kept and copied.
@@ -123,11 +94,14 @@ class WeightFormat {
 
 }  // namespace
 
+void writeCsv(std::ostream& out, const Grid& grid) {
+  csvPieces(grid, kMaxCountChars, formatCount, [&](const char* b, const char* e) {
+    out.write(b, static_cast<std::streamsize>(e - b));
+  });
+}
+
 std::string weightCsv(const WeightGrid& grid) {
-  // Room for the longest form of every value: the pages of the room left unused are never
-  // touched (the text's length is not counted first, which would format every value twice).
-  return csvText(grid, kMaxWeightChars, WeightFormat(),
-                 static_cast<std::size_t>(grid.data().size()) * (kMaxWeightChars + 1));
+  return csvText(grid, kMaxWeightChars, WeightFormat());
 }
 
 void writeWeightCsvFile(const std::filesystem::path& path, const WeightGrid& grid) {
@@ -182,11 +156,7 @@ Grid::Array readCsvFile(const std::filesystem::path& path) {
   return readCsvArray(in, path.string());
 }
 
-std::string gridCsv(const Grid& grid) {
-  // Straight into the string: through a string stream, a map's text was copied as the stream's
-  // buffer doubled and once more at the end.
-  return csvText(grid, kMaxCountChars, formatCount, countCsvSize(grid));
-}
+std::string gridCsv(const Grid& grid) { return csvText(grid, kMaxCountChars, formatCount); }
 
 void writeGridCsvFile(const std::filesystem::path& path, const Grid& grid) {
   csvFile(path, grid, kMaxCountChars, formatCount);

@@ -208,10 +208,12 @@ bool Session::step(const RunOptions& options) {
     st.pool = std::make_unique<TaskPool>(options.threads);
     st.fresh.assign(im.sensors.size(), 0);
     st.progress = std::make_shared<Progress>(options.progress);
-    const std::string pose_driver = pose_channel_.substr(0, pose_channel_.find('/'));
-    for (const auto& d : im.drivers) {
-      if (d.inst.cfg.name == pose_driver)
-        st.pose_box = d.inst.call("poseBox", [](Driver& p) { return p.poseBox(); });
+    if (config_.global_auto) {  // only maps that grow have use for where the robot will go
+      const std::string pose_driver = pose_channel_.substr(0, pose_channel_.find('/'));
+      for (const auto& d : im.drivers) {
+        if (d.inst.cfg.name == pose_driver)
+          st.pose_box = d.inst.call("poseBox", [](Driver& p) { return p.poseBox(); });
+      }
     }
     im.path.clear();
     for (const auto& sink : im.sinks) sink->start();
