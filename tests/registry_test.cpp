@@ -202,7 +202,7 @@ TEST(Registry, DescribesParameters) {
   const PluginEntry& e = reg.find(PluginKind::kDriver, "test_fake_driver");
   EXPECT_EQ(e.info.kind, PluginKind::kDriver);
   EXPECT_EQ(e.info.version, "1.0.0");
-  ASSERT_EQ(e.info.params.size(), 7u);
+  ASSERT_EQ(e.info.params.size(), 8u);
   EXPECT_EQ(e.info.params[0].name, "period_s");
   EXPECT_EQ(e.info.params[0].unit, "s");
 }

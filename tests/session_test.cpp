@@ -367,26 +367,28 @@ TEST_F(SessionTest, AGrowingMapShowsItsExtentMidRunAndAtTheEnd) {
   EXPECT_EQ(s->sensorGlobal("LA").geometry(), s->fusedGlobal("F").geometry());
   // The fake sensor marks one cell at a fixed spot of each local grid: every pose leaves one.
   EXPECT_EQ((s->sensorGlobal("LA").data() > 0).count(), 300);
-  // A driver that says where its poses lie (Driver::poseBox) gets room for them at once; the
-  // maps are the same, with the true box, with one that leaves poses out, with one past the cell
-  // limit and with one more than 16 times the first storage's cells (both ignored).
+  // A driver that says where its poses will be (Driver::plannedPoses) gets room at once for the
+  // extent they will give the maps, exactly that when it names every pose; the maps are the same
+  // with every pose, with a plan that leaves poses out, with one that would pass the cell limit
+  // and with one more than 16 times the first storage's cells (both ignored).
   EXPECT_EQ(grown.first, 4);  // the first storage and three growths (the slack saved two)
-  struct Box {
-    const char* cm;
+  struct Plan {
+    const char* params;
     int allocations;  // of the maps' storage
   };
-  for (const Box& box :
-       {Box{"[0, 2990, 0, 0]", 1}, Box{"[0, 1000, 0, 0]", 3},
-        Box{"[-50000, 50000, -50000, 50000]", 4}, Box{"[0, 2990, -6000, 6000]", 4}}) {
+  for (const Plan& plan : {Plan{"planned: 300", 1}, Plan{"planned: 100", 3},
+                           Plan{"planned: 300, planned_extra_cm: [50000, 50000]", 4},
+                           Plan{"planned: 300, planned_extra_cm: [0, 9000, 0, -9000]", 4}}) {
     auto b = open(replace(yaml, "period_s: 1.0, count: 300",
-                          std::string("period_s: 1.0, count: 300, pose_box_cm: ") + box.cm));
+                          std::string("period_s: 1.0, count: 300, ") + plan.params));
     const RunResult rb = b->run({});
-    EXPECT_EQ(b->fusedGlobal("F"), s->fusedGlobal("F")) << box.cm;
-    EXPECT_EQ(b->sensorGlobal("LA"), s->sensorGlobal("LA")) << box.cm;
-    EXPECT_EQ(b->sensorGlobal("LB"), s->sensorGlobal("LB")) << box.cm;
-    const std::pair<int, long> with_box = storage(*b, rb);
-    EXPECT_EQ(with_box.first, box.allocations) << box.cm;
-    if (box.allocations == grown.first) EXPECT_EQ(with_box.second, grown.second) << box.cm;
+    EXPECT_EQ(b->fusedGlobal("F"), s->fusedGlobal("F")) << plan.params;
+    EXPECT_EQ(b->sensorGlobal("LA"), s->sensorGlobal("LA")) << plan.params;
+    EXPECT_EQ(b->sensorGlobal("LB"), s->sensorGlobal("LB")) << plan.params;
+    const std::pair<int, long> with_plan = storage(*b, rb);
+    EXPECT_EQ(with_plan.first, plan.allocations) << plan.params;
+    if (plan.allocations == 1) EXPECT_EQ(with_plan.second, 738 * 248) << plan.params;
+    if (plan.allocations == grown.first) EXPECT_EQ(with_plan.second, grown.second) << plan.params;
   }
 }
 

@@ -2,6 +2,8 @@
 // one-beam "scan" every `period_s`, for `count` readings.
 #include <gridfuse/plugin/api.hpp>
 
+#include <algorithm>
+
 namespace {
 
 class FakeDriver final : public gridfuse::Driver {
@@ -16,7 +18,7 @@ class FakeDriver final : public gridfuse::Driver {
   }
   void step(gridfuse::DriverOutput& out) override {
     const double t = *nextTime();
-    gridfuse::Pose2D pose{speed_ * t, 0.0, yaw_, t};
+    gridfuse::Pose2D pose{speed_ * t, 0.0, yaw_, t};  // as plannedPoses() has it
     out.publish("pose", pose);
     gridfuse::RangeScan scan;
     scan.pose = pose;
@@ -26,9 +28,15 @@ class FakeDriver final : public gridfuse::Driver {
     ++n_;
   }
   gridfuse::DriverStats stats() const override { return {static_cast<std::uint64_t>(n_), 3, 0}; }
-  std::optional<std::array<double, 4>> poseBox() const override {
-    if (box_.size() != 4) return std::nullopt;
-    return std::array<double, 4>{box_[0], box_[1], box_[2], box_[3]};
+  std::vector<gridfuse::Pose2D> plannedPoses() const override {
+    std::vector<gridfuse::Pose2D> poses;
+    for (long k = 0; k < std::min(planned_, count_); ++k) {
+      const double t = offset_ + period_ * static_cast<double>(k);
+      poses.push_back({speed_ * t, 0.0, yaw_, t});
+    }
+    for (std::size_t k = 0; k + 1 < extra_.size(); k += 2)
+      poses.push_back({extra_[k], extra_[k + 1], yaw_, 0.0});
+    return poses;
   }
 
  protected:
@@ -39,13 +47,14 @@ class FakeDriver final : public gridfuse::Driver {
     count_ = p.integer("count");
     range_ = p.number("range_cm");
     yaw_ = gridfuse::degToRad(p.number("yaw_deg"));
-    box_ = p.numbers("pose_box_cm");
+    planned_ = p.integer("planned");
+    extra_ = p.numbers("planned_extra_cm");
   }
 
  private:
   double period_ = 1, offset_ = 0, speed_ = 10, range_ = 50, yaw_ = 0;
-  long count_ = 10, n_ = 0;
-  std::vector<double> box_;
+  long count_ = 10, n_ = 0, planned_ = 0;
+  std::vector<double> extra_;
 };
 
 gridfuse::PluginInfo info() {
@@ -86,12 +95,17 @@ gridfuse::PluginInfo info() {
                       .unit = "deg",
                       .default_value = "0",
                       .description = "constant heading"},
-                     {.name = "pose_box_cm",
+                     {.name = "planned",
+                      .type = ParamType::kInt,
+                      .default_value = "0",
+                      .min = 0,
+                      .description = "how many of its poses, from the first, plannedPoses() gives"},
+                     {.name = "planned_extra_cm",
                       .type = ParamType::kNumberList,
                       .unit = "cm",
                       .default_value = "[]",
-                      .description = "what poseBox() says (x min, x max, y min, y max); empty: "
-                                     "nothing"}}};
+                      .description = "more poses plannedPoses() gives after those (x, y pairs, at "
+                                     "the heading), poses the robot never takes"}}};
 }
 
 }  // namespace

@@ -19,9 +19,38 @@ namespace {
 
 // How far a growing map's storage runs ahead of its extent: a fraction of the extent's size.
 constexpr double kStorageSlack = 0.25;
-// A driver's pose box is taken for the first storage only if that holds at most this many times
-// the cells the first storage would have without it.
-constexpr double kPoseBoxMaxCells = 16;
+// The box of the pose driver's planned footprints is taken for the first storage only if that
+// holds at most this many times the cells the first storage would have without it.
+constexpr double kPlannedBoxMaxCells = 16;
+// How far a growing map's extent reaches beyond the footprint that made it grow [cm].
+constexpr double kExtentMarginCm = 500;
+
+// The first extent of a growing map: one cell, anchored on the cell lattice at the first
+// footprint's lower corner.
+GridGeometry firstExtent(const Eigen::Vector2d& footprint_lo, double cell_cm) {
+  return {1, 1, cell_cm, (footprint_lo / cell_cm).array().floor().matrix() * cell_cm};
+}
+
+// The box [cm] a growing map's extent must take in after a cycle whose local grid covers
+// `footprint`: none while the footprint lies within `extent`, else the footprint and the margin
+// beyond (from the first extent's corner when `extent` is empty).
+std::optional<std::pair<Eigen::Vector2d, Eigen::Vector2d>> extentGrowth(
+    const std::optional<GridGeometry>& extent,
+    const std::pair<Eigen::Vector2d, Eigen::Vector2d>& footprint, double cell_cm) {
+  Eigen::Vector2d lo = footprint.first;
+  const Eigen::Vector2d& hi = footprint.second;
+  if (extent) {
+    const GridGeometry& cur = *extent;
+    const Eigen::Vector2d end = cur.origin() + Eigen::Vector2d(cur.sizeXCm(), cur.sizeYCm());
+    const bool outside = lo.x() < cur.origin().x() || lo.y() < cur.origin().y() ||
+                         hi.x() > end.x() || hi.y() > end.y();
+    if (!outside) return std::nullopt;
+  } else {
+    lo = firstExtent(lo, cell_cm).origin();
+  }
+  const Eigen::Vector2d margin(kExtentMarginCm, kExtentMarginCm);
+  return std::pair<Eigen::Vector2d, Eigen::Vector2d>(lo - margin, hi + margin);
+}
 
 Grid applyFault(const Grid& g, const FaultConfig& f) {
   switch (f.mode) {
@@ -276,23 +305,15 @@ void Session::Impl::growGlobals(const SessionConfig& config, const detail::RunSt
   // of the extent on each side where it falls short, so that a building-sized map is reallocated a
   // few times instead of at every step. Readers see the extent (`shown`, `settleMaps`): the same
   // cells as maps grown step by step, since every map is pasted only within its footprint.
-  const Pose2D& pose = st.pose;
   const bool first = st.cycle == 0;
   const GridGeometry& lg = config.local_grid;
-  auto [lo, hi] = footprint(lg, pose);
-  if (!first) {
-    const GridGeometry& cur = *map_extent;
-    const Eigen::Vector2d end = cur.origin() + Eigen::Vector2d(cur.sizeXCm(), cur.sizeYCm());
-    const bool outside = lo.x() < cur.origin().x() || lo.y() < cur.origin().y() ||
-                         hi.x() > end.x() || hi.y() > end.y();
-    if (!outside) return;
-  }
-  const Eigen::Vector2d margin(500, 500);
+  const double c = sensors.front().global.geometry().cellCm();
+  const auto fp = footprint(lg, st.pose);
+  const auto growth = extentGrowth(first ? std::nullopt : map_extent, fp, c);
+  if (!growth) return;
+  const auto& [lo, hi] = *growth;
   if (first) {
-    // The first map is anchored on the cell lattice at the first footprint's corner.
-    const double c = sensors.front().global.geometry().cellCm();
-    lo = (lo / c).array().floor().matrix() * c;
-    const GridGeometry g0(1, 1, c, lo);
+    const GridGeometry g0 = firstExtent(fp.first, c);
     for (auto& s : sensors) s.global = Grid(g0);
     for (auto& f : fusions) {
       f.global.decision = Grid(g0);
@@ -300,8 +321,6 @@ void Session::Impl::growGlobals(const SessionConfig& config, const detail::RunSt
     }
     map_extent = g0;
   }
-  lo -= margin;
-  hi += margin;
   const auto limit = static_cast<double>(config.limits.max_map_cells);
   const Eigen::Vector2d extent_cells = grownCells(*map_extent, lo, hi);
   if (!(extent_cells.x() * extent_cells.y() <= limit)) {
@@ -329,8 +348,7 @@ void Session::Impl::growGlobals(const SessionConfig& config, const detail::RunSt
   if (cellOffset(stored, extent)) return;
   // The storage: the extent, and the slack (whole cells) on each side where the storage falls
   // short of it; without slack if that would pass the cell limit. The first, when the pose
-  // driver can tell where the robot will go, holds the footprints of all its poses.
-  const double c = extent.cellCm();
+  // driver can tell where the robot will go, is the extent its poses will give the maps.
   const Eigen::Vector2d& e_lo = extent.origin();
   const Eigen::Vector2d e_hi = e_lo + Eigen::Vector2d(extent.sizeXCm(), extent.sizeYCm());
   const Eigen::Vector2d s_lo = stored.origin();
@@ -350,26 +368,19 @@ void Session::Impl::growGlobals(const SessionConfig& config, const detail::RunSt
     return cells(from, to) <= limit;
   };
   if (!within(box_lo, box_hi)) box_lo = e_lo, box_hi = e_hi;
-  if (first && st.pose_box) {
-    // Room at once for every footprint the driver's poses can have: the box, the local grid's
-    // reach from the robot at any heading, the 5 m the extent grows beyond a footprint and two
-    // cells for the lattice.
-    double reach = 0;
-    const Eigen::Vector2d& o = lg.origin();
-    for (const Eigen::Vector2d& corner :
-         {o, Eigen::Vector2d(o + Eigen::Vector2d(lg.sizeXCm(), 0)),
-          Eigen::Vector2d(o + Eigen::Vector2d(0, lg.sizeYCm())),
-          Eigen::Vector2d(o + Eigen::Vector2d(lg.sizeXCm(), lg.sizeYCm()))}) {
-      reach = std::max(reach, corner.norm());
-    }
-    const std::array<double, 4>& b = *st.pose_box;
-    const double r = reach + margin.x() + 2 * c;
-    const Eigen::Vector2d lo_all = box_lo.cwiseMin(Eigen::Vector2d(b[0] - r, b[2] - r));
-    const Eigen::Vector2d hi_all = box_hi.cwiseMax(Eigen::Vector2d(b[1] + r, b[3] + r));
+  if (first && st.planned_extent) {
+    // Room at once for the extent the driver's planned poses will give the maps: that extent
+    // alone when it holds this one (the maps then never grow past it), else with this box.
+    const GridGeometry& p = *st.planned_extent;
+    const Eigen::Vector2d p_lo = p.origin(),
+                          p_hi = p_lo + Eigen::Vector2d(p.sizeXCm(), p.sizeYCm());
+    const bool holds = (p_lo.array() <= e_lo.array()).all() && (p_hi.array() >= e_hi.array()).all();
+    const Eigen::Vector2d lo_all = holds ? p_lo : box_lo.cwiseMin(p_lo);
+    const Eigen::Vector2d hi_all = holds ? p_hi : box_hi.cwiseMax(p_hi);
     // A box far larger than the first storage (a pose far off, a run ended long before the log
     // is) is not worth filling up front: the maps grow as the robot goes instead.
-    if (lo_all.allFinite() && hi_all.allFinite() && within(lo_all, hi_all) &&
-        cells(lo_all, hi_all) <= kPoseBoxMaxCells * cells(box_lo, box_hi)) {
+    if (within(lo_all, hi_all) &&
+        cells(lo_all, hi_all) <= kPlannedBoxMaxCells * cells(box_lo, box_hi)) {
       box_lo = lo_all;
       box_hi = hi_all;
     }
@@ -392,6 +403,25 @@ void Session::Impl::growGlobals(const SessionConfig& config, const detail::RunSt
       l.grid = growToInclude(l.grid, box_lo, box_hi, l.neutral);
     }
   });
+}
+
+std::optional<GridGeometry> Session::Impl::plannedExtent(const SessionConfig& config,
+                                                         const std::vector<Pose2D>& poses) const {
+  // The extent `growGlobals` would give the maps over a cycle at each of these poses; none past
+  // the cell limit.
+  const double c = sensors.front().global.geometry().cellCm();
+  const auto limit = static_cast<double>(config.limits.max_map_cells);
+  std::optional<GridGeometry> extent;
+  for (const Pose2D& pose : poses) {
+    const auto fp = footprint(config.local_grid, pose);
+    const auto growth = extentGrowth(extent, fp, c);
+    if (!growth) continue;
+    if (!extent) extent = firstExtent(fp.first, c);
+    const Eigen::Vector2d n = grownCells(*extent, growth->first, growth->second);
+    if (!(n.x() * n.y() <= limit)) return std::nullopt;
+    extent = grownGeometry(*extent, growth->first, growth->second);
+  }
+  return extent;
 }
 
 const Grid& Session::Impl::shown(detail::SensorSlot& slot) {

@@ -211,8 +211,10 @@ bool Session::step(const RunOptions& options) {
     if (config_.global_auto) {  // only maps that grow have use for where the robot will go
       const std::string pose_driver = pose_channel_.substr(0, pose_channel_.find('/'));
       for (const auto& d : im.drivers) {
-        if (d.inst.cfg.name == pose_driver)
-          st.pose_box = d.inst.call("poseBox", [](Driver& p) { return p.poseBox(); });
+        if (d.inst.cfg.name != pose_driver) continue;
+        const std::vector<Pose2D> poses =
+            d.inst.call("plannedPoses", [](Driver& p) { return p.plannedPoses(); });
+        st.planned_extent = im.plannedExtent(config_, poses);
       }
     }
     im.path.clear();

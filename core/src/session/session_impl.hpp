@@ -180,8 +180,9 @@ struct RunState {
   /// map that grows too large is blamed on.
   std::array<double, 4> pose_extent{};
   std::array<std::string, 4> pose_extent_where;
-  /// What the pose channel's driver says of every pose it will publish (`Driver::poseBox`).
-  std::optional<std::array<double, 4>> pose_box;
+  /// The extent the growing maps would reach over a cycle at every pose the pose channel's driver
+  /// says it will publish (`Driver::plannedPoses`), when it says (`Impl::plannedExtent`).
+  std::optional<GridGeometry> planned_extent;
   std::vector<Grid> inputs;         ///< this cycle's local grids, shifted and faulted
   std::vector<std::uint8_t> fresh;  ///< per sensor: a new local grid since the last cycle
   std::vector<CellWindow> windows;  ///< per sensor: `observedWindow` of its input (kept with it)
@@ -293,6 +294,8 @@ struct Session::Impl {
                                                   detail::RunState& state);
   void markFree(detail::RunState& state, std::size_t k, FusionOutput& fused) const;
   void growGlobals(const SessionConfig& config, const detail::RunState& state);
+  [[nodiscard]] std::optional<GridGeometry> plannedExtent(const SessionConfig& config,
+                                                          const std::vector<Pose2D>& poses) const;
   /// A map as readers see it: cropped to `map_extent` when the storage runs ahead of it.
   [[nodiscard]] const Grid& shown(detail::SensorSlot& slot);
   [[nodiscard]] const GlobalMap& shown(detail::FusionSlot& slot);

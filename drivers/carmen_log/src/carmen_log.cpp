@@ -367,8 +367,11 @@ Pose2D CarmenLogDriver::robotPose(const CarmenScan& s) const {
   return s.laser_pose;
 }
 
-std::optional<std::array<double, 4>> CarmenLogDriver::poseBox() const {
-  return boxOfPoses(log_.scans, [&](const CarmenScan& s) { return robotPose(s); });
+std::vector<Pose2D> CarmenLogDriver::plannedPoses() const {
+  std::vector<Pose2D> poses;
+  poses.reserve(log_.scans.size());
+  for (const CarmenScan& s : log_.scans) poses.push_back(robotPose(s));
+  return poses;
 }
 
 void CarmenLogDriver::step(DriverOutput& out) {

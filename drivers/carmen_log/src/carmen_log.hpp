@@ -89,7 +89,7 @@ class CarmenLogDriver final : public Driver {
     return options_.file.string() + ":" + std::to_string(where_);
   }
   /// The box of every scan's robot pose: the log is read whole when the driver is configured.
-  std::optional<std::array<double, 4>> poseBox() const override;
+  std::vector<Pose2D> plannedPoses() const override;
 
  protected:
   void onConfigure(const Params& params) override { load(parseCarmenLogOptions(params)); }

@@ -184,24 +184,23 @@ TEST(CarmenDriver, RealExcerpt) {
   for (const auto& v : c.laser) EXPECT_EQ(v.as<RangeScan>().ranges_cm.size(), 180u);
 }
 
-TEST(CarmenDriver, PoseBoxIsTheBoxOfEveryPublishedPose) {
+TEST(CarmenDriver, PlannedPosesAreEveryPublishedPose) {
   for (const char* source : {"laser", "odom_fields"}) {
     CarmenLogDriver d;
     d.configure(testing::contextFor(GridGeometry::centred(140, 240, 5)),
                 testing::paramsFrom(carmenLogInfo().params, "{file: '" GRIDFUSE_TEST_DATA
                                                             "/intel_excerpt.log', pose: " +
                                                                 std::string(source) + "}"));
-    const std::optional<std::array<double, 4>> box = d.poseBox();  // known before any step
+    const std::vector<Pose2D> planned = d.plannedPoses();  // known before any step
     Capture c;
     while (d.nextTime()) d.step(c);
-    ASSERT_TRUE(box) << source;
-    std::array<double, 4> seen{HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL};
-    for (const Pose2D& p : c.poses) {
-      seen = {std::min(seen[0], p.x), std::max(seen[1], p.x), std::min(seen[2], p.y),
-              std::max(seen[3], p.y)};
+    ASSERT_EQ(planned.size(), c.poses.size()) << source;
+    for (std::size_t k = 0; k < planned.size(); ++k) {
+      EXPECT_EQ(planned[k].x, c.poses[k].x) << source << " " << k;
+      EXPECT_EQ(planned[k].y, c.poses[k].y) << source << " " << k;
+      EXPECT_EQ(planned[k].yaw, c.poses[k].yaw) << source << " " << k;
     }
-    EXPECT_EQ(*box, seen) << source;
-    EXPECT_GT(seen[1] - seen[0], 100.0) << source;  // the excerpt's robot moves
+    EXPECT_GT(std::abs(c.poses.back().x - c.poses.front().x), 100.0) << source;  // it moves
   }
 }
 

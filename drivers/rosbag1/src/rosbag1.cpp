@@ -205,8 +205,11 @@ Pose2D RosBag1Driver::robotPose(const BagScan& s) const {
   return options_.use_map ? rosconv::poseAt(map_odom_, s.t, false).compose(robot) : robot;
 }
 
-std::optional<std::array<double, 4>> RosBag1Driver::poseBox() const {
-  return boxOfPoses(scans_, [&](const BagScan& s) { return robotPose(s); });
+std::vector<Pose2D> RosBag1Driver::plannedPoses() const {
+  std::vector<Pose2D> poses;
+  poses.reserve(scans_.size());
+  for (const BagScan& s : scans_) poses.push_back(robotPose(s));
+  return poses;
 }
 
 void RosBag1Driver::step(DriverOutput& out) {

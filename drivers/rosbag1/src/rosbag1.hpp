@@ -110,7 +110,7 @@ class RosBag1Driver final : public Driver {
            options_.scan_topic;
   }
   /// The box of every scan's robot pose: the bag is read whole when the driver is configured.
-  std::optional<std::array<double, 4>> poseBox() const override;
+  std::vector<Pose2D> plannedPoses() const override;
 
  protected:
   void onConfigure(const Params& params) override { load(parseRosBag1Options(params)); }

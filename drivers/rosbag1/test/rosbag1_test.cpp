@@ -113,17 +113,16 @@ TEST(RosBag1Driver, ReadsTheUobTrace) {
         testing::contextFor(GridGeometry::centred(140, 240, 5)),
         testing::paramsFrom(rosBag1Info().params,
                             "{file: '" + kBag + "', odom_topic: /odom, pose: " + pose + "}"));
-    const std::optional<std::array<double, 4>> box = d.poseBox();  // known before any step
+    const std::vector<Pose2D> planned = d.plannedPoses();  // known before any step
     Capture c;
     while (d.nextTime()) d.step(c);
     ASSERT_EQ(c.scans.size(), 958u) << pose;  // the README's count
-    std::array<double, 4> seen{HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL};
-    for (const Pose2D& p : c.poses) {
-      seen = {std::min(seen[0], p.x), std::max(seen[1], p.x), std::min(seen[2], p.y),
-              std::max(seen[3], p.y)};
+    ASSERT_EQ(planned.size(), c.poses.size()) << pose;
+    for (std::size_t k = 0; k < planned.size(); ++k) {
+      EXPECT_EQ(planned[k].x, c.poses[k].x) << pose << " " << k;
+      EXPECT_EQ(planned[k].y, c.poses[k].y) << pose << " " << k;
+      EXPECT_EQ(planned[k].yaw, c.poses[k].yaw) << pose << " " << k;
     }
-    ASSERT_TRUE(box) << pose;
-    EXPECT_EQ(*box, seen) << pose;
     EXPECT_EQ(c.scans[0].ranges_cm.size(), 726u);
     EXPECT_NEAR(c.scans[0].mount.x, 13.5, 1e-6);  // base_link → laser
     EXPECT_NEAR(c.scans[0].start_angle, -2.35619, 1e-5);

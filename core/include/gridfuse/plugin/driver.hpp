@@ -1,7 +1,5 @@
 #pragma once
 
-#include <algorithm>
-#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -72,14 +70,12 @@ class GRIDFUSE_API Driver {
   /// How much of its input the driver has replayed, 0 to 1, for progress displays; empty for
   /// live or endless inputs (optional).
   [[nodiscard]] virtual std::optional<double> progress() const { return std::nullopt; }
-  /// A box [cm] — x min, x max, y min, y max — holding every pose the driver will publish, when
-  /// it knows them in advance (a replay of a whole log); empty otherwise (optional). A session
-  /// whose global maps grow with the robot (`size: auto`) gives their storage that room once
-  /// instead of reallocating it as the robot moves; the maps themselves do not depend on it (a
-  /// pose outside only costs the reallocation the box saved).
-  [[nodiscard]] virtual std::optional<std::array<double, 4>> poseBox() const {
-    return std::nullopt;
-  }
+  /// Every pose the driver will publish on its pose channel, in order, when it knows them in
+  /// advance (a replay of a whole log); empty otherwise (optional). A session whose global maps
+  /// grow with the robot (`size: auto`) gives their storage room at once for the local grid at
+  /// each of these poses instead of reallocating it as the robot moves; the maps themselves do
+  /// not depend on it (a pose left out only costs the reallocation the list saved).
+  [[nodiscard]] virtual std::vector<Pose2D> plannedPoses() const { return {}; }
 
  protected:
   /// For plugins configured from Options directly (unit tests, embedding).
@@ -89,20 +85,5 @@ class GRIDFUSE_API Driver {
  private:
   PluginContext context_;
 };
-
-/// What `Driver::poseBox` gives for a driver that will publish the pose `pose_of(item)` for each
-/// of `items`: their box [cm] — x min, x max, y min, y max —, empty when there are none.
-template <typename Range, typename PoseOf>
-[[nodiscard]] std::optional<std::array<double, 4>> boxOfPoses(const Range& items,
-                                                              const PoseOf& pose_of) {
-  std::optional<std::array<double, 4>> box;
-  for (const auto& item : items) {
-    const Pose2D p = pose_of(item);
-    if (!box) box = {p.x, p.x, p.y, p.y};
-    std::array<double, 4>& b = *box;
-    b = {std::min(b[0], p.x), std::max(b[1], p.x), std::min(b[2], p.y), std::max(b[3], p.y)};
-  }
-  return box;
-}
 
 }  // namespace gridfuse
