@@ -1,6 +1,6 @@
 // One fusion cycle: shift the stale local grids to the current pose, apply the configured faults,
-// fuse with every algorithm, grow the global maps, paste, measure every sensor against every
-// fused map, publish the fused grids, tell the observers.
+// grow the global maps, fuse with every algorithm (and step the cycle's paste beside), paste,
+// measure every sensor against every fused map, publish the fused grids, tell the observers.
 
 #include <algorithm>
 #include <cmath>
@@ -149,17 +149,23 @@ void Session::Impl::runCycle(const SessionConfig& config, detail::RunState& st) 
   applyFaults(config, st);
   markObserved(st);
   FusionInput input{st.cycle, st.inputs, st.pose, st.fresh, true, st.windows};
-  std::vector<FusionOutput> fused = fuseAll(config.local_grid, input, st);
+  // The maps grow with the pose alone: before fusing, so that the plan can be stepped beside the
+  // fusions.
   if (config.global_auto) growGlobals(config, st);
   // A rotated paste is stepped once per cycle, for the cells some input observed, and replayed
-  // for every map (block pastes are cheaper stepped).
+  // for every map (block pastes are cheaper stepped). Its bands of global rows, one per thread,
+  // are tasks of the fusions' batch, after the fusions.
   const GridGeometry& global = sensors.front().global.geometry();
+  std::vector<FusionOutput> fused;
   std::optional<PastePlan> plan;
   if (!st.observed_window.empty() && !isBlockPaste(global, config.local_grid, st.pose)) {
-    // In one band of global rows per thread, side by side.
-    plan.emplace(global, config.local_grid, st.pose, st.observed_window, st.observed,
-                 static_cast<std::size_t>(st.pool->threads()),
-                 [&](std::size_t n, const auto& band) { st.pool->run(n, band); });
+    const auto bands = static_cast<std::size_t>(st.pool->threads());
+    plan.emplace(global, config.local_grid, st.pose, st.observed_window, st.observed, bands,
+                 [&](std::size_t n, const auto& band) {
+                   fused = fuseAll(config.local_grid, input, st, {n, band});
+                 });
+  } else {
+    fused = fuseAll(config.local_grid, input, st, {});
   }
   input.paste = plan ? &*plan : nullptr;
   pasteAndMeasure(config, input, fused, st);
@@ -244,14 +250,21 @@ void Session::Impl::applyFaults(const SessionConfig& config, detail::RunState& s
 }
 
 std::vector<FusionOutput> Session::Impl::fuseAll(const GridGeometry& local,
-                                                 const FusionInput& input, detail::RunState& st) {
+                                                 const FusionInput& input, detail::RunState& st,
+                                                 const ExtraTasks& extra) {
   const std::size_t n = fusions.size(), sensors_n = st.inputs.size();
   std::vector<std::optional<FusionOutput>> done(n);
   st.fused_within.assign(n, -1);
   st.fused_occupied.assign(n, -1);
   st.occupied.resize(sensors_n);
-  st.pool->run(n + sensors_n, [&](std::size_t t) {
+  // The fusions first (the longest tasks), then the extra tasks, then the inputs' cells.
+  st.pool->run(n + extra.count + sensors_n, [&](std::size_t t) {
+    if (t >= n && t < n + extra.count) {
+      extra.run(t - n);
+      return;
+    }
     if (t >= n) {
+      t -= extra.count;
       // Both measures read a sensor only where it is occupied: its cells, from the rows of its
       // observed window.
       const std::size_t k = t - n;

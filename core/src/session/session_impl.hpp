@@ -8,6 +8,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -283,15 +284,21 @@ struct Session::Impl {
                                                            const Reading& reading,
                                                            const GridGeometry& local, double time);
 
-  // One fusion cycle (cycle.cpp): shift → faults → fuse → grow → paste and measure.
+  // One fusion cycle (cycle.cpp): shift → faults → grow → fuse and plan → paste and measure.
   void runCycle(const SessionConfig& config, detail::RunState& state);
   void shiftInputs(const GridGeometry& local, const Pose2D& pose, detail::RunState& state);
   void applyFaults(const SessionConfig& config, detail::RunState& state) const;
+  /// Tasks run in a batch beside others: `run(k)` for each k < `count`.
+  struct ExtraTasks {
+    std::size_t count = 0;
+    std::function<void(std::size_t)> run;
+  };
   /// Fuses with every algorithm, marks the free cells of each fused grid that needs it, and
-  /// lists each input's occupied cells: one task per algorithm and per input.
+  /// lists each input's occupied cells: one task per algorithm and per input, in one batch with
+  /// `extra` (which must not touch what these do).
   [[nodiscard]] std::vector<FusionOutput> fuseAll(const GridGeometry& local,
-                                                  const FusionInput& input,
-                                                  detail::RunState& state);
+                                                  const FusionInput& input, detail::RunState& state,
+                                                  const ExtraTasks& extra);
   void markFree(detail::RunState& state, std::size_t k, FusionOutput& fused) const;
   void growGlobals(const SessionConfig& config, const detail::RunState& state);
   [[nodiscard]] std::optional<GridGeometry> plannedExtent(const SessionConfig& config,
