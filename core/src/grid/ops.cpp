@@ -260,6 +260,41 @@ GRIDFUSE_AVX2_INLINE int ended(__m256d last, __m256d k) {
 
 }  // namespace avx2
 
+// How many of a group's `width` columns, from its current positions `x`, `y` (four rows per
+// vector), lie before the first column where any of its rows can be in the window
+// [x0, x1) × [y0, y1): each row's position moves by `rr.step` per column, so its entry is where
+// both coordinates have entered their ranges. Estimated in closed form, two columns early (the
+// stepped positions differ from the products by rounding far below a cell); 0 when unsure.
+template <int kVectors>
+__attribute__((target("avx2"))) int columnsBeforeTheWindow(const detail::RotatedRows& rr,
+                                                           const __m256d* x, const __m256d* y,
+                                                           int width) {
+  alignas(32) double px[4 * kVectors], py[4 * kVectors];
+  for (int v = 0; v < kVectors; ++v) {
+    _mm256_store_pd(px + 4 * v, x[v]);
+    _mm256_store_pd(py + 4 * v, y[v]);
+  }
+  // The columns [enter, leave) where p + k · s lies in [lo, hi).
+  const auto range = [](double p, double s, double lo, double hi) {
+    if (s == 0) {
+      const bool in = p >= lo && p < hi;
+      return std::pair<double, double>(in ? -HUGE_VAL : HUGE_VAL, in ? HUGE_VAL : -HUGE_VAL);
+    }
+    const double a = (lo - p) / s, b = (hi - p) / s;
+    return s > 0 ? std::pair<double, double>(a, b) : std::pair<double, double>(b, a);
+  };
+  double first = width;
+  for (int r = 0; r < 4 * kVectors; ++r) {
+    const auto [ex, lx] = range(px[r], rr.step.x(), rr.x0, rr.x1);
+    const auto [ey, ly] = range(py[r], rr.step.y(), rr.y0, rr.y1);
+    const double enter = std::max(ex, ey), leave = std::min(lx, ly);
+    if (leave + 2 < enter - 2) continue;  // this row never reaches the window
+    first = std::min(first, enter);
+  }
+  const double skip = std::floor(first) - 2;
+  return skip >= 0 ? static_cast<int>(std::min<double>(skip, width)) : 0;
+}
+
 // `forEachPastedRun`'s rotated stepping of `rr` 4 · kVectors rows at a time, on AVX2 vectors of
 // four rows each (one, two or four built 64 plans in the same time, bench/paste_bench.cpp),
 // appended to a band's cells as `PastePlan::step` does: the same IEEE additions, comparisons and
@@ -304,10 +339,19 @@ __attribute__((target("avx2"))) long stepRowsAvx2(const detail::RotatedRows& rr,
         y[v] = _mm256_add_pd(y[v], sy);
       }
     }
+    // The columns before the group's first row can reach the window are only stepped: the
+    // positions take the same additions, and no cell there can count.
+    const int skip = columnsBeforeTheWindow<kVectors>(rr, x, y, width);
+    for (int k = 0; k < skip; ++k) {
+      for (int v = 0; v < kVectors; ++v) {
+        x[v] = _mm256_add_pd(x[v], sx);
+        y[v] = _mm256_add_pd(y[v], sy);
+      }
+    }
     // Each row's first and last counted column (as doubles, exact), blended lane-wise.
-    __m256d kv = _mm256_setzero_pd();
+    __m256d kv = _mm256_set1_pd(skip);
     const long live = (1L << in_group) - 1;  // the lanes of real rows (the rest repeat the last)
-    for (int k = 0; k < width; ++k) {
+    for (int k = skip; k < width; ++k) {
       auto* const at =
           reinterpret_cast<__m128i*>(cells.data() + static_cast<std::size_t>(k) * kGroup);
       for (int v = 0; v < kVectors; ++v) {
