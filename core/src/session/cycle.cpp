@@ -19,9 +19,9 @@ namespace {
 
 // How far a growing map's storage runs ahead of its extent: a fraction of the extent's size.
 constexpr double kStorageSlack = 0.25;
-// The box of the pose driver's planned footprints is taken for the first storage only if that
+// The extent planned from the pose driver's poses is taken for the first storage only if that
 // holds at most this many times the cells the first storage would have without it.
-constexpr double kPlannedBoxMaxCells = 16;
+constexpr double kPlannedExtentMaxCells = 16;
 // How far a growing map's extent reaches beyond the footprint that made it grow [cm].
 constexpr double kExtentMarginCm = 500;
 
@@ -393,7 +393,7 @@ void Session::Impl::growGlobals(const SessionConfig& config, const detail::RunSt
     // A box far larger than the first storage (a pose far off, a run ended long before the log
     // is) is not worth filling up front: the maps grow as the robot goes instead.
     if (within(lo_all, hi_all) &&
-        cells(lo_all, hi_all) <= kPlannedBoxMaxCells * cells(box_lo, box_hi)) {
+        cells(lo_all, hi_all) <= kPlannedExtentMaxCells * cells(box_lo, box_hi)) {
       box_lo = lo_all;
       box_hi = hi_all;
     }

@@ -88,7 +88,7 @@ class CarmenLogDriver final : public Driver {
   std::string where() const override {
     return options_.file.string() + ":" + std::to_string(where_);
   }
-  /// The box of every scan's robot pose: the log is read whole when the driver is configured.
+  /// Every scan's robot pose, in order: the log is read whole when the driver is configured.
   std::vector<Pose2D> plannedPoses() const override;
 
  protected:

@@ -109,7 +109,7 @@ class RosBag1Driver final : public Driver {
     return options_.file.string() + ": scan " + std::to_string(next_) + " on " +
            options_.scan_topic;
   }
-  /// The box of every scan's robot pose: the bag is read whole when the driver is configured.
+  /// Every scan's robot pose, in order: the bag is read whole when the driver is configured.
   std::vector<Pose2D> plannedPoses() const override;
 
  protected:
