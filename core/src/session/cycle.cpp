@@ -259,16 +259,15 @@ std::vector<FusionOutput> Session::Impl::fuseAll(const GridGeometry& local,
   st.occupied.resize(sensors_n);
   // The fusions first (the longest tasks), then the extra tasks, then the inputs' cells.
   st.pool->run(n + extra.count + sensors_n, [&](std::size_t t) {
-    if (t >= n && t < n + extra.count) {
-      extra.run(t - n);
+    if (t >= n + extra.count) {
+      // Both measures read a sensor only where it is occupied: its cells, from the rows of its
+      // observed window.
+      const std::size_t k = t - n - extra.count;
+      st.occupied[k] = occupiedCells(st.inputs[k], st.windows[k].row0, st.windows[k].row1);
       return;
     }
     if (t >= n) {
-      t -= extra.count;
-      // Both measures read a sensor only where it is occupied: its cells, from the rows of its
-      // observed window.
-      const std::size_t k = t - n;
-      st.occupied[k] = occupiedCells(st.inputs[k], st.windows[k].row0, st.windows[k].row1);
+      extra.run(t - n);
       return;
     }
     detail::FusionSlot& f = fusions[t];
