@@ -113,32 +113,41 @@ TEST(RigidShift, ComposesPoseDifferencesNotAbsolutePoses) {
   EXPECT_EQ(s(18, 24), 5);
 }
 
-TEST(RigidShiftInto, EqualsTheShiftAndItsWindowWhileReusingTheBuffer) {
-  // A kept buffer through still, moved and turned poses, blobs appearing and vanishing at the
-  // edges, empty grids, and once a buffer of another shape: after each call it is the shifted
-  // grid, bit for bit, and the returned window is its observed window.
+TEST(ShiftMovesNothing, ExactlyWhenTheShiftedGridIsTheGrid) {
+  // Grids with blobs anywhere, poses still, moved by less than a cell, by a cell or more, turned a
+  // little or a lot: a host may read a grid as it is only where the shift would give it back.
   std::mt19937 rng(11);
   const GridGeometry g = lab();
-  Grid out(g);
-  CellWindow window;
+  const double c = g.cellCm();
   const Pose2D to{30, -20, 0.4};
-  for (int call = 0; call < 60; ++call) {
+  const Pose2D froms[] = {to,
+                          to.compose({3, -2, 0}),
+                          to.compose({-4.9, 4.9, 0}),
+                          to.compose({5.1, 0, 0}),
+                          to.compose({0, -5.1, 0}),
+                          to.compose({12, 0, 0}),
+                          to.compose({0, 0, 0.3}),
+                          to.compose({0, 0, 0.05}),
+                          to.compose({0, 0, 2 * M_PI})};
+  const bool nothing[] = {true, true, true, false, false, false, false, false, true};
+  for (int call = 0; call < 30; ++call) {
     Grid src(g);
-    const int blobs = call % 7 == 3 ? 0 : 1 + static_cast<int>(rng() % 4);
-    for (int b = 0; b < blobs; ++b) {
-      const int r = static_cast<int>(rng() % g.rows()), c = static_cast<int>(rng() % g.cols());
+    for (int b = 0; b < 1 + static_cast<int>(rng() % 4); ++b) {
+      const int r = static_cast<int>(rng() % g.rows()), col = static_cast<int>(rng() % g.cols());
       for (int i = r; i < std::min(g.rows(), r + 3); ++i)
-        for (int j = c; j < std::min(g.cols(), c + 5); ++j) src(i, j) = rng() % 3 == 0 ? -1 : 2;
+        for (int j = col; j < std::min(g.cols(), col + 5); ++j) src(i, j) = rng() % 3 == 0 ? -1 : 2;
     }
-    const Pose2D from = call % 5 == 0   ? to.compose({12, 0, 0})
-                        : call % 5 == 1 ? to.compose({0, 0, 0.3})
-                        : call % 5 == 2 ? to.compose({3, -2, 0})  // less than a cell: still
-                                        : to;
-    if (call == 40) out = Grid(GridGeometry::centred(100, 100, 5));
-    window = rigidShiftInto(src, from, to, out, window);
-    const Grid expected = rigidShift(src, from, to);
-    ASSERT_EQ(out, expected) << "call " << call;
-    EXPECT_EQ(window, observedWindow(expected)) << "call " << call;
+    for (std::size_t k = 0; k < std::size(froms); ++k) {
+      ASSERT_EQ(shiftMovesNothing(c, froms[k], to), nothing[k]) << k;
+      if (nothing[k]) EXPECT_EQ(rigidShift(src, froms[k], to), src) << "call " << call << ", " << k;
+    }
+  }
+  // Every moved pose changes some grid: the rule is not stricter than the shift.
+  Grid marked(g);
+  marked(0, 0) = marked(0, g.cols() - 1) = marked(g.rows() - 1, 0) = 1;
+  marked(g.rows() - 1, g.cols() - 1) = 1;
+  for (std::size_t k = 0; k < std::size(froms); ++k) {
+    if (!nothing[k]) EXPECT_NE(rigidShift(marked, froms[k], to), marked) << k;
   }
 }
 

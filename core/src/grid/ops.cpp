@@ -127,36 +127,10 @@ Grid rigidShift(const Grid& grid, const Pose2D& from, const Pose2D& to) {
   return out;
 }
 
-CellWindow rigidShiftInto(const Grid& grid, const Pose2D& from, const Pose2D& to, Grid& out,
-                          const CellWindow& out_window) {
+bool shiftMovesNothing(double cell_cm, const Pose2D& from, const Pose2D& to) {
   const Pose2D delta = from.between(to);
-  const double c = grid.geometry().cellCm();
-  const bool still = noRotation(delta.yaw) && truncCells(delta.x / c) == 0 &&
-                     truncCells(delta.y / c) == 0 && out.geometry() == grid.geometry();
-  if (!still) {
-    out = rigidShift(grid, from, to);
-    return observedWindow(out);
-  }
-  // Row by row: an unobserved row clears what `out` held there, an observed one is copied and
-  // widens the window by its first and last observed cells.
-  static_assert(kUnknown == 0);
-  const int rows = grid.rows(), cols = grid.cols();
-  const std::int32_t* const src = grid.data().data();
-  std::int32_t* const dst = out.data().data();
-  const std::vector<std::int32_t> zeros(static_cast<std::size_t>(cols), 0);
-  const std::size_t row_bytes = static_cast<std::size_t>(cols) * sizeof(std::int32_t);
-  CellWindow w{rows, 0, cols, 0};
-  for (int i = 0; i < rows; ++i) {
-    const std::int32_t* const s = src + static_cast<long>(i) * cols;
-    std::int32_t* const d = dst + static_cast<long>(i) * cols;
-    if (std::memcmp(s, zeros.data(), row_bytes) == 0) {
-      if (i >= out_window.row0 && i < out_window.row1) std::memset(d, 0, row_bytes);
-      continue;
-    }
-    std::memcpy(d, s, row_bytes);
-    widenBy(w, s, i, cols);
-  }
-  return w.row1 == 0 ? CellWindow{} : w;
+  return noRotation(delta.yaw) && truncCells(delta.x / cell_cm) == 0 &&
+         truncCells(delta.y / cell_cm) == 0;
 }
 
 namespace {

@@ -93,7 +93,7 @@ std::vector<WeightGrid*> layersLike(const InstanceConfig& inst, GlobalMap& globa
 
 // Marks in `seen[begin, end)` the cells some input observed.
 GRIDFUSE_SIMD_CLONES __attribute__((noinline)) void markSeen(std::uint8_t* const seen,
-                                                             const std::vector<Grid>& inputs,
+                                                             GridSpan inputs,
                                                              long begin, long end) {
   std::fill(seen + begin, seen + end, 0);
   for (const Grid& g : inputs) {
@@ -179,8 +179,8 @@ void Session::Impl::markObserved(detail::RunState& st) const {
   st.observed_window = {};
   for (const CellWindow& w : st.windows) st.observed_window = st.observed_window.united(w);
   const CellWindow& w = st.observed_window;
-  const int cols = st.inputs.front().cols();
-  st.observed.resize(static_cast<std::size_t>(st.inputs.front().data().size()));
+  const int cols = st.inputs.front()->cols();
+  st.observed.resize(static_cast<std::size_t>(st.inputs.front()->data().size()));
   if (w.empty()) return;
   // In one band of rows per thread.
   const auto parts = static_cast<std::size_t>(st.pool->threads());
@@ -216,25 +216,34 @@ void Session::Impl::shiftInputs(const GridGeometry& local, const Pose2D& pose,
                                 detail::RunState& st) {
   // Every sensor's latest local grid, re-expressed at the current pose (a sensor that has not
   // mapped anything yet contributes an all-unknown grid), and its observed window; fresh if it is
-  // new since last cycle. The inputs' buffers are kept from cycle to cycle. The board is read
-  // here; the grids are copied or shifted one task per sensor.
+  // new since last cycle. A grid made at this pose is read where it is, on the board (its reading
+  // held until the next cycle); the others are shifted into the sensor's buffer. The board is
+  // read here; the grids are shifted and their windows found one task per sensor.
   const std::size_t n = sensors.size();
   st.windows.resize(n);
   std::vector<const LocalGrid*> latest(n);
   for (std::size_t k = 0; k < n; ++k) {
     detail::SensorSlot& s = sensors[k];
-    latest[k] = board.latestAs<LocalGrid>(s.channel);
+    const Reading* r = board.latest(s.channel);
+    latest[k] = r != nullptr ? r->get<LocalGrid>() : nullptr;
+    const bool as_is = latest[k] != nullptr && latest[k]->grid.geometry() == local &&
+                       shiftMovesNothing(local.cellCm(), latest[k]->pose, pose);
+    st.held[k] = as_is ? *r : Reading{};
     const std::uint64_t seq = board.stamp(s.channel).seq;
     st.fresh[k] = seq > s.fused ? 1 : 0;
     s.fused = seq;
   }
   st.pool->run(n, [&](std::size_t k) {
-    if (const LocalGrid* l = latest[k]) {
-      st.windows[k] = rigidShiftInto(l->grid, l->pose, pose, st.inputs[k], st.windows[k]);
-    } else {
-      st.inputs[k] = Grid(local);
-      st.windows[k] = {};
+    const LocalGrid* l = latest[k];
+    if (!st.held[k].empty()) {
+      st.inputs[k] = &l->grid;
+      st.windows[k] = observedWindow(l->grid);
+      return;
     }
+    Grid& buffer = st.buffers[k];
+    buffer = l != nullptr ? rigidShift(l->grid, l->pose, pose) : Grid(local);
+    st.inputs[k] = &buffer;
+    st.windows[k] = l != nullptr ? observedWindow(buffer) : CellWindow{};
   });
 }
 
@@ -243,8 +252,9 @@ void Session::Impl::applyFaults(const SessionConfig& config, detail::RunState& s
     if (!f.activeAt(st.cycle)) continue;
     for (std::size_t k = 0; k < sensors.size(); ++k) {
       if (sensors[k].inst.cfg.name != f.sensor) continue;
-      st.inputs[k] = applyFault(st.inputs[k], f);
-      st.windows[k] = observedWindow(st.inputs[k]);
+      st.buffers[k] = applyFault(*st.inputs[k], f);
+      st.inputs[k] = &st.buffers[k];
+      st.windows[k] = observedWindow(st.buffers[k]);
     }
   }
 }
@@ -263,7 +273,7 @@ std::vector<FusionOutput> Session::Impl::fuseAll(const GridGeometry& local,
       // Both measures read a sensor only where it is occupied: its cells, from the rows of its
       // observed window.
       const std::size_t k = t - n - extra.count;
-      st.occupied[k] = occupiedCells(st.inputs[k], st.windows[k].row0, st.windows[k].row1);
+      st.occupied[k] = occupiedCells(*st.inputs[k], st.windows[k].row0, st.windows[k].row1);
       return;
     }
     if (t >= n) {
@@ -304,7 +314,7 @@ void Session::Impl::markFree(detail::RunState& st, std::size_t k, FusionOutput& 
   // Noted on the way: whether the result is unknown wherever no input observed anything (then
   // the cycle's plan can paste it), and how many cells it occupies (for the measures).
   const CellWindow& w = st.observed_window;
-  const Grid& any = st.inputs.front();
+  const Grid& any = *st.inputs.front();
   const FreeMarks m = markFreeCells(fused.fused.data().data(), st.observed.data(), any.rows(),
                                     any.cols(), w.row0, w.row1);
   st.fused_within[k] = m.within ? 1 : 0;
@@ -558,7 +568,7 @@ void Session::Impl::measure(const detail::RunState& st, std::size_t f, const Fus
   // The host's own measures of every sensor against a fused map, next to what the algorithm
   // reported about the sensor (the weight it used). The fused grid's occupied cells were counted
   // in its fuse task.
-  const std::vector<Grid>& inputs = st.inputs;
+  const GridSpan inputs = st.inputs;
   const long fused_occupied = st.fused_occupied[f];
   std::vector<double> raw2(inputs.size());
   for (std::size_t k = 0; k < inputs.size(); ++k)
@@ -576,7 +586,7 @@ void Session::Impl::publishFused(std::vector<FusionOutput> fused, const Pose2D& 
     board.write(fusions[f].channel, Reading::of(LocalGrid{std::move(fused[f].fused), pose}), time);
 }
 
-void Session::Impl::notify(int cycle, const Pose2D& pose, const std::vector<Grid>& inputs) const {
+void Session::Impl::notify(int cycle, const Pose2D& pose, GridSpan inputs) const {
   if (observers.empty()) return;
   CycleView view{cycle, pose, inputs, {}};
   for (const auto& f : fusions)

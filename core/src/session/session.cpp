@@ -204,7 +204,9 @@ bool Session::step(const RunOptions& options) {
   if (!im.run) {
     im.run = std::make_unique<detail::RunState>();
     detail::RunState& st = *im.run;
-    st.inputs.assign(im.sensors.size(), Grid(config_.local_grid));
+    st.buffers.assign(im.sensors.size(), Grid(config_.local_grid));
+    st.held.assign(im.sensors.size(), Reading{});
+    for (const Grid& g : st.buffers) st.inputs.push_back(&g);
     st.pool = std::make_unique<TaskPool>(options.threads);
     st.fresh.assign(im.sensors.size(), 0);
     st.progress = std::make_shared<Progress>(options.progress);
@@ -291,7 +293,7 @@ const Grid& Session::sensorLocal(const std::string& sensor) const {
   for (std::size_t k = 0; k < impl_->sensors.size(); ++k) {
     if (impl_->sensors[k].inst.cfg.name != sensor) continue;
     if (!impl_->run) throw Error("no local grid of logical sensor '" + sensor + "' before a cycle");
-    return impl_->run->inputs[k];
+    return *impl_->run->inputs[k];
   }
   throw Error("no logical sensor '" + sensor + "'");
 }

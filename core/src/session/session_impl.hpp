@@ -184,7 +184,11 @@ struct RunState {
   /// The extent the growing maps would reach over a cycle at every pose the pose channel's driver
   /// says it will publish (`Driver::plannedPoses`), when it says (`Impl::plannedExtent`).
   std::optional<GridGeometry> planned_extent;
-  std::vector<Grid> inputs;         ///< this cycle's local grids, shifted and faulted
+  /// This cycle's local grids, shifted and faulted, one per sensor: the board's grid itself when
+  /// the shift moves nothing and no fault applies (`held` keeps it), else the sensor's buffer.
+  std::vector<const Grid*> inputs;
+  std::vector<Reading> held;        ///< per sensor: the board's reading its input shows, if any
+  std::vector<Grid> buffers;        ///< per sensor: its input when the host made it
   std::vector<std::uint8_t> fresh;  ///< per sensor: a new local grid since the last cycle
   std::vector<CellWindow> windows;  ///< per sensor: `observedWindow` of its input (kept with it)
   CellWindow observed_window;       ///< their union
@@ -325,7 +329,7 @@ struct Session::Impl {
                   const detail::RunState& state);
   void measure(const detail::RunState& state, std::size_t f, const FusionOutput& fused);
   void publishFused(std::vector<FusionOutput> fused, const Pose2D& pose, double time);
-  void notify(int cycle, const Pose2D& pose, const std::vector<Grid>& inputs) const;
+  void notify(int cycle, const Pose2D& pose, GridSpan inputs) const;
 
   // Sinks (sinks.cpp): a frame for the sinks that want this cycle; the final frame and the end.
   [[nodiscard]] std::shared_ptr<const SinkFrame> frame(const detail::RunState& state,

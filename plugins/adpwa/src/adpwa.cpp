@@ -546,8 +546,7 @@ FusionOutput AdpWa::fuse(const FusionInput& input) {
     while (enhanced_.size() < n) enhanced_.emplace_back(context().local_grid);
     for (std::size_t i = 0; i < n; ++i) enhanceInto(input.grids[i], enhanced_[i]);
   }
-  const std::span<const Grid> u =
-      options_.enhancement ? std::span<const Grid>(enhanced_) : input.grids;
+  const GridSpan u = options_.enhancement ? GridSpan(enhanced_) : input.grids;
 
   // Weights: smoothed measure clamped to [0, 1]; divisor per `normalize`, and in the first cycle
   // per `first_cycle` (the thesis code divides by the sum of the initial weights there).

@@ -158,7 +158,7 @@ GRIDFUSE_SIMD_CLONES __attribute__((noinline)) long aflTile(
 }  // namespace
 
 FusionOutput Afl::fuse(const FusionInput& input) {
-  const std::span<const Grid> grids = input.grids;
+  const GridSpan grids = input.grids;
   const std::size_t n = grids.size();
   std::vector<SensorReport> reports(n);
   std::vector<double> occ(n), emp(n);

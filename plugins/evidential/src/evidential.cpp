@@ -171,7 +171,7 @@ std::int32_t Evidential::decide(const Mass& m) const {
 namespace {
 
 // A cell's sensor states as a base-3 number: digit i is 2 (occupied), 1 (free) or 0 (unknown).
-long stateCode(std::span<const Grid> grids, long c) {
+long stateCode(GridSpan grids, long c) {
   long code = 0;
   for (std::size_t i = grids.size(); i-- > 0;) {
     const std::int32_t x = grids[i].data().data()[c];
@@ -268,19 +268,19 @@ std::vector<Mass> Evidential::massTable(const std::vector<std::uint8_t>& use) co
   return table;
 }
 
-Mass Evidential::massAt(const std::vector<Mass>& table, std::span<const Grid> grids, long c,
+Mass Evidential::massAt(const std::vector<Mass>& table, GridSpan grids, long c,
                         const std::vector<std::uint8_t>& use) const {
   return table.empty() ? cellMass(grids, c, use)
                        : table[static_cast<std::size_t>(stateCode(grids, c))];
 }
 
-Mass Evidential::cellMass(std::span<const Grid> grids, long c,
+Mass Evidential::cellMass(GridSpan grids, long c,
                           const std::vector<std::uint8_t>& use) const {
   return massOf([&](std::size_t i) { return grids[i].data().data()[c]; }, use);
 }
 
 FusionOutput Evidential::fuse(const FusionInput& input) {
-  const std::span<const Grid> grids = input.grids;
+  const GridSpan grids = input.grids;
   const std::size_t n = grids.size();
   std::vector<SensorReport> reports(n);
   for (std::size_t i = 0; i < n; ++i) {

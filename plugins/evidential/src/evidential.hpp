@@ -61,7 +61,7 @@ class Evidential final : public FusionAlgorithm {
   void accumulatePerSensor(const FusionInput& input, const std::vector<std::uint8_t>& fresh,
                            GlobalMap& global);
   // The combined mass of the sensors in `use` (all when empty) on cell `c`.
-  [[nodiscard]] Mass cellMass(std::span<const Grid> grids, long c,
+  [[nodiscard]] Mass cellMass(GridSpan grids, long c,
                               const std::vector<std::uint8_t>& use) const;
   // The same from the sensors' cell values `value(i)` (only their signs matter).
   template <typename Value>
@@ -72,7 +72,7 @@ class Evidential final : public FusionAlgorithm {
   static constexpr std::size_t kTabulated = 6;
   [[nodiscard]] std::vector<Mass> massTable(const std::vector<std::uint8_t>& use) const;
   // cellMass(grids, c, use), from `table` (massTable(use)) when there is one.
-  [[nodiscard]] Mass massAt(const std::vector<Mass>& table, std::span<const Grid> grids, long c,
+  [[nodiscard]] Mass massAt(const std::vector<Mass>& table, GridSpan grids, long c,
                             const std::vector<std::uint8_t>& use) const;
 
   EvidentialOptions options_;

@@ -191,7 +191,7 @@ GRIDFUSE_SIMD_CLONES __attribute__((noinline)) long logOddsTile(
 }  // namespace
 
 FusionOutput LogOdds::fuse(const FusionInput& input) {
-  const std::span<const Grid> grids = input.grids;
+  const GridSpan grids = input.grids;
   const std::size_t n = grids.size();
   std::vector<SensorReport> reports(n);
   hit_.resize(n);

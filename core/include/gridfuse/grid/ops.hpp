@@ -42,12 +42,10 @@ GRIDFUSE_API Grid resample(const Grid& src, const GridGeometry& dst);
 /// unknown (0).
 GRIDFUSE_API Grid rigidShift(const Grid& grid, const Pose2D& from, const Pose2D& to);
 
-/// `out = rigidShift(grid, from, to)`, returning `observedWindow(out)`, for a caller that keeps
-/// `out` from one call to the next: when the shift moves nothing and `out` has `grid`'s geometry,
-/// only the rows of `grid`'s window and of `out_window` are written, in one pass that finds the
-/// window. @pre `out` is unknown outside `out_window` (what the previous call returned).
-GRIDFUSE_API CellWindow rigidShiftInto(const Grid& grid, const Pose2D& from, const Pose2D& to,
-                                       Grid& out, const CellWindow& out_window);
+/// Whether `rigidShift(grid, from, to)` is `grid` itself, for any grid of cell size `cell_cm`:
+/// no rotation and less than a cell of translation either way.
+[[nodiscard]] GRIDFUSE_API bool shiftMovesNothing(double cell_cm, const Pose2D& from,
+                                                  const Pose2D& to);
 
 /// Moves the content of `grid` by whole cells: `d_rows` along X, `d_cols` along Y (positive =
 /// forward / to the left). Vacated cells become unknown (0); content leaving the grid is dropped.

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "gridfuse/grid/grid.hpp"
+#include "gridfuse/grid/grid_span.hpp"
 #include "gridfuse/grid/paste.hpp"
 #include "gridfuse/kernels/tiles.hpp"
 #include "gridfuse/measures/performance.hpp"
@@ -67,7 +68,7 @@ struct CellRange {
 /// With `range`, only its cells are decided: the caller guarantees that every input is unknown
 /// outside it and that `fused` already holds there what `decide` makes of such cells.
 template <typename Decide>
-std::vector<TypeICounts> fuseTiles(std::span<const Grid> grids, Grid& fused, bool feedback,
+std::vector<TypeICounts> fuseTiles(GridSpan grids, Grid& fused, bool feedback,
                                    Decide&& decide, std::optional<CellRange> range = {}) {
   std::vector<const std::int32_t*> inputs;
   for (const Grid& g : grids) inputs.push_back(g.data().data());

@@ -9,6 +9,7 @@
 
 #include "gridfuse/export.hpp"
 #include "gridfuse/grid/grid.hpp"
+#include "gridfuse/grid/grid_span.hpp"
 #include "gridfuse/grid/ops.hpp"
 #include "gridfuse/grid/paste.hpp"
 #include "gridfuse/grid/pose.hpp"
@@ -24,7 +25,7 @@ namespace gridfuse {
 /// seen free, `kUnknown` never observed. Algorithms written for binary counts read `cell > 0`.
 struct FusionInput {
   int cycle = 0;
-  std::span<const Grid> grids;
+  GridSpan grids;
   Pose2D pose;  ///< robot pose of this cycle
   /// Per sensor, 1 when its grid is new since the previous cycle (0 when the sensor has not
   /// mapped anything new and its old grid was only shifted to the current pose). Accumulating

@@ -11,6 +11,7 @@
 
 #include "gridfuse/blackboard/blackboard.hpp"
 #include "gridfuse/export.hpp"
+#include "gridfuse/grid/grid_span.hpp"
 #include "gridfuse/grid/grid.hpp"
 #include "gridfuse/measures/performance.hpp"
 #include "gridfuse/plugin/fusion_algorithm.hpp"
@@ -49,7 +50,7 @@ struct RunResult {
 struct CycleView {
   int cycle = 0;
   Pose2D pose;
-  std::span<const Grid> inputs;  ///< per logical sensor, shifted and faulted
+  GridSpan inputs;  ///< per logical sensor, shifted and faulted
   std::vector<std::pair<std::string, const Grid*>> fused;  ///< per fusion instance
 };
 
