@@ -93,8 +93,8 @@ std::vector<WeightGrid*> layersLike(const InstanceConfig& inst, GlobalMap& globa
 
 // Marks in `seen[begin, end)` the cells some input observed.
 GRIDFUSE_SIMD_CLONES __attribute__((noinline)) void markSeen(std::uint8_t* const seen,
-                                                             GridSpan inputs,
-                                                             long begin, long end) {
+                                                             GridSpan inputs, long begin,
+                                                             long end) {
   std::fill(seen + begin, seen + end, 0);
   for (const Grid& g : inputs) {
     const std::int32_t* const p = g.data().data();
@@ -217,29 +217,34 @@ void Session::Impl::shiftInputs(const GridGeometry& local, const Pose2D& pose,
   // Every sensor's latest local grid, re-expressed at the current pose (a sensor that has not
   // mapped anything yet contributes an all-unknown grid), and its observed window; fresh if it is
   // new since last cycle. A grid made at this pose is read where it is, on the board (its reading
-  // held until the next cycle); the others are shifted into the sensor's buffer. The board is
-  // read here; the grids are shifted and their windows found one task per sensor.
+  // held until the next cycle), with the window found when it was published; the others are
+  // shifted into the sensor's buffer and their windows found, one task per sensor.
   const std::size_t n = sensors.size();
   st.windows.resize(n);
   std::vector<const LocalGrid*> latest(n);
+  std::vector<std::size_t> shifted;
   for (std::size_t k = 0; k < n; ++k) {
     detail::SensorSlot& s = sensors[k];
     const Reading* r = board.latest(s.channel);
-    latest[k] = r != nullptr ? r->get<LocalGrid>() : nullptr;
-    const bool as_is = latest[k] != nullptr && latest[k]->grid.geometry() == local &&
-                       shiftMovesNothing(local.cellCm(), latest[k]->pose, pose);
-    st.held[k] = as_is ? *r : Reading{};
+    const LocalGrid* l = r != nullptr ? r->get<LocalGrid>() : nullptr;
     const std::uint64_t seq = board.stamp(s.channel).seq;
     st.fresh[k] = seq > s.fused ? 1 : 0;
     s.fused = seq;
-  }
-  st.pool->run(n, [&](std::size_t k) {
-    const LocalGrid* l = latest[k];
-    if (!st.held[k].empty()) {
+    if (l != nullptr && l->grid.geometry() == local &&
+        shiftMovesNothing(local.cellCm(), l->pose, pose)) {
+      st.held[k] = *r;
       st.inputs[k] = &l->grid;
-      st.windows[k] = observedWindow(l->grid);
-      return;
+      st.windows[k] = s.window;
+    } else {
+      st.held[k] = {};
+      latest[k] = l;
+      shifted.push_back(k);
     }
+  }
+  if (shifted.empty()) return;
+  st.pool->run(shifted.size(), [&](std::size_t t) {
+    const std::size_t k = shifted[t];
+    const LocalGrid* const l = latest[k];
     Grid& buffer = st.buffers[k];
     buffer = l != nullptr ? rigidShift(l->grid, l->pose, pose) : Grid(local);
     st.inputs[k] = &buffer;

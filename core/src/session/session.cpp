@@ -174,10 +174,13 @@ bool Session::Impl::updateSensors(const GridGeometry& local, double time, TaskPo
     s.seen = board.stamp(s.inst.cfg.input).seq;
     return board.latest(s.inst.cfg.input);
   };
+  // Each new grid's observed window is found in its sensor's task (the cycle reads it).
   bool fresh = false;
-  const auto publish = [&](detail::SensorSlot& s, std::optional<LocalGrid>& grid) {
+  const auto publish = [&](detail::SensorSlot& s, std::optional<LocalGrid>& grid,
+                           const CellWindow& window) {
     if (!grid) return;
     board.write(s.channel, Reading::of(std::move(*grid)), time);
+    s.window = window;
     fresh = true;
   };
   if (chained_sensors) {
@@ -185,17 +188,20 @@ bool Session::Impl::updateSensors(const GridGeometry& local, double time, TaskPo
       const Reading* reading = due(s);
       if (reading == nullptr) continue;
       std::optional<LocalGrid> grid = mapReading(s, *reading, local, time);
-      publish(s, grid);
+      publish(s, grid, grid ? observedWindow(grid->grid) : CellWindow{});
     }
     return fresh;
   }
   std::vector<const Reading*> readings(n);
   for (std::size_t k = 0; k < n; ++k) readings[k] = due(sensors[k]);
   std::vector<std::optional<LocalGrid>> grids(n);
+  std::vector<CellWindow> windows(n);
   pool.run(n, [&](std::size_t k) {
-    if (readings[k] != nullptr) grids[k] = mapReading(sensors[k], *readings[k], local, time);
+    if (readings[k] == nullptr) return;
+    grids[k] = mapReading(sensors[k], *readings[k], local, time);
+    if (grids[k]) windows[k] = observedWindow(grids[k]->grid);
   });
-  for (std::size_t k = 0; k < n; ++k) publish(sensors[k], grids[k]);
+  for (std::size_t k = 0; k < n; ++k) publish(sensors[k], grids[k], windows[k]);
   return fresh;
 }
 

@@ -99,6 +99,7 @@ struct SensorSlot {
   std::string channel;      ///< `ls/<name>`: where its local grids go
   std::uint64_t seen = 0;   ///< sequence number of the input reading last mapped
   std::uint64_t fused = 0;  ///< sequence number of the local grid the last cycle fused
+  CellWindow window;        ///< `observedWindow` of its latest local grid on the board
   Grid global;
   /// `global` cropped to the maps' extent, made on demand while its storage runs ahead of it
   /// (`Session::Impl::map_extent`) and forgotten when a cycle starts.

@@ -155,7 +155,11 @@ void Session::Impl::wireSensor(const SessionConfig& config, PluginRegistry& regi
                                bool check_input) {
   PluginContext ctx = base;
   ctx.seed = instanceSeed(config.seed, cfg.name);
-  detail::SensorSlot s{makeInstance<LogicalSensor>(registry, cfg, ctx), "ls/" + cfg.name, 0, 0,
+  detail::SensorSlot s{makeInstance<LogicalSensor>(registry, cfg, ctx),
+                       "ls/" + cfg.name,
+                       0,
+                       0,
+                       {},
                        Grid(config.global_grid)};
   const ReadingType wants =
       s.inst.call("inputType", [](LogicalSensor& p) { return p.inputType(); });

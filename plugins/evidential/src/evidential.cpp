@@ -274,8 +274,7 @@ Mass Evidential::massAt(const std::vector<Mass>& table, GridSpan grids, long c,
                        : table[static_cast<std::size_t>(stateCode(grids, c))];
 }
 
-Mass Evidential::cellMass(GridSpan grids, long c,
-                          const std::vector<std::uint8_t>& use) const {
+Mass Evidential::cellMass(GridSpan grids, long c, const std::vector<std::uint8_t>& use) const {
   return massOf([&](std::size_t i) { return grids[i].data().data()[c]; }, use);
 }
 

@@ -61,8 +61,7 @@ class Evidential final : public FusionAlgorithm {
   void accumulatePerSensor(const FusionInput& input, const std::vector<std::uint8_t>& fresh,
                            GlobalMap& global);
   // The combined mass of the sensors in `use` (all when empty) on cell `c`.
-  [[nodiscard]] Mass cellMass(GridSpan grids, long c,
-                              const std::vector<std::uint8_t>& use) const;
+  [[nodiscard]] Mass cellMass(GridSpan grids, long c, const std::vector<std::uint8_t>& use) const;
   // The same from the sensors' cell values `value(i)` (only their signs matter).
   template <typename Value>
   [[nodiscard]] Mass massOf(Value&& value, const std::vector<std::uint8_t>& use) const;

@@ -68,8 +68,8 @@ struct CellRange {
 /// With `range`, only its cells are decided: the caller guarantees that every input is unknown
 /// outside it and that `fused` already holds there what `decide` makes of such cells.
 template <typename Decide>
-std::vector<TypeICounts> fuseTiles(GridSpan grids, Grid& fused, bool feedback,
-                                   Decide&& decide, std::optional<CellRange> range = {}) {
+std::vector<TypeICounts> fuseTiles(GridSpan grids, Grid& fused, bool feedback, Decide&& decide,
+                                   std::optional<CellRange> range = {}) {
   std::vector<const std::int32_t*> inputs;
   for (const Grid& g : grids) inputs.push_back(g.data().data());
   std::int32_t* const out = fused.data().data();

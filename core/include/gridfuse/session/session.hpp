@@ -11,8 +11,8 @@
 
 #include "gridfuse/blackboard/blackboard.hpp"
 #include "gridfuse/export.hpp"
-#include "gridfuse/grid/grid_span.hpp"
 #include "gridfuse/grid/grid.hpp"
+#include "gridfuse/grid/grid_span.hpp"
 #include "gridfuse/measures/performance.hpp"
 #include "gridfuse/plugin/fusion_algorithm.hpp"
 #include "gridfuse/registry/registry.hpp"
