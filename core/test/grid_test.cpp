@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <random>
 
 #include <sstream>
@@ -15,6 +16,7 @@
 #endif
 
 #include "gridfuse/error.hpp"
+#include "gridfuse/grid/grid_span.hpp"
 #include "gridfuse/grid/ops.hpp"
 #include "gridfuse/session/allocator.hpp"
 
@@ -149,6 +151,33 @@ TEST(ShiftMovesNothing, ExactlyWhenTheShiftedGridIsTheGrid) {
   for (std::size_t k = 0; k < std::size(froms); ++k) {
     if (!nothing[k]) EXPECT_NE(rigidShift(marked, froms[k], to), marked) << k;
   }
+}
+
+static_assert(std::forward_iterator<GridSpan::Iterator>);
+
+TEST(GridSpan, ShowsGridsHeldInOneArrayOrThroughPointers) {
+  // The same three grids seen both ways: the same grids, in order, by index and by iteration,
+  // and no copy (the addresses are the originals').
+  std::vector<Grid> held;
+  for (int k = 0; k < 3; ++k) {
+    held.emplace_back(lab());
+    held.back()(k, k) = k + 1;
+  }
+  const Grid elsewhere = held[1];
+  const std::vector<const Grid*> pointers{&held[0], &elsewhere, &held[2]};
+  const GridSpan by_value(held), by_pointer(pointers);
+  ASSERT_EQ(by_value.size(), 3U);
+  ASSERT_EQ(by_pointer.size(), 3U);
+  EXPECT_EQ(&by_value[1], &held[1]);
+  EXPECT_EQ(&by_pointer[1], &elsewhere);
+  EXPECT_EQ(&by_pointer.front(), &held[0]);
+  std::vector<const Grid*> seen;
+  for (const Grid& g : by_pointer) seen.push_back(&g);
+  EXPECT_EQ(seen, pointers);
+  EXPECT_EQ(std::vector<Grid>(by_value.begin(), by_value.end()), held);
+  EXPECT_EQ(std::vector<Grid>(by_pointer.begin(), by_pointer.end()), held);
+  EXPECT_TRUE(GridSpan().empty());
+  EXPECT_EQ(GridSpan().begin(), GridSpan().end());
 }
 
 TEST(TranslateCells, MovesContentAndZeroesVacatedCells) {
