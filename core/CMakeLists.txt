@@ -80,7 +80,8 @@ if(GRIDFUSE_BUILD_TESTS)
   add_executable(gridfuse_core_tests
     test/blackboard_test.cpp test/config_test.cpp test/grid_test.cpp test/io_test.cpp
     test/measures_test.cpp test/world_test.cpp test/stats_test.cpp test/analysis_test.cpp
-    test/outcome_file_test.cpp test/heldout_test.cpp test/task_pool_test.cpp)
+    test/outcome_file_test.cpp test/heldout_test.cpp test/task_pool_test.cpp
+    test/kernels_test.cpp)
   target_link_libraries(gridfuse_core_tests PRIVATE gridfuse::core GTest::gtest_main)
   target_compile_definitions(gridfuse_core_tests PRIVATE GRIDFUSE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/configs")
   gtest_discover_tests(gridfuse_core_tests)

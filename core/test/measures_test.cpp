@@ -61,22 +61,29 @@ TEST(SparseMeasures, BitForBitTheWholeGridMeasures) {
   EXPECT_EQ(typeIIRaw(occupiedCells(empty), empty, empty), 0.0);
 }
 
-TEST(SparseMeasures, ARowRangeReadsOnlyItsRows) {
-  // Occupied cells in rows 3 and 5 of a 9-row grid: any range holding both rows gives the whole
-  // grid's list and count; a range leaving one out leaves its cells out; ranges are clamped.
+TEST(SparseMeasures, AWindowReadsOnlyItsCells) {
+  // Occupied cells in rows 3 and 5 of a 9 × 70 grid: any window holding all three gives the whole
+  // grid's list, in storage order; a window leaving some out leaves their cells out, row by row;
+  // windows are clamped to the grid.
   Grid g(GridGeometry(9, 70, 5, {0, 0}), kFree);
   g(3, 0) = 1, g(3, 69) = 2, g(5, 64) = 7;
   const OccupiedCells whole = occupiedCells(g);
   ASSERT_EQ(whole.index, (std::vector<long>{3 * 70, 3 * 70 + 69, 5 * 70 + 64}));
-  for (const auto& [r0, r1] : {std::pair{3, 6}, {0, 9}, {-4, 100}, {2, 7}}) {
-    EXPECT_EQ(occupiedCells(g, r0, r1).index, whole.index) << r0 << ".." << r1;
-    EXPECT_EQ(occupiedCells(g, r0, r1).cells, whole.cells);
-    EXPECT_EQ(countOccupied(g, r0, r1), 3);
+  for (const CellWindow& w : {CellWindow{3, 6, 0, 70}, {0, 9, 0, 70}, {-4, 100, -3, 200}}) {
+    EXPECT_EQ(occupiedCells(g, w).index, whole.index) << w.row0 << ".." << w.row1;
+    EXPECT_EQ(occupiedCells(g, w).cells, whole.cells);
   }
-  EXPECT_EQ(occupiedCells(g, 4, 9).index, (std::vector<long>{5 * 70 + 64}));
+  EXPECT_EQ(occupiedCells(g, {4, 9, 0, 70}).index, (std::vector<long>{5 * 70 + 64}));
+  EXPECT_EQ(occupiedCells(g, {0, 9, 60, 70}).index, (std::vector<long>{3 * 70 + 69, 5 * 70 + 64}));
+  EXPECT_EQ(occupiedCells(g, {3, 6, 1, 69}).index, (std::vector<long>{5 * 70 + 64}));
+  EXPECT_EQ(occupiedCells(g, {0, 4, -5, 1}).index, (std::vector<long>{3 * 70}));
+  EXPECT_TRUE(occupiedCells(g, {6, 3, 0, 70}).index.empty());
+  EXPECT_TRUE(occupiedCells(g, {0, 9, 30, 20}).index.empty());
+  EXPECT_EQ(occupiedCells(g, {6, 3, 0, 70}).cells, whole.cells);
+  for (const auto& [r0, r1] : {std::pair{3, 6}, {0, 9}, {-4, 100}, {2, 7}})
+    EXPECT_EQ(countOccupied(g, r0, r1), 3) << r0 << ".." << r1;
   EXPECT_EQ(countOccupied(g, 0, 5), 2);
   EXPECT_EQ(countOccupied(g, 6, 3), 0);
-  EXPECT_TRUE(occupiedCells(g, 6, 3).index.empty());
 }
 
 TEST(TypeI, RatesNormalisedByTheFusedClasses) {

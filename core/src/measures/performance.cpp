@@ -118,11 +118,23 @@ GRIDFUSE_SIMD_CLONES __attribute__((noinline)) long countPositive(const std::int
 
 }  // namespace
 
-OccupiedCells occupiedCells(const Grid& sensor, int row0, int row1) {
+OccupiedCells occupiedCells(const Grid& sensor) {
+  return occupiedCells(sensor, CellWindow::all(sensor.geometry()));
+}
+
+OccupiedCells occupiedCells(const Grid& sensor, const CellWindow& window) {
   OccupiedCells out;
   out.cells = sensor.data().size();
-  const auto [begin, end] = rowCells(sensor, row0, row1);
-  appendOccupied(sensor.data().data(), begin, end, out.index);
+  const auto [begin, end] = rowCells(sensor, window.row0, window.row1);
+  const long cols = sensor.cols();
+  const long c0 = std::clamp<long>(window.col0, 0, cols),
+             c1 = std::clamp<long>(window.col1, c0, cols);
+  const std::int32_t* const d = sensor.data().data();
+  if (c0 == 0 && c1 == cols) {
+    appendOccupied(d, begin, end, out.index);  // whole rows: one run
+  } else {
+    for (long row = begin; row < end; row += cols) appendOccupied(d, row + c0, row + c1, out.index);
+  }
   return out;
 }
 

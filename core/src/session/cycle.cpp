@@ -91,14 +91,17 @@ std::vector<WeightGrid*> layersLike(const InstanceConfig& inst, GlobalMap& globa
 // The two passes below visit every cell of the local grid each cycle: compiled for AVX2 as well
 // as baseline x86-64 (kernels/simd.hpp), integer operations only, so either gives the same cells.
 
-// Marks in `seen[begin, end)` the cells some input observed.
-GRIDFUSE_SIMD_CLONES __attribute__((noinline)) void markSeen(std::uint8_t* const seen,
-                                                             GridSpan inputs, long begin,
-                                                             long end) {
-  std::fill(seen + begin, seen + end, 0);
+// Marks in rows [row0, row1) of `seen` (`cols` cells each) the cells some input observed, all
+// of them within columns [col0, col1): the rows cleared, then each input's part of a row ORed in.
+GRIDFUSE_SIMD_CLONES __attribute__((noinline)) void markSeen(std::uint8_t* __restrict__ const seen,
+                                                             GridSpan inputs, long cols, int row0,
+                                                             int row1, int col0, int col1) {
+  std::fill(seen + row0 * cols, seen + row1 * cols, 0);
   for (const Grid& g : inputs) {
-    const std::int32_t* const p = g.data().data();
-    for (long c = begin; c < end; ++c) seen[c] |= p[c] != kUnknown ? 1 : 0;
+    const std::int32_t* __restrict__ const p = g.data().data();
+    for (long row = row0 * cols; row < row1 * cols; row += cols) {
+      for (long c = row + col0; c < row + col1; ++c) seen[c] |= p[c] != kUnknown ? 1 : 0;
+    }
   }
 }
 
@@ -186,8 +189,7 @@ void Session::Impl::markObserved(detail::RunState& st) const {
   const auto parts = static_cast<std::size_t>(st.pool->threads());
   st.pool->run(parts, [&](std::size_t k) {
     const auto [row0, row1] = RowBand{k, parts}.of(w.row0, w.row1);
-    markSeen(st.observed.data(), st.inputs, static_cast<long>(row0) * cols,
-             static_cast<long>(row1) * cols);
+    markSeen(st.observed.data(), st.inputs, cols, row0, row1, w.col0, w.col1);
   });
 }
 
@@ -275,10 +277,10 @@ std::vector<FusionOutput> Session::Impl::fuseAll(const GridGeometry& local,
   // The fusions first (the longest tasks), then the extra tasks, then the inputs' cells.
   st.pool->run(n + extra.count + sensors_n, [&](std::size_t t) {
     if (t >= n + extra.count) {
-      // Both measures read a sensor only where it is occupied: its cells, from the rows of its
-      // observed window.
+      // Both measures read a sensor only where it is occupied: its cells, from its observed
+      // window.
       const std::size_t k = t - n - extra.count;
-      st.occupied[k] = occupiedCells(*st.inputs[k], st.windows[k].row0, st.windows[k].row1);
+      st.occupied[k] = occupiedCells(*st.inputs[k], st.windows[k]);
       return;
     }
     if (t >= n) {

@@ -573,17 +573,16 @@ FusionOutput AdpWa::fuse(const FusionInput& input) {
   // §6.3), decide the tile's cells, then accumulate each sensor's feedback against them. Every
   // input is read once from memory; the tile's accumulators stay in L1. A cell no input marks is
   // left unoccupied by every rule and adds nothing to Type I counts: with that measure, without
-  // enhancement and with the host's observed windows, only the rows holding them are fused (the
+  // enhancement and with the host's observed windows, only the cells of their box are fused (the
   // rest stays 0; Type II and agreement sums group their float additions by tile, so they take
   // every cell).
   const Measure measure = options_.measure;
-  std::optional<CellRange> range;
+  std::optional<CellWindow> window;
   if (measure == Measure::kType1 && !options_.enhancement && !input.observed.empty())
-    range = rowsOf(input.unitedObservedWindow(), context().local_grid.cols());
-  Grid fused = fusedGridFor(context().local_grid, range, 0);
+    window = input.unitedObservedWindow();
+  Grid fused = fusedGridFor(context().local_grid, window, 0);
   std::int32_t* out = fused.data().data();
   const long cells = fused.data().size();
-  const CellRange fused_range = range.value_or(CellRange{0, cells});
   std::vector<TypeICounts> t1(n);
   std::vector<double> t2(n, 0.0);
   std::vector<AgreementSums> ag(n);
@@ -591,8 +590,7 @@ FusionOutput AdpWa::fuse(const FusionInput& input) {
   int rule = options_.keep == Keep::kWeightedAtLeastAverage ? kWeightedAtLeast : kAverageAbove;
   if (first && rule == kWeightedAtLeast && options_.first_cycle == FirstCycle::kStrict)
     rule = kWeightedAbove;
-  forEachTile(fused_range.end - fused_range.begin, [&](long offset, long m) {
-    const long base = fused_range.begin + offset;
+  forEachRun(window, fused.cols(), cells, [&](long base, long m) {
     alignas(64) float fused_f[kTileCells], inv_f[kTileCells];
     const bool fused_type1 = measure == Measure::kType1 && n >= 1 && n <= 8;
     if (n >= 1 && n <= 8) {

@@ -296,8 +296,8 @@ FusionOutput Evidential::fuse(const FusionInput& input) {
   const std::vector<std::uint8_t> all;
   const std::vector<Mass> table = massTable(all);
   // Cells no sensor observed are vacuous: unknown, and the layers' fill.
-  const CellRange range = rowsOf(input.unitedObservedWindow(), g.cols());
-  Grid fused = fusedGridFor(g, range);
+  const std::optional<CellWindow> window = input.unitedObservedWindow();
+  Grid fused = fusedGridFor(g, window);
   std::vector<TypeICounts> counts;
   if (!table.empty()) {
     // Each combination of sensor states decided once; cells are then a table lookup. A cell no
@@ -318,7 +318,7 @@ FusionOutput Evidential::fuse(const FusionInput& input) {
           }
           return occupied;
         },
-        range);
+        window);
   } else {
     counts = fuseTiles(
         grids, fused, options_.learn_reliability,
@@ -341,7 +341,7 @@ FusionOutput Evidential::fuse(const FusionInput& input) {
           }
           return occupied;
         },
-        range);
+        window);
   }
   for (std::size_t i = 0; i < counts.size(); ++i)
     reliability_[i].push(typeIFromCounts(counts[i]).um());

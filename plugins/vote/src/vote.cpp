@@ -79,16 +79,16 @@ GRIDFUSE_SIMD_CLONES void voteKernel(const std::int32_t* const* __restrict__ inp
 FusionOutput Vote::fuse(const FusionInput& input) {
   if (input.grids.empty()) return {Grid(context().local_grid), {}};
   // A cell no input observed has no votes, and at least one is needed: when the host knows the
-  // inputs' observed windows, only the rows holding them are voted on, the rest stays 0.
-  std::optional<CellRange> range;
-  if (!input.observed.empty())
-    range = rowsOf(input.unitedObservedWindow(), context().local_grid.cols());
-  Grid fused = fusedGridFor(context().local_grid, range, 0);
-  const CellRange r = range.value_or(CellRange{0, fused.data().size()});
-  std::vector<const std::int32_t*> in;
-  for (const Grid& g : input.grids) in.push_back(g.data().data() + r.begin);
-  voteKernel(in.data(), static_cast<int>(in.size()), r.end - r.begin, options_.votes_needed,
-             fused.data().data() + r.begin);
+  // inputs' observed windows, only the cells of their box are voted on, the rest stays 0.
+  std::optional<CellWindow> window;
+  if (!input.observed.empty()) window = input.unitedObservedWindow();
+  Grid fused = fusedGridFor(context().local_grid, window, 0);
+  std::vector<const std::int32_t*> in(input.grids.size());
+  forEachRun(window, fused.cols(), fused.data().size(), [&](long base, long m) {
+    for (std::size_t k = 0; k < in.size(); ++k) in[k] = input.grids[k].data().data() + base;
+    voteKernel(in.data(), static_cast<int>(in.size()), m, options_.votes_needed,
+               fused.data().data() + base);
+  });
   return {std::move(fused), {}};
 }
 

@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cstdint>
 #include <optional>
-#include <span>
 #include <vector>
 
 #include "gridfuse/grid/grid.hpp"
@@ -32,53 +31,67 @@ inline void accumulateTypeI(const std::int32_t* __restrict__ ls,
   counts.ls_occupied += marked;
 }
 
-/// Cells [begin, end) of a grid, as row-major flat indices.
-struct CellRange {
-  long begin = 0;
-  long end = 0;
-};
-
-/// The whole rows of a grid with `cols` columns that hold `window` (the cells of a local grid a
-/// fusion must decide when every other cell is unknown in every input).
-[[nodiscard]] inline CellRange rowsOf(const CellWindow& window, int cols) {
-  if (window.empty()) return {};
-  return {static_cast<long>(window.row0) * cols, static_cast<long>(window.row1) * cols};
+/// Calls `f(base, m)` for runs of consecutive cells [base, base + m) (row-major flat indices,
+/// at most `kTileCells` each, in storage order) covering the cells a fusion decides: with
+/// `window`, those of its box in a grid of `cols` columns (each of its rows from `col0` to
+/// `col1`); without, all `cells` in tiles from the first.
+template <typename F>
+void forEachRun(const std::optional<CellWindow>& window, int cols, long cells, F&& f) {
+  if (!window) {
+    forEachTile(cells, f);
+    return;
+  }
+  if (window->empty()) return;
+  for (int i = window->row0; i < window->row1; ++i) {
+    const long row = static_cast<long>(i) * cols;
+    for (long c = window->col0; c < window->col1; c += kTileCells)
+      f(row + c, std::min(kTileCells, window->col1 - c));
+  }
 }
 
-/// The fused grid of a pass that decides the cells of `range` (every cell without one): the cells
-/// outside the range hold `outside`, those inside are left for the pass, which writes each of them.
+/// The fused grid of a pass that decides the cells of `window`'s box (every cell without one):
+/// the cells outside hold `outside`, those inside are left for the pass, which writes each of
+/// them.
 [[nodiscard]] inline Grid fusedGridFor(const GridGeometry& geometry,
-                                       const std::optional<CellRange>& range,
+                                       const std::optional<CellWindow>& window,
                                        std::int32_t outside = kUnknown) {
   Grid fused = Grid::uninitialized(geometry);
+  if (!window) return fused;
   std::int32_t* const d = fused.data().data();
-  const long cells = fused.data().size();
-  const CellRange r = range.value_or(CellRange{0, cells});
-  std::fill(d, d + r.begin, outside);
-  std::fill(d + r.end, d + cells, outside);
+  const long cols = geometry.cols(), cells = fused.data().size();
+  if (window->empty()) {
+    std::fill(d, d + cells, outside);
+    return fused;
+  }
+  // Up to each row's first decided cell, then from its last to the next row's first.
+  long at = 0;
+  for (int i = window->row0; i < window->row1; ++i) {
+    std::fill(d + at, d + i * cols + window->col0, outside);
+    at = i * cols + window->col1;
+  }
+  std::fill(d + at, d + cells, outside);
   return fused;
 }
 
-/// One tiled fusion pass with Type I feedback: for each tile of `kTileCells` cells,
+/// One tiled fusion pass with Type I feedback: for each run of at most `kTileCells` cells,
 /// `decide(inputs, base, m, out)` writes the fused cells [base, base + m) to `out` (reading the
 /// sensor grids through `inputs`, one base pointer per sensor) and returns how many it made
-/// occupied; then, with `feedback`, every sensor's counts against the tile are accumulated while
+/// occupied; then, with `feedback`, every sensor's counts against the run are accumulated while
 /// it is still in L1. Returns the complete counts, one per sensor (empty without `feedback`).
 ///
-/// With `range`, only its cells are decided: the caller guarantees that every input is unknown
-/// outside it and that `fused` already holds there what `decide` makes of such cells.
+/// With `window`, only the cells of its box are decided (`forEachRun`): the caller guarantees
+/// that every input is unknown outside it and that `fused` already holds there what `decide`
+/// makes of such cells, and none of them occupied (`fusedGridFor`).
 template <typename Decide>
 std::vector<TypeICounts> fuseTiles(GridSpan grids, Grid& fused, bool feedback, Decide&& decide,
-                                   std::optional<CellRange> range = {}) {
+                                   const std::optional<CellWindow>& window = {}) {
   std::vector<const std::int32_t*> inputs;
   for (const Grid& g : grids) inputs.push_back(g.data().data());
   std::int32_t* const out = fused.data().data();
   const long cells = fused.data().size();
-  const CellRange r = range.value_or(CellRange{0, cells});
   std::vector<TypeICounts> counts(feedback ? grids.size() : 0);
   long occupied = 0;
-  forEachTile(r.end - r.begin, [&](long first, long m) {
-    const long base = r.begin + first;
+  forEachRun(window, fused.cols(), cells, [&](long base, long m) {
     occupied += decide(inputs.data(), base, m, out + base);
     for (std::size_t i = 0; i < counts.size(); ++i)
       accumulateTypeI(inputs[i] + base, out + base, m, counts[i]);

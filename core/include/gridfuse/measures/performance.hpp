@@ -8,6 +8,7 @@
 
 #include "gridfuse/export.hpp"
 #include "gridfuse/grid/grid.hpp"
+#include "gridfuse/grid/paste.hpp"
 
 namespace gridfuse {
 
@@ -64,10 +65,11 @@ struct OccupiedCells {
   long cells = 0;  ///< cells of the grid
 };
 
-/// The occupied cells of `sensor`; with a row range, only those of rows [row0, row1) are read —
-/// the caller knows the other rows hold none (they lie outside the sensor's observed window).
-GRIDFUSE_API OccupiedCells occupiedCells(const Grid& sensor, int row0 = 0,
-                                         int row1 = std::numeric_limits<int>::max());
+/// The occupied cells of `sensor`.
+GRIDFUSE_API OccupiedCells occupiedCells(const Grid& sensor);
+/// The same list, reading only the cells of `window`'s box (clamped to the grid): the caller
+/// knows the others hold none (they lie outside the sensor's observed window).
+GRIDFUSE_API OccupiedCells occupiedCells(const Grid& sensor, const CellWindow& window);
 
 /// Cells of `grid` that are > 0; with a row range, those of rows [row0, row1), which the caller
 /// knows hold all of them.
