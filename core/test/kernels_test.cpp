@@ -86,8 +86,12 @@ TEST(FuseTiles, ABoxHoldingTheObservedCellsChangesNothing) {
       }
     }
     Grid boxed = fusedGridFor(kGeometry, w, 0), whole = Grid::uninitialized(kGeometry);
-    const std::vector<TypeICounts> a = fuseTiles(in, boxed, true, decide, w);
-    const std::vector<TypeICounts> b = fuseTiles(in, whole, true, decide);
+    const FusedCounts boxed_counts = fuseTiles(in, boxed, true, decide, w);
+    const FusedCounts whole_counts = fuseTiles(in, whole, true, decide);
+    EXPECT_EQ(boxed_counts.occupied, whole_counts.occupied);
+    EXPECT_EQ(whole_counts.occupied, countOccupied(whole));
+    const std::vector<TypeICounts>& a = boxed_counts.sensors;
+    const std::vector<TypeICounts>& b = whole_counts.sensors;
     EXPECT_TRUE(boxed == whole) << w.row0 << ".." << w.row1 << " x " << w.col0 << ".." << w.col1;
     ASSERT_EQ(a.size(), 2U);
     for (std::size_t k = 0; k < a.size(); ++k) {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "gridfuse/grid/ops.hpp"
+#include "gridfuse/measures/performance.hpp"
 #include "gridfuse/plugin/fusion_algorithm.hpp"
 #include "plugin_test_support.hpp"
 
@@ -81,6 +82,10 @@ void expectObservedWindowsChangeNothing(InfoFn info, const std::vector<std::stri
     with.observed = windows;
     const FusionOutput a = told.fuse(with), b = untold.fuse({cycle, in, {}});
     EXPECT_TRUE(a.fused == b.fused) << "cycle " << cycle;
+    // A count of the occupied cells, when the plugin gives one, is exact.
+    for (const FusionOutput* o : {&a, &b}) {
+      if (o->occupied >= 0) EXPECT_EQ(o->occupied, countOccupied(o->fused)) << "cycle " << cycle;
+    }
     ASSERT_EQ(a.layers.size(), b.layers.size());
     for (std::size_t l = 0; l < a.layers.size(); ++l)
       EXPECT_TRUE(a.layers[l].grid == b.layers[l].grid) << "cycle " << cycle << " layer " << l;

@@ -301,9 +301,10 @@ std::vector<FusionOutput> Session::Impl::fuseAll(const GridGeometry& local,
                         std::to_string(fo.sensors.size()) + " sensors, the session has " +
                         std::to_string(input.grids.size()));
     }
-    // The measures' count of its occupied cells is taken here, while the grid is in the cache.
+    // The measures' count of its occupied cells: the plugin's own, else taken here, while the
+    // grid is in the cache.
     if (fo.evidence) {
-      st.fused_occupied[t] = countOccupied(fo.fused);
+      st.fused_occupied[t] = fo.occupied >= 0 ? fo.occupied : countOccupied(fo.fused);
     } else {
       markFree(st, t, fo);
     }

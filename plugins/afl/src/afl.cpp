@@ -174,18 +174,18 @@ FusionOutput Afl::fuse(const FusionInput& input) {
   }
   // Per cell only a sum over sensors, then the feedback counts, in one tiled pass.
   Grid fused = Grid::uninitialized(context().local_grid);  // the tiles write every cell
-  const std::vector<TypeICounts> counts = fuseTiles(
+  const FusedCounts counts = fuseTiles(
       grids, fused, true, [&](const std::int32_t* const* in, long base, long m, std::int32_t* out) {
         return aflTile(in, static_cast<int>(n), base, m, occ.data(), emp.data(), out);
       });
   for (std::size_t i = 0; i < n; ++i) {
-    const TypeIRates fb = typeIFromCounts(counts[i]);
+    const TypeIRates fb = typeIFromCounts(counts.sensors[i]);
     rates_[i].tt.push(fb.tt);
     rates_[i].ff.push(fb.ff);
     rates_[i].tf.push(fb.tf);
     rates_[i].ft.push(fb.ft);
   }
-  return {std::move(fused), std::move(reports)};
+  return {std::move(fused), std::move(reports), {}, false, counts.occupied};
 }
 
 }  // namespace gridfuse::plugins

@@ -298,7 +298,7 @@ FusionOutput Evidential::fuse(const FusionInput& input) {
   // Cells no sensor observed are vacuous: unknown, and the layers' fill.
   const std::optional<CellWindow> window = input.unitedObservedWindow();
   Grid fused = fusedGridFor(g, window);
-  std::vector<TypeICounts> counts;
+  FusedCounts counts;
   if (!table.empty()) {
     // Each combination of sensor states decided once; cells are then a table lookup. A cell no
     // sensor observed (state 0) stays unknown, vacuous: BetP 0.5, no conflict (the layers' fill).
@@ -343,9 +343,9 @@ FusionOutput Evidential::fuse(const FusionInput& input) {
         },
         window);
   }
-  for (std::size_t i = 0; i < counts.size(); ++i)
-    reliability_[i].push(typeIFromCounts(counts[i]).um());
-  FusionOutput out{std::move(fused), std::move(reports), {}, true};
+  for (std::size_t i = 0; i < counts.sensors.size(); ++i)
+    reliability_[i].push(typeIFromCounts(counts.sensors[i]).um());
+  FusionOutput out{std::move(fused), std::move(reports), {}, true, counts.occupied};
   if (input.layers) {
     out.layers.push_back(std::move(probability));
     out.layers.push_back(std::move(conflict));

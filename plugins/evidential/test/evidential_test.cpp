@@ -96,6 +96,7 @@ TEST(Evidential, FusesEvidenceGridsWithEachRule) {
   const FusionOutput d = run("dempster"), y = run("yager"), p = run("pcr6");
   for (const FusionOutput* o : {&d, &y, &p}) {
     EXPECT_TRUE(o->evidence);
+    EXPECT_EQ(o->occupied, countOccupied(o->fused));  // counted while fusing
     ASSERT_EQ(o->layers.size(), 2u);
     EXPECT_EQ(o->layers[0].name, "probability");
     EXPECT_EQ(o->layers[1].name, "conflict");

@@ -218,16 +218,16 @@ FusionOutput LogOdds::fuse(const FusionInput& input) {
   std::optional<CellWindow> window;
   if (!unknown_adds && zero_neutral) window = input.unitedObservedWindow();
   Grid fused = fusedGridFor(context().local_grid, window);
-  const std::vector<TypeICounts> counts = fuseTiles(
+  const FusedCounts counts = fuseTiles(
       grids, fused, options_.online,
       [&](const std::int32_t* const* in, long base, long m, std::int32_t* out) {
         return logOddsTile(in, static_cast<int>(n), base, m, hit_.data(), miss_.data(),
                            unknown_.data(), t, out, l ? l + base : nullptr);
       },
       window);
-  for (std::size_t i = 0; i < counts.size(); ++i)
-    reliability_[i].push(typeIFromCounts(counts[i]).um());
-  FusionOutput out{std::move(fused), std::move(reports), {}, true};
+  for (std::size_t i = 0; i < counts.sensors.size(); ++i)
+    reliability_[i].push(typeIFromCounts(counts.sensors[i]).um());
+  FusionOutput out{std::move(fused), std::move(reports), {}, true, counts.occupied};
   if (input.layers) out.layers.push_back(std::move(layer));
   return out;
 }

@@ -31,6 +31,7 @@ TEST(LogOdds, SymmetricModelCancels) {
   const FusionOutput out = lo.fuse({0, in, {}});
   EXPECT_EQ(out.fused, gridOf(1, 3, {U, 1, F}));
   EXPECT_TRUE(out.evidence);
+  EXPECT_EQ(out.occupied, 1);  // counted while fusing
   ASSERT_EQ(out.layers.size(), 1u);
   EXPECT_EQ(out.layers[0].name, "log_odds");
   const float l = static_cast<float>(logit(0.7));

@@ -73,18 +73,28 @@ void forEachRun(const std::optional<CellWindow>& window, int cols, long cells, F
   return fused;
 }
 
+/// What `fuseTiles` counted.
+struct FusedCounts {
+  /// Every sensor's Type I counts against the fused grid (with `feedback`; else empty).
+  std::vector<TypeICounts> sensors;
+  /// How many cells the pass made occupied: with a window, the whole grid's count when none of
+  /// the cells outside is occupied (as `fusedGridFor` leaves them unless `outside` is).
+  long occupied = 0;
+};
+
 /// One tiled fusion pass with Type I feedback: for each run of at most `kTileCells` cells,
 /// `decide(inputs, base, m, out)` writes the fused cells [base, base + m) to `out` (reading the
 /// sensor grids through `inputs`, one base pointer per sensor) and returns how many it made
 /// occupied; then, with `feedback`, every sensor's counts against the run are accumulated while
-/// it is still in L1. Returns the complete counts, one per sensor (empty without `feedback`).
+/// it is still in L1. Returns the complete counts, one per sensor (empty without `feedback`), and
+/// the number of occupied cells.
 ///
 /// With `window`, only the cells of its box are decided (`forEachRun`): the caller guarantees
 /// that every input is unknown outside it and that `fused` already holds there what `decide`
 /// makes of such cells, and none of them occupied (`fusedGridFor`).
 template <typename Decide>
-std::vector<TypeICounts> fuseTiles(GridSpan grids, Grid& fused, bool feedback, Decide&& decide,
-                                   const std::optional<CellWindow>& window = {}) {
+FusedCounts fuseTiles(GridSpan grids, Grid& fused, bool feedback, Decide&& decide,
+                      const std::optional<CellWindow>& window = {}) {
   std::vector<const std::int32_t*> inputs;
   for (const Grid& g : grids) inputs.push_back(g.data().data());
   std::int32_t* const out = fused.data().data();
@@ -100,7 +110,7 @@ std::vector<TypeICounts> fuseTiles(GridSpan grids, Grid& fused, bool feedback, D
     c.fused_occupied = occupied;
     c.cells = cells;
   }
-  return counts;
+  return {std::move(counts), occupied};
 }
 
 }  // namespace gridfuse

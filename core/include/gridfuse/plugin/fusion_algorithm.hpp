@@ -112,6 +112,10 @@ struct FusionOutput {
   /// algorithms, which decide occupied or not), the host marks every cell that is not occupied
   /// but was observed (occupied or free) by at least one input as free, the rest unknown.
   bool evidence = false;
+  /// How many cells of `fused` are occupied (> 0), when the algorithm counted them while fusing
+  /// (`fuseTiles` does); −1 when it did not. The host's measures use it instead of counting the
+  /// grid again, so it must be exact.
+  long occupied = -1;
 };
 
 /// The global map of an accumulating algorithm, on the global grid's geometry: the decision grid
