@@ -471,7 +471,25 @@ TEST(ObservedWindow, MatchesABruteForceBoxOnRandomGrids) {
     } else {
       EXPECT_EQ(w, box) << "trial " << trial;
     }
+    // Looked for within any box holding every mark (clamped to the grid): the same window.
+    std::uniform_int_distribution<int> pad(0, 3);
+    const CellWindow within = box.row1 == 0 ? CellWindow{}
+                                            : CellWindow{box.row0 - pad(rng), box.row1 + pad(rng),
+                                                         box.col0 - pad(rng), box.col1 + pad(rng)};
+    EXPECT_EQ(observedWindow(g, within), w) << "trial " << trial;
+    EXPECT_EQ(observedWindow(g, CellWindow::all(g.geometry())), w) << "trial " << trial;
   }
+}
+
+TEST(ObservedWindow, WithinABoxOnlyItsCellsAreRead) {
+  Grid g(GridGeometry(9, 40, 5.0, {0.0, 0.0}));
+  g(0, 0) = 1, g(5, 21) = kFree, g(6, 30) = 2, g(8, 39) = 1;
+  EXPECT_EQ(observedWindow(g), (CellWindow{0, 9, 0, 40}));
+  EXPECT_EQ(observedWindow(g, {4, 8, 4, 35}), (CellWindow{5, 7, 21, 31}));
+  EXPECT_EQ(observedWindow(g, {5, 6, 0, 40}), (CellWindow{5, 6, 21, 22}));
+  EXPECT_EQ(observedWindow(g, {-3, 2, -9, 3}), (CellWindow{0, 1, 0, 1}));
+  EXPECT_TRUE(observedWindow(g, {1, 5, 0, 40}).empty());
+  EXPECT_TRUE(observedWindow(g, {0, 9, 22, 22}).empty());
 }
 
 // The windowed correspondence is exactly the whole one restricted to the window's cells, in the

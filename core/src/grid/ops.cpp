@@ -89,13 +89,14 @@ bool unknownSpan(const std::int32_t* cells) {
   return any == 0;
 }
 
-// Widens `w` (rows so far from the top) by row `i`, which holds an observed cell: only what could
-// widen the window so far is searched, a span of cells at a time, then cell by cell.
-void widenBy(CellWindow& w, const std::int32_t* row, int i, int cols) {
-  int lo = 0;
+// Widens `w` (rows so far from the top) by row `i`, whose columns [c0, c1) hold an observed cell:
+// only what could widen the window so far is searched, a span of cells at a time, then cell by
+// cell.
+void widenBy(CellWindow& w, const std::int32_t* row, int i, int c0, int c1) {
+  int lo = c0;
   while (lo + kSpan <= w.col0 && unknownSpan(row + lo)) lo += kSpan;
   while (lo < w.col0 && row[lo] == kUnknown) ++lo;
-  int hi = cols;
+  int hi = c1;
   while (hi - kSpan >= w.col1 && unknownSpan(row + hi - kSpan)) hi -= kSpan;
   while (hi > w.col1 && row[hi - 1] == kUnknown) --hi;
   w.row0 = std::min(w.row0, i), w.row1 = i + 1;
@@ -158,17 +159,24 @@ std::int32_t apply(std::int32_t global, std::int32_t local) {
 }  // namespace
 
 CellWindow observedWindow(const Grid& local) {
-  CellWindow w{local.rows(), 0, local.cols(), 0};
+  return observedWindow(local, CellWindow::all(local.geometry()));
+}
+
+CellWindow observedWindow(const Grid& local, const CellWindow& within) {
+  const int rows = local.rows(), cols = local.cols();
+  const int r0 = std::clamp(within.row0, 0, rows), r1 = std::clamp(within.row1, r0, rows);
+  const int c0 = std::clamp(within.col0, 0, cols), c1 = std::clamp(within.col1, c0, cols);
+  if (r0 == r1 || c0 == c1) return {};
+  CellWindow w{rows, 0, cols, 0};
   const std::int32_t* const d = local.data().data();  // row-major: (i, j) at i·cols + j
-  const int cols = local.cols();
   // Most rows of a long-range local grid are unobserved: compare whole rows with zeros first
   // (kUnknown is 0; memcmp is vectorised), then find the ends of the others.
   static_assert(kUnknown == 0);
-  const std::vector<std::int32_t> zeros(static_cast<std::size_t>(cols), 0);
-  const std::size_t row_bytes = static_cast<std::size_t>(cols) * sizeof(std::int32_t);
-  for (int i = 0; i < local.rows(); ++i) {
+  const std::vector<std::int32_t> zeros(static_cast<std::size_t>(c1 - c0), 0);
+  const std::size_t row_bytes = zeros.size() * sizeof(std::int32_t);
+  for (int i = r0; i < r1; ++i) {
     const std::int32_t* const row = d + static_cast<long>(i) * cols;
-    if (std::memcmp(row, zeros.data(), row_bytes) != 0) widenBy(w, row, i, cols);
+    if (std::memcmp(row + c0, zeros.data(), row_bytes) != 0) widenBy(w, row, i, c0, c1);
   }
   return w.row1 == 0 ? CellWindow{} : w;
 }

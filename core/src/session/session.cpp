@@ -24,6 +24,11 @@ double seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
 
+// A new local grid's observed window: looked for within the bounds its sensor gave, if any.
+CellWindow windowOf(const LocalGrid& l) {
+  return l.bounds ? observedWindow(l.grid, *l.bounds) : observedWindow(l.grid);
+}
+
 // A progress line on stderr at most five times a second (terminals only).
 // The progress display. `fraction` is asked for only when something is printed.
 class Progress {
@@ -188,7 +193,7 @@ bool Session::Impl::updateSensors(const GridGeometry& local, double time, TaskPo
       const Reading* reading = due(s);
       if (reading == nullptr) continue;
       std::optional<LocalGrid> grid = mapReading(s, *reading, local, time);
-      publish(s, grid, grid ? observedWindow(grid->grid) : CellWindow{});
+      publish(s, grid, grid ? windowOf(*grid) : CellWindow{});
     }
     return fresh;
   }
@@ -199,7 +204,7 @@ bool Session::Impl::updateSensors(const GridGeometry& local, double time, TaskPo
   pool.run(n, [&](std::size_t k) {
     if (readings[k] == nullptr) return;
     grids[k] = mapReading(sensors[k], *readings[k], local, time);
-    if (grids[k]) windows[k] = observedWindow(grids[k]->grid);
+    if (grids[k]) windows[k] = windowOf(*grids[k]);
   });
   for (std::size_t k = 0; k < n; ++k) publish(sensors[k], grids[k], windows[k]);
   return fresh;

@@ -176,7 +176,31 @@ std::optional<LocalGrid> LaserEndpoints::update(const Reading& reading) {
       if (x >= 0 && y >= 0 && x < rows && y < cols) stamp(x, y, sp.weight);
     }
   }
-  return LocalGrid{std::move(out), scan.pose};
+  return LocalGrid{std::move(out), scan.pose, bounds(origin)};
+}
+
+CellWindow LaserEndpoints::bounds(const Eigen::Vector2d& origin) const {
+  // Each beam marks cells between its ends, each stamp within its reach of the hit: their box in
+  // cell units, a cell wider each way for rounding and clamped to the grid.
+  const GridGeometry& g = context().local_grid;
+  const double inv_cell = 1.0 / g.cellCm();
+  Eigen::Vector2d lo(INFINITY, INFINITY), hi(-INFINITY, -INFINITY);
+  const auto add = [&](const Eigen::Vector2d& p, double reach) {
+    const Eigen::Vector2d at = (p - g.origin()) * inv_cell;
+    const Eigen::Vector2d r(reach, reach);
+    lo = lo.cwiseMin(at - r);
+    hi = hi.cwiseMax(at + r);
+  };
+  if (!ray_ends_.empty()) add(origin, 0);
+  for (const Eigen::Vector2d& end : ray_ends_) add(end, 0);
+  for (const Eigen::Vector2d& hit : hits_) add(hit, stamp_reach_);
+  if (!(lo.x() <= hi.x())) return {};  // nothing marked
+  const auto cell = [](double v, int n, int widen) {
+    return static_cast<int>(std::clamp(std::floor(v) + widen, 0.0, static_cast<double>(n)));
+  };
+  const CellWindow w{cell(lo.x(), g.rows(), -1), cell(hi.x(), g.rows(), 2),
+                     cell(lo.y(), g.cols(), -1), cell(hi.y(), g.cols(), 2)};
+  return w.empty() ? CellWindow{} : w;
 }
 
 }  // namespace gridfuse::plugins

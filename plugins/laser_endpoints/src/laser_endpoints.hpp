@@ -61,6 +61,9 @@ class LaserEndpoints final : public LogicalSensor {
     std::vector<Eigen::Vector2d> dirs;
   };
   const std::vector<Eigen::Vector2d>& directions(const RangeScan& scan, double yaw);
+  // A box of local cells holding every cell the last reading marked (`LocalGrid::bounds`), from
+  // the beams' origin and ends and the stamps' reach.
+  [[nodiscard]] CellWindow bounds(const Eigen::Vector2d& origin) const;
   std::vector<StampPoint> stamp_;
   double stamp_reach_ = 0;  // [cells] largest |offset| along either axis, plus a hair
   // Scratch, reused across readings [cm, local-grid frame]: where the used beams end, and where

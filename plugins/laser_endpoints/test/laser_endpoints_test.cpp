@@ -5,6 +5,7 @@
 #include <set>
 
 #include "free_space.hpp"
+#include "gridfuse/grid/ops.hpp"
 #include "laser_endpoints.hpp"
 #include "plugin_test_support.hpp"
 
@@ -213,6 +214,33 @@ TEST(LaserEndpoints, NonFiniteGeometryIsInvalidNotAWriteOutsideTheGrid) {
   markFree(grid, {10, 0}, {inf, -inf});
   markFree(grid, {10, 0}, {1e300, 1e300});  // finite and far: clipped
   EXPECT_EQ((grid.data() != kUnknown && grid.data() != kFree).count(), 0);
+}
+
+TEST(LaserEndpoints, ItsBoundsHoldEveryCellItMarks) {
+  // Random scans from mounts inside, at the edge of and outside the grid, with and without rays,
+  // stamps of several radii, beams beyond the grid and at the maximum range: the grid's observed
+  // window lies in the bounds it reports, which are no larger than the grid.
+  std::mt19937 rng(23);  // fixed seed
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const CellWindow all = CellWindow::all(kLocal);
+  for (int trial = 0; trial < 300; ++trial) {
+    const std::string ray = trial % 3 == 0 ? "none" : "ray";
+    const std::string radii = trial % 4 == 0 ? "[0, 5, 10]" : "[0]";
+    LaserEndpoints l =
+        make("{mount_from_reading: true, free_space: " + ray + ", stamp_radii_cm: " + radii + "}");
+    RangeScan s = scan(-180 + 360 * unit(rng), 0.25 + 2 * unit(rng), {}, 900);
+    const double reach = trial % 5 == 0 ? 1200 : 400;  // [cm] beyond the 700 × 1200 cm grid
+    s.mount = {reach * (2 * unit(rng) - 1), reach * (2 * unit(rng) - 1), 6.3 * unit(rng)};
+    for (int k = 0; k < 1 + trial % 90; ++k)
+      s.ranges_cm.push_back(static_cast<float>(trial % 7 == 0 ? 900 : 950 * unit(rng)));
+    const std::optional<LocalGrid> out = l.update(s);
+    ASSERT_TRUE(out && out->bounds) << "trial " << trial;
+    EXPECT_TRUE(out->bounds->holds(observedWindow(out->grid))) << "trial " << trial;
+    EXPECT_TRUE(all.holds(*out->bounds)) << "trial " << trial;
+  }
+  // A reading that marks nothing is bounded by nothing.
+  LaserEndpoints l = make("{min_range_cm: 50}");
+  EXPECT_TRUE(l.update(scan(0, 1, {10.0f, 20.0f}))->bounds->empty());
 }
 
 TEST(LaserEndpoints, FanEvidenceByHand) {

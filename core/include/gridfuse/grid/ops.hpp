@@ -54,6 +54,9 @@ GRIDFUSE_API Grid translateCells(const Grid& grid, int d_rows, int d_cols);
 /// The smallest window of `local`'s cells holding every cell that is not `kUnknown` (empty if
 /// all are): where a paste can change anything under every rule but `kOverwrite`.
 [[nodiscard]] GRIDFUSE_API CellWindow observedWindow(const Grid& local);
+/// The same window when every cell of `local` that is not `kUnknown` lies in `within`'s box: only
+/// the cells of the box (clamped to the grid) are read.
+[[nodiscard]] GRIDFUSE_API CellWindow observedWindow(const Grid& local, const CellWindow& within);
 
 /// Pastes a robot-frame `local` grid into `global` with the robot at `pose` (global frame).
 ///

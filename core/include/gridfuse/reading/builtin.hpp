@@ -4,9 +4,11 @@
 // its own (see `reading.hpp`); these follow the same rules.
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "gridfuse/grid/grid.hpp"
+#include "gridfuse/grid/paste.hpp"
 #include "gridfuse/grid/pose.hpp"
 #include "gridfuse/reading/reading.hpp"
 
@@ -54,6 +56,10 @@ struct ImageSet {
 struct LocalGrid {
   Grid grid;
   Pose2D pose;
+  /// A box of `grid`'s cells holding every cell that is not `kUnknown`, when the logical sensor
+  /// knows one (the bounds of what it marked); the host then looks for the grid's observed window
+  /// inside it only, instead of reading every cell. It must hold them all.
+  std::optional<CellWindow> bounds;
 };
 
 }  // namespace gridfuse
