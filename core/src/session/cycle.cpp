@@ -88,8 +88,9 @@ std::vector<WeightGrid*> layersLike(const InstanceConfig& inst, GlobalMap& globa
   return out;
 }
 
-// The two passes below visit every cell of the local grid each cycle: compiled for AVX2 as well
-// as baseline x86-64 (kernels/simd.hpp), integer operations only, so either gives the same cells.
+// The two passes below run over the local grid each cycle (the first over the observed window,
+// the second over every cell): compiled for AVX2 as well as baseline x86-64 (kernels/simd.hpp),
+// integer operations only, so either gives the same cells.
 
 // Marks in rows [row0, row1) of `seen` (`cols` cells each) the cells some input observed, all
 // of them within columns [col0, col1): the rows cleared, then each input's part of a row ORed in.
