@@ -34,7 +34,8 @@ inline void accumulateTypeI(const std::int32_t* __restrict__ ls,
 /// Calls `f(base, m)` for runs of consecutive cells [base, base + m) (row-major flat indices,
 /// at most `kTileCells` each, in storage order) covering the cells a fusion decides: with
 /// `window`, those of its box in a grid of `cols` columns (each of its rows from `col0` to
-/// `col1`); without, all `cells` in tiles from the first.
+/// `col1`; a box of whole rows in tiles from its first cell); without, all `cells` in tiles from
+/// the first.
 template <typename F>
 void forEachRun(const std::optional<CellWindow>& window, int cols, long cells, F&& f) {
   if (!window) {
@@ -42,6 +43,12 @@ void forEachRun(const std::optional<CellWindow>& window, int cols, long cells, F
     return;
   }
   if (window->empty()) return;
+  if (window->col0 == 0 && window->col1 == cols) {  // whole rows: tiles over one range
+    const long begin = static_cast<long>(window->row0) * cols;
+    forEachTile(static_cast<long>(window->row1) * cols - begin,
+                [&](long first, long m) { f(begin + first, m); });
+    return;
+  }
   for (int i = window->row0; i < window->row1; ++i) {
     const long row = static_cast<long>(i) * cols;
     for (long c = window->col0; c < window->col1; c += kTileCells)
