@@ -127,5 +127,67 @@ TEST_F(Replay, TheNumberOfThreadsChangesNoOutput) {
   EXPECT_EQ(m["cycles"], 28);
 }
 
+TEST_F(Replay, AtTheMapsHeadingTheMapsMatchTheRobotsHeading) {
+  // The shipped Intel session with a local grid centred on the robot, its local grids turned with
+  // the robot (pasted resampled) and kept at the map's heading (pasted cell for cell): every
+  // occupied cell of either OR map lies within one cell of an occupied cell of the other; at the
+  // map's heading one thread and four write the same bytes.
+  const std::string run =
+      "run " GRIDFUSE_SOURCE_DIR
+      "/configs/intel_lab.yaml --set drivers[log].params.file=" GRIDFUSE_SOURCE_DIR
+      "/tests/data/intel_excerpt.log --set local_grid.origin_x_cm=-1000";
+  for (const auto& [heading, threads] : {std::pair{"robot", "1"}, {"map", "1"}, {"map", "4"}}) {
+    const Result r =
+        gridfuse(run + " --set local_grid.heading=" + heading + " --threads " + threads +
+                 " --out " + (dir_ / (std::string(heading) + threads)).string());
+    ASSERT_EQ(r.code, 0) << r.out;
+  }
+  int compared = 0;
+  for (const auto& e : fs::recursive_directory_iterator(dir_ / "map1")) {
+    if (!e.is_regular_file() || e.path().filename() == "manifest.json") continue;
+    ASSERT_EQ(slurp(e.path()), slurp(dir_ / "map4" / fs::relative(e.path(), dir_ / "map1")))
+        << e.path();
+    ++compared;
+  }
+  EXPECT_GT(compared, 25);
+  struct Map {
+    Grid::Array cells;
+    Eigen::Vector2d origin;  // [cells]
+  };
+  const auto load = [&](const std::string& run_dir) {
+    const fs::path g = dir_ / run_dir / "global";
+    const std::string yaml = slurp(g / "OR.yaml");
+    double ox = 0, oy = 0;
+    EXPECT_EQ(
+        std::sscanf(yaml.substr(yaml.find("origin: [")).c_str(), "origin: [%lf, %lf", &ox, &oy), 2);
+    return Map{readCsvFile((g / "OR.csv").string()), Eigen::Vector2d(ox, oy) / 0.05};
+  };
+  const Map robot = load("robot1"), map = load("map1");
+  const auto near = [](const Map& a, const Map& b) {  // a's occupied cells near one of b's
+    const Eigen::Vector2d shift = a.origin - b.origin;
+    const long dr = std::lround(shift.x()), dc = std::lround(shift.y());
+    long occupied = 0, matched = 0;
+    for (Eigen::Index i = 0; i < a.cells.rows(); ++i) {
+      for (Eigen::Index j = 0; j < a.cells.cols(); ++j) {
+        if (a.cells(i, j) <= 0) continue;
+        ++occupied;
+        bool found = false;
+        for (long di = -1; di <= 1 && !found; ++di) {
+          for (long dj = -1; dj <= 1 && !found; ++dj) {
+            const long bi = i + dr + di, bj = j + dc + dj;
+            found = bi >= 0 && bj >= 0 && bi < b.cells.rows() && bj < b.cells.cols() &&
+                    b.cells(bi, bj) > 0;
+          }
+        }
+        matched += found ? 1 : 0;
+      }
+    }
+    EXPECT_GT(occupied, 2000);
+    return static_cast<double>(matched) / static_cast<double>(std::max(1L, occupied));
+  };
+  EXPECT_GT(near(robot, map), 0.99);
+  EXPECT_GT(near(map, robot), 0.99);
+}
+
 }  // namespace
 }  // namespace gridfuse

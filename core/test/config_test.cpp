@@ -88,6 +88,23 @@ TEST(SessionConfig, SemanticErrors) {
       "s.yaml:9:12: logical_sensors[0].input: expected '<driver>/<channel>', e.g. 'lab/sonar'");
 }
 
+TEST(SessionConfig, LocalGridHeading) {
+  EXPECT_EQ(parseSession(ConfigNode::loadString(kSession, "s.yaml")).local_heading,
+            LocalHeading::kRobot);
+  const std::string map = replace(kSession, "cell_cm: 5}", "cell_cm: 5, heading: map}");
+  EXPECT_EQ(parseSession(ConfigNode::loadString(map, "s.yaml")).local_heading, LocalHeading::kMap);
+  EXPECT_EQ(errorOf(replace(kSession, "cell_cm: 5}", "cell_cm: 5, heading: north}")),
+            "s.yaml:2:67: local_grid.heading: expected 'robot' or 'map', got 'north'");
+  // The frame of the local grids: the robot's pose, or its position at heading 0.
+  const Pose2D robot{120, -35, 0.4, 2.5};
+  EXPECT_EQ(localFrame(LocalHeading::kRobot, robot).yaw, 0.4);
+  const Pose2D frame = localFrame(LocalHeading::kMap, robot);
+  EXPECT_EQ(frame.x, 120);
+  EXPECT_EQ(frame.y, -35);
+  EXPECT_EQ(frame.yaw, 0.0);
+  EXPECT_EQ(frame.stamp, 2.5);
+}
+
 TEST(SessionConfig, MalformedYamlHasALocation) {
   EXPECT_EQ(errorOf("session: {name: t\n"),
             "s.yaml:2:1: malformed YAML: end of map flow not found");

@@ -149,10 +149,11 @@ GRIDFUSE_SIMD_CLONES __attribute__((noinline)) FreeMarks markFreeCells(
 
 void Session::Impl::runCycle(const SessionConfig& config, detail::RunState& st) {
   forgetShownMaps();  // the maps change now
-  shiftInputs(config.local_grid, st.pose, st);
+  st.frame = localFrame(config.local_heading, st.pose);
+  shiftInputs(config.local_grid, st.frame, st);
   applyFaults(config, st);
   markObserved(st);
-  FusionInput input{st.cycle, st.inputs, st.pose, st.fresh, true, st.windows};
+  FusionInput input{st.cycle, st.inputs, st.frame, st.fresh, true, st.windows};
   // The maps grow with the pose alone: before fusing, so that the plan can be stepped beside the
   // fusions.
   if (config.global_auto) growGlobals(config, st);
@@ -162,9 +163,9 @@ void Session::Impl::runCycle(const SessionConfig& config, detail::RunState& st) 
   const GridGeometry& global = sensors.front().global.geometry();
   std::vector<FusionOutput> fused;
   std::optional<PastePlan> plan;
-  if (!st.observed_window.empty() && !isBlockPaste(global, config.local_grid, st.pose)) {
+  if (!st.observed_window.empty() && !isBlockPaste(global, config.local_grid, st.frame)) {
     const auto bands = static_cast<std::size_t>(st.pool->threads());
-    plan.emplace(global, config.local_grid, st.pose, st.observed_window, st.observed, bands,
+    plan.emplace(global, config.local_grid, st.frame, st.observed_window, st.observed, bands,
                  [&](std::size_t n, const auto& band) {
                    fused = fuseAll(config.local_grid, input, st, {n, band});
                  });
@@ -173,8 +174,8 @@ void Session::Impl::runCycle(const SessionConfig& config, detail::RunState& st) 
   }
   input.paste = plan ? &*plan : nullptr;
   pasteAndMeasure(config, input, fused, st);
-  publishFused(std::move(fused), st.pose, st.result.sim_time_s);
-  notify(st.cycle, st.pose, st.inputs);
+  publishFused(std::move(fused), st.frame, st.result.sim_time_s);
+  notify(st.cycle, st.frame, st.inputs);
 }
 
 void Session::Impl::markObserved(detail::RunState& st) const {
@@ -339,7 +340,7 @@ void Session::Impl::growGlobals(const SessionConfig& config, const detail::RunSt
   const bool first = st.cycle == 0;
   const GridGeometry& lg = config.local_grid;
   const double c = sensors.front().global.geometry().cellCm();
-  const auto fp = footprint(lg, st.pose);
+  const auto fp = footprint(lg, st.frame);
   const auto growth = extentGrowth(first ? std::nullopt : map_extent, fp, c);
   if (!growth) return;
   const auto& [lo, hi] = *growth;
@@ -444,7 +445,7 @@ std::optional<GridGeometry> Session::Impl::plannedExtent(const SessionConfig& co
   const auto limit = static_cast<double>(config.limits.max_map_cells);
   std::optional<GridGeometry> extent;
   for (const Pose2D& pose : poses) {
-    const auto fp = footprint(config.local_grid, pose);
+    const auto fp = footprint(config.local_grid, localFrame(config.local_heading, pose));
     const auto growth = extentGrowth(extent, fp, c);
     if (!growth) continue;
     if (!extent) extent = firstExtent(fp.first, c);

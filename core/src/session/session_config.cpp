@@ -117,7 +117,7 @@ GridGeometry parseGrid(const ConfigNode& n, bool global, double local_cell) {
   if (global) {
     n.expectMap({"size_x_cm", "size_y_cm", "cell_cm", "origin_x_cm", "origin_y_cm", "update"});
   } else {
-    n.expectMap({"size_x_cm", "size_y_cm", "cell_cm", "origin_x_cm"});
+    n.expectMap({"size_x_cm", "size_y_cm", "cell_cm", "origin_x_cm", "heading"});
   }
   const double sx = n.require<double>("size_x_cm");
   const double sy = n.require<double>("size_y_cm");
@@ -129,6 +129,14 @@ GridGeometry parseGrid(const ConfigNode& n, bool global, double local_cell) {
   } catch (const ConfigError& e) {
     n.fail(e.what());
   }
+}
+
+// local_grid.heading: robot (default) or map.
+LocalHeading parseHeading(const ConfigNode& n) {
+  if (!n.defined()) return LocalHeading::kRobot;
+  const std::string h = n.as<std::string>();
+  if (h != "robot" && h != "map") n.fail("expected 'robot' or 'map', got '" + h + "'");
+  return h == "map" ? LocalHeading::kMap : LocalHeading::kRobot;
 }
 
 // session: {name, seed, end, pose}
@@ -276,6 +284,7 @@ SessionConfig parseSession(const ConfigNode& root) {
   const bool header = errors.attempt([&] { parseHeader(root.requireChild("session"), cfg); });
   const bool local = errors.attempt([&] {
     cfg.local_grid = parseGrid(root.requireChild("local_grid"), false, 0.0);
+    cfg.local_heading = parseHeading(root["local_grid"]["heading"]);
     if (header)
       checkCells(root["local_grid"], cfg.local_grid, cfg.limits.max_grid_cells, "max_grid_cells");
   });

@@ -174,7 +174,8 @@ class SinkWorker {
 /// Everything that changes while a session runs.
 struct RunState {
   RunResult result;
-  Pose2D pose;
+  Pose2D pose;   ///< the robot's
+  Pose2D frame;  ///< the local grids' this cycle: `localFrame(local_heading, pose)`
   bool have_pose = false;
   std::uint64_t pose_seen = 0;
   int cycle = 0;

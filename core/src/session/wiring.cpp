@@ -246,6 +246,7 @@ Session::Session(SessionConfig config, PluginRegistry& registry, bool strict)
   for (const auto& ls : config_.logical_sensors) sensor_names_.push_back(ls.name);
   PluginContext base;
   base.local_grid = config_.local_grid;
+  base.local_heading = config_.local_heading;
   base.sensors = sensor_names_;
   for (const auto& f : config_.fusion) base.fusions.push_back(f.name);
   base.session_dir = config_.dir();
@@ -273,6 +274,7 @@ ScanLog collectScans(const SessionConfig& config, PluginRegistry& registry,
   Session::Impl im;
   PluginContext base;
   base.local_grid = config.local_grid;
+  base.local_heading = config.local_heading;
   for (const auto& ls : config.logical_sensors) base.sensors.push_back(ls.name);
   base.session_dir = config.dir();
   for (const InstanceConfig& cfg : config.drivers) im.wireDriver(config, registry, base, cfg);

@@ -118,14 +118,27 @@ std::optional<LocalGrid> LaserEndpoints::update(const Reading& reading) {
   ++readings_;
   const GridGeometry& g = context().local_grid;
   const Pose2D mount = options_.mount_from_reading ? scan.mount : options_.mount;
-  const Eigen::Vector2d origin(mount.x, mount.y);
   const double max_range = options_.max_range_cm > 0 ? options_.max_range_cm : scan.max_range_cm;
-  const std::vector<Eigen::Vector2d>& dirs = directions(scan, mount.yaw);
+  // At the map's heading (`local_grid.heading: map`) the beams are drawn turned by the robot's
+  // heading, about the local grid's origin: the mount and the table's directions, one rotation.
+  const bool turn = context().local_heading == LocalHeading::kMap;
+  const double yaw = turn ? scan.pose.yaw : 0.0, cy = std::cos(yaw), sy = std::sin(yaw);
+  const auto turned = [&](const Eigen::Vector2d& v) -> Eigen::Vector2d {
+    return turn ? Eigen::Vector2d(cy * v.x() - sy * v.y(), sy * v.x() + cy * v.y()) : v;
+  };
+  const Eigen::Vector2d origin = turned({mount.x, mount.y});
+  const std::vector<Eigen::Vector2d>* table = &directions(scan, mount.yaw);
+  if (turn) {
+    turned_.resize(table->size());
+    for (std::size_t k = 0; k < table->size(); ++k) turned_[k] = turned((*table)[k]);
+    table = &turned_;
+  }
+  const std::vector<Eigen::Vector2d>& dirs = *table;
   hits_.clear();
   ray_ends_.clear();
   // A beam whose geometry is not finite (a NaN or infinite mount, start angle or increment, or a
   // range that overflows) is invalid: it must never reach the grid traversal or the stamps.
-  const bool mount_ok = origin.allFinite() && std::isfinite(mount.yaw);
+  const bool mount_ok = origin.allFinite() && std::isfinite(mount.yaw) && std::isfinite(yaw);
   for (std::size_t k = 0; k < dirs.size(); ++k) {
     const double r = scan.ranges_cm[k * static_cast<std::size_t>(options_.stride)];
     if (!mount_ok || !dirs[k].allFinite() || !std::isfinite(r) || r < 0 ||
@@ -176,7 +189,7 @@ std::optional<LocalGrid> LaserEndpoints::update(const Reading& reading) {
       if (x >= 0 && y >= 0 && x < rows && y < cols) stamp(x, y, sp.weight);
     }
   }
-  return LocalGrid{std::move(out), scan.pose, bounds(origin)};
+  return LocalGrid{std::move(out), localFrame(context().local_heading, scan.pose), bounds(origin)};
 }
 
 CellWindow LaserEndpoints::bounds(const Eigen::Vector2d& origin) const {

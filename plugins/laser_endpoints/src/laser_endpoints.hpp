@@ -70,6 +70,8 @@ class LaserEndpoints final : public LogicalSensor {
   // every beam that clears free space ends (no-return beams at the maximum range).
   std::vector<Eigen::Vector2d> hits_, ray_ends_;
   BeamTable table_;
+  // With `local_grid.heading: map`: the table's directions turned by the robot's heading.
+  std::vector<Eigen::Vector2d> turned_;
   std::uint64_t readings_ = 0, used_ = 0, max_range_ = 0, invalid_ = 0;
 };
 

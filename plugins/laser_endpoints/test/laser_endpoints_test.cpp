@@ -17,9 +17,12 @@ using testing::paramsFrom;
 
 const GridGeometry kLocal = GridGeometry::centred(140, 240, 5);
 
-LaserEndpoints make(const std::string& yaml) {
+LaserEndpoints make(const std::string& yaml, const GridGeometry& local = kLocal,
+                    LocalHeading heading = LocalHeading::kRobot) {
   LaserEndpoints l;
-  l.configure(contextFor(kLocal), paramsFrom(laserEndpointsInfo().params, yaml));
+  PluginContext context = contextFor(local);
+  context.local_heading = heading;
+  l.configure(context, paramsFrom(laserEndpointsInfo().params, yaml));
   return l;
 }
 
@@ -185,6 +188,32 @@ TEST(LaserEndpoints, RayFreeSpaceMarksTheBeamPath) {
   EXPECT_EQ((h.data() > 0).count(), 0);
 }
 
+TEST(LaserEndpoints, AtTheMapsHeadingItDrawsTheBeamsTurned) {
+  // A 5 m square around the robot, which heads 90° left. One beam along the laser's x axis from
+  // the mount (0, 2.5) ends at (52.5, 2.5) in the robot frame: cell (60, 50). At the map's
+  // heading the grid keeps the map's axes, so the beam runs from (−2.5, 0) to (−2.5, 52.5): free
+  // cells (49, 50 … 59) and the hit in cell (49, 60); the grid's pose is the robot's position at
+  // heading 0.
+  const GridGeometry square(100, 100, 5, {-250, -250});
+  const std::string params = "{mount: [0, 2.5, 0], free_space: ray, stamp_radii_cm: [0]}";
+  RangeScan s = scan(0, 1, {52.5f});
+  s.pose = {300, -40, degToRad(90), 7.5};
+  const LocalGrid robot = *make(params, square).update(s);
+  EXPECT_EQ(robot.grid(60, 50), 12);
+  EXPECT_EQ(robot.pose.yaw, degToRad(90));
+  const LocalGrid map = *make(params, square, LocalHeading::kMap).update(s);
+  EXPECT_EQ(map.grid(49, 60), 12);
+  for (int col = 50; col < 60; ++col) EXPECT_EQ(map.grid(49, col), kFree) << col;
+  EXPECT_EQ((map.grid.data() == kFree).count(), 10);
+  EXPECT_EQ((map.grid.data() > 0).count(), 1);
+  EXPECT_EQ(map.pose.x, 300);
+  EXPECT_EQ(map.pose.y, -40);
+  EXPECT_EQ(map.pose.yaw, 0.0);
+  EXPECT_EQ(map.pose.stamp, 7.5);
+  ASSERT_TRUE(map.bounds);
+  EXPECT_TRUE(map.bounds->holds(observedWindow(map.grid)));
+}
+
 TEST(LaserEndpoints, NonFiniteGeometryIsInvalidNotAWriteOutsideTheGrid) {
   // Regression: a NaN / infinite mount, angle or an overflowing range used to be cast to a cell
   // index by the ray traversal and written outside the grid.
@@ -226,9 +255,13 @@ TEST(LaserEndpoints, ItsBoundsHoldEveryCellItMarks) {
   for (int trial = 0; trial < 300; ++trial) {
     const std::string ray = trial % 3 == 0 ? "none" : "ray";
     const std::string radii = trial % 4 == 0 ? "[0, 5, 10]" : "[0]";
+    // Every other scan at the map's heading, the robot turned anywhere.
+    const LocalHeading heading = trial % 2 == 0 ? LocalHeading::kRobot : LocalHeading::kMap;
     LaserEndpoints l =
-        make("{mount_from_reading: true, free_space: " + ray + ", stamp_radii_cm: " + radii + "}");
+        make("{mount_from_reading: true, free_space: " + ray + ", stamp_radii_cm: " + radii + "}",
+             kLocal, heading);
     RangeScan s = scan(-180 + 360 * unit(rng), 0.25 + 2 * unit(rng), {}, 900);
+    s.pose.yaw = 6.3 * unit(rng);
     const double reach = trial % 5 == 0 ? 1200 : 400;  // [cm] beyond the 700 × 1200 cm grid
     s.mount = {reach * (2 * unit(rng) - 1), reach * (2 * unit(rng) - 1), 6.3 * unit(rng)};
     for (int k = 0; k < 1 + trial % 90; ++k)

@@ -188,6 +188,39 @@ GRIDFUSE_SIMD_CLONES __attribute__((noinline)) long logOddsTile(
   return total;
 }
 
+// One sensor's evidence added to `m` consecutive cells of an accumulated layer, clamped. Adding
+// the 0 of an unknown cell leaves a value within [lmin, lmax] as it is, so every cell gets
+// exactly the additions of the cell-by-cell update, and the loop has no branch.
+GRIDFUSE_SIMD_CLONES void addEvidence(const std::int32_t* __restrict__ sensor,
+                                      float* __restrict__ layer, long m, float hit, float miss,
+                                      float lmin, float lmax) {
+  for (long j = 0; j < m; ++j) {
+    const std::int32_t x = sensor[j];
+    const float d = x > 0 ? hit : (x < 0 ? miss : 0.0f);
+    layer[j] = std::min(std::max(layer[j] + d, lmin), lmax);
+  }
+}
+
+// The decisions of `m` consecutive cells from their log-odds, eight at a time.
+GRIDFUSE_SIMD_CLONES void decideCells(const float* __restrict__ layer,
+                                      std::int32_t* __restrict__ out, long m, const Thresholds t) {
+  using simd::F8;
+  using simd::I8;
+  const F8 occupied = F8{} + t.occupied, free = F8{} + t.free;
+  const I8 one = I8{} + 1, free_cell = I8{} + kFree, unknown = I8{} + kUnknown;
+  long j = 0;
+  for (; j + simd::kLanes <= m; j += simd::kLanes) {
+    F8 l;
+    std::memcpy(&l, layer + j, sizeof l);
+    const I8 d = l > occupied ? one : (l < free ? free_cell : unknown);
+    std::memcpy(out + j, &d, sizeof d);
+  }
+  for (; j < m; ++j) {
+    const float l = layer[j];
+    out[j] = l > t.occupied ? 1 : (l < t.free ? kFree : kUnknown);
+  }
+}
+
 }  // namespace
 
 FusionOutput LogOdds::fuse(const FusionInput& input) {
@@ -283,6 +316,26 @@ void LogOdds::accumulate(const FusionInput& input, const FusionOutput& /*local*/
       fused[g] = l;
       out[g] = decide(l);
     });
+    return;
+  }
+  // A block paste (equal cells, the local grid at the map's heading): the same updates a row of
+  // consecutive cells at a time, each fresh sensor over its observed window, then the decisions
+  // over their union. Needs every value within the clamp to hold 0 (the neutral start).
+  if (!per_sensor && neutral_unknown && !unknown_adds && lmin <= 0.0f && 0.0f <= lmax &&
+      isBlockPaste(gg, lg, input.pose)) {
+    CellWindow changed;
+    for (std::size_t k = 0; k < input.grids.size(); ++k) {
+      if (!input.isFresh(k)) continue;
+      const std::int32_t* const s = input.grids[k].data().data();
+      const float hit = hit_[k], miss = miss_[k];
+      const CellWindow w = input.observedWindow(k);
+      changed = changed.united(w);
+      forEachBlockRow(gg, lg, input.pose, w, [&](long g, long c, long m) {
+        addEvidence(s + c, fused + g, m, hit, miss, lmin, lmax);
+      });
+    }
+    forEachBlockRow(gg, lg, input.pose, changed,
+                    [&](long g, long /*c*/, long m) { decideCells(fused + g, out + g, m, t); });
     return;
   }
   // Where a sensor's unknown cells add nothing (the default), only its observed cells are

@@ -212,6 +212,51 @@ TEST(LogOdds, VectorLanesAndTailDecideAlike) {
                                                           "{p_miss: 0.45}");
 }
 
+TEST(LogOdds, ABlockPasteAddsWhatTheCellByCellUpdateAdds) {
+  // Local grids at the map's heading are pasted a row of consecutive cells at a time. The same
+  // cycles pasted turned by 3e-9 rad (not a block: the general update, cell by cell, through the
+  // same cells) must leave the same log-odds and decisions, bit for bit, clamps included.
+  const GridGeometry local(37, 29, 5, {-90, -70});
+  const GridGeometry global(70, 61, 5, {-200, -150});
+  std::mt19937 rng(11);
+  const auto run = [&](double yaw) {
+    std::mt19937 r = rng;
+    LogOdds lo = make(3, "{clamp_min: 0.2, clamp_max: 0.85}", local);
+    GlobalMap map{Grid(global), lo.globalLayers()};
+    map.layers[0].grid = WeightGrid(global, map.layers[0].neutral);
+    for (int cycle = 0; cycle < 8; ++cycle) {
+      std::vector<Grid> in(3, Grid(local));
+      for (Grid& g : in) {  // each sensor observes a box of its own
+        const int r0 = static_cast<int>(r() % 10), c0 = static_cast<int>(r() % 9);
+        for (int i = r0; i < r0 + 25; ++i)
+          for (int j = c0; j < c0 + 19; ++j) g(i, j) = static_cast<int>(r() % 4) - 1;
+      }
+      std::vector<std::uint8_t> fresh(3);
+      for (auto& f : fresh) f = r() % 4 != 0 ? 1 : 0;
+      const Pose2D pose{static_cast<double>(r() % 200) - 100.0 + 0.3,
+                        static_cast<double>(r() % 150) - 75.0 - 0.2, yaw};
+      const FusionInput input{cycle, in, pose, fresh};
+      lo.accumulate(input, lo.fuse(input), map);
+    }
+    return map;
+  };
+  ASSERT_TRUE(isBlockPaste(global, local, {0, 0, 0}));
+  ASSERT_FALSE(isBlockPaste(global, local, {0, 0, 3e-9}));
+  const GlobalMap block = run(0.0), cells = run(3e-9);
+  EXPECT_EQ(block.decision, cells.decision);
+  EXPECT_EQ(block.layers[0].grid, cells.layers[0].grid);
+  const float lmax = static_cast<float>(logit(0.85));
+  long occupied = 0, free = 0, clamped = 0;
+  for (long c = 0; c < global.cells(); ++c) {
+    occupied += block.decision.data()(c) > 0 ? 1 : 0;
+    free += block.decision.data()(c) == kFree ? 1 : 0;
+    clamped += block.layers[0].grid.data()(c) == lmax ? 1 : 0;
+  }
+  EXPECT_GT(occupied, 100);
+  EXPECT_GT(free, 100);
+  EXPECT_GT(clamped, 10);
+}
+
 TEST(LogOdds, ObservedWindowsChangeNothing) {
   testing::expectObservedWindowsChangeNothing<LogOdds>(logOddsInfo, {"A", "B", "C"}, "{}");
   testing::expectObservedWindowsChangeNothing<LogOdds>(logOddsInfo, {"A", "B", "C"},

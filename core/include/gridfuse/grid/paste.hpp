@@ -92,6 +92,30 @@ struct RowBand {
   }
 };
 
+/// The correspondence of a block paste (`isBlockPaste`) of `window` a row at a time:
+/// `row(first_global_cell, first_local_cell, count)` for each global row it covers, the cells on
+/// both sides consecutive; the calls of `forEachPastedCell` in the same order. With a `band`, only
+/// that band of the rows.
+template <typename Row>
+void forEachBlockRow(const GridGeometry& global, const GridGeometry& local, const Pose2D& pose,
+                     const CellWindow& window, Row&& row, RowBand band = {}) {
+  if (window.empty()) return;
+  const double c = global.cellCm();
+  const Eigen::Vector2d corner = snapToCells(global, pose).apply(local.origin()) - global.origin();
+  const int r_off = static_cast<int>(std::lround(corner.x() / c));
+  const int c_off = static_cast<int>(std::lround(corner.y() / c));
+  const auto [r0, r1] =
+      band.of(std::max(0, r_off + window.row0), std::min(global.rows(), r_off + window.row1));
+  const int c0 = std::max(0, c_off + window.col0);
+  const int c1 = std::min(global.cols(), c_off + window.col1);
+  if (c1 <= c0) return;
+  const long g_cols = global.cols(), l_cols = local.cols();
+  for (int i = r0; i < r1; ++i) {
+    row(i * g_cols + c0, static_cast<long>(i - r_off) * l_cols + (c0 - c_off),
+        static_cast<long>(c1 - c0));
+  }
+}
+
 namespace detail {
 
 /// How a rotated paste steps its rows (`forEachPastedRun`'s general case; `PastePlan` steps the
@@ -180,25 +204,19 @@ void forEachPastedRun(const GridGeometry& global, const GridGeometry& local, con
   if (window.empty()) return;
   const GridGeometry& gg = global;
   const GridGeometry& lg = local;
-  const double c = gg.cellCm();
-  const Pose2D q = snapToCells(gg, pose);
   const long g_cols = gg.cols(), l_cols = lg.cols();
 
   if (isBlockPaste(gg, lg, pose)) {
     // A whole-cell block: one run per row.
-    const Eigen::Vector2d corner = q.apply(lg.origin()) - gg.origin();
-    const int r_off = static_cast<int>(std::lround(corner.x() / c));
-    const int c_off = static_cast<int>(std::lround(corner.y() / c));
-    const auto [r0, r1] =
-        band.of(std::max(0, r_off + window.row0), std::min(gg.rows(), r_off + window.row1));
-    const int c0 = std::max(0, c_off + window.col0), c1 = std::min(gg.cols(), c_off + window.col1);
-    if (c1 <= c0) return;
-    std::vector<long> cells(static_cast<std::size_t>(c1 - c0));
-    for (int i = r0; i < r1; ++i) {
-      const long l_row = static_cast<long>(i - r_off) * l_cols - c_off;
-      for (int j = c0; j < c1; ++j) cells[static_cast<std::size_t>(j - c0)] = l_row + j;
-      run(i * g_cols + c0, cells.data(), static_cast<long>(c1 - c0));
-    }
+    std::vector<long> cells;
+    forEachBlockRow(
+        gg, lg, pose, window,
+        [&](long g, long l, long count) {
+          cells.resize(static_cast<std::size_t>(count));
+          for (long k = 0; k < count; ++k) cells[static_cast<std::size_t>(k)] = l + k;
+          run(g, cells.data(), count);
+        },
+        band);
     return;
   }
 
@@ -263,20 +281,9 @@ void forEachPastedCell(const GridGeometry& global, const GridGeometry& local, co
                        const CellWindow& window, F&& f) {
   if (window.empty()) return;
   if (isBlockPaste(global, local, pose)) {
-    // A whole-cell block.
-    const GridGeometry& gg = global;
-    const double c = gg.cellCm();
-    const Pose2D q = snapToCells(gg, pose);
-    const long g_cols = gg.cols(), l_cols = local.cols();
-    const Eigen::Vector2d corner = q.apply(local.origin()) - gg.origin();
-    const int r_off = static_cast<int>(std::lround(corner.x() / c));
-    const int c_off = static_cast<int>(std::lround(corner.y() / c));
-    const int r0 = std::max(0, r_off + window.row0), r1 = std::min(gg.rows(), r_off + window.row1);
-    const int c0 = std::max(0, c_off + window.col0), c1 = std::min(gg.cols(), c_off + window.col1);
-    for (int i = r0; i < r1; ++i) {
-      const long g_row = i * g_cols, l_row = static_cast<long>(i - r_off) * l_cols - c_off;
-      for (int j = c0; j < c1; ++j) f(g_row + j, l_row + j);
-    }
+    forEachBlockRow(global, local, pose, window, [&](long g, long l, long count) {
+      for (long k = 0; k < count; ++k) f(g + k, l + k);
+    });
     return;
   }
   forEachPastedRun(global, local, pose, window, [&](long g, const long* l, long n) {

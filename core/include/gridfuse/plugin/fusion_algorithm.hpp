@@ -26,7 +26,9 @@ namespace gridfuse {
 struct FusionInput {
   int cycle = 0;
   GridSpan grids;
-  Pose2D pose;  ///< robot pose of this cycle
+  /// The local grids' frame this cycle: the robot pose, or with `local_grid.heading: map` the
+  /// robot's position at heading 0 (`localFrame`).
+  Pose2D pose;
   /// Per sensor, 1 when its grid is new since the previous cycle (0 when the sensor has not
   /// mapped anything new and its old grid was only shifted to the current pose). Accumulating
   /// algorithms fold only fresh grids into their global map, so no observation counts twice.

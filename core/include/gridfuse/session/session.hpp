@@ -49,6 +49,7 @@ struct RunResult {
 /// One fusion cycle as seen by an observer (tests, `--save-cycles`).
 struct CycleView {
   int cycle = 0;
+  /// The local grids' frame (`localFrame`): the robot's pose, or its position at heading 0.
   Pose2D pose;
   GridSpan inputs;  ///< per logical sensor, shifted and faulted
   std::vector<std::pair<std::string, const Grid*>> fused;  ///< per fusion instance

@@ -10,6 +10,7 @@
 #include "gridfuse/export.hpp"
 #include "gridfuse/grid/geometry.hpp"
 #include "gridfuse/grid/ops.hpp"
+#include "gridfuse/plugin/context.hpp"
 #include "gridfuse/session/scan_filter.hpp"
 
 namespace gridfuse {
@@ -84,6 +85,7 @@ struct SessionConfig {
   std::string pose_channel;  ///< `<driver>/<channel>` with the robot pose; empty = auto
   SizeLimits limits;
   GridGeometry local_grid{1, 1, 1.0, {0.0, 0.0}};
+  LocalHeading local_heading = LocalHeading::kRobot;  ///< `local_grid.heading`
   GridGeometry global_grid{1, 1, 1.0, {0.0, 0.0}};
   bool global_auto = false;  ///< `size: auto`: the global grid grows to the data's bounding box
   /// `global_grid.update`: the paste rule of the per-sensor maps and of every fusion instance
