@@ -120,7 +120,7 @@ std::optional<LocalGrid> LaserEndpoints::update(const Reading& reading) {
   const Pose2D mount = options_.mount_from_reading ? scan.mount : options_.mount;
   const double max_range = options_.max_range_cm > 0 ? options_.max_range_cm : scan.max_range_cm;
   // At the map's heading (`local_grid.heading: map`) the beams are drawn turned by the robot's
-  // heading, about the local grid's origin: the mount and the table's directions, one rotation.
+  // heading about the robot (the local frame's origin): the mount and the table's directions.
   const bool turn = context().local_heading == LocalHeading::kMap;
   const double yaw = turn ? scan.pose.yaw : 0.0, cy = std::cos(yaw), sy = std::sin(yaw);
   const auto turned = [&](const Eigen::Vector2d& v) -> Eigen::Vector2d {
