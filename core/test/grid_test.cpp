@@ -492,6 +492,15 @@ TEST(ObservedWindow, WithinABoxOnlyItsCellsAreRead) {
   EXPECT_TRUE(observedWindow(g, {0, 9, 22, 22}).empty());
 }
 
+TEST(CellWindow, WithinClampsToTheGrid) {
+  const GridGeometry g(9, 40, 5.0, {0.0, 0.0});
+  EXPECT_EQ((CellWindow{2, 5, 3, 30}.within(g)), (CellWindow{2, 5, 3, 30}));
+  EXPECT_EQ((CellWindow{-3, 12, -9, 45}.within(g)), CellWindow::all(g));
+  EXPECT_EQ((CellWindow{7, 20, 38, 99}.within(g)), (CellWindow{7, 9, 38, 40}));
+  EXPECT_TRUE((CellWindow{10, 12, 0, 40}.within(g)).empty());  // below the grid
+  EXPECT_TRUE((CellWindow{5, 3, 0, 40}.within(g)).empty());    // inverted rows stay empty
+}
+
 // The windowed correspondence is exactly the whole one restricted to the window's cells, in the
 // same order, for straight and rotated poses (the rotated one steps each row's position the same
 // way).

@@ -164,8 +164,7 @@ CellWindow observedWindow(const Grid& local) {
 
 CellWindow observedWindow(const Grid& local, const CellWindow& within) {
   const int rows = local.rows(), cols = local.cols();
-  const int r0 = std::clamp(within.row0, 0, rows), r1 = std::clamp(within.row1, r0, rows);
-  const int c0 = std::clamp(within.col0, 0, cols), c1 = std::clamp(within.col1, c0, cols);
+  const auto [r0, r1, c0, c1] = within.within(local.geometry());
   if (r0 == r1 || c0 == c1) return {};
   CellWindow w{rows, 0, cols, 0};
   const std::int32_t* const d = local.data().data();  // row-major: (i, j) at i·cols + j

@@ -125,15 +125,14 @@ OccupiedCells occupiedCells(const Grid& sensor) {
 OccupiedCells occupiedCells(const Grid& sensor, const CellWindow& window) {
   OccupiedCells out;
   out.cells = sensor.data().size();
-  const auto [begin, end] = rowCells(sensor, window.row0, window.row1);
+  const auto [r0, r1, c0, c1] = window.within(sensor.geometry());
   const long cols = sensor.cols();
-  const long c0 = std::clamp<long>(window.col0, 0, cols),
-             c1 = std::clamp<long>(window.col1, c0, cols);
   const std::int32_t* const d = sensor.data().data();
   if (c0 == 0 && c1 == cols) {
-    appendOccupied(d, begin, end, out.index);  // whole rows: one run
+    appendOccupied(d, r0 * cols, r1 * cols, out.index);  // whole rows: one run
   } else {
-    for (long row = begin; row < end; row += cols) appendOccupied(d, row + c0, row + c1, out.index);
+    for (long row = r0 * cols; row < r1 * cols; row += cols)
+      appendOccupied(d, row + c0, row + c1, out.index);
   }
   return out;
 }

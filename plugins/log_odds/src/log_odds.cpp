@@ -127,6 +127,11 @@ void LogOdds::setOptions(LogOddsOptions options) {
 
 namespace {
 
+// A cell's decision from its log-odds: occupied (1), free or unknown.
+std::int32_t decision(float l, const Thresholds& t) {
+  return l > t.occupied ? 1 : (l < t.free ? kFree : kUnknown);
+}
+
 // One tile: per cell, the sensors' log-odds added in order with clamping after each (prior 0.5):
 // `hit` where a sensor marks the cell occupied, `miss` where it observed it free, `unknown` (0, or
 // the miss) where it did not observe it. Then the thresholds: occupied, free or unknown. 8 cells
@@ -181,7 +186,7 @@ GRIDFUSE_SIMD_CLONES __attribute__((noinline)) long logOddsTile(
       const float d = x > 0 ? hit[k] : (x < 0 ? miss[k] : unknown[k]);
       l = std::min(std::max(l + d, t.lmin), t.lmax);
     }
-    out[c] = l > t.occupied ? 1 : (l < t.free ? kFree : kUnknown);
+    out[c] = decision(l, t);
     if (layer != nullptr) layer[c] = l;
     total += out[c] > 0 ? 1 : 0;
   }
@@ -215,10 +220,7 @@ GRIDFUSE_SIMD_CLONES void decideCells(const float* __restrict__ layer,
     const I8 d = l > occupied ? one : (l < free ? free_cell : unknown);
     std::memcpy(out + j, &d, sizeof d);
   }
-  for (; j < m; ++j) {
-    const float l = layer[j];
-    out[j] = l > t.occupied ? 1 : (l < t.free ? kFree : kUnknown);
-  }
+  for (; j < m; ++j) out[j] = decision(layer[j], t);
 }
 
 }  // namespace
@@ -289,7 +291,7 @@ void LogOdds::accumulate(const FusionInput& input, const FusionOutput& /*local*/
   // A cell left at the neutral log-odds 0 keeps its decision when 0 decides "unknown" (as it
   // does unless the thresholds exclude 0); otherwise every covered cell is decided again.
   const bool neutral_unknown = !(0.0f > t.occupied) && !(0.0f < t.free);
-  const auto decide = [&](float l) { return l > t.occupied ? 1 : (l < t.free ? kFree : kUnknown); };
+  const auto decide = [&](float l) { return decision(l, t); };
   // With the host's plan, one pass over the observed cells: each fresh sensor's evidence in
   // session order, then the cell's decision. Only observed cells change, and every other cell's
   // decision is already that of its log-odds (both start neutral and change only here).

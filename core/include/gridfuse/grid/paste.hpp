@@ -36,6 +36,11 @@ struct CellWindow {
   [[nodiscard]] bool empty() const { return row1 <= row0 || col1 <= col0; }
   /// Every cell of `g`.
   [[nodiscard]] static CellWindow all(const GridGeometry& g) { return {0, g.rows(), 0, g.cols()}; }
+  /// The part of this window inside `g` (its bounds clamped to the grid; empty stays empty).
+  [[nodiscard]] CellWindow within(const GridGeometry& g) const {
+    const int r0 = std::clamp(row0, 0, g.rows()), c0 = std::clamp(col0, 0, g.cols());
+    return {r0, std::clamp(row1, r0, g.rows()), c0, std::clamp(col1, c0, g.cols())};
+  }
   /// Whether every cell of `o` lies in this window (an empty `o` always does).
   [[nodiscard]] bool holds(const CellWindow& o) const {
     return o.empty() || (row0 <= o.row0 && o.row1 <= row1 && col0 <= o.col0 && o.col1 <= col1);
