@@ -136,11 +136,12 @@ int main(int argc, char** argv) {
   std::vector<P> pairs;
   for (const char* name : {"Or", "Most", "Afl", "AdpWA1", "AdpWA2", "AdpWA3", "Enhance", "LogOdds",
                            "LogOddsNoLayer", "Evidential", "EvidentialPcr6"}) {
-    const bool target = std::string(name) == "Or" || std::string(name) == "Most" ||
-                        std::string(name) == "AdpWA1" || std::string(name) == "AdpWA2";
-    pairs.push_back(
-        {std::string(name) + "/1000", "Copy/1000", target ? 2.0 : 0.0, "fusion time / copy time"});
-    pairs.push_back({std::string(name) + "/28", "Copy/28", 0.0, "fusion time / copy time"});
+    const std::string n = name;
+    const double target = n == "Or" || n == "Most" || n == "AdpWA1" || n == "AdpWA2" ? 2.0
+                          : n == "Enhance"                                           ? 3.0
+                                                                                     : 0.0;
+    pairs.push_back({n + "/1000", "Copy/1000", target, "fusion time / copy time"});
+    pairs.push_back({n + "/28", "Copy/28", 0.0, "fusion time / copy time"});
   }
   gridfuse::bench::RatioReporter reporter(pairs);
   return gridfuse::bench::runWithRatios(argc, argv, reporter);

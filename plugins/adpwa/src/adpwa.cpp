@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cstring>
 #include <gridfuse/kernels/fuse_tiles.hpp>
 #include <gridfuse/kernels/simd.hpp>
 #include <gridfuse/plugin/api.hpp>
 #include <optional>
+#include <type_traits>
 #include <utility>
 
 namespace gridfuse::plugins {
@@ -65,96 +67,129 @@ PluginInfo adpwaInfo() {
 
 namespace {
 
-// Values up to this bound keep every 3 × 3 sum within 32 bits: the vectorised path.
-constexpr std::int32_t kNarrowMax = std::int32_t{1} << 26;
-// Values up to this bound keep every sum below 2^19, where single precision divides exactly.
+// The narrow path packs an occupied value v as (v << 4) + 1 and an empty cell as 0, so that one
+// 3 × 3 sum of packed values carries both the occupied values' total (above bit 4) and how many
+// there are (the low four bits, at most 9). Values up to this bound keep every such sum within
+// 31 bits.
+constexpr std::int32_t kNarrowMax = std::int32_t{1} << 22;
+// Values up to this bound keep every neighbour total below 2^19, where the single-precision
+// quotient below is exact.
 constexpr std::int32_t kSingleMax = std::int32_t{1} << 16;
+constexpr int kCountBits = 4;
+constexpr std::int32_t kCountMask = (std::int32_t{1} << kCountBits) - 1;
 
-// One row's occupied values and occupancy (1 / 0), each summed over the cell and its left and
-// right neighbours within the row; returns the row's largest value.
-GRIDFUSE_SIMD_CLONES std::int32_t columnSums3(const std::int32_t* __restrict__ row, int c,
-                                              std::int32_t* __restrict__ sum,
-                                              std::int32_t* __restrict__ count) {
+// Packs one row (see kNarrowMax) and adds it to the column sums of the two rows above it:
+// column[j] = above[j] + middle[j] + packed[j]. Returns the row's largest value.
+GRIDFUSE_SIMD_CLONES std::int32_t packRow(const std::int32_t* __restrict__ row, int c,
+                                          const std::int32_t* __restrict__ above,
+                                          const std::int32_t* __restrict__ middle,
+                                          std::int32_t* __restrict__ packed,
+                                          std::int32_t* __restrict__ column) {
   using simd::I8;
-  const auto value = [&](int j) { return j < 0 || j >= c || row[j] <= 0 ? 0 : row[j]; };
-  const auto cell = [&](int j) {
-    sum[j] = value(j - 1) + value(j) + value(j + 1);
-    count[j] = (value(j - 1) > 0 ? 1 : 0) + (value(j) > 0 ? 1 : 0) + (value(j + 1) > 0 ? 1 : 0);
-  };
-  std::int32_t top = row[0];
-  cell(0);
+  const auto pack = [](std::int32_t v) { return v > 0 ? (v << kCountBits) + 1 : 0; };
   const I8 zero = {}, one = zero + 1;
   I8 top8 = zero + row[0];
-  int j = 1;
-  for (; j + simd::kLanes <= c - 1; j += simd::kLanes) {
-    I8 l, x, r;
-    std::memcpy(&l, row + j - 1, sizeof l);
+  int j = 0;
+  for (; j + simd::kLanes <= c; j += simd::kLanes) {
+    I8 x, a, b;
     std::memcpy(&x, row + j, sizeof x);
-    std::memcpy(&r, row + j + 1, sizeof r);
+    std::memcpy(&a, above + j, sizeof a);
+    std::memcpy(&b, middle + j, sizeof b);
     top8 = x > top8 ? x : top8;
-    const I8 pl = l > zero ? l : zero, px = x > zero ? x : zero, pr = r > zero ? r : zero;
-    const I8 s3 = pl + px + pr;
-    const I8 n3 = ((l > zero) & one) + ((x > zero) & one) + ((r > zero) & one);
-    std::memcpy(sum + j, &s3, sizeof s3);
-    std::memcpy(count + j, &n3, sizeof n3);
+    const I8 p = (x > zero) & ((x << kCountBits) + one);
+    const I8 s = a + b + p;
+    std::memcpy(packed + j, &p, sizeof p);
+    std::memcpy(column + j, &s, sizeof s);
   }
+  std::int32_t top = row[0];
   for (int k = 0; k < simd::kLanes; ++k) top = std::max(top, top8[k]);
   for (; j < c; ++j) {
-    cell(j);
+    packed[j] = pack(row[j]);
+    column[j] = above[j] + middle[j] + packed[j];
     top = std::max(top, row[j]);
   }
   return top;
 }
 
-// One row of the enhancement from the three rows' column sums (zeros for rows beyond the grid):
-// m and Σ are the 3 × 3 totals without the cell itself, n its in-grid neighbours. The quotient
-// ⌈Σ / m⌉ is taken in floating point, eight cells at a time without branches: in double precision
-// for Σ < 2^30, and in single precision when the three rows hold no value above 2^16 (Σ < 2^19).
-// Both are exact: with m ≤ 8 a quotient that is not an integer lies at least 1/8 below the next
-// one, and the rounding error stays under 2^-5 (single) or 2^-22 (double) of a unit.
+// The smallest float not below 1 / m, for m = 1 … 8 at index m mod 8 (a vector shuffle reads
+// only an index's low three bits, so the packed sum itself can index the table).
+constexpr std::array<float, 8> reciprocalsRoundedUp() {
+  std::array<float, 8> r{};
+  for (int m = 1; m <= 8; ++m) {
+    const float f = 1.0F / static_cast<float>(m);  // to nearest; f · m is exact in double
+    r[static_cast<std::size_t>(m % 8)] =
+        static_cast<double>(f) * m < 1.0 ? std::bit_cast<float>(std::bit_cast<std::uint32_t>(f) + 1)
+                                         : f;
+  }
+  return r;
+}
+
+// One row of the enhancement from packed values and packed column sums padded with a zero at
+// each end (column[j + 1] is column j): for a cell of packed value p the eight neighbours' packed
+// total is column[j] + column[j + 1] + column[j + 2] − p, so m is its low bits and Σ the rest;
+// n_inner is the in-grid neighbour count of an interior column. ⌈Σ / m⌉ = ⌊(Σ + m − 1) / m⌋ is
+// taken eight cells at a time without branches:
+// - in single precision (rows with no value above 2^16, Σ < 2^19) as the product with the
+//   reciprocal rounded up, truncated. Exact: an integer quotient k is never computed below k (the
+//   product is at least the exact quotient, and rounding to nearest cannot pass the float k); a
+//   quotient that is not an integer lies at least 1/m ≥ 1/8 below the next one, and for m ≥ 3
+//   (m = 1, 2, 4, 8 multiply exactly) it is below 2^18, so the reciprocal adds less than 2^-5
+//   and the rounding at most 2^-7.
+// - in double precision otherwise (Σ < 2^25), as a division, exact in the same way.
 template <typename Real>
-GRIDFUSE_SIMD_CLONES void enhanceRow(
-    const std::int32_t* __restrict__ row, int c, int rows_in, const std::int32_t* __restrict__ s0,
-    const std::int32_t* __restrict__ s1, const std::int32_t* __restrict__ s2,
-    const std::int32_t* __restrict__ n0, const std::int32_t* __restrict__ n1,
-    const std::int32_t* __restrict__ n2, std::int32_t* __restrict__ out) {
+GRIDFUSE_SIMD_CLONES void enhanceRow(const std::int32_t* __restrict__ packed, int c, int rows_in,
+                                     const std::int32_t* __restrict__ column,
+                                     std::int32_t* __restrict__ out) {
   using simd::I8;
-  typedef Real R8 __attribute__((vector_size(8 * sizeof(Real))));
   const auto cell = [&](int j) {  // the scalar rule, for the edges and the tail
-    const std::int32_t self = row[j];
-    const std::int32_t m = n0[j] + n1[j] + n2[j] - 1;
+    const std::int32_t p = packed[j];
+    const std::int32_t rest = column[j] + column[j + 1] + column[j + 2] - p;
+    const std::int32_t m = rest & kCountMask, sum = rest >> kCountBits;
     const std::int32_t cols_in = 1 + (j > 0 ? 1 : 0) + (j + 1 < c ? 1 : 0);
-    if (self <= 0 || m <= 0 || 2 * m < rows_in * cols_in - 1) {
-      out[j] = 0;
-      return;
-    }
-    const std::int32_t sum = s0[j] + s1[j] + s2[j] - self;
-    out[j] = self + (sum + m - 1) / m;
+    out[j] = p == 0 || m == 0 || 2 * m < rows_in * cols_in - 1
+                 ? 0
+                 : (p >> kCountBits) + (sum + m - 1) / m;
   };
   if (c <= 2) {
     for (int j = 0; j < c; ++j) cell(j);
     return;
   }
   cell(0);
-  const I8 zero = {}, one = zero + 1, n_inner = zero + (rows_in * 3 - 1);
+  // 2m ≥ n, n = 3 · rows_in − 1, is m > ⌊(n − 1) / 2⌋; it implies m ≥ 1 (n ≥ 2 here)
+  const I8 zero = {}, one = zero + 1, mask = zero + kCountMask,
+           half_below = zero + (rows_in * 3 - 2) / 2;
   int j = 1;
   for (; j + simd::kLanes <= c - 1; j += simd::kLanes) {  // interior columns: 3 in-grid columns
-    I8 self, a0, a1, a2, m0, m1, m2;
-    std::memcpy(&self, row + j, sizeof self);
-    std::memcpy(&a0, s0 + j, sizeof a0);
-    std::memcpy(&a1, s1 + j, sizeof a1);
-    std::memcpy(&a2, s2 + j, sizeof a2);
-    std::memcpy(&m0, n0 + j, sizeof m0);
-    std::memcpy(&m1, n1 + j, sizeof m1);
-    std::memcpy(&m2, n2 + j, sizeof m2);
-    const I8 occupied = self > zero;  // −1 where true
-    const I8 m = m0 + m1 + m2 - one;
-    const I8 keep = occupied & (m > zero) & (m + m >= n_inner);
-    const I8 sum = a0 + a1 + a2 - self;
-    const I8 safe_m = (m > zero) ? m : one;
-    const I8 q = __builtin_convertvector(
-        __builtin_convertvector(sum + safe_m - one, R8) / __builtin_convertvector(safe_m, R8), I8);
-    const I8 o = keep & (self + q);
+    I8 p, l, x, r;
+    std::memcpy(&p, packed + j, sizeof p);
+    std::memcpy(&l, column + j, sizeof l);
+    std::memcpy(&x, column + j + 1, sizeof x);
+    std::memcpy(&r, column + j + 2, sizeof r);
+    const I8 rest = l + x + r - p;
+    const I8 m = rest & mask, sum = rest >> kCountBits;
+    const I8 keep = (p > zero) & (m > half_below);
+    const I8 numerator = sum + m - one;
+    I8 q;
+    if constexpr (std::is_same_v<Real, float>) {
+#if defined(__clang__)  // no variable-index shuffle (clang-tidy, clang builds): the division
+      const I8 safe_m = keep ? m : one;
+      q = __builtin_convertvector(
+          __builtin_convertvector(numerator, simd::F8) / __builtin_convertvector(safe_m, simd::F8),
+          I8);
+#else
+      static constexpr std::array<float, 8> kReciprocal = reciprocalsRoundedUp();
+      simd::F8 table;
+      std::memcpy(&table, kReciprocal.data(), sizeof table);
+      q = __builtin_convertvector(
+          __builtin_convertvector(numerator, simd::F8) * __builtin_shuffle(table, rest), I8);
+#endif
+    } else {
+      typedef double D8 __attribute__((vector_size(64)));
+      const I8 safe_m = keep ? m : one;
+      q = __builtin_convertvector(
+          __builtin_convertvector(numerator, D8) / __builtin_convertvector(safe_m, D8), I8);
+    }
+    const I8 o = keep & ((p >> kCountBits) + q);
     std::memcpy(out + j, &o, sizeof o);
   }
   for (; j < c; ++j) cell(j);
@@ -199,42 +234,35 @@ void enhanceInto(const Grid& grid, Grid& out) {
   const int r = grid.rows(), c = grid.cols();
   const std::int32_t* const in = grid.data().data();
   std::int32_t* const o = out.data().data();
-  // Column sums of a rolling window of three rows, then the row rule over them; a row beyond
-  // the grid contributes zeros. A value too large for 32-bit sums sends the grid to the wide path.
+  // A rolling window of three packed rows; each row is packed once, as the row below the one
+  // being enhanced, while the window's column sums are formed. A row beyond the grid packs to
+  // zeros. A value beyond the narrow path's bound sends the grid to the wide path.
   const auto w = static_cast<std::size_t>(c);
-  std::vector<std::int32_t> zeros(w, 0);
-  std::array<std::vector<std::int32_t>, 3> sum, count;
-  for (std::size_t k = 0; k < 3; ++k) {
-    sum[k].assign(w, 0);
-    count[k].assign(w, 0);
-  }
+  const std::vector<std::int32_t> zeros(w, 0);
+  std::array<std::vector<std::int32_t>, 3> packed;
+  for (auto& p : packed) p.assign(w, 0);
+  std::vector<std::int32_t> column(w + 2, 0);  // padded: column[j + 1] is column j
   const auto slot = [](int i) { return static_cast<std::size_t>(i % 3); };
   std::array<std::int32_t, 3> top{};  // per slot: the row's largest value
-  const auto sums = [&](int i) {
-    top[slot(i)] =
-        columnSums3(in + static_cast<long>(i) * c, c, sum[slot(i)].data(), count[slot(i)].data());
-    return top[slot(i)] <= kNarrowMax;
-  };
-  if (!sums(0)) {
+  top[0] = packRow(in, c, zeros.data(), zeros.data(), packed[0].data(), column.data() + 1);
+  if (top[0] > kNarrowMax) {
     enhanceWide(grid, out);
     return;
   }
   for (int i = 0; i < r; ++i) {
     const bool up = i > 0, down = i + 1 < r;
-    if (down && !sums(i + 1)) {
+    const std::int32_t* above = up ? packed[slot(i + 2)].data() : zeros.data();  // row i − 1
+    top[slot(i + 1)] =
+        packRow(down ? in + static_cast<long>(i + 1) * c : zeros.data(), c, above,
+                packed[slot(i)].data(), packed[slot(i + 1)].data(), column.data() + 1);
+    if (top[slot(i + 1)] > kNarrowMax) {
       enhanceWide(grid, out);
       return;
     }
-    const std::int32_t* s0 = up ? sum[slot(i + 2)].data() : zeros.data();  // row i − 1
-    const std::int32_t* n0 = up ? count[slot(i + 2)].data() : zeros.data();
-    const std::int32_t* s2 = down ? sum[slot(i + 1)].data() : zeros.data();
-    const std::int32_t* n2 = down ? count[slot(i + 1)].data() : zeros.data();
-    const std::int32_t near =
-        std::max({top[slot(i)], up ? top[slot(i + 2)] : 0, down ? top[slot(i + 1)] : 0});
-    (near <= kSingleMax ? enhanceRow<float> : enhanceRow<double>)(in + static_cast<long>(i) * c, c,
+    const std::int32_t near = std::max({top[slot(i)], up ? top[slot(i + 2)] : 0, top[slot(i + 1)]});
+    (near <= kSingleMax ? enhanceRow<float> : enhanceRow<double>)(packed[slot(i)].data(), c,
                                                                   1 + (up ? 1 : 0) + (down ? 1 : 0),
-                                                                  s0, sum[slot(i)].data(), s2, n0,
-                                                                  count[slot(i)].data(), n2,
+                                                                  column.data(),
                                                                   o + static_cast<long>(i) * c);
   }
 }

@@ -65,7 +65,11 @@ TEST(Enhancement, EqualsTheDefinitionOnEveryShapeAndValue) {
         g.data()(c) = static_cast<int>(u) < density ? static_cast<int>(1 + rng() % 40)
                       : u % 2                       ? kFree
                                                     : kUnknown;
-        // large values: sums beyond single precision's exact range, then beyond 32 bits
+        // values at the single-precision quotient's bound (2^16: sums near 2^19), sums beyond
+        // its exact range (the double-precision quotient), beyond the packed sums' range, then
+        // beyond 32 bits (the wide path)
+        if (trial == 16 && rng() % 2 == 0) g.data()(c) = (1 << 16) - static_cast<int>(rng() % 3);
+        if (trial == 17 && rng() % 7 == 0) g.data()(c) = (1 << 20) + static_cast<int>(rng() % 99);
         if (trial == 18 && rng() % 7 == 0) g.data()(c) = (1 << 25) + static_cast<int>(rng() % 99);
         if (trial == 19 && rng() % 7 == 0) g.data()(c) = 1 << 28;
       }
