@@ -70,6 +70,9 @@ def test_arrays_have_the_documented_shape_and_meaning(lab, tmp_path):
     assert short.cycle == 2 and short.result["end_reason"] == "cycles"
     local = s.local_map("US1")
     assert local.shape == s.local_geometry["shape"]
+    assert s.local_heading == "robot"
+    turned = gridfuse.Session(lab, overrides={"local_grid.heading": "map"})
+    assert turned.local_heading == "map"
     p = s.probability("LogOdds")
     assert p.dtype == np.float32 and p.shape == s.global_map("LogOdds").shape
     assert 0.0 <= p.min() and p.max() <= 1.0 and p.max() > 0.5 > p.min()

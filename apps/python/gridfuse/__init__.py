@@ -183,8 +183,15 @@ class Session:
 
     @property
     def local_geometry(self) -> dict:
-        """``shape``, ``cell_cm`` and ``origin_cm`` of the local grid (robot frame)."""
+        """``shape``, ``cell_cm`` and ``origin_cm`` of the local grid (in the frame that
+        :attr:`local_heading` names)."""
         return self._s.local_geometry
+
+    @property
+    def local_heading(self) -> str:
+        """``local_grid.heading``: ``"robot"`` (the local grid's x axis is the robot's heading)
+        or ``"map"`` (it keeps the global map's axes and moves with the robot)."""
+        return self._s.local_heading
 
     def measures(self, fusion: str) -> list:
         """``measures/<fusion>.csv`` as rows: one dict per cycle and sensor with ``cycle``,

@@ -269,6 +269,11 @@ PYBIND11_MODULE(_core, m) {
            })
       .def_property_readonly("local_geometry",
                              [](const PySession& s) { return geometryDict(s.config().local_grid); })
+      .def_property_readonly("local_heading",
+                             [](const PySession& s) {
+                               return s.config().local_heading == LocalHeading::kMap ? "map"
+                                                                                     : "robot";
+                             })
       .def("measures", [](const PySession& self,
                           const std::string& name) { return measureRows(self.session(), name); })
       .def("path",
