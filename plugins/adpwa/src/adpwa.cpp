@@ -127,8 +127,8 @@ constexpr std::array<float, 8> reciprocalsRoundedUp() {
 // One row of the enhancement from packed values and packed column sums padded with a zero at
 // each end (column[j + 1] is column j): for a cell of packed value p the eight neighbours' packed
 // total is column[j] + column[j + 1] + column[j + 2] − p, so m is its low bits and Σ the rest;
-// n_inner is the in-grid neighbour count of an interior column. ⌈Σ / m⌉ = ⌊(Σ + m − 1) / m⌋ is
-// taken eight cells at a time without branches:
+// `rows_in` (1 … 3) gives the in-grid neighbour count n. ⌈Σ / m⌉ = ⌊(Σ + m − 1) / m⌋ is taken
+// eight cells at a time without branches:
 // - in single precision (rows with no value above 2^16, Σ < 2^19) as the product with the
 //   reciprocal rounded up, truncated. Exact: an integer quotient k is never computed below k (the
 //   product is at least the exact quotient, and rounding to nearest cannot pass the float k); a
@@ -251,7 +251,7 @@ void enhanceInto(const Grid& grid, Grid& out) {
   }
   for (int i = 0; i < r; ++i) {
     const bool up = i > 0, down = i + 1 < r;
-    const std::int32_t* above = up ? packed[slot(i + 2)].data() : zeros.data();  // row i − 1
+    const std::int32_t* const above = up ? packed[slot(i + 2)].data() : zeros.data();  // row i − 1
     top[slot(i + 1)] =
         packRow(down ? in + static_cast<long>(i + 1) * c : zeros.data(), c, above,
                 packed[slot(i)].data(), packed[slot(i + 1)].data(), column.data() + 1);
