@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <array>
-#include <bit>
 #include <cstring>
 #include <gridfuse/kernels/fuse_tiles.hpp>
 #include <gridfuse/kernels/simd.hpp>
@@ -111,18 +110,17 @@ GRIDFUSE_SIMD_CLONES std::int32_t packRow(const std::int32_t* __restrict__ row, 
   return top;
 }
 
-// The smallest float not below 1 / m, for m = 1 … 8 at index m mod 8 (a vector shuffle reads
-// only an index's low three bits, so the packed sum itself can index the table).
-constexpr std::array<float, 8> reciprocalsRoundedUp() {
-  std::array<float, 8> r{};
+// 1 / m for m = 1 … 8 at index m mod 8 (a vector shuffle reads only an index's low three bits,
+// so the packed sum itself can index the table). The quotient below needs each entry not below
+// 1 / m: true of the nearest floats (checked here; f · m is exact in double).
+constexpr std::array<float, 8> kReciprocal = {1.0F / 8, 1.0F,     1.0F / 2, 1.0F / 3,
+                                              1.0F / 4, 1.0F / 5, 1.0F / 6, 1.0F / 7};
+static_assert([] {
   for (int m = 1; m <= 8; ++m) {
-    const float f = 1.0F / static_cast<float>(m);  // to nearest; f · m is exact in double
-    r[static_cast<std::size_t>(m % 8)] =
-        static_cast<double>(f) * m < 1.0 ? std::bit_cast<float>(std::bit_cast<std::uint32_t>(f) + 1)
-                                         : f;
+    if (static_cast<double>(kReciprocal[static_cast<std::size_t>(m % 8)]) * m < 1.0) return false;
   }
-  return r;
-}
+  return true;
+}());
 
 // One row of the enhancement from packed values and packed column sums padded with a zero at
 // each end (column[j + 1] is column j): for a cell of packed value p the eight neighbours' packed
@@ -130,10 +128,10 @@ constexpr std::array<float, 8> reciprocalsRoundedUp() {
 // `rows_in` (1 … 3) gives the in-grid neighbour count n. ⌈Σ / m⌉ = ⌊(Σ + m − 1) / m⌋ is taken
 // eight cells at a time without branches:
 // - in single precision (rows with no value above 2^16, Σ < 2^19) as the product with the
-//   reciprocal rounded up, truncated. Exact: an integer quotient k is never computed below k (the
-//   product is at least the exact quotient, and rounding to nearest cannot pass the float k); a
-//   quotient that is not an integer lies at least 1/m ≥ 1/8 below the next one, and for m ≥ 3
-//   (m = 1, 2, 4, 8 multiply exactly) it is below 2^18, so the reciprocal adds less than 2^-5
+//   reciprocal rounded up (kReciprocal), truncated. Exact: an integer quotient k is never computed
+//   below k (the product is at least the exact quotient, and rounding to nearest cannot pass the
+//   float k); a quotient that is not an integer lies at least 1/m ≥ 1/8 below the next one, and for
+//   m ≥ 3 (m = 1, 2, 4, 8 multiply exactly) it is below 2^18, so the reciprocal adds less than 2^-5
 //   and the rounding at most 2^-7.
 // - in double precision otherwise (Σ < 2^25), as a division, exact in the same way.
 template <typename Real>
@@ -177,7 +175,6 @@ GRIDFUSE_SIMD_CLONES void enhanceRow(const std::int32_t* __restrict__ packed, in
           __builtin_convertvector(numerator, simd::F8) / __builtin_convertvector(safe_m, simd::F8),
           I8);
 #else
-      static constexpr std::array<float, 8> kReciprocal = reciprocalsRoundedUp();
       simd::F8 table;
       std::memcpy(&table, kReciprocal.data(), sizeof table);
       q = __builtin_convertvector(
