@@ -327,6 +327,48 @@ void drawLegend(Canvas& cv, const std::string& bar_title, const std::function<Rg
   }
 }
 
+// Values along one axis, each with how many cells lie at it.
+struct Tally {
+  std::vector<std::pair<double, std::size_t>> values;
+  std::size_t n = 0;  // cells in all
+
+  void add(double v, std::size_t count) {
+    values.emplace_back(v, count);
+    n += count;
+  }
+  void sort() { std::sort(values.begin(), values.end()); }
+  // The k-th smallest value of the cells (from 0), after `sort`. @pre k < n.
+  [[nodiscard]] double at(std::size_t k) const {
+    for (const auto& [v, count] : values) {
+      if (k < count) return v;
+      k -= count;
+    }
+    return values.back().first;
+  }
+};
+
+// Adds the occupied cells of `g` to the tallies of their X (row) and Y (column) positions [cm].
+void tallyOccupied(const Grid& g, Tally& xs, Tally& ys) {
+  const GridGeometry& q = g.geometry();
+  const int rows = g.rows(), cols = g.cols();
+  std::vector<std::int32_t> per_col(static_cast<std::size_t>(cols), 0);
+  std::int32_t* const pc = per_col.data();
+  const std::int32_t* const d = g.data().data();
+  for (int i = 0; i < rows; ++i) {
+    const std::int32_t* const row = d + static_cast<long>(i) * cols;
+    std::int32_t in_row = 0;
+    for (int j = 0; j < cols; ++j) {  // no branch: vectorised
+      const std::int32_t o = row[j] > 0 ? 1 : 0;
+      pc[j] += o;
+      in_row += o;
+    }
+    if (in_row > 0) xs.add(q.origin().x() + i * q.cellCm(), static_cast<std::size_t>(in_row));
+  }
+  for (int j = 0; j < cols; ++j) {
+    if (pc[j] > 0) ys.add(q.origin().y() + j * q.cellCm(), static_cast<std::size_t>(pc[j]));
+  }
+}
+
 template <typename T, typename Colour, typename Legend>
 std::string draw(const BasicGrid<T>& grid, const MapFrame& f, const MapPicture& picture,
                  const Colour& colour, const Legend& legend) {
@@ -371,29 +413,16 @@ MapFrame MapFrame::around(std::span<const Grid* const> evidence, std::span<const
     hi_x = std::max(hi_x, x1), hi_y = std::max(hi_y, y1);
   };
   // What was mapped is where the occupied cells are — free rays through windows and doors reach
-  // far beyond the building — without the stray 0.2 % at either end of each axis.
-  std::vector<double> xs, ys;
-  // (Storage order; the order statistics below do not depend on the order of the cells.)
-  for (const Grid* g : evidence) {
-    const GridGeometry& q = g->geometry();
-    const std::int32_t* const d = g->data().data();
-    for (int i = 0; i < g->rows(); ++i) {
-      const std::int32_t* const row = d + static_cast<long>(i) * g->cols();
-      for (int j = 0; j < g->cols(); ++j) {
-        if (row[j] <= 0) continue;
-        xs.push_back(q.origin().x() + i * q.cellCm());
-        ys.push_back(q.origin().y() + j * q.cellCm());
-      }
-    }
-  }
-  if (!xs.empty()) {
-    const std::size_t n = xs.size();
+  // far beyond the building — without the stray 0.2 % at either end of each axis. Each axis's
+  // order statistics come from how many occupied cells lie on each of its grid lines: the same
+  // values (origin + index · cell) as a list of every cell's, counted instead of listed.
+  Tally xs, ys;
+  for (const Grid* g : evidence) tallyOccupied(*g, xs, ys);
+  if (xs.n > 0) {
+    const std::size_t n = xs.n;
     const std::size_t trim = n >= 1000 ? n / 500 : 0;
-    const auto at = [](std::vector<double>& v, std::size_t k) {
-      std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-      return v[k];
-    };
-    extend(at(xs, trim), at(ys, trim), at(xs, n - 1 - trim) + c, at(ys, n - 1 - trim) + c);
+    xs.sort(), ys.sort();
+    extend(xs.at(trim), ys.at(trim), xs.at(n - 1 - trim) + c, ys.at(n - 1 - trim) + c);
   } else {
     for (const Grid* g : evidence) {  // nothing occupied: the observed cells
       const CellBox b = mappedCells(*g, false);

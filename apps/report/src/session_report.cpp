@@ -5,12 +5,16 @@
 #include <chrono>
 #include <cstdio>
 #include <functional>
+#include <optional>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "gridfuse/io/atomic_file.hpp"
 #include "gridfuse/measures/map_quality.hpp"
 #include "gridfuse/report/figure.hpp"
 #include "gridfuse/session/outputs.hpp"
+#include "gridfuse/session/task_pool.hpp"
 
 namespace gridfuse::report {
 
@@ -74,60 +78,89 @@ std::string sessionSummary(const Session& session, const RunResult& result) {
   return md.str();
 }
 
-void writeSessionPictures(const Session& session, const fs::path& out, TaskPool* pool) {
-  const bool png = hasFormat(session.config(), "png");
-  const std::optional<Grid> truth = evaluationTruth(session.config());
-  if (!png && !truth) return;
-  // One frame for every picture of the run: the maps and the truth lay side by side.
-  std::vector<const Grid*> maps, known;
-  for (const std::string& f : session.fusionNames()) maps.push_back(&session.fusedGlobal(f));
-  for (const std::string& s : session.sensorNames()) maps.push_back(&session.sensorGlobal(s));
-  if (truth) known.push_back(&*truth);
-  if (maps.empty() && known.empty()) return;
-  const std::span<const Pose2D> path = session.path();
-  const MapFrame frame = MapFrame::around(maps, known, path);
-  // Every picture is a job of its own.
-  std::vector<std::function<void()>> jobs;
-  if (png) {
-    for (const std::string& f : session.fusionNames()) {
-      jobs.emplace_back([&, f] {
-        writeFileAtomic(out / "global" / (f + ".png"),
-                        drawCountMap(session.fusedGlobal(f), frame, {"fusion " + f, {}, path}));
-      });
-      for (const Layer& l : session.fusedLayers(f)) {
-        if (l.kind != Layer::Kind::kFraction) continue;
-        jobs.emplace_back([&, f] {
-          writeFileAtomic(
-              out / "global" / (f + "." + l.name + ".png"),
-              drawFractionMap(l.grid, frame, {"fusion " + f + ": " + l.name, {}, path}, l.name));
+namespace {
+
+// The pictures of a finished run: `global/<fusion>.png` (and the fraction layers') and
+// `ls/<sensor>.png` when `png` is among the session's formats, and `truth.png` with an evaluation
+// world, all in one frame around every map (`MapFrame::around`, a scan of each): `frame` first,
+// then the `jobs`, a picture each.
+class SessionPictures {
+ public:
+  SessionPictures(const Session& session, const fs::path& out)
+      : session_(session),
+        out_(out),
+        png_(hasFormat(session.config(), "png")),
+        truth_(evaluationTruth(session.config())) {}
+
+  void frame() {
+    if (!png_ && !truth_) return;
+    std::vector<const Grid*> maps, known;
+    for (const std::string& f : session_.fusionNames()) maps.push_back(&session_.fusedGlobal(f));
+    for (const std::string& s : session_.sensorNames()) maps.push_back(&session_.sensorGlobal(s));
+    if (truth_) known.push_back(&*truth_);
+    if (maps.empty() && known.empty()) return;
+    frame_ = MapFrame::around(maps, known, session_.path());
+  }
+
+  [[nodiscard]] std::vector<std::function<void()>> jobs() const {
+    std::vector<std::function<void()>> jobs;
+    if (!frame_) return jobs;
+    if (png_) {
+      for (const std::string& f : session_.fusionNames()) {
+        jobs.emplace_back([this, f] {
+          draw(session_.fusedGlobal(f), fs::path("global") / (f + ".png"), "fusion " + f);
+        });
+        for (const Layer& l : session_.fusedLayers(f)) {
+          if (l.kind != Layer::Kind::kFraction) continue;
+          jobs.emplace_back([this, f, layer = &l] {
+            writeFileAtomic(
+                out_ / "global" / (f + "." + layer->name + ".png"),
+                drawFractionMap(layer->grid, *frame_,
+                                {"fusion " + f + ": " + layer->name, {}, session_.path()},
+                                layer->name));
+          });
+        }
+      }
+      for (const std::string& s : session_.sensorNames()) {
+        jobs.emplace_back([this, s] {
+          draw(session_.sensorGlobal(s), fs::path("ls") / (s + ".png"), "logical sensor " + s);
         });
       }
     }
-    for (const std::string& s : session.sensorNames()) {
-      jobs.emplace_back([&, s] {
-        writeFileAtomic(out / "ls" / (s + ".png"), drawCountMap(session.sensorGlobal(s), frame,
-                                                                {"logical sensor " + s, {}, path}));
-      });
+    // The truth map goes with summary.md whatever the formats.
+    if (truth_) {
+      jobs.emplace_back([this] { draw(*truth_, "truth.png", "truth map", Background::kKnown); });
     }
+    return jobs;
   }
-  // The truth map goes with summary.md whatever the formats.
-  if (truth) {
-    jobs.emplace_back([&] {
-      writeFileAtomic(out / "truth.png",
-                      drawCountMap(*truth, frame, {"truth map", Background::kKnown, path}));
-    });
+
+ private:
+  void draw(const Grid& grid, const fs::path& file, const std::string& title,
+            Background background = Background::kEvidence) const {
+    writeFileAtomic(out_ / file, drawCountMap(grid, *frame_, {title, background, session_.path()}));
   }
-  TaskPool one(1);
-  (pool != nullptr ? *pool : one).run(jobs);
-}
+
+  const Session& session_;
+  const fs::path& out_;
+  bool png_;
+  std::optional<Grid> truth_;
+  std::optional<MapFrame> frame_;
+};
+
+}  // namespace
 
 void writeSessionOutputs(const Session& session, RunResult& result, const fs::path& out,
                          int threads) {
   const auto t0 = std::chrono::steady_clock::now();
-  // Two batches of long jobs (a file each): a thread that waits sleeps at once.
+  // Two batches of long jobs (a file each; a thread that waits sleeps at once): the data files
+  // with the pictures' frame, whose scan of every map takes a thread while the other encodes
+  // files, then the pictures.
   TaskPool pool(threads, std::chrono::microseconds(0));
-  writeSessionData(session, out, &pool);
-  writeSessionPictures(session, out, &pool);
+  SessionPictures pictures(session, out);
+  std::vector<std::function<void()>> jobs{[&] { pictures.frame(); }};
+  for (std::function<void()>& j : sessionDataJobs(session, out)) jobs.push_back(std::move(j));
+  pool.run(jobs);
+  pool.run(pictures.jobs());
   writeFileAtomic(out / "summary.md", sessionSummary(session, result));
   result.output_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   writeManifest(session, result, out);

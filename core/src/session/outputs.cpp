@@ -85,18 +85,19 @@ std::string layerFileName(const Layer& layer) {
   return layer.kind == Layer::Kind::kLogOdds ? "probability" : layer.name;
 }
 
-void writeSessionData(const Session& session, const fs::path& out, TaskPool* pool) {
+std::vector<std::function<void()>> sessionDataJobs(const Session& session, const fs::path& out) {
   const SessionConfig& c = session.config();
   const bool csv = hasFormat(c, "csv"), pgm = hasFormat(c, "pgm");
   // Every file is a job of its own; they write different files from maps no one changes now.
   std::vector<std::function<void()>> jobs;
   for (const std::string& f : session.fusionNames()) {
-    jobs.emplace_back([&, f] { writeMap(session.fusedGlobal(f), out / "global" / f, csv, pgm); });
+    jobs.emplace_back(
+        [&, f, csv, pgm] { writeMap(session.fusedGlobal(f), out / "global" / f, csv, pgm); });
     // Probability layers as CSV and map_server `scale` pairs; fractions (conflict) as CSV (their
     // pictures are drawn by the report); internal state is not written.
     for (const Layer& l : session.fusedLayers(f)) {
       if (l.kind == Layer::Kind::kState) continue;
-      jobs.emplace_back([&, f] {
+      jobs.emplace_back([&, f, csv, pgm] {
         const std::string name = f + "." + layerFileName(l);
         const fs::path base = out / "global" / name;
         // Only a log-odds layer is turned into probabilities; the others are written as they are.
@@ -117,12 +118,17 @@ void writeSessionData(const Session& session, const fs::path& out, TaskPool* poo
     });
   }
   for (const std::string& s : session.sensorNames())
-    jobs.emplace_back([&, s] { writeMap(session.sensorGlobal(s), out / "ls" / s, csv, pgm); });
+    jobs.emplace_back(
+        [&, s, csv, pgm] { writeMap(session.sensorGlobal(s), out / "ls" / s, csv, pgm); });
   if (const auto truth = evaluationTruth(c)) {
     jobs.emplace_back([&out, t = *truth] { writeGridCsvFile(out / "truth.csv", t); });
   }
+  return jobs;
+}
+
+void writeSessionData(const Session& session, const fs::path& out, TaskPool* pool) {
   TaskPool one(1);
-  (pool != nullptr ? *pool : one).run(jobs);
+  (pool != nullptr ? *pool : one).run(sessionDataJobs(session, out));
 }
 
 void writeManifest(const Session& session, const RunResult& result, const fs::path& out) {

@@ -20,6 +20,10 @@ namespace gridfuse {
 /// @throws Error on I/O failure (the first failed file's, in the order above).
 GRIDFUSE_API void writeSessionData(const Session& session, const std::filesystem::path& out,
                                    TaskPool* pool = nullptr);
+/// What `writeSessionData` runs: a job per file, in the order above, for a caller that runs them
+/// in one batch with jobs of its own. They refer to `session` and `out`, which must outlive them.
+GRIDFUSE_API std::vector<std::function<void()>> sessionDataJobs(const Session& session,
+                                                                const std::filesystem::path& out);
 
 /// A layer's values as the probability or fraction they stand for (log-odds are converted).
 GRIDFUSE_API WeightGrid layerProbability(const Layer& layer);

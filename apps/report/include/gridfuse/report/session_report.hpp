@@ -4,7 +4,6 @@
 #include <string>
 
 #include "gridfuse/session/session.hpp"
-#include "gridfuse/session/task_pool.hpp"
 
 namespace gridfuse::report {
 
@@ -12,15 +11,11 @@ namespace gridfuse::report {
 /// map-quality measures of every global map against the truth map, with links to the pictures.
 [[nodiscard]] std::string sessionSummary(const Session& session, const RunResult& result);
 
-/// Writes the pictures of a finished run: `global/<fusion>.png` and `ls/<sensor>.png` when `png`
-/// is among the session's formats, and `truth.png` with an evaluation world; with a `pool`, on its
-/// threads (the same bytes).
-void writeSessionPictures(const Session& session, const std::filesystem::path& out,
-                          TaskPool* pool = nullptr);
-
 /// Every output of a finished run, each file atomically and manifest.json last: the data files
-/// (`writeSessionData`), the pictures, summary.md and the manifest, the files encoded on
-/// `threads` threads (0: one per core; the same bytes). Sets `result.output_s`.
+/// (`writeSessionData`), the pictures (`global/<fusion>.png` and `ls/<sensor>.png` when `png` is
+/// among the session's formats, `truth.png` with an evaluation world), summary.md and the manifest,
+/// the files encoded on `threads` threads (0: one per core; the same bytes). Sets
+/// `result.output_s`.
 void writeSessionOutputs(const Session& session, RunResult& result,
                          const std::filesystem::path& out, int threads = 1);
 
