@@ -155,6 +155,34 @@ TEST_F(SessionTest, TheHostsTypeIMeasuresAreThoseOfTheWholeGridsForBothKindsOfFu
   }
 }
 
+TEST_F(SessionTest, AFusedGridMadeOnTheStorageHandedBackIsTheFreshGrid) {
+  // The host hands each instance its fused grid of two cycles ago; `fusedGridFor` rewrites only
+  // what lies outside the new window and was written then. LB's grid, shifted by the motion
+  // between its readings, moves the observed window from cycle to cycle.
+  for (const char* evidence : {"false", "true"}) {
+    std::map<std::string, std::vector<Grid>> fused;
+    std::vector<const std::int32_t*> storage;
+    for (const char* spare : {"false", "true"}) {
+      auto s = open(replace(kBase, "{name: F, plugin: test_fake_fusion}",
+                            std::string("{name: F, plugin: test_fake_fusion, params: {evidence: ") +
+                                evidence + ", spare: " + spare + "}}"));
+      s->addObserver([&, spare = std::string(spare)](const CycleView& v) {
+        fused[spare].push_back(*v.fused.at(0).second);
+        if (spare == "true") storage.push_back(v.fused.at(0).second->data().data());
+      });
+      s->run({});
+    }
+    ASSERT_GE(fused["true"].size(), 4U);
+    ASSERT_EQ(fused["true"].size(), fused["false"].size());
+    for (std::size_t c = 0; c < fused["true"].size(); ++c)
+      EXPECT_TRUE(fused["true"][c] == fused["false"][c])
+          << "evidence " << evidence << ", cycle " << c;
+    for (std::size_t c = 2; c < storage.size(); ++c)
+      EXPECT_EQ(storage[c], storage[c - 2])
+          << "cycle " << c << " on cycle " << c - 2 << "'s storage";
+  }
+}
+
 TEST_F(SessionTest, StaleGridsAreShiftedByTheMotionSinceTheyWereMade) {
   auto s = open(kBase);
   std::vector<int> lb_row;  // row of LB's mark in each cycle's input (−1: none)

@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <optional>
+#include <vector>
+
 #include "gridfuse/blackboard/blackboard.hpp"
 #include "gridfuse/error.hpp"
 #include "gridfuse/reading/builtin.hpp"
@@ -92,6 +95,36 @@ TEST(Reading, CopiesSharePayloadAndOwnerOutlivesIt) {
     EXPECT_TRUE(log->empty());
   }
   EXPECT_EQ(*log, (std::vector<std::string>{"payload", "owner"}));
+}
+
+TEST(Reading, TakeMovesThePayloadOutOnlyFromItsLastHolder) {
+  Reading a = Reading::of(test_readings::Depth{{1.5f, 2.5f}});
+  const float* const storage = a.get<test_readings::Depth>()->cm.data();
+  EXPECT_FALSE(a.take<test_readings::DepthV2>()) << "another type";
+  {
+    const Reading copy = a;
+    EXPECT_FALSE(a.take<test_readings::Depth>()) << "a copy still reads it";
+    ASSERT_NE(a.get<test_readings::Depth>(), nullptr);
+    EXPECT_EQ(copy.get<test_readings::Depth>()->cm.size(), 2U);
+  }
+  const std::optional<test_readings::Depth> taken = a.take<test_readings::Depth>();
+  ASSERT_TRUE(taken);
+  EXPECT_EQ(taken->cm, (std::vector<float>{1.5f, 2.5f}));
+  EXPECT_EQ(taken->cm.data(), storage) << "moved, not copied";
+  EXPECT_TRUE(a.empty());
+  EXPECT_FALSE(a.take<test_readings::Depth>());
+}
+
+TEST(Blackboard, WriteReturnsTheValueItReplaces) {
+  Blackboard bb;
+  bb.declare("lab/pose", readingType<Pose2D>());
+  EXPECT_TRUE(bb.write("lab/pose", Reading::of(Pose2D{1, 2, 0}), 0.5).empty());
+  Reading old = bb.write("lab/pose", Reading::of(Pose2D{3, 4, 0}), 0.75);
+  ASSERT_NE(old.get<Pose2D>(), nullptr);
+  EXPECT_DOUBLE_EQ(old.get<Pose2D>()->x, 1);
+  const std::optional<Pose2D> taken = old.take<Pose2D>();
+  ASSERT_TRUE(taken) << "the board no longer holds it";
+  EXPECT_DOUBLE_EQ(bb.latestAs<Pose2D>("lab/pose")->x, 3);
 }
 
 TEST(Pose2D, ComposeAndInverse) {

@@ -63,6 +63,52 @@ TEST(FuseTiles, FusedGridForFillsExactlyTheCellsOutsideTheBox) {
   }
 }
 
+TEST(FuseTiles, FusedGridForReusesASpareWritingOnlyWhatChanged) {
+  // A spare grid: junk (7) in its dirty window, unknown elsewhere, as the host hands back an
+  // earlier fused grid. Whatever the windows, the grid made from it holds `outside` outside the
+  // new window, on the spare's storage; the new window's cells are left to the pass.
+  const std::vector<CellWindow> windows = someWindows();
+  for (const CellWindow& dirty : windows) {
+    for (const CellWindow& w : windows) {
+      for (const std::int32_t outside : {kUnknown, 5}) {
+        Grid old(kGeometry);
+        for (int i = dirty.row0; !dirty.empty() && i < dirty.row1; ++i) {
+          for (int j = dirty.col0; j < dirty.col1; ++j) old(i, j) = 7;
+        }
+        const std::int32_t* const storage = old.data().data();
+        SpareGrid spare{std::move(old), dirty, std::nullopt};
+        const Grid g = fusedGridFor(kGeometry, w, outside, &spare);
+        EXPECT_EQ(g.data().data(), storage);
+        EXPECT_FALSE(spare.grid) << "taken";
+        ASSERT_TRUE(spare.made);
+        EXPECT_EQ(spare.made->window, std::optional<CellWindow>(w));
+        EXPECT_EQ(spare.made->unknown_outside, outside == kUnknown);
+        for (int i = 0; i < g.rows(); ++i) {
+          for (int j = 0; j < g.cols(); ++j) {
+            const bool inside =
+                !w.empty() && i >= w.row0 && i < w.row1 && j >= w.col0 && j < w.col1;
+            if (!inside) ASSERT_EQ(g(i, j), outside) << "cell " << i << ", " << j;
+          }
+        }
+      }
+    }
+  }
+  // A spare of another geometry is dropped for a fresh grid; without a window the spare is
+  // handed over as it is (the pass writes every cell).
+  SpareGrid other{Grid(GridGeometry(4, 4, 5, {0, 0})), std::nullopt, std::nullopt};
+  const Grid fresh = fusedGridFor(kGeometry, someWindows().front(), 0, &other);
+  EXPECT_EQ(fresh.geometry(), kGeometry);
+  EXPECT_FALSE(other.grid);
+  Grid whole(kGeometry, 3);
+  const std::int32_t* const storage = whole.data().data();
+  SpareGrid all{std::move(whole), CellWindow{}, std::nullopt};
+  const Grid g = fusedGridFor(kGeometry, std::nullopt, 0, &all);
+  EXPECT_EQ(g.data().data(), storage);
+  EXPECT_EQ(g(0, 0), 3);
+  ASSERT_TRUE(all.made);
+  EXPECT_FALSE(all.made->window);
+}
+
 TEST(FuseTiles, ABoxHoldingTheObservedCellsChangesNothing) {
   // OR of two inputs observed only in a box: fused over the box (the rest filled unoccupied), the
   // grid and the Type I counts are those of the pass over every cell.

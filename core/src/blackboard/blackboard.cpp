@@ -1,5 +1,7 @@
 #include "gridfuse/blackboard/blackboard.hpp"
 
+#include <utility>
+
 #include "gridfuse/error.hpp"
 
 namespace gridfuse {
@@ -25,16 +27,17 @@ std::vector<std::string> Blackboard::channels() const {
   return names;
 }
 
-void Blackboard::write(const std::string& name, Reading value, double time) {
+Reading Blackboard::write(const std::string& name, Reading value, double time) {
   const auto it = channels_.find(name);
   if (it == channels_.end()) throw Error("write to undeclared channel '" + name + "'");
   if (value.type() != it->second.type) {
     throw Error("channel '" + name + "' carries " + it->second.type.str() + ", not " +
                 (value.empty() ? std::string("an empty reading") : value.type().str()));
   }
-  it->second.value = std::move(value);
+  Reading replaced = std::exchange(it->second.value, std::move(value));
   ++it->second.stamp.seq;
   it->second.stamp.time = time;
+  return replaced;
 }
 
 ChannelStamp Blackboard::stamp(const std::string& name) const {

@@ -292,6 +292,8 @@ std::vector<FusionOutput> Session::Impl::fuseAll(const GridGeometry& local,
     detail::FusionSlot& f = fusions[t];
     FusionInput in = input;
     in.layers = !f.update.accumulate;
+    in.spare = &f.spare;
+    f.spare.made.reset();
     FusionOutput fo = f.inst.call("fuse", [&](FusionAlgorithm& p) { return p.fuse(in); });
     const InstanceConfig& c = f.inst.cfg;
     if (!(fo.fused.geometry() == local)) {
@@ -309,6 +311,13 @@ std::vector<FusionOutput> Session::Impl::fuseAll(const GridGeometry& local,
       st.fused_occupied[t] = fo.occupied >= 0 ? fo.occupied : countOccupied(fo.fused);
     } else {
       markFree(st, t, fo);
+    }
+    // Where the grid may hold something other than unknown, for when it comes back as the spare:
+    // the window `fusedGridFor` left to the plugin, and the cells `markFree` set (observed ones).
+    const std::optional<SpareGrid::Made>& made = f.spare.made;
+    f.fused_dirty.reset();
+    if (made && made->unknown_outside && made->window) {
+      f.fused_dirty = fo.evidence ? *made->window : made->window->united(st.observed_window);
     }
     done[t] = std::move(fo);
   });
@@ -592,8 +601,18 @@ void Session::Impl::measure(const detail::RunState& st, std::size_t f, const Fus
 }
 
 void Session::Impl::publishFused(std::vector<FusionOutput> fused, const Pose2D& pose, double time) {
-  for (std::size_t f = 0; f < fusions.size(); ++f)
-    board.write(fusions[f].channel, Reading::of(LocalGrid{std::move(fused[f].fused), pose}), time);
+  // The grid each new one replaces goes back to its instance as the spare, unless someone still
+  // holds a copy of its reading.
+  for (std::size_t f = 0; f < fusions.size(); ++f) {
+    detail::FusionSlot& slot = fusions[f];
+    Reading replaced =
+        board.write(slot.channel, Reading::of(LocalGrid{std::move(fused[f].fused), pose}), time);
+    if (std::optional<LocalGrid> old = replaced.take<LocalGrid>()) {
+      slot.spare.grid = std::move(old->grid);
+      slot.spare.dirty = slot.published_dirty;
+    }
+    slot.published_dirty = slot.fused_dirty;
+  }
 }
 
 void Session::Impl::notify(int cycle, const Pose2D& pose, GridSpan inputs) const {

@@ -20,6 +20,7 @@
 
 #include "gridfuse/blackboard/blackboard.hpp"
 #include "gridfuse/error.hpp"
+#include "gridfuse/kernels/fuse_tiles.hpp"
 #include "gridfuse/measures/performance.hpp"
 #include "gridfuse/plugin/driver.hpp"
 #include "gridfuse/plugin/fusion_algorithm.hpp"
@@ -115,6 +116,11 @@ struct FusionSlot {
   GlobalMap global;                ///< decision grid and layers
   std::optional<GlobalMap> shown;  ///< as `SensorSlot::shown`
   std::vector<MeasureRow> rows;
+  /// The instance's fused grid of two cycles ago, handed back for its storage (`SpareGrid`), and
+  /// for this cycle's and the last cycle's fused grids (the one on the blackboard) the window
+  /// outside which their cells are `kUnknown` (nullopt: not known).
+  SpareGrid spare;
+  std::optional<CellWindow> fused_dirty, published_dirty;
 };
 
 /// Runs one sink instance on a thread of its own. The session's thread offers frames; the worker

@@ -605,7 +605,7 @@ FusionOutput AdpWa::fuse(const FusionInput& input) {
   std::optional<CellWindow> window;
   if (measure == Measure::kType1 && !options_.enhancement && !input.observed.empty())
     window = input.unitedObservedWindow();
-  Grid fused = fusedGridFor(context().local_grid, window, 0);
+  Grid fused = fusedGridFor(context().local_grid, window, 0, input.spare);
   std::int32_t* out = fused.data().data();
   const long cells = fused.data().size();
   std::vector<TypeICounts> t1(n);

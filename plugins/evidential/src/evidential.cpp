@@ -297,7 +297,7 @@ FusionOutput Evidential::fuse(const FusionInput& input) {
   const std::vector<Mass> table = massTable(all);
   // Cells no sensor observed are vacuous: unknown, and the layers' fill.
   const std::optional<CellWindow> window = input.unitedObservedWindow();
-  Grid fused = fusedGridFor(g, window);
+  Grid fused = fusedGridFor(g, window, kUnknown, input.spare);
   FusedCounts counts;
   if (!table.empty()) {
     // Each combination of sensor states decided once; cells are then a table lookup. A cell no

@@ -252,7 +252,7 @@ FusionOutput LogOdds::fuse(const FusionInput& input) {
       t.lmin <= 0.0f && 0.0f <= t.lmax && !(0.0f > t.occupied) && !(0.0f < t.free);
   std::optional<CellWindow> window;
   if (!unknown_adds && zero_neutral) window = input.unitedObservedWindow();
-  Grid fused = fusedGridFor(context().local_grid, window);
+  Grid fused = fusedGridFor(context().local_grid, window, kUnknown, input.spare);
   const FusedCounts counts = fuseTiles(
       grids, fused, options_.online,
       [&](const std::int32_t* const* in, long base, long m, std::int32_t* out) {

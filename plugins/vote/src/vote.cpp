@@ -82,7 +82,7 @@ FusionOutput Vote::fuse(const FusionInput& input) {
   // inputs' observed windows, only the cells of their box are voted on, the rest stays 0.
   std::optional<CellWindow> window;
   if (!input.observed.empty()) window = input.unitedObservedWindow();
-  Grid fused = fusedGridFor(context().local_grid, window, 0);
+  Grid fused = fusedGridFor(context().local_grid, window, 0, input.spare);
   std::vector<const std::int32_t*> in(input.grids.size());
   forEachRun(window, fused.cols(), fused.data().size(), [&](long base, long m) {
     for (std::size_t k = 0; k < in.size(); ++k) in[k] = input.grids[k].data().data() + base;

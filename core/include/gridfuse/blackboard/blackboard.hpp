@@ -34,9 +34,10 @@ class GRIDFUSE_API Blackboard {
   [[nodiscard]] std::optional<ReadingType> typeOf(const std::string& name) const;
   [[nodiscard]] std::vector<std::string> channels() const;
 
-  /// Stores `value` as the latest value of `name` at simulated time `time` [s].
+  /// Stores `value` as the latest value of `name` at simulated time `time` [s]; returns the value
+  /// it replaces (empty the first time), e.g. for its storage (`Reading::take`).
   /// @throws Error if the channel is undeclared or `value` has another type.
-  void write(const std::string& name, Reading value, double time);
+  Reading write(const std::string& name, Reading value, double time);
 
   [[nodiscard]] ChannelStamp stamp(const std::string& name) const;
   /// True if `name` was written after the reader saw sequence number `seen`.

@@ -56,27 +56,59 @@ void forEachRun(const std::optional<CellWindow>& window, int cols, long cells, F
   }
 }
 
+/// Storage for an instance's next fused grid that the host hands back (`FusionInput::spare`):
+/// one of the instance's earlier fused grids that nothing reads any more. Filling a fresh grid's
+/// cells outside the observed window cost about a quarter of each fusion's time on a 20 m local
+/// grid; a spare grid needs only the cells that have changed since.
+struct SpareGrid {
+  /// The storage, when the host has one of this geometry to give (`fusedGridFor` takes it).
+  std::optional<Grid> grid;
+  /// Every cell of `grid` outside this window is `kUnknown` (nullopt: nothing is known).
+  std::optional<CellWindow> dirty;
+  /// Noted by `fusedGridFor` for the grid it returns: the window it left to the pass (nullopt:
+  /// every cell) and whether the cells outside are `kUnknown`. The host keeps it with the grid.
+  struct Made {
+    std::optional<CellWindow> window;
+    bool unknown_outside = false;
+  };
+  std::optional<Made> made;
+};
+
 /// The fused grid of a pass that decides the cells of `window`'s box (every cell without one):
 /// the cells outside hold `outside`, those inside are left for the pass, which writes each of
-/// them.
+/// them. With the host's `spare` (FusionInput::spare), its storage is reused and only its cells
+/// outside the window that may differ from `outside` are written; the caller must then leave the
+/// cells outside `window` as they are (the host relies on it when it hands the grid back).
 [[nodiscard]] inline Grid fusedGridFor(const GridGeometry& geometry,
                                        const std::optional<CellWindow>& window,
-                                       std::int32_t outside = kUnknown) {
-  Grid fused = Grid::uninitialized(geometry);
+                                       std::int32_t outside = kUnknown,
+                                       SpareGrid* spare = nullptr) {
+  // The cells that may hold something other than `outside`: all of a fresh grid's.
+  CellWindow todo = CellWindow::all(geometry);
+  std::optional<Grid> reused;
+  if (spare != nullptr) {
+    if (spare->grid && spare->grid->geometry() == geometry) {
+      reused = std::move(spare->grid);
+      if (spare->dirty && outside == kUnknown) todo = spare->dirty->within(geometry);
+    }
+    spare->grid.reset();
+    spare->made = SpareGrid::Made{window, outside == kUnknown};
+  }
+  Grid fused = reused ? std::move(*reused) : Grid::uninitialized(geometry);
   if (!window) return fused;
   std::int32_t* const d = fused.data().data();
-  const long cols = geometry.cols(), cells = fused.data().size();
-  if (window->empty()) {
-    std::fill(d, d + cells, outside);
-    return fused;
+  const long cols = geometry.cols();
+  const CellWindow& w = *window;
+  // Each row of `todo`: whole outside the window's rows, else on either side of its columns.
+  for (int i = todo.row0; i < todo.row1; ++i) {
+    std::int32_t* const row = d + static_cast<long>(i) * cols;
+    if (w.empty() || i < w.row0 || i >= w.row1) {
+      std::fill(row + todo.col0, row + todo.col1, outside);
+      continue;
+    }
+    std::fill(row + todo.col0, row + std::clamp(w.col0, todo.col0, todo.col1), outside);
+    std::fill(row + std::clamp(w.col1, todo.col0, todo.col1), row + todo.col1, outside);
   }
-  // Up to each row's first decided cell, then from its last to the next row's first.
-  long at = 0;
-  for (int i = window->row0; i < window->row1; ++i) {
-    std::fill(d + at, d + i * cols + window->col0, outside);
-    at = i * cols + window->col1;
-  }
-  std::fill(d + at, d + cells, outside);
   return fused;
 }
 

@@ -18,6 +18,8 @@
 
 namespace gridfuse {
 
+struct SpareGrid;  // kernels/fuse_tiles.hpp
+
 /// The local grids of one cycle, one per logical sensor in `context().sensors` order,
 /// already shifted to the current pose and with faults applied.
 ///
@@ -43,6 +45,9 @@ struct FusionInput {
   /// grid observed (a `PastePlan` for the union of their windows, masked to those cells), for the
   /// global map as grown this cycle (null otherwise). See `forEachObservedCell`.
   const PastePlan* paste = nullptr;
+  /// The host's spare storage for this instance's fused grid, for `fusedGridFor` (null: none,
+  /// e.g. in unit tests). Each instance has its own; only its `fuse` may use it.
+  SpareGrid* spare = nullptr;
 
   [[nodiscard]] bool isFresh(std::size_t sensor) const {
     return fresh.empty() || fresh[sensor] != 0;

@@ -1,7 +1,9 @@
 #pragma once
 
+#include <atomic>
 #include <cstddef>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <type_traits>
@@ -58,8 +60,23 @@ class Reading {
     Reading r;
     r.type_ = readingType<T>();
     r.size_ = sizeof(T);
-    r.data_ = std::make_shared<const T>(std::move(value));
+    // Stored as a `T`, handed out as const: `take` may move it out once no one else holds it.
+    r.data_ = std::make_shared<T>(std::move(value));
     return r;
+  }
+
+  /// Moves the payload out when it is a `T` and this is the last reading that holds it (no copy
+  /// of it is left anywhere, so no one can read it any more); this reading is then empty.
+  /// Otherwise nothing, and this reading is unchanged.
+  template <typename T>
+  [[nodiscard]] std::optional<T> take() {
+    if (get<T>() == nullptr || data_.use_count() != 1) return std::nullopt;
+    // Whoever released the last other copy did so before this load saw the count drop to one;
+    // the fence orders their reads of the payload before the move below.
+    std::atomic_thread_fence(std::memory_order_acquire);
+    std::optional<T> out(std::move(*const_cast<T*>(static_cast<const T*>(data_.get()))));
+    data_.reset();
+    return out;
   }
 
   [[nodiscard]] bool empty() const { return data_ == nullptr; }
