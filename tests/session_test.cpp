@@ -161,26 +161,53 @@ TEST_F(SessionTest, AFusedGridMadeOnTheStorageHandedBackIsTheFreshGrid) {
   // between its readings, moves the observed window from cycle to cycle.
   for (const char* evidence : {"false", "true"}) {
     std::map<std::string, std::vector<Grid>> fused;
-    std::vector<const std::int32_t*> storage;
+    std::vector<MeasureRow> rows;
     for (const char* spare : {"false", "true"}) {
       auto s = open(replace(kBase, "{name: F, plugin: test_fake_fusion}",
                             std::string("{name: F, plugin: test_fake_fusion, params: {evidence: ") +
                                 evidence + ", spare: " + spare + "}}"));
       s->addObserver([&, spare = std::string(spare)](const CycleView& v) {
         fused[spare].push_back(*v.fused.at(0).second);
-        if (spare == "true") storage.push_back(v.fused.at(0).second->data().data());
       });
       s->run({});
+      rows = s->measures("F");
     }
     ASSERT_GE(fused["true"].size(), 4U);
     ASSERT_EQ(fused["true"].size(), fused["false"].size());
-    for (std::size_t c = 0; c < fused["true"].size(); ++c)
+    for (std::size_t c = 0; c < fused["true"].size(); ++c) {
       EXPECT_TRUE(fused["true"][c] == fused["false"][c])
           << "evidence " << evidence << ", cycle " << c;
-    for (std::size_t c = 2; c < storage.size(); ++c)
-      EXPECT_EQ(storage[c], storage[c - 2])
-          << "cycle " << c << " on cycle " << c - 2 << "'s storage";
+    }
+    // From the third cycle on, every cycle's grid was made on storage handed back.
+    ASSERT_EQ(rows.size(), 2 * fused["true"].size());
+    for (const MeasureRow& r : rows) {
+      ASSERT_EQ(r.report.values.size(), 1U);
+      EXPECT_EQ(r.report.values[0].second, r.cycle >= 2 ? 1.0 : 0.0) << "cycle " << r.cycle;
+    }
   }
+}
+
+TEST_F(SessionTest, ASensorsGridMadeOnTheStorageLentBackIsTheFreshGrid) {
+  // The host lends each logical sensor back the storage of the grid its new one replaced, once
+  // the cycle no longer reads it: every reading of LA but its first two is mapped on lent storage,
+  // its old mark (another cell each time) cleared.
+  std::map<std::string, std::vector<Grid>> inputs;
+  nlohmann::json manifest;
+  for (const char* lent : {"false", "true"}) {
+    auto s = open(replace(kBase, "params: {row: 2, col: 10}",
+                          std::string("params: {row: 2, col: 10, walk: 3, lent: ") + lent + "}"));
+    s->addObserver(
+        [&, lent = std::string(lent)](const CycleView& v) { inputs[lent].push_back(v.inputs[0]); });
+    const RunResult result = s->run({});
+    manifest = nlohmann::json::parse(s->manifest(result));
+  }
+  ASSERT_GE(inputs["true"].size(), 4U);
+  ASSERT_EQ(inputs["true"].size(), inputs["false"].size());
+  for (std::size_t c = 0; c < inputs["true"].size(); ++c)
+    EXPECT_TRUE(inputs["true"][c] == inputs["false"][c]) << "cycle " << c;
+  const nlohmann::json& la = manifest.at("logical_sensors").at(0);
+  ASSERT_EQ(la.at("name"), "LA");
+  EXPECT_EQ(la.at("counters").at("lent_grids"), 10 - 2) << "a (LA's input) sends 10 scans";
 }
 
 TEST_F(SessionTest, StaleGridsAreShiftedByTheMotionSinceTheyWereMade) {

@@ -16,6 +16,10 @@ class FakeFusion final : public gridfuse::FusionAlgorithm {
       throw std::runtime_error("deliberate failure at cycle " + std::to_string(in.cycle));
     std::vector<gridfuse::SensorReport> reports;
     if (spare_) {
+      // Whether the host handed storage back, as a reported value (the measures show it).
+      const double handed = in.spare != nullptr && in.spare->grid ? 1.0 : 0.0;
+      for (std::size_t k = 0; k < in.grids.size(); ++k)
+        reports.push_back({0.5, {{"spare", handed}}});
       const gridfuse::CellWindow w = in.unitedObservedWindow();
       gridfuse::Grid out = gridfuse::fusedGridFor(context().local_grid, w, 0, in.spare);
       for (int i = w.row0; !w.empty() && i < w.row1; ++i) {

@@ -1,6 +1,8 @@
 // Contract-test logical sensor: marks the cell at (row, col) of the local grid with `value`
 // for every reading; `skip_every` > 0 drops every n-th reading (returns no grid). With
 // `reads_local_grid` it maps another sensor's local grids instead of scans: a copy of each, marked.
+// With `lent` it marks the cell on the storage the host lends back (`emptyGrid`); with `walk` the
+// mark moves along the row from reading to reading.
 #include <gridfuse/plugin/api.hpp>
 
 namespace {
@@ -11,6 +13,9 @@ class FakeSensor final : public gridfuse::LogicalSensor {
     return reads_local_grid_ ? gridfuse::readingType<gridfuse::LocalGrid>()
                              : gridfuse::readingType<gridfuse::RangeScan>();
   }
+  std::vector<std::pair<std::string, std::uint64_t>> counters() const override {
+    return {{"lent_grids", lent_grids_}};
+  }
   std::optional<gridfuse::LocalGrid> update(const gridfuse::Reading& reading) override {
     ++n_;
     if (skip_ > 0 && n_ % skip_ == 0) return std::nullopt;
@@ -19,9 +24,10 @@ class FakeSensor final : public gridfuse::LogicalSensor {
       out.grid(row_, col_) = value_;
       return out;
     }
-    gridfuse::Grid g(context().local_grid);
-    g(row_, col_) = value_;
-    return gridfuse::LocalGrid{g, reading.as<gridfuse::RangeScan>().pose};
+    lent_grids_ += lent_ && hasLentGrid() ? 1 : 0;
+    gridfuse::Grid g = lent_ ? emptyGrid() : gridfuse::Grid(context().local_grid);
+    g(row_, col_ + static_cast<int>(walk_ > 0 ? n_ % walk_ : 0)) = value_;
+    return gridfuse::LocalGrid{std::move(g), reading.as<gridfuse::RangeScan>().pose};
   }
 
  protected:
@@ -31,14 +37,19 @@ class FakeSensor final : public gridfuse::LogicalSensor {
     value_ = static_cast<int>(p.integer("value"));
     skip_ = p.integer("skip_every");
     reads_local_grid_ = p.boolean("reads_local_grid");
+    lent_ = p.boolean("lent");
+    walk_ = p.integer("walk");
     if (row_ >= context().local_grid.rows()) p.fail("row", "outside the local grid");
     if (col_ >= context().local_grid.cols()) p.fail("col", "outside the local grid");
+    if (col_ + walk_ > context().local_grid.cols()) p.fail("walk", "beyond the local grid");
   }
 
  private:
   int row_ = 0, col_ = 0, value_ = 1;
-  long skip_ = 0, n_ = 0;
+  long skip_ = 0, n_ = 0, walk_ = 0;
   bool reads_local_grid_ = false;
+  bool lent_ = false;
+  std::uint64_t lent_grids_ = 0;
 };
 
 gridfuse::PluginInfo info() {
@@ -69,7 +80,16 @@ gridfuse::PluginInfo info() {
                      {.name = "reads_local_grid",
                       .type = ParamType::kBool,
                       .default_value = "false",
-                      .description = "map another sensor's local grids instead of scans"}}};
+                      .description = "map another sensor's local grids instead of scans"},
+                     {.name = "walk",
+                      .type = ParamType::kInt,
+                      .default_value = "0",
+                      .min = 0,
+                      .description = "mark column col + (reading number mod walk) instead"},
+                     {.name = "lent",
+                      .type = ParamType::kBool,
+                      .default_value = "false",
+                      .description = "map on the storage the host lends back"}}};
 }
 
 }  // namespace

@@ -245,6 +245,15 @@ void Session::Impl::shiftInputs(const GridGeometry& local, const Pose2D& pose,
       shifted.push_back(k);
     }
   }
+  // The grids the board's new ones replaced are read no more: their storage goes back to their
+  // sensors (unless someone still holds a copy of the reading).
+  for (detail::SensorSlot& s : sensors) {
+    if (std::optional<LocalGrid> old = s.replaced.take<LocalGrid>()) {
+      s.inst.call("lendGrid",
+                  [&](LogicalSensor& p) { p.lendGrid(std::move(old->grid), s.replaced_window); });
+    }
+    s.replaced = {};
+  }
   if (shifted.empty()) return;
   st.pool->run(shifted.size(), [&](std::size_t t) {
     const std::size_t k = shifted[t];

@@ -184,8 +184,8 @@ bool Session::Impl::updateSensors(const GridGeometry& local, double time, TaskPo
   const auto publish = [&](detail::SensorSlot& s, std::optional<LocalGrid>& grid,
                            const CellWindow& window) {
     if (!grid) return;
-    board.write(s.channel, Reading::of(std::move(*grid)), time);
-    s.window = window;
+    s.replaced = board.write(s.channel, Reading::of(std::move(*grid)), time);
+    s.replaced_window = std::exchange(s.window, window);
     fresh = true;
   };
   if (chained_sensors) {

@@ -107,6 +107,10 @@ struct SensorSlot {
   std::optional<Grid> shown;
   std::optional<ScanFilterState> filter;  ///< which scans it maps, and their faults (designs)
   std::uint64_t scans = 0;                ///< scans of its input seen so far
+  /// The reading that its latest grid replaced on the board, and that grid's window: lent back to
+  /// the sensor (`LogicalSensor::lendGrid`) once the cycle no longer reads it.
+  Reading replaced;
+  CellWindow replaced_window;
 };
 
 struct FusionSlot {

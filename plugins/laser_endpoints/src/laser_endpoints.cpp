@@ -165,7 +165,7 @@ std::optional<LocalGrid> LaserEndpoints::update(const Reading& reading) {
     hits_.push_back(end);
     if (options_.ray) ray_ends_.push_back(end);
   }
-  Grid out(g);
+  Grid out = emptyGrid();
   // Free space first, stamps after: a stamp lifts a free cell (−1) to its count as if it had been
   // 0, so free evidence never erases a mark, exactly as if rays only cleared unmarked cells.
   if (options_.ray) markFreeFan(out, origin, ray_ends_);

@@ -276,6 +276,30 @@ TEST(LaserEndpoints, ItsBoundsHoldEveryCellItMarks) {
   EXPECT_TRUE(l.update(scan(0, 1, {10.0f, 20.0f}))->bounds->empty());
 }
 
+TEST(LaserEndpoints, AGridMappedOnLentStorageIsTheFreshGrid) {
+  // As the host does: each grid goes back to the sensor with its observed window, and the next
+  // reading is mapped on its storage. Random scans, each lent grid from a different one: the
+  // grids equal those of a sensor that never gets storage back.
+  std::mt19937 rng(29);  // fixed seed
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  LaserEndpoints lent = make("{mount_from_reading: true, free_space: ray}");
+  LaserEndpoints fresh = make("{mount_from_reading: true, free_space: ray}");
+  const std::int32_t* previous = nullptr;
+  for (int trial = 0; trial < 60; ++trial) {
+    RangeScan s = scan(-180 + 360 * unit(rng), 0.5 + 2 * unit(rng), {}, 900);
+    s.mount = {300 * (2 * unit(rng) - 1), 500 * (2 * unit(rng) - 1), 6.3 * unit(rng)};
+    for (int k = 0; k < 1 + trial % 70; ++k)
+      s.ranges_cm.push_back(static_cast<float>(900 * unit(rng)));
+    std::optional<LocalGrid> a = lent.update(s);
+    const std::optional<LocalGrid> b = fresh.update(s);
+    ASSERT_TRUE(a && b);
+    EXPECT_TRUE(a->grid == b->grid) << "trial " << trial;
+    if (trial > 0) EXPECT_EQ(a->grid.data().data(), previous) << "on the lent storage";
+    previous = a->grid.data().data();
+    lent.lendGrid(std::move(a->grid), observedWindow(b->grid));
+  }
+}
+
 TEST(LaserEndpoints, FanEvidenceByHand) {
   // Laser at (2.5, 2.5), the centre of cell (0, 24); beams to the right (−90°, 20 cm), ahead
   // (0°, 50 cm) and to the left (+90°, no return).

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -39,13 +40,44 @@ class GRIDFUSE_API LogicalSensor {
     return {};
   }
 
+  /// Storage for the next `emptyGrid()`: one of this sensor's earlier grids that nothing reads any
+  /// more, every cell of it outside `dirty` unknown. The host calls it between updates.
+  void lendGrid(Grid grid, const CellWindow& dirty) {
+    spare_ = std::move(grid);
+    spare_dirty_ = dirty;
+  }
+
  protected:
+  /// A grid over `context().local_grid` with every cell `kUnknown`, to map a reading into: on the
+  /// storage the host lent (`lendGrid`), with only its cells that were written reset, when there
+  /// is one; else a fresh grid. (A 20 m laser grid of which a third is observed: a third of the
+  /// cells written instead of all.)
+  [[nodiscard]] Grid emptyGrid() {
+    const GridGeometry& g = context_.local_grid;
+    std::optional<Grid> spare = std::exchange(spare_, std::nullopt);
+    if (!spare || !(spare->geometry() == g)) return Grid(g);
+    const CellWindow w = spare_dirty_.within(g);
+    std::int32_t* const d = spare->data().data();
+    for (int i = w.row0; i < w.row1; ++i) {
+      std::int32_t* const row = d + static_cast<long>(i) * g.cols();
+      std::fill(row + w.col0, row + w.col1, kUnknown);
+    }
+    return std::move(*spare);
+  }
+
   /// For plugins configured from Options directly (unit tests, embedding).
   explicit LogicalSensor(PluginContext context) : context_(std::move(context)) {}
   virtual void onConfigure(const Params& params) = 0;
 
+  /// Whether the next `emptyGrid()` reuses lent storage (diagnostics, tests).
+  [[nodiscard]] bool hasLentGrid() const {
+    return spare_ && spare_->geometry() == context_.local_grid;
+  }
+
  private:
   PluginContext context_;
+  std::optional<Grid> spare_;
+  CellWindow spare_dirty_;
 };
 
 }  // namespace gridfuse
