@@ -129,11 +129,12 @@ TEST_F(SessionTest, ASensorReadingAnothersOutputSeesItInTheSameStepOnAnyThreads)
 TEST_F(SessionTest, TheHostsTypeIMeasuresAreThoseOfTheWholeGridsForBothKindsOfFusedGrid) {
   // The host counts a fused grid's occupied cells while marking its free cells, or, for a grid
   // that carries evidence itself, in the task that fused it: either way the measures are the
-  // plain whole-grid rates of each cycle's input against its fused grid.
-  for (const char* evidence : {"false", "true"}) {
-    auto s = open(replace(
-        kBase, "{name: F, plugin: test_fake_fusion}",
-        std::string("{name: F, plugin: test_fake_fusion, params: {evidence: ") + evidence + "}}"));
+  // plain whole-grid rates of each cycle's input against its fused grid (also when the grid was
+  // made by `fusedGridFor`, and the host marks only the box it left to the plugin).
+  for (const std::string evidence : {"false", "true", "false, spare: true", "true, spare: true"}) {
+    auto s =
+        open(replace(kBase, "{name: F, plugin: test_fake_fusion}",
+                     "{name: F, plugin: test_fake_fusion, params: {evidence: " + evidence + "}}"));
     std::map<int, std::pair<std::vector<Grid>, Grid>> cycles;
     s->addObserver([&](const CycleView& v) {
       cycles.emplace(v.cycle, std::pair{std::vector<Grid>(v.inputs.begin(), v.inputs.end()),

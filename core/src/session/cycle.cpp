@@ -111,21 +111,22 @@ struct FreeMarks {
   long occupied = 0;
 };
 
-// `markFree`'s pass over the `rows` × `cols` cells of `p`: rows [row0, row1) are those of the
-// inputs' observed window, whose cells `seen` tells apart.
+// `markFree`'s pass over the cells of `p` (`cols` columns) in the box [i0, i1) × [j0, j1), those
+// outside being unknown: rows [row0, row1) are those of the inputs' observed window, whose cells
+// `seen` tells apart.
 GRIDFUSE_SIMD_CLONES __attribute__((noinline)) FreeMarks markFreeCells(
-    std::int32_t* __restrict__ const p, const std::uint8_t* __restrict__ const seen, int rows,
-    int cols, int row0, int row1) {
+    std::int32_t* __restrict__ const p, const std::uint8_t* __restrict__ const seen, int cols,
+    int row0, int row1, const CellWindow& box) {
   // `seen` may not alias the grid (a byte pointer could) and each choice is one select: the
   // loops then vectorise instead of branching on the rays' cells.
   static_assert(kUnknown == 0 && kFree == -1);
   std::int32_t stray = 0;
   long occupied = 0;
-  for (int i = 0; i < rows; ++i) {
+  for (int i = box.row0; i < box.row1; ++i) {
     const long base = static_cast<long>(i) * cols;
     std::int32_t row_occupied = 0;  // a 32-bit count vectorises
     if (i >= row0 && i < row1) {
-      for (long c = base; c < base + cols; ++c) {
+      for (long c = base + box.col0; c < base + box.col1; ++c) {
         const std::int32_t v = p[c];
         const std::int32_t unseen = seen[c] == 0 ? 1 : 0;
         p[c] = v > 0 ? v : unseen - 1;  // kUnknown unseen, else kFree
@@ -133,7 +134,7 @@ GRIDFUSE_SIMD_CLONES __attribute__((noinline)) FreeMarks markFreeCells(
         row_occupied += v > 0 ? 1 : 0;
       }
     } else {
-      for (long c = base; c < base + cols; ++c) {
+      for (long c = base + box.col0; c < base + box.col1; ++c) {
         const std::int32_t v = p[c];
         p[c] = v > 0 ? v : kUnknown;
         stray |= v > 0 ? 1 : 0;
@@ -341,10 +342,15 @@ void Session::Impl::markFree(detail::RunState& st, std::size_t k, FusionOutput& 
   // do not occupy is free where some input observed it (occupied or free there), else unknown.
   // Noted on the way: whether the result is unknown wherever no input observed anything (then
   // the cycle's plan can paste it), and how many cells it occupies (for the measures).
+  // Only the box `fusedGridFor` left to the plugin when it made the rest unknown.
   const CellWindow& w = st.observed_window;
-  const Grid& any = *st.inputs.front();
-  const FreeMarks m = markFreeCells(fused.fused.data().data(), st.observed.data(), any.rows(),
-                                    any.cols(), w.row0, w.row1);
+  const Grid& g = fused.fused;
+  const std::optional<SpareGrid::Made>& made = fusions[k].spare.made;
+  const CellWindow box = made && made->unknown_outside && made->window
+                             ? made->window->within(g.geometry())
+                             : CellWindow::all(g.geometry());
+  const FreeMarks m =
+      markFreeCells(fused.fused.data().data(), st.observed.data(), g.cols(), w.row0, w.row1, box);
   st.fused_within[k] = m.within ? 1 : 0;
   st.fused_occupied[k] = m.occupied;
 }

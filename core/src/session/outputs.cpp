@@ -88,40 +88,42 @@ std::string layerFileName(const Layer& layer) {
 std::vector<std::function<void()>> sessionDataJobs(const Session& session, const fs::path& out) {
   const SessionConfig& c = session.config();
   const bool csv = hasFormat(c, "csv"), pgm = hasFormat(c, "pgm");
-  // Every file is a job of its own; they write different files from maps no one changes now.
+  // Every file is a job of its own; they write different files from maps no one changes now. The
+  // jobs outlive this call: they hold the session and the folder by address.
+  const Session* const ses = &session;
+  const fs::path* const dir = &out;
   std::vector<std::function<void()>> jobs;
   for (const std::string& f : session.fusionNames()) {
-    jobs.emplace_back(
-        [&, f, csv, pgm] { writeMap(session.fusedGlobal(f), out / "global" / f, csv, pgm); });
+    jobs.emplace_back([=] { writeMap(ses->fusedGlobal(f), *dir / "global" / f, csv, pgm); });
     // Probability layers as CSV and map_server `scale` pairs; fractions (conflict) as CSV (their
     // pictures are drawn by the report); internal state is not written.
     for (const Layer& l : session.fusedLayers(f)) {
       if (l.kind == Layer::Kind::kState) continue;
-      jobs.emplace_back([&, f, csv, pgm] {
-        const std::string name = f + "." + layerFileName(l);
-        const fs::path base = out / "global" / name;
+      jobs.emplace_back([=, layer = &l] {
+        const std::string name = f + "." + layerFileName(*layer);
+        const fs::path base = *dir / "global" / name;
         // Only a log-odds layer is turned into probabilities; the others are written as they are.
         std::optional<WeightGrid> probability;
-        const WeightGrid& values =
-            l.kind == Layer::Kind::kLogOdds ? probability.emplace(layerProbability(l)) : l.grid;
+        const WeightGrid& values = layer->kind == Layer::Kind::kLogOdds
+                                       ? probability.emplace(layerProbability(*layer))
+                                       : layer->grid;
         if (csv) writeWeightCsvFile(base.string() + ".csv", values);
-        if (pgm && l.kind != Layer::Kind::kFraction) {
+        if (pgm && layer->kind != Layer::Kind::kFraction) {
           writeFileAtomic(base.string() + ".pgm", encodeProbabilityPgm(values));
           writeFileAtomic(base.string() + ".yaml",
                           mapServerYaml(values.geometry(), name + ".pgm", MapMode::kScale));
         }
       });
     }
-    jobs.emplace_back([&, f] {
-      writeFileAtomic(out / "measures" / (f + ".csv"),
-                      measuresCsv(session.measures(f), session.sensorNames()));
+    jobs.emplace_back([=] {
+      writeFileAtomic(*dir / "measures" / (f + ".csv"),
+                      measuresCsv(ses->measures(f), ses->sensorNames()));
     });
   }
   for (const std::string& s : session.sensorNames())
-    jobs.emplace_back(
-        [&, s, csv, pgm] { writeMap(session.sensorGlobal(s), out / "ls" / s, csv, pgm); });
+    jobs.emplace_back([=] { writeMap(ses->sensorGlobal(s), *dir / "ls" / s, csv, pgm); });
   if (const auto truth = evaluationTruth(c)) {
-    jobs.emplace_back([&out, t = *truth] { writeGridCsvFile(out / "truth.csv", t); });
+    jobs.emplace_back([dir, t = *truth] { writeGridCsvFile(*dir / "truth.csv", t); });
   }
   return jobs;
 }

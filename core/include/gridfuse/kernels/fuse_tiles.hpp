@@ -57,9 +57,8 @@ void forEachRun(const std::optional<CellWindow>& window, int cols, long cells, F
 }
 
 /// Storage for an instance's next fused grid that the host hands back (`FusionInput::spare`):
-/// one of the instance's earlier fused grids that nothing reads any more. Filling a fresh grid's
-/// cells outside the observed window cost about a quarter of each fusion's time on a 20 m local
-/// grid; a spare grid needs only the cells that have changed since.
+/// one of the instance's earlier fused grids that nothing reads any more, so that only the cells
+/// outside the new window that were written then need writing, not all of a fresh grid's.
 struct SpareGrid {
   /// The storage, when the host has one of this geometry to give (`fusedGridFor` takes it).
   std::optional<Grid> grid;

@@ -50,8 +50,7 @@ class GRIDFUSE_API LogicalSensor {
  protected:
   /// A grid over `context().local_grid` with every cell `kUnknown`, to map a reading into: on the
   /// storage the host lent (`lendGrid`), with only its cells that were written reset, when there
-  /// is one; else a fresh grid. (A 20 m laser grid of which a third is observed: a third of the
-  /// cells written instead of all.)
+  /// is one; else a fresh grid.
   [[nodiscard]] Grid emptyGrid() {
     const GridGeometry& g = context_.local_grid;
     std::optional<Grid> spare = std::exchange(spare_, std::nullopt);
