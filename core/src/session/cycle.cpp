@@ -175,7 +175,7 @@ void Session::Impl::runCycle(const SessionConfig& config, detail::RunState& st) 
   }
   input.paste = plan ? &*plan : nullptr;
   pasteAndMeasure(config, input, fused, st);
-  publishFused(std::move(fused), st.frame, st.result.sim_time_s);
+  publishFused(std::move(fused), st.frame, st.result.sim_time_s, st.observed_window);
   notify(st.cycle, st.frame, st.inputs);
 }
 
@@ -322,13 +322,6 @@ std::vector<FusionOutput> Session::Impl::fuseAll(const GridGeometry& local,
     } else {
       markFree(st, t, fo);
     }
-    // Where the grid may hold something other than unknown, for when it comes back as the spare:
-    // the window `fusedGridFor` left to the plugin, and the cells `markFree` set (observed ones).
-    const std::optional<SpareGrid::Made>& made = f.spare.made;
-    f.fused_dirty.reset();
-    if (made && made->unknown_outside && made->window) {
-      f.fused_dirty = fo.evidence ? *made->window : made->window->united(st.observed_window);
-    }
     done[t] = std::move(fo);
   });
   std::vector<FusionOutput> out;
@@ -346,9 +339,8 @@ void Session::Impl::markFree(detail::RunState& st, std::size_t k, FusionOutput& 
   const CellWindow& w = st.observed_window;
   const Grid& g = fused.fused;
   const std::optional<SpareGrid::Made>& made = fusions[k].spare.made;
-  const CellWindow box = made && made->unknown_outside && made->window
-                             ? made->window->within(g.geometry())
-                             : CellWindow::all(g.geometry());
+  const std::optional<CellWindow> made_box = made ? made->unknownOutside() : std::nullopt;
+  const CellWindow box = made_box ? made_box->within(g.geometry()) : CellWindow::all(g.geometry());
   const FreeMarks m =
       markFreeCells(fused.fused.data().data(), st.observed.data(), g.cols(), w.row0, w.row1, box);
   st.fused_within[k] = m.within ? 1 : 0;
@@ -615,18 +607,23 @@ void Session::Impl::measure(const detail::RunState& st, std::size_t f, const Fus
   }
 }
 
-void Session::Impl::publishFused(std::vector<FusionOutput> fused, const Pose2D& pose, double time) {
+void Session::Impl::publishFused(std::vector<FusionOutput> fused, const Pose2D& pose, double time,
+                                 const CellWindow& observed) {
   // The grid each new one replaces goes back to its instance as the spare, unless someone still
-  // holds a copy of its reading.
+  // holds a copy of its reading; with it goes where it may hold something other than unknown:
+  // the window `fusedGridFor` left to the plugin, and the observed cells `markFree` set.
   for (std::size_t f = 0; f < fusions.size(); ++f) {
     detail::FusionSlot& slot = fusions[f];
+    const std::optional<SpareGrid::Made>& made = slot.spare.made;
+    std::optional<CellWindow> dirty = made ? made->unknownOutside() : std::nullopt;
+    if (dirty && !fused[f].evidence) dirty = dirty->united(observed);
     Reading replaced =
         board.write(slot.channel, Reading::of(LocalGrid{std::move(fused[f].fused), pose}), time);
     if (std::optional<LocalGrid> old = replaced.take<LocalGrid>()) {
       slot.spare.grid = std::move(old->grid);
       slot.spare.dirty = slot.published_dirty;
     }
-    slot.published_dirty = slot.fused_dirty;
+    slot.published_dirty = dirty;
   }
 }
 

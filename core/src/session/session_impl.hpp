@@ -121,10 +121,10 @@ struct FusionSlot {
   std::optional<GlobalMap> shown;  ///< as `SensorSlot::shown`
   std::vector<MeasureRow> rows;
   /// The instance's fused grid of two cycles ago, handed back for its storage (`SpareGrid`), and
-  /// for this cycle's and the last cycle's fused grids (the one on the blackboard) the window
-  /// outside which their cells are `kUnknown` (nullopt: not known).
+  /// for its grid on the blackboard the window outside which its cells are `kUnknown` (nullopt:
+  /// not known).
   SpareGrid spare;
-  std::optional<CellWindow> fused_dirty, published_dirty;
+  std::optional<CellWindow> published_dirty;
 };
 
 /// Runs one sink instance on a thread of its own. The session's thread offers frames; the worker
@@ -340,7 +340,8 @@ struct Session::Impl {
   void pasteFused(const FusionInput& input, std::size_t f, const FusionOutput& fused,
                   const detail::RunState& state);
   void measure(const detail::RunState& state, std::size_t f, const FusionOutput& fused);
-  void publishFused(std::vector<FusionOutput> fused, const Pose2D& pose, double time);
+  void publishFused(std::vector<FusionOutput> fused, const Pose2D& pose, double time,
+                    const CellWindow& observed);
   void notify(int cycle, const Pose2D& pose, GridSpan inputs) const;
 
   // Sinks (sinks.cpp): a frame for the sinks that want this cycle; the final frame and the end.

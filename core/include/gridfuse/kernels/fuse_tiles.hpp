@@ -69,6 +69,10 @@ struct SpareGrid {
   struct Made {
     std::optional<CellWindow> window;
     bool unknown_outside = false;
+    /// The window outside which the grid is `kUnknown`, when there is one.
+    [[nodiscard]] std::optional<CellWindow> unknownOutside() const {
+      return unknown_outside ? window : std::nullopt;
+    }
   };
   std::optional<Made> made;
 };
