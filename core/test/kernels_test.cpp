@@ -109,6 +109,143 @@ TEST(FuseTiles, FusedGridForReusesASpareWritingOnlyWhatChanged) {
   EXPECT_FALSE(all.made->window);
 }
 
+// Random spans of `w`, one per row (some empty), with a fixed generator.
+RowSpans spansOf(const CellWindow& w, std::mt19937& rng) {
+  RowSpans s{w, {}, {}};
+  for (int i = w.row0; !w.empty() && i < w.row1; ++i) {
+    int a = w.col0 + static_cast<int>(rng() % static_cast<unsigned>(w.col1 - w.col0 + 1));
+    int b = w.col0 + static_cast<int>(rng() % static_cast<unsigned>(w.col1 - w.col0 + 1));
+    if (a > b) std::swap(a, b);
+    if (rng() % 5 == 0) b = a = w.col0;  // an empty row
+    s.col0.push_back(a);
+    s.col1.push_back(b);
+  }
+  return s;
+}
+
+bool inSpans(const RowSpans& s, int i, int j) {
+  if (!s.of(s.window) || i < s.window.row0 || i >= s.window.row1) return false;
+  const auto k = static_cast<std::size_t>(i - s.window.row0);
+  return j >= s.col0[k] && j < s.col1[k];
+}
+
+TEST(FuseTiles, RunsCoverTheRowSpansInStorageOrder) {
+  std::mt19937 rng(3);  // fixed seed
+  for (const CellWindow& w : someWindows()) {
+    const RowSpans spans = spansOf(w, rng);
+    std::vector<long> visited;
+    forEachRun(
+        w, kGeometry.cols(), kGeometry.cells(),
+        [&](long base, long m) {
+          EXPECT_GE(m, 1);
+          EXPECT_LE(m, kTileCells);
+          for (long c = base; c < base + m; ++c) visited.push_back(c);
+        },
+        &spans);
+    std::vector<long> cells;
+    for (int i = 0; i < kGeometry.rows(); ++i) {
+      for (int j = 0; j < kGeometry.cols(); ++j)
+        if (!w.empty() && inSpans(spans, i, j)) cells.push_back(static_cast<long>(i) * 700 + j);
+    }
+    EXPECT_EQ(visited, cells) << w.row0 << ".." << w.row1 << " x " << w.col0 << ".." << w.col1;
+    // Spans of another window are not used: the box.
+    std::vector<long> box;
+    forEachRun(
+        CellWindow{0, 23, 0, 700}, kGeometry.cols(), kGeometry.cells(),
+        [&](long base, long m) { box.push_back(base + m); }, &spans);
+    if (!(w == CellWindow{0, 23, 0, 700})) EXPECT_EQ(box.back(), kGeometry.cells());
+  }
+}
+
+TEST(FuseTiles, FusedGridForWithSpansWritesEverythingOutsideThem) {
+  // From a fresh grid and from spares holding junk (7) where they say they may (a box, or spans
+  // of one), with `outside` unknown or not: outside the new spans every cell is `outside`, on the
+  // spare's storage, and the grid notes the spans it left to the pass.
+  std::mt19937 rng(11);  // fixed seed
+  const std::vector<CellWindow> windows = someWindows();
+  for (const CellWindow& dirty : windows) {
+    for (const CellWindow& w : windows) {
+      for (const std::int32_t outside : {kUnknown, 5}) {
+        for (const bool dirty_spans : {false, true}) {
+          const RowSpans old_spans = spansOf(dirty, rng), spans = spansOf(w, rng);
+          Grid old(kGeometry);
+          for (int i = dirty.row0; !dirty.empty() && i < dirty.row1; ++i) {
+            for (int j = dirty.col0; j < dirty.col1; ++j)
+              if (!dirty_spans || inSpans(old_spans, i, j)) old(i, j) = 7;
+          }
+          const std::int32_t* const storage = old.data().data();
+          SpareGrid spare{std::move(old), dirty,
+                          dirty_spans ? std::optional<RowSpans>(old_spans) : std::nullopt};
+          Grid g = fusedGridFor(kGeometry, w, outside, &spare, &spans);
+          EXPECT_EQ(g.data().data(), storage);
+          ASSERT_TRUE(spare.made);
+          EXPECT_EQ(spare.made->window, std::optional<CellWindow>(w));
+          EXPECT_EQ(spare.made->spans.has_value(), !w.empty());
+          if (spare.made->spans) EXPECT_TRUE(*spare.made->spans == spans);
+          for (int i = 0; i < g.rows(); ++i) {
+            for (int j = 0; j < g.cols(); ++j) {
+              if (!w.empty() && inSpans(spans, i, j)) continue;
+              ASSERT_EQ(g(i, j), outside) << "cell " << i << ", " << j << " window " << w.row0
+                                          << ".." << w.row1 << " x " << w.col0 << ".." << w.col1;
+            }
+          }
+        }
+      }
+    }
+  }
+  // Fresh, and with spans of another window (ignored: the box is left to the pass).
+  for (const CellWindow& w : windows) {
+    const RowSpans spans = spansOf(w, rng);
+    const Grid g = fusedGridFor(kGeometry, w, 5, nullptr, &spans);
+    SpareGrid note;
+    const Grid h = fusedGridFor(kGeometry, CellWindow{0, 23, 0, 700}, 5, &note, &spans);
+    if (!(w == CellWindow{0, 23, 0, 700})) EXPECT_FALSE(note.made->spans);
+    for (int i = 0; i < g.rows(); ++i) {
+      for (int j = 0; j < g.cols(); ++j)
+        if (w.empty() || !inSpans(spans, i, j)) ASSERT_EQ(g(i, j), 5);
+    }
+  }
+}
+
+TEST(FuseTiles, SpansHoldingTheObservedCellsChangeNothing) {
+  // OR of two inputs observed only within spans of a box: fused over the spans, the grid and
+  // the Type I counts are those of the pass over every cell.
+  std::mt19937 rng(8);  // fixed seed
+  const auto decide = [](const std::int32_t* const* in, long base, long m, std::int32_t* out) {
+    long occupied = 0;
+    for (long c = 0; c < m; ++c) {
+      out[c] = in[0][base + c] > 0 || in[1][base + c] > 0 ? 1 : 0;
+      occupied += out[c];
+    }
+    return occupied;
+  };
+  for (const CellWindow& w : someWindows()) {
+    const RowSpans spans = spansOf(w, rng);
+    std::vector<Grid> in(2, Grid(kGeometry));
+    for (Grid& g : in) {
+      for (int i = 0; i < g.rows(); ++i) {
+        for (int j = 0; j < g.cols(); ++j) {
+          if (w.empty() || !inSpans(spans, i, j)) continue;
+          const unsigned v = rng() % 3;
+          g(i, j) = v == 0 ? 1 + static_cast<int>(rng() % 4) : (v == 1 ? kFree : kUnknown);
+        }
+      }
+    }
+    Grid spanned = fusedGridFor(kGeometry, w, 0, nullptr, &spans);
+    Grid whole = Grid::uninitialized(kGeometry);
+    const FusedCounts a = fuseTiles(in, spanned, true, decide, w, &spans);
+    const FusedCounts b = fuseTiles(in, whole, true, decide);
+    EXPECT_TRUE(spanned == whole) << w.row0 << ".." << w.row1 << " x " << w.col0 << ".." << w.col1;
+    EXPECT_EQ(a.occupied, b.occupied);
+    ASSERT_EQ(a.sensors.size(), 2U);
+    for (std::size_t k = 0; k < a.sensors.size(); ++k) {
+      EXPECT_EQ(a.sensors[k].both, b.sensors[k].both);
+      EXPECT_EQ(a.sensors[k].ls_occupied, b.sensors[k].ls_occupied);
+      EXPECT_EQ(a.sensors[k].cells, b.sensors[k].cells);
+    }
+  }
+}
+
 TEST(FuseTiles, ABoxHoldingTheObservedCellsChangesNothing) {
   // OR of two inputs observed only in a box: fused over the box (the rest filled unoccupied), the
   // grid and the Type I counts are those of the pass over every cell.
