@@ -61,22 +61,6 @@ TEST(SparseMeasures, BitForBitTheWholeGridMeasures) {
   EXPECT_EQ(typeIIRaw(occupiedCells(empty), empty, empty), 0.0);
 }
 
-TEST(SparseMeasures, RowSpansReadOnlyTheirCells) {
-  // The same grid with row spans of rows 2..6: spans holding the three cells give the whole list
-  // (rows outside the spans' window are read across the window); spans leaving a cell out leave
-  // it out.
-  Grid g(GridGeometry(9, 70, 5, {0, 0}), kFree);
-  g(3, 0) = 1, g(3, 69) = 2, g(5, 64) = 7, g(7, 10) = 4;
-  const OccupiedCells whole = occupiedCells(g);
-  const RowSpans holding{{2, 6, 0, 70}, {5, 0, 9, 60}, {5, 70, 9, 65}};
-  EXPECT_EQ(occupiedCells(g, CellWindow::all(g.geometry()), &holding).index, whole.index);
-  const RowSpans narrow{{2, 6, 0, 70}, {5, 1, 9, 60}, {5, 69, 9, 64}};
-  EXPECT_EQ(occupiedCells(g, CellWindow::all(g.geometry()), &narrow).index,
-            (std::vector<long>{7 * 70 + 10}));
-  EXPECT_EQ(occupiedCells(g, {3, 4, 0, 70}, &holding).index,
-            (std::vector<long>{3 * 70, 3 * 70 + 69}));
-}
-
 TEST(SparseMeasures, AWindowReadsOnlyItsCells) {
   // Occupied cells in rows 3 and 5 of a 9 × 70 grid: any window holding all three gives the whole
   // grid's list, in storage order; a window leaving some out leaves their cells out, row by row;

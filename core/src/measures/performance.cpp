@@ -122,24 +122,13 @@ OccupiedCells occupiedCells(const Grid& sensor) {
   return occupiedCells(sensor, CellWindow::all(sensor.geometry()));
 }
 
-OccupiedCells occupiedCells(const Grid& sensor, const CellWindow& window, const RowSpans* spans) {
+OccupiedCells occupiedCells(const Grid& sensor, const CellWindow& window) {
   OccupiedCells out;
   out.cells = sensor.data().size();
   const auto [r0, r1, c0, c1] = window.within(sensor.geometry());
   const long cols = sensor.cols();
   const std::int32_t* const d = sensor.data().data();
-  if (spans != nullptr && spans->of(spans->window)) {
-    const CellWindow& sw = spans->window;
-    for (int i = r0; i < r1; ++i) {
-      long a = c0, b = c1;
-      if (i >= sw.row0 && i < sw.row1) {
-        const auto k = static_cast<std::size_t>(i - sw.row0);
-        a = std::max<long>(a, spans->col0[k]);
-        b = std::min<long>(b, spans->col1[k]);
-      }
-      if (a < b) appendOccupied(d, i * cols + a, i * cols + b, out.index);
-    }
-  } else if (c0 == 0 && c1 == cols) {
+  if (c0 == 0 && c1 == cols) {
     appendOccupied(d, r0 * cols, r1 * cols, out.index);  // whole rows: one run
   } else {
     for (long row = r0 * cols; row < r1 * cols; row += cols)

@@ -113,16 +113,8 @@ void spanRows(const std::uint8_t* const seen, long cols, int row0, int row1, int
               int* lo, int* hi) {
   for (int i = row0; i < row1; ++i) {
     const std::uint8_t* const row = seen + static_cast<long>(i) * cols;
-    // Eight bytes at a time up to the first and back to the last marked one.
-    const auto word = [&](int at) {
-      std::uint64_t w = 0;
-      std::memcpy(&w, row + at, sizeof w);
-      return w;
-    };
     int a = col0, b = col1;
-    while (a + 8 <= b && word(a) == 0) a += 8;
     while (a < b && row[a] == 0) ++a;
-    while (b - 8 >= a && word(b - 8) == 0) b -= 8;
     while (b > a && row[b - 1] == 0) --b;
     const auto k = static_cast<std::size_t>(i - row0);
     lo[k] = a < b ? a : col0;
@@ -329,7 +321,7 @@ std::vector<FusionOutput> Session::Impl::fuseAll(const GridGeometry& local,
       // Both measures read a sensor only where it is occupied: its cells, from its observed
       // window.
       const std::size_t k = t - n - extra.count;
-      st.occupied[k] = occupiedCells(*st.inputs[k], st.windows[k], &st.observed_rows);
+      st.occupied[k] = occupiedCells(*st.inputs[k], st.windows[k]);
       return;
     }
     if (t >= n) {

@@ -67,11 +67,9 @@ struct OccupiedCells {
 
 /// The occupied cells of `sensor`.
 GRIDFUSE_API OccupiedCells occupiedCells(const Grid& sensor);
-/// The same list, reading only the cells of `window`'s box (clamped to the grid), and with
-/// `spans` only those within them in the spans' rows: the caller knows the others hold none (they
-/// lie outside the sensor's observed window, or where no sensor observed anything).
-GRIDFUSE_API OccupiedCells occupiedCells(const Grid& sensor, const CellWindow& window,
-                                         const RowSpans* spans = nullptr);
+/// The same list, reading only the cells of `window`'s box (clamped to the grid): the caller
+/// knows the others hold none (they lie outside the sensor's observed window).
+GRIDFUSE_API OccupiedCells occupiedCells(const Grid& sensor, const CellWindow& window);
 
 /// Cells of `grid` that are > 0; with a row range, those of rows [row0, row1), which the caller
 /// knows hold all of them.
