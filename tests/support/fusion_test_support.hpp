@@ -4,14 +4,12 @@
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cstring>
 #include <random>
 #include <string>
 #include <vector>
 
 #include "gridfuse/grid/ops.hpp"
-#include "gridfuse/kernels/fuse_tiles.hpp"
 #include "gridfuse/measures/performance.hpp"
 #include "gridfuse/plugin/fusion_algorithm.hpp"
 #include "plugin_test_support.hpp"
@@ -50,43 +48,19 @@ void expectFusionIndependentOfCellPosition(InfoFn info, const std::vector<std::s
     EXPECT_EQ(a(0, c), b(0, (c + shift) % g.cols())) << "cell " << c << ", seed 2024";
 }
 
-/// The row spans of the cells some grid of `in` observed, over their united observed window, as
-/// the host computes them (`FusionInput::observed_rows`).
-inline RowSpans observedRowSpans(const std::vector<Grid>& in) {
-  RowSpans s;
-  for (const Grid& x : in) s.window = s.window.united(observedWindow(x));
-  for (int r = s.window.row0; !s.window.empty() && r < s.window.row1; ++r) {
-    int lo = s.window.col1, hi = s.window.col0;
-    for (const Grid& x : in) {
-      for (int c = s.window.col0; c < s.window.col1; ++c) {
-        if (x(r, c) == kUnknown) continue;
-        lo = std::min(lo, c);
-        hi = std::max(hi, c + 1);
-      }
-    }
-    s.col0.push_back(lo < hi ? lo : s.window.col0);
-    s.col1.push_back(lo < hi ? hi : s.window.col0);
-  }
-  return s;
-}
-
 /// Telling a fusion algorithm its inputs' observed windows (`FusionInput::observed`, as the host
-/// does), and with them their row spans (`observed_rows`) and its fused grid of the cycle before
-/// as spare storage (`spare`, with where it may hold something), must change nothing: an
-/// algorithm may then skip the cells no input observed, but its fused maps, layers and reports
-/// must be bit for bit those it makes without them. Fuses random inputs that observe only a
-/// block of a 23 × 19 grid (each sensor a different part of it) for four cycles, the same on
-/// three instances: one told nothing, one the windows, one everything. Fixed seed.
+/// does) must change nothing: an algorithm may then skip the cells no input observed, but its
+/// fused maps, layers and reports must be bit for bit those it makes without the windows. Fuses
+/// random inputs that observe only a block of a 23 × 19 grid (each sensor a different part of
+/// it) for four cycles, the same on two instances, one told the windows. Fixed seed.
 template <typename Plugin, typename InfoFn>
 void expectObservedWindowsChangeNothing(InfoFn info, const std::vector<std::string>& sensors,
                                         const std::string& yaml) {
   const GridGeometry g(23, 19, 5, {0, 0});
   std::mt19937 rng(77);  // fixed seed
-  Plugin told, untold, spanned;
+  Plugin told, untold;
   told.configure(contextFor(g, sensors), paramsFrom(info().params, yaml));
   untold.configure(contextFor(g, sensors), paramsFrom(info().params, yaml));
-  spanned.configure(contextFor(g, sensors), paramsFrom(info().params, yaml));
-  SpareGrid spare;
   for (int cycle = 0; cycle < 4; ++cycle) {
     std::vector<Grid> in;
     std::vector<CellWindow> windows;
@@ -106,36 +80,22 @@ void expectObservedWindowsChangeNothing(InfoFn info, const std::vector<std::stri
     }
     FusionInput with{cycle, in, {}};
     with.observed = windows;
-    const RowSpans spans = observedRowSpans(in);
-    FusionInput all = with;
-    all.observed_rows = &spans;
-    all.spare = &spare;
-    FusionOutput spanned_out = spanned.fuse(all);
-    const FusionOutput& c = spanned_out;
     const FusionOutput a = told.fuse(with), b = untold.fuse({cycle, in, {}});
-    for (const FusionOutput* o : {&a, &c}) {
-      const std::string what =
-          std::string(o == &a ? "windows" : "spans") + ", cycle " + std::to_string(cycle);
-      EXPECT_TRUE(o->fused == b.fused) << what;
-      ASSERT_EQ(o->layers.size(), b.layers.size());
-      for (std::size_t l = 0; l < o->layers.size(); ++l)
-        EXPECT_TRUE(o->layers[l].grid == b.layers[l].grid) << what << " layer " << l;
-      ASSERT_EQ(o->sensors.size(), b.sensors.size());
-      for (std::size_t k = 0; k < o->sensors.size(); ++k) {
-        // Bit for bit (a NaN weight, "none", equals itself).
-        EXPECT_EQ(std::memcmp(&o->sensors[k].weight, &b.sensors[k].weight, sizeof(double)), 0)
-            << what << " sensor " << k;
-        EXPECT_EQ(o->sensors[k].values, b.sensors[k].values) << what << " sensor " << k;
-      }
-    }
+    EXPECT_TRUE(a.fused == b.fused) << "cycle " << cycle;
     // A count of the occupied cells, when the plugin gives one, is exact.
-    for (const FusionOutput* o : {&a, &b, &c}) {
+    for (const FusionOutput* o : {&a, &b}) {
       if (o->occupied >= 0) EXPECT_EQ(o->occupied, countOccupied(o->fused)) << "cycle " << cycle;
     }
-    // The grid goes back as the next cycle's spare, with where it may hold something.
-    spare.dirty = spare.made ? spare.made->unknownOutside() : std::nullopt;
-    spare.dirty_rows = spare.dirty && spare.made->spans ? spare.made->spans : std::nullopt;
-    spare.grid = std::move(spanned_out.fused);
+    ASSERT_EQ(a.layers.size(), b.layers.size());
+    for (std::size_t l = 0; l < a.layers.size(); ++l)
+      EXPECT_TRUE(a.layers[l].grid == b.layers[l].grid) << "cycle " << cycle << " layer " << l;
+    ASSERT_EQ(a.sensors.size(), b.sensors.size());
+    for (std::size_t k = 0; k < a.sensors.size(); ++k) {
+      // Bit for bit (a NaN weight, "none", equals itself).
+      EXPECT_EQ(std::memcmp(&a.sensors[k].weight, &b.sensors[k].weight, sizeof(double)), 0)
+          << "cycle " << cycle << " sensor " << k;
+      EXPECT_EQ(a.sensors[k].values, b.sensors[k].values) << "cycle " << cycle << " sensor " << k;
+    }
   }
 }
 

@@ -106,22 +106,6 @@ GRIDFUSE_SIMD_CLONES __attribute__((noinline)) void markSeen(std::uint8_t* __res
   }
 }
 
-// The spans of rows [row0, row1) of `seen` (`cols` cells each) within columns [col0, col1): for
-// each, `lo` and `hi` (one per row) from its first cell marked to past its last (both `col0` when
-// none is).
-void spanRows(const std::uint8_t* const seen, long cols, int row0, int row1, int col0, int col1,
-              int* lo, int* hi) {
-  for (int i = row0; i < row1; ++i) {
-    const std::uint8_t* const row = seen + static_cast<long>(i) * cols;
-    int a = col0, b = col1;
-    while (a < b && row[a] == 0) ++a;
-    while (b > a && row[b - 1] == 0) --b;
-    const auto k = static_cast<std::size_t>(i - row0);
-    lo[k] = a < b ? a : col0;
-    hi[k] = a < b ? b : col0;
-  }
-}
-
 struct FreeMarks {
   bool within = true;  // no occupied cell where no input observed anything
   long occupied = 0;
@@ -129,10 +113,10 @@ struct FreeMarks {
 
 // `markFree`'s pass over the cells of `p` (`cols` columns) in the box [i0, i1) × [j0, j1), those
 // outside being unknown: rows [row0, row1) are those of the inputs' observed window, whose cells
-// `seen` tells apart. With `spans` of the box, only their cells (those outside being unknown).
+// `seen` tells apart.
 GRIDFUSE_SIMD_CLONES __attribute__((noinline)) FreeMarks markFreeCells(
     std::int32_t* __restrict__ const p, const std::uint8_t* __restrict__ const seen, int cols,
-    int row0, int row1, const CellWindow& box, const RowSpans* spans) {
+    int row0, int row1, const CellWindow& box) {
   // `seen` may not alias the grid (a byte pointer could) and each choice is one select: the
   // loops then vectorise instead of branching on the rays' cells.
   static_assert(kUnknown == 0 && kFree == -1);
@@ -141,13 +125,8 @@ GRIDFUSE_SIMD_CLONES __attribute__((noinline)) FreeMarks markFreeCells(
   for (int i = box.row0; i < box.row1; ++i) {
     const long base = static_cast<long>(i) * cols;
     std::int32_t row_occupied = 0;  // a 32-bit count vectorises
-    long c0 = base + box.col0, c1 = base + box.col1;
-    if (spans != nullptr) {
-      const auto k = static_cast<std::size_t>(i - box.row0);
-      c0 = base + spans->col0[k], c1 = base + spans->col1[k];
-    }
     if (i >= row0 && i < row1) {
-      for (long c = c0; c < c1; ++c) {
+      for (long c = base + box.col0; c < base + box.col1; ++c) {
         const std::int32_t v = p[c];
         const std::int32_t unseen = seen[c] == 0 ? 1 : 0;
         p[c] = v > 0 ? v : unseen - 1;  // kUnknown unseen, else kFree
@@ -155,7 +134,7 @@ GRIDFUSE_SIMD_CLONES __attribute__((noinline)) FreeMarks markFreeCells(
         row_occupied += v > 0 ? 1 : 0;
       }
     } else {
-      for (long c = c0; c < c1; ++c) {
+      for (long c = base + box.col0; c < base + box.col1; ++c) {
         const std::int32_t v = p[c];
         p[c] = v > 0 ? v : kUnknown;
         stray |= v > 0 ? 1 : 0;
@@ -176,7 +155,6 @@ void Session::Impl::runCycle(const SessionConfig& config, detail::RunState& st) 
   applyFaults(config, st);
   markObserved(st);
   FusionInput input{st.cycle, st.inputs, st.frame, st.fresh, true, st.windows};
-  input.observed_rows = &st.observed_rows;
   // The maps grow with the pose alone: before fusing, so that the plan can be stepped beside the
   // fusions.
   if (config.global_auto) growGlobals(config, st);
@@ -209,19 +187,12 @@ void Session::Impl::markObserved(detail::RunState& st) const {
   const CellWindow& w = st.observed_window;
   const int cols = st.inputs.front()->cols();
   st.observed.resize(static_cast<std::size_t>(st.inputs.front()->data().size()));
-  RowSpans& spans = st.observed_rows;
-  spans.window = w;
-  spans.col0.resize(static_cast<std::size_t>(w.empty() ? 0 : w.row1 - w.row0));
-  spans.col1.resize(spans.col0.size());
   if (w.empty()) return;
-  // In one band of rows per thread, the rows' spans with them.
+  // In one band of rows per thread.
   const auto parts = static_cast<std::size_t>(st.pool->threads());
   st.pool->run(parts, [&](std::size_t k) {
     const auto [row0, row1] = RowBand{k, parts}.of(w.row0, w.row1);
     markSeen(st.observed.data(), st.inputs, cols, row0, row1, w.col0, w.col1);
-    const auto first = static_cast<std::size_t>(row0 - w.row0);
-    spanRows(st.observed.data(), cols, row0, row1, w.col0, w.col1, spans.col0.data() + first,
-             spans.col1.data() + first);
   });
 }
 
@@ -370,13 +341,8 @@ void Session::Impl::markFree(detail::RunState& st, std::size_t k, FusionOutput& 
   const std::optional<SpareGrid::Made>& made = fusions[k].spare.made;
   const std::optional<CellWindow> made_box = made ? made->unknownOutside() : std::nullopt;
   const CellWindow box = made_box ? made_box->within(g.geometry()) : CellWindow::all(g.geometry());
-  // Within the observed window's row spans only, when the plugin left only those (outside them
-  // it made every cell unknown, and no input observed any).
-  const RowSpans& spans = st.observed_rows;
-  const bool in_spans =
-      made_box && *made_box == box && made->spans && spans.of(box) && *made->spans == spans;
-  const FreeMarks m = markFreeCells(fused.fused.data().data(), st.observed.data(), g.cols(), w.row0,
-                                    w.row1, box, in_spans ? &spans : nullptr);
+  const FreeMarks m =
+      markFreeCells(fused.fused.data().data(), st.observed.data(), g.cols(), w.row0, w.row1, box);
   st.fused_within[k] = m.within ? 1 : 0;
   st.fused_occupied[k] = m.occupied;
 }
@@ -645,25 +611,19 @@ void Session::Impl::publishFused(std::vector<FusionOutput> fused, const Pose2D& 
                                  const CellWindow& observed) {
   // The grid each new one replaces goes back to its instance as the spare, unless someone still
   // holds a copy of its reading; with it goes where it may hold something other than unknown:
-  // the window (and row spans) `fusedGridFor` left to the plugin, and the observed cells
-  // `markFree` set (within the observed window's spans, which are the plugin's when it had them).
+  // the window `fusedGridFor` left to the plugin, and the observed cells `markFree` set.
   for (std::size_t f = 0; f < fusions.size(); ++f) {
     detail::FusionSlot& slot = fusions[f];
-    std::optional<SpareGrid::Made>& made = slot.spare.made;
+    const std::optional<SpareGrid::Made>& made = slot.spare.made;
     std::optional<CellWindow> dirty = made ? made->unknownOutside() : std::nullopt;
-    std::optional<RowSpans> dirty_rows;
-    if (dirty && made->spans && (fused[f].evidence || *dirty == observed))
-      dirty_rows = std::move(made->spans);
     if (dirty && !fused[f].evidence) dirty = dirty->united(observed);
     Reading replaced =
         board.write(slot.channel, Reading::of(LocalGrid{std::move(fused[f].fused), pose}), time);
     if (std::optional<LocalGrid> old = replaced.take<LocalGrid>()) {
       slot.spare.grid = std::move(old->grid);
       slot.spare.dirty = slot.published_dirty;
-      slot.spare.dirty_rows = std::move(slot.published_dirty_rows);
     }
     slot.published_dirty = dirty;
-    slot.published_dirty_rows = std::move(dirty_rows);
   }
 }
 

@@ -122,10 +122,9 @@ struct FusionSlot {
   std::vector<MeasureRow> rows;
   /// The instance's fused grid of two cycles ago, handed back for its storage (`SpareGrid`), and
   /// for its grid on the blackboard the window outside which its cells are `kUnknown` (nullopt:
-  /// not known) and that window's row spans outside which they are too (nullopt: not known).
+  /// not known).
   SpareGrid spare;
   std::optional<CellWindow> published_dirty;
-  std::optional<RowSpans> published_dirty_rows;
 };
 
 /// Runs one sink instance on a thread of its own. The session's thread offers frames; the worker
@@ -207,8 +206,6 @@ struct RunState {
   CellWindow observed_window;       ///< their union
   /// Per local cell in the rows of `observed_window`: some input is not unknown there.
   std::vector<std::uint8_t> observed;
-  /// Per row of `observed_window`, the columns from its first to past its last observed cell.
-  RowSpans observed_rows;
   /// Per fusion output, once the host marked its free cells: 1 when it is unknown wherever no
   /// input observed anything, 0 when not, −1 when not checked (evidence-aware outputs).
   std::vector<int> fused_within;

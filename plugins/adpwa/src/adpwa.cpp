@@ -605,7 +605,7 @@ FusionOutput AdpWa::fuse(const FusionInput& input) {
   std::optional<CellWindow> window;
   if (measure == Measure::kType1 && !options_.enhancement && !input.observed.empty())
     window = input.unitedObservedWindow();
-  Grid fused = fusedGridFor(context().local_grid, window, 0, input.spare, input.observed_rows);
+  Grid fused = fusedGridFor(context().local_grid, window, 0, input.spare);
   std::int32_t* out = fused.data().data();
   const long cells = fused.data().size();
   std::vector<TypeICounts> t1(n);
@@ -615,7 +615,7 @@ FusionOutput AdpWa::fuse(const FusionInput& input) {
   int rule = options_.keep == Keep::kWeightedAtLeastAverage ? kWeightedAtLeast : kAverageAbove;
   if (first && rule == kWeightedAtLeast && options_.first_cycle == FirstCycle::kStrict)
     rule = kWeightedAbove;
-  const auto fuseRun = [&](long base, long m) {
+  forEachRun(window, fused.cols(), cells, [&](long base, long m) {
     alignas(64) float fused_f[kTileCells], inv_f[kTileCells];
     const bool fused_type1 = measure == Measure::kType1 && n >= 1 && n <= 8;
     if (n >= 1 && n <= 8) {
@@ -646,8 +646,7 @@ FusionOutput AdpWa::fuse(const FusionInput& input) {
         agreementSums(p, out + base, m, ag[i]);
       }
     }
-  };
-  forEachRun(window, fused.cols(), cells, fuseRun, input.observed_rows);
+  });
 
   // Feedback against this algorithm's own fused map.
   std::vector<double> p(n);

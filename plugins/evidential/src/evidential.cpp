@@ -297,7 +297,7 @@ FusionOutput Evidential::fuse(const FusionInput& input) {
   const std::vector<Mass> table = massTable(all);
   // Cells no sensor observed are vacuous: unknown, and the layers' fill.
   const std::optional<CellWindow> window = input.unitedObservedWindow();
-  Grid fused = fusedGridFor(g, window, kUnknown, input.spare, input.observed_rows);
+  Grid fused = fusedGridFor(g, window, kUnknown, input.spare);
   FusedCounts counts;
   if (!table.empty()) {
     // Each combination of sensor states decided once; cells are then a table lookup. A cell no
@@ -318,7 +318,7 @@ FusionOutput Evidential::fuse(const FusionInput& input) {
           }
           return occupied;
         },
-        window, input.observed_rows);
+        window);
   } else {
     counts = fuseTiles(
         grids, fused, options_.learn_reliability,
@@ -341,7 +341,7 @@ FusionOutput Evidential::fuse(const FusionInput& input) {
           }
           return occupied;
         },
-        window, input.observed_rows);
+        window);
   }
   for (std::size_t i = 0; i < counts.sensors.size(); ++i)
     reliability_[i].push(typeIFromCounts(counts.sensors[i]).um());

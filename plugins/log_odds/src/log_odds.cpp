@@ -245,23 +245,21 @@ FusionOutput LogOdds::fuse(const FusionInput& input) {
               WeightGrid(input.layers ? context().local_grid : GridGeometry(1, 1, 1.0, {0, 0}))};
   float* const l = input.layers ? layer.grid.data().data() : nullptr;
   // A cell no sensor observed keeps log-odds 0 (the layer's fill) and is unknown (the grid's)
-  // when unknown cells add nothing and 0 is neutral: only the observed window (its rows' spans,
-  // when the host gives them) is fused then.
+  // when unknown cells add nothing and 0 is neutral: only the observed window is fused then.
   const bool unknown_adds =
       std::any_of(unknown_.begin(), unknown_.end(), [](float u) { return u != 0.0f; });
   const bool zero_neutral =
       t.lmin <= 0.0f && 0.0f <= t.lmax && !(0.0f > t.occupied) && !(0.0f < t.free);
   std::optional<CellWindow> window;
   if (!unknown_adds && zero_neutral) window = input.unitedObservedWindow();
-  Grid fused =
-      fusedGridFor(context().local_grid, window, kUnknown, input.spare, input.observed_rows);
+  Grid fused = fusedGridFor(context().local_grid, window, kUnknown, input.spare);
   const FusedCounts counts = fuseTiles(
       grids, fused, options_.online,
       [&](const std::int32_t* const* in, long base, long m, std::int32_t* out) {
         return logOddsTile(in, static_cast<int>(n), base, m, hit_.data(), miss_.data(),
                            unknown_.data(), t, out, l ? l + base : nullptr);
       },
-      window, input.observed_rows);
+      window);
   for (std::size_t i = 0; i < counts.sensors.size(); ++i)
     reliability_[i].push(typeIFromCounts(counts.sensors[i]).um());
   FusionOutput out{std::move(fused), std::move(reports), {}, true, counts.occupied};

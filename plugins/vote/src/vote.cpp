@@ -79,20 +79,16 @@ GRIDFUSE_SIMD_CLONES void voteKernel(const std::int32_t* const* __restrict__ inp
 FusionOutput Vote::fuse(const FusionInput& input) {
   if (input.grids.empty()) return {Grid(context().local_grid), {}};
   // A cell no input observed has no votes, and at least one is needed: when the host knows the
-  // inputs' observed windows, only the cells of their box (of its rows' spans, when the host
-  // gives them) are voted on, the rest stays 0.
+  // inputs' observed windows, only the cells of their box are voted on, the rest stays 0.
   std::optional<CellWindow> window;
   if (!input.observed.empty()) window = input.unitedObservedWindow();
-  Grid fused = fusedGridFor(context().local_grid, window, 0, input.spare, input.observed_rows);
+  Grid fused = fusedGridFor(context().local_grid, window, 0, input.spare);
   std::vector<const std::int32_t*> in(input.grids.size());
-  forEachRun(
-      window, fused.cols(), fused.data().size(),
-      [&](long base, long m) {
-        for (std::size_t k = 0; k < in.size(); ++k) in[k] = input.grids[k].data().data() + base;
-        voteKernel(in.data(), static_cast<int>(in.size()), m, options_.votes_needed,
-                   fused.data().data() + base);
-      },
-      input.observed_rows);
+  forEachRun(window, fused.cols(), fused.data().size(), [&](long base, long m) {
+    for (std::size_t k = 0; k < in.size(); ++k) in[k] = input.grids[k].data().data() + base;
+    voteKernel(in.data(), static_cast<int>(in.size()), m, options_.votes_needed,
+               fused.data().data() + base);
+  });
   return {std::move(fused), {}};
 }
 

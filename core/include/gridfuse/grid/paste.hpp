@@ -55,21 +55,6 @@ struct CellWindow {
   }
 };
 
-/// The cells of a window that hold something, row by row: row `window.row0 + k` holds something
-/// only in columns [`col0[k]`, `col1[k]`) (none where they are equal), a part of the window's.
-/// A laser's observed cells fill about two fifths of their window's box on the Intel log: a pass
-/// that can skip unknown cells visits the spans instead of the box.
-struct RowSpans {
-  CellWindow window;
-  std::vector<int> col0, col1;  ///< one per row of `window`
-  /// Whether these are the spans of exactly `w` (a pass over `w` may then use them).
-  [[nodiscard]] bool of(const CellWindow& w) const {
-    return window == w && !w.empty() && col0.size() == static_cast<std::size_t>(w.row1 - w.row0) &&
-           col1.size() == col0.size();
-  }
-  friend bool operator==(const RowSpans&, const RowSpans&) = default;
-};
-
 /// Whether the paste of `local` into `global` at `pose` is a whole-cell block (no rotation, equal
 /// cells): `forEachPastedCell` then walks rows of consecutive cells.
 [[nodiscard]] inline bool isBlockPaste(const GridGeometry& global, const GridGeometry& local,

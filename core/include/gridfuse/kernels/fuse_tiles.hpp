@@ -34,26 +34,15 @@ inline void accumulateTypeI(const std::int32_t* __restrict__ ls,
 /// Calls `f(base, m)` for runs of consecutive cells [base, base + m) (row-major flat indices,
 /// at most `kTileCells` each, in storage order) covering the cells a fusion decides: with
 /// `window`, those of its box in a grid of `cols` columns (each of its rows from `col0` to
-/// `col1`; a box of whole rows in tiles from its first cell), or with `spans` of that window
-/// (`RowSpans::of`), each row's span only; without, all `cells` in tiles from the first.
+/// `col1`; a box of whole rows in tiles from its first cell); without, all `cells` in tiles from
+/// the first.
 template <typename F>
-void forEachRun(const std::optional<CellWindow>& window, int cols, long cells, F&& f,
-                const RowSpans* spans = nullptr) {
+void forEachRun(const std::optional<CellWindow>& window, int cols, long cells, F&& f) {
   if (!window) {
     forEachTile(cells, f);
     return;
   }
   if (window->empty()) return;
-  if (spans != nullptr && spans->of(*window)) {
-    for (int i = window->row0; i < window->row1; ++i) {
-      const long row = static_cast<long>(i) * cols;
-      const auto k = static_cast<std::size_t>(i - window->row0);
-      const long end = spans->col1[k];
-      for (long c = spans->col0[k]; c < end; c += kTileCells)
-        f(row + c, std::min(kTileCells, end - c));
-    }
-    return;
-  }
   if (window->col0 == 0 && window->col1 == cols) {  // whole rows: tiles over one range
     const long begin = static_cast<long>(window->row0) * cols;
     forEachTile(static_cast<long>(window->row1) * cols - begin,
@@ -75,16 +64,11 @@ struct SpareGrid {
   std::optional<Grid> grid;
   /// Every cell of `grid` outside this window is `kUnknown` (nullopt: nothing is known).
   std::optional<CellWindow> dirty;
-  /// With `dirty`, row spans of that window outside which its cells are `kUnknown` too
-  /// (nullopt: the whole window may hold something).
-  std::optional<RowSpans> dirty_rows;
   /// Noted by `fusedGridFor` for the grid it returns: the window it left to the pass (nullopt:
-  /// every cell), the row spans it left of it (nullopt: all of the window) and whether the cells
-  /// outside are `kUnknown`. The host keeps it with the grid.
+  /// every cell) and whether the cells outside are `kUnknown`. The host keeps it with the grid.
   struct Made {
     std::optional<CellWindow> window;
     bool unknown_outside = false;
-    std::optional<RowSpans> spans;
     /// The window outside which the grid is `kUnknown`, when there is one.
     [[nodiscard]] std::optional<CellWindow> unknownOutside() const {
       return unknown_outside ? window : std::nullopt;
@@ -93,62 +77,40 @@ struct SpareGrid {
   std::optional<Made> made;
 };
 
-/// The fused grid of a pass that decides the cells of `window`'s box (every cell without one),
-/// or with `spans` of that window (`RowSpans::of`) only each row's span: the cells outside hold
-/// `outside`, those inside are left for the pass, which writes each of them. With the host's
-/// `spare` (FusionInput::spare), its storage is reused and only its cells outside the pass's that
-/// may differ from `outside` are written; the caller must then leave the cells outside the pass's
-/// as they are (the host relies on it when it hands the grid back).
+/// The fused grid of a pass that decides the cells of `window`'s box (every cell without one):
+/// the cells outside hold `outside`, those inside are left for the pass, which writes each of
+/// them. With the host's `spare` (FusionInput::spare), its storage is reused and only its cells
+/// outside the window that may differ from `outside` are written; the caller must then leave the
+/// cells outside `window` as they are (the host relies on it when it hands the grid back).
 [[nodiscard]] inline Grid fusedGridFor(const GridGeometry& geometry,
                                        const std::optional<CellWindow>& window,
-                                       std::int32_t outside = kUnknown, SpareGrid* spare = nullptr,
-                                       const RowSpans* spans = nullptr) {
-  if (spans != nullptr && !(window && spans->of(*window))) spans = nullptr;
-  // Per row, the columns that may hold something other than `outside` (all of a fresh grid's).
-  std::optional<Grid> reused;
+                                       std::int32_t outside = kUnknown,
+                                       SpareGrid* spare = nullptr) {
+  // The cells that may hold something other than `outside`: all of a fresh grid's.
   CellWindow todo = CellWindow::all(geometry);
-  const RowSpans* todo_rows = nullptr;
+  std::optional<Grid> reused;
   if (spare != nullptr) {
     if (spare->grid && spare->grid->geometry() == geometry) {
       reused = std::move(spare->grid);
-      if (spare->dirty && outside == kUnknown) {
-        todo = spare->dirty->within(geometry);
-        if (spare->dirty_rows && spare->dirty_rows->of(*spare->dirty) && todo == *spare->dirty)
-          todo_rows = &*spare->dirty_rows;
-      }
+      if (spare->dirty && outside == kUnknown) todo = spare->dirty->within(geometry);
     }
     spare->grid.reset();
+    spare->made = SpareGrid::Made{window, outside == kUnknown};
   }
   Grid fused = reused ? std::move(*reused) : Grid::uninitialized(geometry);
-  if (window) {
-    std::int32_t* const d = fused.data().data();
-    const long cols = geometry.cols();
-    const CellWindow& w = *window;
-    // Each row of `todo`: the part of its columns outside the pass's.
-    for (int i = todo.row0; i < todo.row1; ++i) {
-      std::int32_t* const row = d + static_cast<long>(i) * cols;
-      int a = todo.col0, b = todo.col1;
-      if (todo_rows != nullptr) {
-        const auto k = static_cast<std::size_t>(i - todo.row0);
-        a = todo_rows->col0[k], b = todo_rows->col1[k];
-      }
-      if (a >= b) continue;
-      if (w.empty() || i < w.row0 || i >= w.row1) {
-        std::fill(row + a, row + b, outside);
-        continue;
-      }
-      int c = w.col0, e = w.col1;
-      if (spans != nullptr) {
-        const auto k = static_cast<std::size_t>(i - w.row0);
-        c = spans->col0[k], e = spans->col1[k];
-      }
-      std::fill(row + a, row + std::clamp(c, a, b), outside);
-      std::fill(row + std::clamp(e, a, b), row + b, outside);
+  if (!window) return fused;
+  std::int32_t* const d = fused.data().data();
+  const long cols = geometry.cols();
+  const CellWindow& w = *window;
+  // Each row of `todo`: whole outside the window's rows, else on either side of its columns.
+  for (int i = todo.row0; i < todo.row1; ++i) {
+    std::int32_t* const row = d + static_cast<long>(i) * cols;
+    if (w.empty() || i < w.row0 || i >= w.row1) {
+      std::fill(row + todo.col0, row + todo.col1, outside);
+      continue;
     }
-  }
-  if (spare != nullptr) {
-    spare->made = SpareGrid::Made{window, outside == kUnknown, std::nullopt};
-    if (spans != nullptr) spare->made->spans = *spans;
+    std::fill(row + todo.col0, row + std::clamp(w.col0, todo.col0, todo.col1), outside);
+    std::fill(row + std::clamp(w.col1, todo.col0, todo.col1), row + todo.col1, outside);
   }
   return fused;
 }
@@ -169,28 +131,23 @@ struct FusedCounts {
 /// it is still in L1. Returns the complete counts, one per sensor (empty without `feedback`), and
 /// the number of occupied cells.
 ///
-/// With `window`, only the cells of its box are decided (`forEachRun`; with `spans` of it, only
-/// their cells): the caller guarantees that every input is unknown outside them and that `fused`
-/// already holds there what `decide` makes of such cells, and none of them occupied
-/// (`fusedGridFor` with the same window and spans).
+/// With `window`, only the cells of its box are decided (`forEachRun`): the caller guarantees
+/// that every input is unknown outside it and that `fused` already holds there what `decide`
+/// makes of such cells, and none of them occupied (`fusedGridFor`).
 template <typename Decide>
 FusedCounts fuseTiles(GridSpan grids, Grid& fused, bool feedback, Decide&& decide,
-                      const std::optional<CellWindow>& window = {},
-                      const RowSpans* spans = nullptr) {
+                      const std::optional<CellWindow>& window = {}) {
   std::vector<const std::int32_t*> inputs;
   for (const Grid& g : grids) inputs.push_back(g.data().data());
   std::int32_t* const out = fused.data().data();
   const long cells = fused.data().size();
   std::vector<TypeICounts> counts(feedback ? grids.size() : 0);
   long occupied = 0;
-  forEachRun(
-      window, fused.cols(), cells,
-      [&](long base, long m) {
-        occupied += decide(inputs.data(), base, m, out + base);
-        for (std::size_t i = 0; i < counts.size(); ++i)
-          accumulateTypeI(inputs[i] + base, out + base, m, counts[i]);
-      },
-      spans);
+  forEachRun(window, fused.cols(), cells, [&](long base, long m) {
+    occupied += decide(inputs.data(), base, m, out + base);
+    for (std::size_t i = 0; i < counts.size(); ++i)
+      accumulateTypeI(inputs[i] + base, out + base, m, counts[i]);
+  });
   for (TypeICounts& c : counts) {
     c.fused_occupied = occupied;
     c.cells = cells;

@@ -41,11 +41,6 @@ struct FusionInput {
   bool layers = true;
   /// Per grid, its `observedWindow` when the host knows it (empty: not known).
   std::span<const CellWindow> observed;
-  /// The host's row spans (`RowSpans`) of the cells some grid observed, for the window
-  /// `unitedObservedWindow()` gives (null: not known). Every grid is unknown outside them: a
-  /// pass that skips unknown cells hands them to `fusedGridFor` and `fuseTiles` / `forEachRun`
-  /// along with that window (they are ignored for any other window).
-  const RowSpans* observed_rows = nullptr;
   /// In `accumulate` of a rotated cycle: the host's paste correspondence for the cells that some
   /// grid observed (a `PastePlan` for the union of their windows, masked to those cells), for the
   /// global map as grown this cycle (null otherwise). See `forEachObservedCell`.
