@@ -4,7 +4,8 @@ set -euo pipefail
 packages=(
   cmake ninja-build g++ pkg-config python3
   libboost-dev libeigen3-dev libyaml-cpp-dev libopencv-dev
-  libcli11-dev nlohmann-json3-dev libfmt-dev libpng-dev libcairo2-dev fonts-dejavu-core
+  libcli11-dev nlohmann-json3-dev libfmt-dev libpng-dev libdeflate-dev libcairo2-dev
+  fonts-dejavu-core
   libgtest-dev libgmock-dev libbenchmark-dev
   libmrpt-maps-dev libmrpt-obs-dev
   librosbag-storage-dev pluginlib-dev libclass-loader-dev librcpputils-dev libament-index-cpp-dev

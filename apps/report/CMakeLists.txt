@@ -11,11 +11,14 @@ add_library(gridfuse_report STATIC
 add_library(gridfuse::report ALIAS gridfuse_report)
 set_target_properties(gridfuse_report PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(gridfuse_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-# Pictures: libpng encodes, cairo draws the axes, legend, scale bar and path over the cells.
+# Pictures: libdeflate compresses them, libpng reads them back, cairo draws the axes, legend,
+# scale bar and path over the cells.
 find_package(PNG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
-target_link_libraries(gridfuse_report PUBLIC gridfuse::core PRIVATE PNG::PNG PkgConfig::CAIRO)
+pkg_check_modules(DEFLATE REQUIRED IMPORTED_TARGET libdeflate)
+target_link_libraries(gridfuse_report PUBLIC gridfuse::core PRIVATE PNG::PNG PkgConfig::CAIRO
+                                                                   PkgConfig::DEFLATE)
 gridfuse_set_warnings(gridfuse_report)
 
 if(GRIDFUSE_BUILD_TESTS)

@@ -1,8 +1,12 @@
 #include "gridfuse/report/png.hpp"
 
+#include <libdeflate.h>
 #include <png.h>
 
+#include <cstdint>
 #include <cstring>
+#include <memory>
+#include <vector>
 
 #include "gridfuse/error.hpp"
 
@@ -10,19 +14,14 @@ namespace gridfuse::report {
 
 namespace {
 
-// libpng reports errors through a callback that must not return. Throwing from it instead of
-// longjmp keeps C++ objects' destructors running; it unwinds through libpng's frames, which have
-// unwind tables (the x86-64 ABI default), and the libpng structures are destroyed right after.
+// Decoding is libpng's. It reports errors through a callback that must not return. Throwing from it
+// instead of longjmp keeps C++ objects' destructors running; it unwinds through libpng's frames,
+// which have unwind tables (the x86-64 ABI default), and the libpng structures are destroyed right
+// after.
 [[noreturn]] void onError(png_structp, png_const_charp message) {
   throw Error(std::string("PNG: ") + message);
 }
 void onWarning(png_structp, png_const_charp) {}
-
-void appendBytes(png_structp png, png_bytep data, png_size_t length) {
-  auto* out = static_cast<std::string*>(png_get_io_ptr(png));
-  out->append(reinterpret_cast<const char*>(data), length);
-}
-void noFlush(png_structp) {}
 
 struct Reader {
   const std::string* in;
@@ -43,34 +42,51 @@ std::string encodePng(int width, int height, const std::vector<std::uint8_t>& rg
     throw Error("PNG: " + std::to_string(rgb.size()) + " bytes are not a " + std::to_string(width) +
                 " x " + std::to_string(height) + " RGB image");
   }
-  std::string out;
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, onError, onWarning);
-  if (png == nullptr) throw Error("PNG: libpng could not start");
-  png_infop info = png_create_info_struct(png);
-  try {
-    if (info == nullptr) png_error(png, "out of memory");
-    png_set_write_fn(png, &out, appendBytes, noFlush);
-    // Level 3 with the "up" filter: maps are mostly runs of one colour and shrink by two orders
-    // of magnitude; on the Intel replay's pictures level 3 compresses 2.5x faster than level 6
-    // for 3.6 % more bytes (docs/performance.md). The bytes depend only on the pixels and
-    // libpng/zlib's versions.
-    png_set_compression_level(png, 3);
-    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
-    png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8,
-                 PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
-                 PNG_FILTER_TYPE_DEFAULT);
-    png_write_info(png, info);
-    const std::size_t stride = static_cast<std::size_t>(width) * 3;
-    for (int y = 0; y < height; ++y) {
-      // libpng's API is not const-correct; it only reads the row.
-      png_write_row(png, const_cast<png_bytep>(rgb.data() + static_cast<std::size_t>(y) * stride));
+  // The scanlines, each with the "up" filter (every byte minus the one above it; the first row's
+  // are the pixels themselves): maps are mostly runs of one colour and shrink by two orders of
+  // magnitude. One zlib stream of them, by libdeflate at level 2: on the Intel replay's pictures
+  // it compresses 1.7x faster than zlib at level 3, into 4 % fewer bytes
+  // (docs/performance.md). The bytes depend only on the pixels and libdeflate's version.
+  const std::size_t stride = static_cast<std::size_t>(width) * 3;
+  std::vector<std::uint8_t> lines((stride + 1) * static_cast<std::size_t>(height));
+  for (std::size_t y = 0; y < static_cast<std::size_t>(height); ++y) {
+    std::uint8_t* const out = lines.data() + y * (stride + 1);
+    const std::uint8_t* const row = rgb.data() + y * stride;
+    out[0] = 2;  // up
+    if (y == 0) {
+      std::memcpy(out + 1, row, stride);
+      continue;
     }
-    png_write_end(png, nullptr);
-  } catch (...) {
-    png_destroy_write_struct(&png, &info);
-    throw;
+    const std::uint8_t* const above = row - stride;
+    for (std::size_t x = 0; x < stride; ++x)
+      out[1 + x] = static_cast<std::uint8_t>(row[x] - above[x]);
   }
-  png_destroy_write_struct(&png, &info);
+  const std::unique_ptr<libdeflate_compressor, decltype(&libdeflate_free_compressor)> compressor(
+      libdeflate_alloc_compressor(2), libdeflate_free_compressor);
+  if (!compressor) throw Error("PNG: libdeflate could not start");
+  std::vector<std::uint8_t> z(libdeflate_zlib_compress_bound(compressor.get(), lines.size()));
+  const std::size_t z_size =
+      libdeflate_zlib_compress(compressor.get(), lines.data(), lines.size(), z.data(), z.size());
+  if (z_size == 0 || z_size > 0x7fffffffU) throw Error("PNG: the image does not compress");
+  std::string out("\x89PNG\r\n\x1a\n", 8);
+  const auto be32 = [](std::string& s, std::uint32_t v) {
+    for (const int shift : {24, 16, 8, 0}) s.push_back(static_cast<char>((v >> shift) & 0xffU));
+  };
+  // A chunk: its length, type and data, and the CRC-32 of type and data.
+  const auto chunk = [&](const char* type, const std::uint8_t* data, std::size_t size) {
+    be32(out, static_cast<std::uint32_t>(size));
+    const std::size_t at = out.size();
+    out.append(type, 4);
+    out.append(reinterpret_cast<const char*>(data), size);
+    be32(out, libdeflate_crc32(0, out.data() + at, size + 4));
+  };
+  std::string header;
+  be32(header, static_cast<std::uint32_t>(width));
+  be32(header, static_cast<std::uint32_t>(height));
+  header += std::string("\x08\x02\x00\x00\x00", 5);  // 8-bit RGB, deflate, filters, no interlace
+  chunk("IHDR", reinterpret_cast<const std::uint8_t*>(header.data()), header.size());
+  chunk("IDAT", z.data(), z_size);
+  chunk("IEND", nullptr, 0);
   return out;
 }
 

@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <random>
+#include <utility>
+
 #include "gridfuse/error.hpp"
 #include "gridfuse/report/figure.hpp"
 #include "gridfuse/report/html.hpp"
@@ -35,6 +38,20 @@ TEST(Png, HeaderAndRoundTrip) {
   EXPECT_EQ(back.width, 2);
   EXPECT_EQ(back.height, 1);
   EXPECT_EQ(back.rgb, rgb);
+}
+
+TEST(Png, RandomImagesRoundTrip) {
+  // Rows whose bytes fall and rise from one to the next (the "up" filter wraps around), in
+  // several sizes: the decoder (libpng) gives back every pixel. Fixed seed.
+  std::mt19937 rng(4);
+  for (const auto& [w, h] : {std::pair{1, 1}, {1, 9}, {7, 1}, {33, 17}, {257, 64}}) {
+    std::vector<std::uint8_t> rgb(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 3);
+    for (std::uint8_t& b : rgb) b = static_cast<std::uint8_t>(rng() % 4 == 0 ? rng() : 200);
+    const Image back = decodePng(encodePng(w, h, rgb));
+    EXPECT_EQ(back.width, w);
+    EXPECT_EQ(back.height, h);
+    EXPECT_TRUE(back.rgb == rgb) << w << " x " << h;
+  }
 }
 
 TEST(Png, DamagedDataIsAnError) {

@@ -12,7 +12,7 @@ struct Image {
   std::vector<std::uint8_t> rgb;  ///< width × height × 3 bytes
 };
 
-/// Encodes an 8-bit RGB image (row-major, top row first) as a compressed PNG (libpng).
+/// Encodes an 8-bit RGB image (row-major, top row first) as a compressed PNG (libdeflate).
 /// @throws Error if `rgb` does not hold width × height pixels.
 [[nodiscard]] std::string encodePng(int width, int height, const std::vector<std::uint8_t>& rgb);
 
