@@ -44,13 +44,15 @@ std::string encodePng(int width, int height, const std::vector<std::uint8_t>& rg
   }
   // The scanlines, each with the "up" filter (every byte minus the one above it; the first row's
   // are the pixels themselves): maps are mostly runs of one colour and shrink by two orders of
-  // magnitude. One zlib stream of them, by libdeflate at level 2: on the Intel replay's pictures
-  // it compresses 1.7x faster than zlib at level 3, into 4 % fewer bytes
-  // (docs/performance.md). The bytes depend only on the pixels and libdeflate's version.
+  // magnitude. One zlib stream of them, by libdeflate at level 2: 1.6-1.8x as fast as zlib at
+  // level 3 on the Intel replay's pictures, and the reference runs' pictures take 19 % fewer
+  // bytes (docs/performance.md). The bytes depend only on the pixels and libdeflate's version.
   const std::size_t stride = static_cast<std::size_t>(width) * 3;
-  std::vector<std::uint8_t> lines((stride + 1) * static_cast<std::size_t>(height));
+  // Buffers left uninitialised: every byte is written before it is read.
+  const std::size_t lines_size = (stride + 1) * static_cast<std::size_t>(height);
+  const auto lines = std::make_unique_for_overwrite<std::uint8_t[]>(lines_size);
   for (std::size_t y = 0; y < static_cast<std::size_t>(height); ++y) {
-    std::uint8_t* const out = lines.data() + y * (stride + 1);
+    std::uint8_t* const out = lines.get() + y * (stride + 1);
     const std::uint8_t* const row = rgb.data() + y * stride;
     out[0] = 2;  // up
     if (y == 0) {
@@ -64,9 +66,10 @@ std::string encodePng(int width, int height, const std::vector<std::uint8_t>& rg
   const std::unique_ptr<libdeflate_compressor, decltype(&libdeflate_free_compressor)> compressor(
       libdeflate_alloc_compressor(2), libdeflate_free_compressor);
   if (!compressor) throw Error("PNG: libdeflate could not start");
-  std::vector<std::uint8_t> z(libdeflate_zlib_compress_bound(compressor.get(), lines.size()));
+  const std::size_t z_bound = libdeflate_zlib_compress_bound(compressor.get(), lines_size);
+  const auto z = std::make_unique_for_overwrite<std::uint8_t[]>(z_bound);
   const std::size_t z_size =
-      libdeflate_zlib_compress(compressor.get(), lines.data(), lines.size(), z.data(), z.size());
+      libdeflate_zlib_compress(compressor.get(), lines.get(), lines_size, z.get(), z_bound);
   if (z_size == 0 || z_size > 0x7fffffffU) throw Error("PNG: the image does not compress");
   std::string out("\x89PNG\r\n\x1a\n", 8);
   const auto be32 = [](std::string& s, std::uint32_t v) {
@@ -77,7 +80,7 @@ std::string encodePng(int width, int height, const std::vector<std::uint8_t>& rg
     be32(out, static_cast<std::uint32_t>(size));
     const std::size_t at = out.size();
     out.append(type, 4);
-    out.append(reinterpret_cast<const char*>(data), size);
+    if (size > 0) out.append(reinterpret_cast<const char*>(data), size);
     be32(out, libdeflate_crc32(0, out.data() + at, size + 4));
   };
   std::string header;
@@ -85,7 +88,7 @@ std::string encodePng(int width, int height, const std::vector<std::uint8_t>& rg
   be32(header, static_cast<std::uint32_t>(height));
   header += std::string("\x08\x02\x00\x00\x00", 5);  // 8-bit RGB, deflate, filters, no interlace
   chunk("IHDR", reinterpret_cast<const std::uint8_t*>(header.data()), header.size());
-  chunk("IDAT", z.data(), z_size);
+  chunk("IDAT", z.get(), z_size);
   chunk("IEND", nullptr, 0);
   return out;
 }

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdio>
 #include <functional>
+#include <latch>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -82,8 +83,9 @@ namespace {
 
 // The pictures of a finished run: `global/<fusion>.png` (and the fraction layers') and
 // `ls/<sensor>.png` when `png` is among the session's formats, and `truth.png` with an evaluation
-// world, all in one frame around every map (`MapFrame::around`, a scan of each): `frame` first,
-// then the `jobs`, a picture each.
+// world, all in one frame around every map (`MapFrame::around`, a scan of each): `frame`, run
+// once, and the `jobs`, a picture each, which wait until it has run (so they may be tasks of its
+// batch, handed out after it).
 class SessionPictures {
  public:
   SessionPictures(const Session& session, const fs::path& out)
@@ -93,6 +95,11 @@ class SessionPictures {
         truth_(evaluationTruth(session.config())) {}
 
   void frame() {
+    // However it ends, the pictures may go on (without a frame they draw nothing).
+    struct Framed {
+      std::latch& latch;
+      ~Framed() { latch.count_down(); }
+    } framed{framed_};
     if (!png_ && !truth_) return;
     std::vector<const Grid*> maps, known;
     for (const std::string& f : session_.fusionNames()) maps.push_back(&session_.fusedGlobal(f));
@@ -104,7 +111,6 @@ class SessionPictures {
 
   [[nodiscard]] std::vector<std::function<void()>> jobs() const {
     std::vector<std::function<void()>> jobs;
-    if (!frame_) return jobs;
     if (png_) {
       for (const std::string& f : session_.fusionNames()) {
         jobs.emplace_back([this, f] {
@@ -113,6 +119,7 @@ class SessionPictures {
         for (const Layer& l : session_.fusedLayers(f)) {
           if (l.kind != Layer::Kind::kFraction) continue;
           jobs.emplace_back([this, f, layer = &l] {
+            if (!framed()) return;
             writeFileAtomic(
                 out_ / "global" / (f + "." + layer->name + ".png"),
                 drawFractionMap(layer->grid, *frame_,
@@ -135,8 +142,15 @@ class SessionPictures {
   }
 
  private:
+  // Whether there is a frame, once `frame` has run.
+  [[nodiscard]] bool framed() const {
+    framed_.wait();
+    return frame_.has_value();
+  }
+
   void draw(const Grid& grid, const fs::path& file, const std::string& title,
             Background background = Background::kEvidence) const {
+    if (!framed()) return;
     writeFileAtomic(out_ / file, drawCountMap(grid, *frame_, {title, background, session_.path()}));
   }
 
@@ -145,6 +159,7 @@ class SessionPictures {
   bool png_;
   std::optional<Grid> truth_;
   std::optional<MapFrame> frame_;
+  mutable std::latch framed_{1};
 };
 
 }  // namespace
@@ -152,15 +167,16 @@ class SessionPictures {
 void writeSessionOutputs(const Session& session, RunResult& result, const fs::path& out,
                          int threads) {
   const auto t0 = std::chrono::steady_clock::now();
-  // Two batches of long jobs (a file each; a thread that waits sleeps at once): the data files
-  // with the pictures' frame, whose scan of every map takes a thread while the other encodes
-  // files, then the pictures.
+  // One batch of long jobs (a file each; a thread that waits sleeps at once): the pictures'
+  // frame first, whose scan of every map takes a thread while the others encode the data files,
+  // then the pictures, which wait for the frame (handed out after it, so they never hold up the
+  // thread that computes it).
   TaskPool pool(threads, std::chrono::microseconds(0));
   SessionPictures pictures(session, out);
   std::vector<std::function<void()>> jobs{[&] { pictures.frame(); }};
   for (std::function<void()>& j : sessionDataJobs(session, out)) jobs.push_back(std::move(j));
+  for (std::function<void()>& j : pictures.jobs()) jobs.push_back(std::move(j));
   pool.run(jobs);
-  pool.run(pictures.jobs());
   writeFileAtomic(out / "summary.md", sessionSummary(session, result));
   result.output_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   writeManifest(session, result, out);
