@@ -44,7 +44,7 @@ std::string encodePng(int width, int height, const std::vector<std::uint8_t>& rg
   }
   // The scanlines, each with the "up" filter (every byte minus the one above it; the first row's
   // are the pixels themselves): maps are mostly runs of one colour and shrink by two orders of
-  // magnitude. One zlib stream of them, by libdeflate at level 2: 1.6-1.8x as fast as zlib at
+  // magnitude. One zlib stream of them, by libdeflate at level 2: 1.7-2.1x as fast as zlib at
   // level 3 on the Intel replay's pictures, and the reference runs' pictures take 19 % fewer
   // bytes (docs/performance.md). The bytes depend only on the pixels and libdeflate's version.
   const std::size_t stride = static_cast<std::size_t>(width) * 3;
