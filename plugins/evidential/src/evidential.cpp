@@ -1,6 +1,7 @@
 #include "evidential.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <gridfuse/grid/ops.hpp>
@@ -170,6 +171,10 @@ std::int32_t Evidential::decide(const Mass& m) const {
 
 namespace {
 
+long cellsIn(const CellWindow& w) {
+  return w.empty() ? 0 : static_cast<long>(w.row1 - w.row0) * (w.col1 - w.col0);
+}
+
 // A cell's sensor states as a base-3 number: digit i is 2 (occupied), 1 (free) or 0 (unknown).
 long stateCode(GridSpan grids, long c) {
   long code = 0;
@@ -237,33 +242,45 @@ Mass Evidential::massOf(Value&& value, const std::vector<std::uint8_t>& use) con
   }
   if (options_.rule != CombinationRule::kPcr6) return resolveConflict(m, options_.rule);
   if (!(any_o && any_f)) return m;
-  std::vector<Source> sources;
+  // On the stack: a cell's sources are at most the sensors, at most kMaxPcr6Sources for PCR6.
+  std::array<Source, kMaxPcr6Sources> sources;
+  std::size_t count = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (!use.empty() && use[i] == 0) continue;
     const std::int32_t x = value(i);
     if (x == kUnknown) continue;
     const EvidentialOptions::Sensor& sensor = options_.sensors[i];
     const double a = r_[i] * (x > 0 ? sensor.m_occupied : sensor.m_free);
-    if (a > 0) sources.push_back({a, x > 0});
+    if (a > 0) sources.at(count++) = {a, x > 0};
   }
-  return combineSources(sources, options_.rule);
+  return combineSources({sources.data(), count}, options_.rule);
 }
 
-std::vector<Mass> Evidential::massTable(const std::vector<std::uint8_t>& use) const {
+bool Evidential::tabulates(std::size_t sensors, long cells) {
+  if (sensors > kMaxTabulated) return false;
+  long states = 1;
+  for (std::size_t i = 0; i < sensors; ++i) states *= 3;
+  return sensors <= kTabulated || states <= cells / kCellsPerEntry;
+}
+
+std::vector<Mass> Evidential::massTable(const std::vector<std::uint8_t>& use, long cells) const {
   const std::size_t n = options_.sensors.size();
-  if (n > kTabulated) return {};
+  if (!tabulates(n, cells)) return {};
   long states = 1;
   for (std::size_t i = 0; i < n; ++i) states *= 3;
   std::vector<Mass> table(static_cast<std::size_t>(states));
+  // The codes in order, each sensor's state as a cell value: digit i of the code (least
+  // significant first) is sensor i's state, counted up like an odometer.
+  std::vector<std::int32_t> state(n, kUnknown);
   for (long code = 0; code < states; ++code) {
-    table[static_cast<std::size_t>(code)] = massOf(
-        [&](std::size_t i) {
-          long digit = code;
-          for (std::size_t k = 0; k < i; ++k) digit /= 3;
-          digit %= 3;
-          return digit == 2 ? 1 : (digit == 1 ? kFree : kUnknown);
-        },
-        use);
+    table[static_cast<std::size_t>(code)] = massOf([&](std::size_t i) { return state[i]; }, use);
+    for (std::int32_t& s : state) {
+      if (s != 1) {
+        s = s == kUnknown ? kFree : 1;  // digit 0 → 1 → 2
+        break;
+      }
+      s = kUnknown;  // 2 → 0, carried to the next sensor
+    }
   }
   return table;
 }
@@ -293,10 +310,10 @@ FusionOutput Evidential::fuse(const FusionInput& input) {
   Layer conflict{"conflict", Layer::Kind::kFraction, 0.0f, WeightGrid(lg, 0.0f)};
   float* const bet = input.layers ? probability.grid.data().data() : nullptr;
   float* const con = input.layers ? conflict.grid.data().data() : nullptr;
-  const std::vector<std::uint8_t> all;
-  const std::vector<Mass> table = massTable(all);
   // Cells no sensor observed are vacuous: unknown, and the layers' fill.
   const std::optional<CellWindow> window = input.unitedObservedWindow();
+  const std::vector<std::uint8_t> all;
+  const std::vector<Mass> table = massTable(all, cellsIn(window.value_or(CellWindow::all(g))));
   Grid fused = fusedGridFor(g, window, kUnknown, input.spare);
   FusedCounts counts;
   if (!table.empty()) {
@@ -390,16 +407,16 @@ void Evidential::accumulate(const FusionInput& input, const FusionOutput& /*loca
   float* const con = global.layers.at(3).grid.data().data();
   std::int32_t* const out = global.decision.data().data();
   const double keep = 1.0 - options_.forgetting;
-  const std::vector<Mass> table = massTable(fresh);
   // Only cells some fresh sensor observed change: visit their window.
   CellWindow window;
   for (std::size_t i = 0; i < n; ++i) {
     if (fresh[i] == 0) continue;
     window = window.united(input.observedWindow(i));
   }
+  const std::vector<Mass> table = massTable(fresh, cellsIn(window));
   // Cells no fresh sensor observed are left as they are. The cell's state code (`stateCode`) and
   // whether a fresh sensor observed it come from one pass over the sensors (the code is used only
-  // with a table, i.e. for few sensors; for many it wraps around, defined for an unsigned).
+  // with a table; without one it may wrap around, defined for an unsigned).
   std::vector<const std::int32_t*> grids(n);
   for (std::size_t i = 0; i < n; ++i) grids[i] = input.grids[i].data().data();
   // Inlined into both loops (the replayed plan and the stepped paste): not inlined, the call per
@@ -444,7 +461,7 @@ void Evidential::accumulatePerSensor(const FusionInput& input,
     float* const mf = global.layers.at(5 + 2 * i).grid.data().data();
     std::vector<std::uint8_t> only(n, 0);
     only[i] = 1;
-    const std::vector<Mass> table = massTable(only);
+    const std::vector<Mass> table = massTable(only, cellsIn(w));
     const std::int32_t* const s = input.grids[i].data().data();
     input.forEachObservedCell(gg, lg, w, [&](long g, long c) {
       if (s[c] == kUnknown) return;

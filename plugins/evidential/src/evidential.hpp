@@ -51,6 +51,16 @@ class Evidential final : public FusionAlgorithm {
   /// The decision for a combined mass: 1 occupied, `kFree`, `kUnknown`.
   [[nodiscard]] std::int32_t decide(const Mass& m) const;
 
+  /// Whether a pass over `cells` cells with `sensors` sensors looks each cell's mass up in a table
+  /// of the 3^sensors combinations of sensor states (computed once per pass) instead of combining
+  /// the sensors cell by cell: always for up to `kTabulated` sensors, and for up to
+  /// `kMaxTabulated` when the pass has at least `kCellsPerEntry` cells per entry. Either way
+  /// gives the same bits (the table's entries are computed by the same code).
+  [[nodiscard]] static bool tabulates(std::size_t sensors, long cells);
+  static constexpr std::size_t kTabulated = 6;
+  static constexpr std::size_t kMaxTabulated = 10;
+  static constexpr long kCellsPerEntry = 8;
+
  protected:
   void onConfigure(const Params& params) override {
     setOptions(parseEvidentialOptions(params, context()));
@@ -66,10 +76,9 @@ class Evidential final : public FusionAlgorithm {
   template <typename Value>
   [[nodiscard]] Mass massOf(Value&& value, const std::vector<std::uint8_t>& use) const;
   // cellMass depends on a cell only through each sensor's state there (occupied, free,
-  // unknown): for up to kTabulated sensors, the mass of every combination of states, indexed by
-  // `stateCode`; empty for more sensors.
-  static constexpr std::size_t kTabulated = 6;
-  [[nodiscard]] std::vector<Mass> massTable(const std::vector<std::uint8_t>& use) const;
+  // unknown): the mass of every combination of states, indexed by `stateCode`, when `tabulates`
+  // says the table is worth it for a pass over `cells` cells; else empty.
+  [[nodiscard]] std::vector<Mass> massTable(const std::vector<std::uint8_t>& use, long cells) const;
   // cellMass(grids, c, use), from `table` (massTable(use)) when there is one.
   [[nodiscard]] Mass massAt(const std::vector<Mass>& table, GridSpan grids, long c,
                             const std::vector<std::uint8_t>& use) const;

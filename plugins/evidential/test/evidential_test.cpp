@@ -231,66 +231,88 @@ TEST(Evidential, ConfigurationErrors) {
             "test.yaml:1:26: params.free_threshold: must not exceed threshold");
 }
 
-// Six random grids (cells from kFree to `max_count`) and the same six with a seventh that observes
-// nothing: the first take the table of sensor states, the second the direct masses.
-std::pair<std::vector<Grid>, std::vector<Grid>> sixAndSeven(std::mt19937& rng, int max_count,
-                                                            const GridGeometry& g) {
+// `n` random grids (cells from kFree to `max_count`), and the same after `silent` grids that
+// observe nothing (first: PCR6 combines per-sensor maps pairwise in order, and the conflict it
+// reports is the last pair's).
+std::pair<std::vector<Grid>, std::vector<Grid>> withSilent(std::mt19937& rng, int n, int silent,
+                                                           int max_count, const GridGeometry& g) {
   std::uniform_int_distribution<int> cell(kFree, max_count);
-  std::vector<Grid> six;
-  for (int k = 0; k < 6; ++k) {
+  std::vector<Grid> some;
+  for (int k = 0; k < n; ++k) {
     Grid grid(g);
     for (long c = 0; c < grid.data().size(); ++c) grid.data().data()[c] = cell(rng);
-    six.push_back(grid);
+    some.push_back(grid);
   }
-  std::vector<Grid> seven = six;
-  seven.emplace_back(g);
-  return {six, seven};
+  std::vector<Grid> more(static_cast<std::size_t>(silent), Grid(g));
+  more.insert(more.end(), some.begin(), some.end());
+  return {some, more};
 }
 
-TEST(Evidential, TabulatedStatesGiveTheDirectMasses) {
-  // Six sensors are fused through the table of sensor states, seven directly; a seventh sensor
-  // that observes nothing adds nothing, so both must give the same bits, for every rule and with
-  // learnt reliabilities (different per sensor after a cycle).
+// Two instances, one over `n` sensors and one over the same and `silent` sensors that observe
+// nothing, fused or accumulated with each rule on the same cells: a sensor that observes nothing
+// adds nothing, so both must give the same bits (with learnt reliabilities, different per sensor
+// after a cycle; and, accumulating, some sensors stale). Used with one instance taking the table
+// of sensor states and the other combining the sensors cell by cell.
+void expectTableAndDirectAlike(int n, int silent, const GridGeometry& g) {
   std::mt19937 rng(5);
-  const GridGeometry g(9, 13, 5.0, {0.0, 0.0});
-  const auto [six, seven] = sixAndSeven(rng, 3, g);
+  const auto [some, more] = withSilent(rng, n, silent, 3, g);
+  const long cells = static_cast<long>(g.rows()) * g.cols();
+  ASSERT_NE(Evidential::tabulates(static_cast<std::size_t>(n), cells),
+            Evidential::tabulates(static_cast<std::size_t>(n + silent), cells));
   for (const char* rule : {"dempster", "yager", "pcr6"}) {
     const std::string yaml = std::string("{rule: ") + rule + ", discounting: type1_um}";
-    Evidential a = make(6, yaml, g), b = make(7, yaml, g);
+    Evidential a = make(n, yaml, g), b = make(n + silent, yaml, g);
     for (int cycle = 0; cycle < 3; ++cycle) {
-      const FusionOutput x = a.fuse({cycle, six, {}}), y = b.fuse({cycle, seven, {}});
+      const FusionOutput x = a.fuse({cycle, some, {}}), y = b.fuse({cycle, more, {}});
       EXPECT_EQ(x.fused, y.fused) << rule << " cycle " << cycle;
       ASSERT_EQ(x.layers.size(), y.layers.size());
       for (std::size_t l = 0; l < x.layers.size(); ++l)
         EXPECT_TRUE(x.layers[l].grid == y.layers[l].grid) << rule << " layer " << l;
     }
   }
-}
-
-TEST(Evidential, TabulatedStatesAccumulateTheDirectMasses) {
-  // The accumulating map, fed through the table (six sensors) and directly (a seventh that
-  // observes nothing), with some sensors stale: the same bits in every layer and the decision.
-  std::mt19937 rng(9);
-  const GridGeometry g(9, 13, 5.0, {0.0, 0.0});
   for (const char* rule : {"dempster", "yager", "pcr6"}) {
-    const std::string yaml = std::string("{rule: ") + rule + ", forgetting: 0.2}";
-    Evidential a = make(6, yaml, g), b = make(7, yaml, g);
-    GlobalMap ga{Grid(g), a.globalLayers()}, gb{Grid(g), b.globalLayers()};
-    for (Layer& l : ga.layers) l.grid = WeightGrid(g, l.neutral);
-    for (Layer& l : gb.layers) l.grid = WeightGrid(g, l.neutral);
-    for (int cycle = 0; cycle < 4; ++cycle) {
-      const auto [six, seven] = sixAndSeven(rng, 2, g);
-      const std::vector<std::uint8_t> fresh6{1, 0, 1, 1, static_cast<std::uint8_t>(cycle % 2), 1};
-      std::vector<std::uint8_t> fresh7 = fresh6;
-      fresh7.push_back(1);
-      const FusionInput x{cycle, six, {}, fresh6}, y{cycle, seven, {}, fresh7};
-      a.accumulate(x, a.fuse(x), ga);
-      b.accumulate(y, b.fuse(y), gb);
-      EXPECT_TRUE(ga.decision == gb.decision) << rule << " cycle " << cycle;
-      for (std::size_t l = 0; l < ga.layers.size(); ++l)
-        EXPECT_TRUE(ga.layers[l].grid == gb.layers[l].grid) << rule << " layer " << l;
+    for (const char* maps : {"joint", "per_sensor"}) {
+      const std::string yaml =
+          std::string("{rule: ") + rule + ", forgetting: 0.2, maps: " + maps + "}";
+      Evidential a = make(n, yaml, g), b = make(n + silent, yaml, g);
+      GlobalMap ga{Grid(g), a.globalLayers()}, gb{Grid(g), b.globalLayers()};
+      for (Layer& l : ga.layers) l.grid = WeightGrid(g, l.neutral);
+      for (Layer& l : gb.layers) l.grid = WeightGrid(g, l.neutral);
+      for (int cycle = 0; cycle < 4; ++cycle) {
+        const auto [fresh_some, fresh_more] = withSilent(rng, n, silent, 2, g);
+        std::vector<std::uint8_t> fresh_a(static_cast<std::size_t>(n), 1);
+        fresh_a[1] = 0;
+        fresh_a[static_cast<std::size_t>(n) - 2] = static_cast<std::uint8_t>(cycle % 2);
+        std::vector<std::uint8_t> fresh_b(static_cast<std::size_t>(silent), 1);
+        fresh_b.insert(fresh_b.end(), fresh_a.begin(), fresh_a.end());
+        const FusionInput x{cycle, fresh_some, {}, fresh_a}, y{cycle, fresh_more, {}, fresh_b};
+        a.accumulate(x, a.fuse(x), ga);
+        b.accumulate(y, b.fuse(y), gb);
+        EXPECT_TRUE(ga.decision == gb.decision) << rule << " " << maps << " cycle " << cycle;
+        // Every layer; the per-sensor maps of b begin with the silent sensors'.
+        for (std::size_t l = 0; l < ga.layers.size(); ++l) {
+          const std::size_t lb = l < 4 ? l : l + 2 * static_cast<std::size_t>(silent);
+          EXPECT_TRUE(ga.layers[l].grid == gb.layers[lb].grid) << rule << " " << maps << " " << l;
+        }
+      }
     }
   }
+}
+
+TEST(Evidential, TabulatesForFewSensorsOrManyCells) {
+  EXPECT_TRUE(Evidential::tabulates(6, 1));
+  EXPECT_FALSE(Evidential::tabulates(7, 28L * 48));  // 2,187 states, 1,344 cells
+  EXPECT_TRUE(Evidential::tabulates(7, 2187L * 8));  // eight cells per state
+  EXPECT_FALSE(Evidential::tabulates(7, 2187L * 8 - 1));
+  EXPECT_TRUE(Evidential::tabulates(10, 1000L * 1000));   // 59,049 states
+  EXPECT_FALSE(Evidential::tabulates(11, 4000L * 4000));  // past kMaxTabulated
+}
+
+TEST(Evidential, TabulatedStatesGiveTheDirectMasses) {
+  // Six sensors through the table, seven (one silent) directly, on a small grid; seven through
+  // the table, eleven (four silent) directly, on a grid of more cells than 8 × 3^7.
+  expectTableAndDirectAlike(6, 1, GridGeometry(9, 13, 5.0, {0.0, 0.0}));
+  expectTableAndDirectAlike(7, 4, GridGeometry(140, 130, 5.0, {0.0, 0.0}));
 }
 
 TEST(Evidential, VectorLanesAndTailDecideAlike) {
