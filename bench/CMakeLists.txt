@@ -33,3 +33,7 @@ target_link_libraries(gridfuse_paste_bench PRIVATE benchmark::benchmark gridfuse
 # The task pool's batches with its threads spinning before they sleep against sleeping at once.
 add_executable(gridfuse_pool_bench pool_bench.cpp)
 target_link_libraries(gridfuse_pool_bench PRIVATE benchmark::benchmark gridfuse::core)
+
+# What handing data between two cores costs now (a local grid's bytes, a cache line's round trip).
+add_executable(gridfuse_cores_bench cores_bench.cpp)
+target_link_libraries(gridfuse_cores_bench PRIVATE benchmark::benchmark Threads::Threads)

@@ -4,13 +4,24 @@
 # median of R runs on one thread and on one per core, with peak memory, next to `gridfuse validate`
 # of the same session (which parses the whole log) as the same-run baseline. The three commands
 # take turns, so their medians sample the same stretch of time (`--json`: no progress lines).
+# Before and after, the state of the machine's two cores (gridfuse_cores_bench, when built): a
+# cache line's round trip between them, and how much longer overwriting a local grid's bytes
+# takes when the other core read them last — the hand-over the two-thread run pays every cycle.
 # Usage: bench/replay_timing.sh [build-dir] [runs]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cli="${1:-build}/apps/gridfuse/gridfuse"
+cores_bench="${1:-build}/bench/gridfuse_cores_bench"
 runs=${2:-3}
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
+cores() {
+  [ -x "$cores_bench" ] && [ "$(nproc)" -ge 2 ] || return 0
+  "$cores_bench" --benchmark_repetitions=3 --benchmark_min_time=0.1 2>&1 | sed 's/\x1b\[[0-9;]*m//g' |
+    awk -v when="$1" '/^LineRoundTrip.*_median/ {rt = $2} /^RewriteReadElsewhere +RewriteReadHere/ {r = $3}
+      END {printf "cores %s: cache-line round trip %s ns; overwriting 640 KB after the other core read it: %sx as long as after this core did\n", when, rt, r}'
+}
+cores before
 : > "$out/b.txt"; : > "$out/t1.txt"; : > "$out/tn.txt"
 elapsed() { awk -v a="$1" -v b="$2" 'BEGIN {print b - a}'; }
 for i in $(seq "$runs"); do
@@ -33,3 +44,4 @@ for label, run, prefix in (("1 thread", one, "one"), (f"{cores} threads", alln, 
           f"to end, {run / base:.1f}x validate; peak memory {m['peak_rss_mb']:.0f} MB; split:",
           {k: round(v, 2) for k, v in m["timing_s"].items()})
 PY
+cores after
