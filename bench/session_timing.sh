@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Whole-command timing of the thesis lab session (38 cycles, 152 camera frames, 7 logical
-# sensors, 10 fusion instances), as a median of R runs and as a ratio against a baseline measured
+# Whole-command timing of the thesis lab session (39 cycles, 52 camera frames, 7 logical
+# sensors, 12 fusion instances), as a median of R runs and as a ratio against a baseline measured
 # in the same run: `gridfuse validate` of the same session (process start, plugin loading, config).
 # Prints the split (drivers = simulation, logical sensors = mapping incl. the camera pipeline,
 # fusion, outputs) from manifest.json.  Usage: bench/session_timing.sh [build-dir] [runs]

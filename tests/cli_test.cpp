@@ -436,8 +436,9 @@ TEST(Cli, LiveAddsAFoxgloveSinkAndItsErrorsAreLocated) {
   const auto m = nlohmann::json::parse(slurp(dir / "manifest.json"));
   EXPECT_EQ(m["sinks"][0]["name"], "live");
   EXPECT_EQ(m["sinks"][0]["cycles_declined"], 3);
-  EXPECT_EQ(m["sinks"][0]["frames_offered"], 1);  // the final maps are always sent
-  EXPECT_EQ(m["sinks"][0]["frames_delivered"], 1);
+  // Nor are the final maps: no client could see them (no subscriber, no linger).
+  EXPECT_EQ(m["sinks"][0]["frames_offered"], 0);
+  EXPECT_EQ(m["sinks"][0]["frames_delivered"], 0);
   fs::remove_all(dir);
 }
 

@@ -555,6 +555,18 @@ TEST_F(SinkTest, CyclesItDeclinesCostNoCopyAndTheLastOneStillArrives) {
   EXPECT_EQ(m["sinks"][0]["cycles_declined"], 12);
 }
 
+TEST_F(SinkTest, ASinkMayDeclineTheFinalMaps) {
+  const auto m =
+      runAndManifest(withSink("take_every: 5, take_final: false", ", when_full: wait"), "o");
+  const auto lines = sinkLog();
+  ASSERT_EQ(lines.size(), 3u);  // cycles 5 and 10, no final frame, the end
+  EXPECT_EQ(lines[0].rfind("cycle 5 ", 0), 0u);
+  EXPECT_EQ(lines[1].rfind("cycle 10 ", 0), 0u);
+  EXPECT_EQ(lines[2], "end 14 input exhausted");
+  EXPECT_EQ(m["sinks"][0]["frames_offered"], 2);
+  EXPECT_EQ(m["sinks"][0]["frames_delivered"], 2);
+}
+
 TEST_F(SinkTest, StartFailuresFailTheRunAndConfigErrorsAreLocated) {
   EXPECT_EQ(errorOf(withSink("throw_in_start: true")),
             "instance 'K' (plugin 'test_fake_sink') failed in start: deliberate failure in start");

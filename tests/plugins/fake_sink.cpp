@@ -1,6 +1,6 @@
 // Contract-test sink: writes one line per frame and one at the end to `log`, so tests can see what
-// the host delivered. Sleeps, declines cycles or throws on request, to test the host's queue and
-// its handling of failing sinks.
+// the host delivered. Sleeps, declines cycles or the final maps, or throws on request, to test the
+// host's queue and its handling of failing sinks.
 #include <gridfuse/plugin/api.hpp>
 
 #include <chrono>
@@ -20,6 +20,7 @@ class FakeSink final : public gridfuse::Sink {
   [[nodiscard]] bool wants(int cycle, double /*time_s*/) const override {
     return cycle % take_every_ == 0;
   }
+  [[nodiscard]] bool wantsFinal() const override { return take_final_; }
   void consume(const gridfuse::SinkFrame& f) override {
     if (f.cycle == throw_at_)
       throw std::runtime_error("deliberate failure at cycle " + std::to_string(f.cycle));
@@ -48,6 +49,7 @@ class FakeSink final : public gridfuse::Sink {
     take_every_ = static_cast<int>(p.integer("take_every"));
     throw_at_ = p.integer("throw_at_cycle");
     throw_in_start_ = p.boolean("throw_in_start");
+    take_final_ = p.boolean("take_final");
   }
 
  private:
@@ -56,6 +58,7 @@ class FakeSink final : public gridfuse::Sink {
   long delay_ms_ = 0, throw_at_ = -1;
   int take_every_ = 1;
   bool throw_in_start_ = false;
+  bool take_final_ = true;
 };
 
 gridfuse::PluginInfo info() {
@@ -83,7 +86,11 @@ gridfuse::PluginInfo info() {
                      {.name = "throw_in_start",
                       .type = ParamType::kBool,
                       .default_value = "false",
-                      .description = "fail in start"}}};
+                      .description = "fail in start"},
+                     {.name = "take_final",
+                      .type = ParamType::kBool,
+                      .default_value = "true",
+                      .description = "take the final maps"}}};
 }
 
 }  // namespace

@@ -142,6 +142,8 @@ class SinkWorker {
   void start();
   /// Whether the sink takes a frame of this cycle (false once it has failed).
   [[nodiscard]] bool wants(int cycle, double time_s);
+  /// Whether the sink takes the final maps (`Sink::wantsFinal`); false once it has failed.
+  [[nodiscard]] bool wantsFinal();
   /// Queues a frame (the same frame may go to several sinks); the `last` frame of a run is never
   /// the one dropped.
   void offer(std::shared_ptr<const SinkFrame> frame, bool last = false);

@@ -49,6 +49,19 @@ bool SinkWorker::wants(int cycle, double time_s) {
   return false;
 }
 
+bool SinkWorker::wantsFinal() {
+  {
+    const std::lock_guard lock(mutex_);
+    if (failed_) return false;
+  }
+  try {
+    return inst_.call("wantsFinal", [](const Sink& s) { return s.wantsFinal(); });
+  } catch (const PluginError& e) {
+    fail(e.what());
+    return false;
+  }
+}
+
 void SinkWorker::offer(std::shared_ptr<const SinkFrame> frame, bool last) {
   std::unique_lock lock(mutex_);
   ++offered_;
@@ -68,7 +81,8 @@ void SinkWorker::offer(std::shared_ptr<const SinkFrame> frame, bool last) {
     } else if (when_full_ == SinkConfig::WhenFull::kDropNewest && !last) {
       ++dropped_;
       return;
-    } else {  // drop_oldest, and the final frame under drop_newest: the final maps always arrive
+    } else {  // drop_oldest, and the final frame under drop_newest: final maps offered always
+              // arrive
       queue_.pop_front();
       ++dropped_;
     }
@@ -199,12 +213,12 @@ void Session::Impl::offerSinks(const detail::RunState& st, double time) {
 }
 
 void Session::Impl::finishSinks(const detail::RunState& st) {
-  // The final maps reach every sink, whether or not it took the last cycle.
+  // The final maps reach every sink that wants them, whether or not it took the last cycle.
   std::shared_ptr<const SinkFrame> last;
   const SinkSummary summary{st.cycle, st.result.sim_time_s, st.result.distance_cm,
                             st.result.end_reason};
   for (const auto& sink : sinks) {
-    if (st.cycle > 0 && sink->lastQueued() != st.cycle) {
+    if (st.cycle > 0 && sink->lastQueued() != st.cycle && sink->wantsFinal()) {
       if (!last) last = frame(st, st.result.sim_time_s);
       sink->offer(last, true);
     }

@@ -110,6 +110,10 @@ bool FoxgloveSink::wants(int /*cycle*/, double /*time_s*/) const {
   return server_ && server_->subscribed() && rate_.take();
 }
 
+bool FoxgloveSink::wantsFinal() const {
+  return server_ && (server_->subscribed() || options_.linger_s > 0);
+}
+
 void FoxgloveSink::consume(const SinkFrame& frame) {
   if (!server_) return;
   ++seq_;
@@ -179,7 +183,7 @@ PluginInfo foxgloveInfo() {
            .default_value = "10",
            .min = 0,
            .description = "frames sent per wall-clock second at most (0: every cycle); the final "
-                          "maps are always sent"},
+                          "maps are sent beyond it"},
           {.name = "wait_for_client_s",
            .type = ParamType::kNumber,
            .unit = "s",

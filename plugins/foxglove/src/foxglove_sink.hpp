@@ -44,6 +44,8 @@ class FoxgloveSink final : public Sink {
 
   void start() override;
   [[nodiscard]] bool wants(int cycle, double time_s) const override;
+  /// While a client is subscribed, or when the server lingers for clients to come.
+  [[nodiscard]] bool wantsFinal() const override;
   void consume(const SinkFrame& frame) override;
   void finish(const SinkSummary& summary) override;
   void stop() override;

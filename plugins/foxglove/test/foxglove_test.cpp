@@ -267,6 +267,7 @@ TEST(FoxgloveSink, TakesFramesOnlyWithASubscriberAndAtMostAtItsRate) {
   FoxgloveSink sink(ctx, o);
   sink.start();
   EXPECT_FALSE(sink.wants(0, 0.0));  // nobody is watching
+  EXPECT_FALSE(sink.wantsFinal());   // nor could anyone see the final maps
   Client c(sink.port());
   c.readJson();
   c.readJson();
@@ -274,6 +275,7 @@ TEST(FoxgloveSink, TakesFramesOnlyWithASubscriberAndAtMostAtItsRate) {
   for (int k = 0; k < 500 && !sink.wants(1, 0.1); ++k)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   EXPECT_FALSE(sink.wants(2, 0.2));  // within the period
+  EXPECT_TRUE(sink.wantsFinal());    // the subscriber sees the final maps
   SinkFrame f;
   f.cycle = 1;
   f.time_s = 2.5;
@@ -284,6 +286,23 @@ TEST(FoxgloveSink, TakesFramesOnlyWithASubscriberAndAtMostAtItsRate) {
   EXPECT_EQ(readAt<std::uint64_t>(m, 5), 2500000000ull);
   EXPECT_DOUBLE_EQ(readAt<double>(m.substr(13), 4 + 4 + 8 + 4 + 3 + 4 + 9), 1.0);  // x [m]
   sink.stop();
+}
+
+TEST(FoxgloveSink, ALingeringServerTakesTheFinalMapsForClientsToCome) {
+  PluginContext ctx;
+  ctx.instance = "live";
+  FoxgloveOptions o;
+  o.port = 0;
+  FoxgloveSink quiet(ctx, o);
+  EXPECT_FALSE(quiet.wantsFinal());  // not started: nothing serves them
+  quiet.start();
+  EXPECT_FALSE(quiet.wantsFinal());
+  quiet.stop();
+  o.linger_s = 0.01;
+  FoxgloveSink lingering(ctx, o);
+  lingering.start();
+  EXPECT_TRUE(lingering.wantsFinal());
+  lingering.stop();
 }
 
 }  // namespace

@@ -13,7 +13,7 @@ namespace gridfuse {
 
 /// Version of the plugin ABI: bumped whenever an interface, a built-in reading struct,
 /// `PluginInfo` or any other type that crosses the host/plugin boundary changes layout or meaning.
-inline constexpr int kPluginApiVersion = 13;
+inline constexpr int kPluginApiVersion = 14;
 
 #define GRIDFUSE_DETAIL_STR2(x) #x
 #define GRIDFUSE_DETAIL_STR(x) GRIDFUSE_DETAIL_STR2(x)

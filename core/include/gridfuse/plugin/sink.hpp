@@ -61,8 +61,9 @@ struct SinkSummary {
 /// (the session's `when_full` policy) and a sink that throws is switched off, never the session.
 ///
 /// Lifecycle: `configure()` (also by `gridfuse validate`), `start()` when the run starts,
-/// `consume()` per frame, `finish()` once after the last frame (the final maps are always
-/// delivered), `stop()` when the session is destroyed, after its files are written.
+/// `consume()` per frame, `finish()` once after the last frame (the final maps are delivered
+/// unless `wantsFinal()` declines them), `stop()` when the session is destroyed, after its files
+/// are written.
 class GRIDFUSE_API Sink {
  public:
   Sink() = default;
@@ -83,6 +84,11 @@ class GRIDFUSE_API Sink {
   /// copies the maps only when one does. Called on the session's thread while `consume()` may
   /// run on the sink's, so it must be cheap and thread-safe (atomics).
   [[nodiscard]] virtual bool wants(int /*cycle*/, double /*time_s*/) const { return true; }
+  /// Whether the sink takes the final maps: the frame of the last cycle, offered after it
+  /// whatever `wants()` said of that cycle. A sink with no one left to read them (a live view
+  /// nobody watches, closing when the session ends) declines and saves the host a copy of every
+  /// map. Called once, on the session's thread, before `finish()`.
+  [[nodiscard]] virtual bool wantsFinal() const { return true; }
   /// One cycle's results.
   virtual void consume(const SinkFrame& frame) = 0;
   /// The end of the session, after the last frame.
