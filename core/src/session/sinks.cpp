@@ -81,8 +81,7 @@ void SinkWorker::offer(std::shared_ptr<const SinkFrame> frame, bool last) {
     } else if (when_full_ == SinkConfig::WhenFull::kDropNewest && !last) {
       ++dropped_;
       return;
-    } else {  // drop_oldest, and the final frame under drop_newest: final maps offered always
-              // arrive
+    } else {  // drop_oldest, and the final frame under drop_newest (it always gets in)
       queue_.pop_front();
       ++dropped_;
     }
