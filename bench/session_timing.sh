@@ -16,7 +16,7 @@ now() { date +%s.%N; }
 : > "$out/run.txt"; : > "$out/base.txt"
 for i in $(seq "$runs"); do
   t0=$(now); "$cli" validate configs/thesis_lab.yaml > /dev/null; t1=$(now)
-  "$cli" run configs/thesis_lab.yaml --out "$out/s$i" > /dev/null; t2=$(now)
+  "$cli" run configs/thesis_lab.yaml --json --out "$out/s$i" > /dev/null; t2=$(now)  # --json: no progress lines
   awk -v a="$t0" -v b="$t1" 'BEGIN {print b - a}' >> "$out/base.txt"
   awk -v a="$t1" -v b="$t2" 'BEGIN {print b - a}' >> "$out/run.txt"
 done
