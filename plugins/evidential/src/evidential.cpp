@@ -171,6 +171,13 @@ std::int32_t Evidential::decide(const Mass& m) const {
 
 namespace {
 
+// How many combinations of states (occupied, free, unknown) `sensors` sensors have: 3^sensors.
+long stateCount(std::size_t sensors) {
+  long states = 1;
+  for (std::size_t i = 0; i < sensors; ++i) states *= 3;
+  return states;
+}
+
 long cellsIn(const CellWindow& w) {
   return w.empty() ? 0 : static_cast<long>(w.row1 - w.row0) * (w.col1 - w.col0);
 }
@@ -258,16 +265,13 @@ Mass Evidential::massOf(Value&& value, const std::vector<std::uint8_t>& use) con
 
 bool Evidential::tabulates(std::size_t sensors, long cells) {
   if (sensors > kMaxTabulated) return false;
-  long states = 1;
-  for (std::size_t i = 0; i < sensors; ++i) states *= 3;
-  return sensors <= kTabulated || states <= cells / kCellsPerEntry;
+  return sensors <= kTabulated || stateCount(sensors) <= cells / kCellsPerEntry;
 }
 
 std::vector<Mass> Evidential::massTable(const std::vector<std::uint8_t>& use, long cells) const {
   const std::size_t n = options_.sensors.size();
   if (!tabulates(n, cells)) return {};
-  long states = 1;
-  for (std::size_t i = 0; i < n; ++i) states *= 3;
+  const long states = stateCount(n);
   std::vector<Mass> table(static_cast<std::size_t>(states));
   // The codes in order, each sensor's state as a cell value: digit i of the code (least
   // significant first) is sensor i's state, counted up like an odometer.
@@ -310,8 +314,10 @@ FusionOutput Evidential::fuse(const FusionInput& input) {
   Layer conflict{"conflict", Layer::Kind::kFraction, 0.0f, WeightGrid(lg, 0.0f)};
   float* const bet = input.layers ? probability.grid.data().data() : nullptr;
   float* const con = input.layers ? conflict.grid.data().data() : nullptr;
-  // Cells no sensor observed are vacuous: unknown, and the layers' fill.
-  const std::optional<CellWindow> window = input.unitedObservedWindow();
+  // Cells no sensor observed are vacuous: unknown, and the layers' fill. When the host knows the
+  // inputs' observed windows, only their box is decided.
+  std::optional<CellWindow> window;
+  if (!input.observed.empty()) window = input.unitedObservedWindow();
   const std::vector<std::uint8_t> all;
   const std::vector<Mass> table = massTable(all, cellsIn(window.value_or(CellWindow::all(g))));
   Grid fused = fusedGridFor(g, window, kUnknown, input.spare);
