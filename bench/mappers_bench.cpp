@@ -76,9 +76,13 @@ void laser(benchmark::State& state, const GridGeometry& g, const RangeScan& scan
   state.SetItemsProcessed(state.iterations());
 }
 
-void LaserThesis(benchmark::State& s) { laser(s, kThesis, thesisScan(), "{}"); }
+// The thesis's stamping alone (endpoints only), then with free space along every beam (the
+// default).
+void LaserThesis(benchmark::State& s) { laser(s, kThesis, thesisScan(), "{free_space: none}"); }
 void LaserThesisRay(benchmark::State& s) { laser(s, kThesis, thesisScan(), "{free_space: ray}"); }
-void Laser20m(benchmark::State& s) { laser(s, kLarge, largeScan(), "{mount: [0, 0, 0]}"); }
+void Laser20m(benchmark::State& s) {
+  laser(s, kLarge, largeScan(), "{mount: [0, 0, 0], free_space: none}");
+}
 // Every beam beyond max_range_cm: what a reading costs before any mapping (the fresh local grid).
 void Laser20mEmpty(benchmark::State& s) {
   laser(s, kLarge, largeScan(), "{mount: [0, 0, 0], max_range_cm: 1}");
