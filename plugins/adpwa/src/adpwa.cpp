@@ -603,8 +603,7 @@ FusionOutput AdpWa::fuse(const FusionInput& input) {
   // every cell).
   const Measure measure = options_.measure;
   std::optional<CellWindow> window;
-  if (measure == Measure::kType1 && !options_.enhancement && !input.observed.empty())
-    window = input.unitedObservedWindow();
+  if (measure == Measure::kType1 && !options_.enhancement) window = input.knownObservedWindow();
   Grid fused = fusedGridFor(context().local_grid, window, 0, input.spare);
   std::int32_t* out = fused.data().data();
   const long cells = fused.data().size();

@@ -316,8 +316,7 @@ FusionOutput Evidential::fuse(const FusionInput& input) {
   float* const con = input.layers ? conflict.grid.data().data() : nullptr;
   // Cells no sensor observed are vacuous: unknown, and the layers' fill. When the host knows the
   // inputs' observed windows, only their box is decided.
-  std::optional<CellWindow> window;
-  if (!input.observed.empty()) window = input.unitedObservedWindow();
+  const std::optional<CellWindow> window = input.knownObservedWindow();
   const std::vector<std::uint8_t> all;
   const std::vector<Mass> table = massTable(all, cellsIn(window.value_or(CellWindow::all(g))));
   Grid fused = fusedGridFor(g, window, kUnknown, input.spare);

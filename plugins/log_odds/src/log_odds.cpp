@@ -246,15 +246,13 @@ FusionOutput LogOdds::fuse(const FusionInput& input) {
   float* const l = input.layers ? layer.grid.data().data() : nullptr;
   // A cell no sensor observed keeps log-odds 0 (the layer's fill) and is unknown (the grid's)
   // when unknown cells add nothing and 0 is neutral: only the observed window is fused then,
-  // when the host knows it (finding it here would read every input once more, about what
-  // fusing them costs).
+  // when the host knows it.
   const bool unknown_adds =
       std::any_of(unknown_.begin(), unknown_.end(), [](float u) { return u != 0.0f; });
   const bool zero_neutral =
       t.lmin <= 0.0f && 0.0f <= t.lmax && !(0.0f > t.occupied) && !(0.0f < t.free);
   std::optional<CellWindow> window;
-  if (!unknown_adds && zero_neutral && !input.observed.empty())
-    window = input.unitedObservedWindow();
+  if (!unknown_adds && zero_neutral) window = input.knownObservedWindow();
   Grid fused = fusedGridFor(context().local_grid, window, kUnknown, input.spare);
   const FusedCounts counts = fuseTiles(
       grids, fused, options_.online,

@@ -80,8 +80,7 @@ FusionOutput Vote::fuse(const FusionInput& input) {
   if (input.grids.empty()) return {Grid(context().local_grid), {}};
   // A cell no input observed has no votes, and at least one is needed: when the host knows the
   // inputs' observed windows, only the cells of their box are voted on, the rest stays 0.
-  std::optional<CellWindow> window;
-  if (!input.observed.empty()) window = input.unitedObservedWindow();
+  const std::optional<CellWindow> window = input.knownObservedWindow();
   Grid fused = fusedGridFor(context().local_grid, window, 0, input.spare);
   std::vector<const std::int32_t*> in(input.grids.size());
   forEachRun(window, fused.cols(), fused.data().size(), [&](long base, long m) {

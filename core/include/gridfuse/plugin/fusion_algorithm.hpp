@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <span>
 #include <string>
 #include <utility>
@@ -61,6 +62,14 @@ struct FusionInput {
     CellWindow w;
     for (std::size_t i = 0; i < grids.size(); ++i) w = w.united(observedWindow(i));
     return w;
+  }
+  /// `unitedObservedWindow()` when the host filled in `observed` (as every session does), else
+  /// nullopt: the window a fusion pass decides (`fusedGridFor`, `fuseTiles`). Without the host's
+  /// windows a pass takes every cell, since finding them would read every input once more —
+  /// about what a light kernel costs in all.
+  [[nodiscard]] std::optional<CellWindow> knownObservedWindow() const {
+    if (observed.empty()) return std::nullopt;
+    return unitedObservedWindow();
   }
   /// `forEachPastedCell(global, local, pose, window, f)`, replaying `paste` when it is exactly
   /// that correspondence.
