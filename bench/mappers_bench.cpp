@@ -83,9 +83,10 @@ void LaserThesisRay(benchmark::State& s) { laser(s, kThesis, thesisScan(), "{fre
 void Laser20m(benchmark::State& s) {
   laser(s, kLarge, largeScan(), "{mount: [0, 0, 0], free_space: none}");
 }
-// Every beam beyond max_range_cm: what a reading costs before any mapping (the fresh local grid).
+// Every beam beyond max_range_cm and no rays: what a reading costs before any mapping (the fresh
+// local grid). With rays each beam would still mark the cell it starts in free.
 void Laser20mEmpty(benchmark::State& s) {
-  laser(s, kLarge, largeScan(), "{mount: [0, 0, 0], max_range_cm: 1}");
+  laser(s, kLarge, largeScan(), "{mount: [0, 0, 0], max_range_cm: 1, free_space: none}");
 }
 void Laser20mRay(benchmark::State& s) {
   laser(s, kLarge, largeScan(), "{mount: [0, 0, 0], free_space: ray}");
