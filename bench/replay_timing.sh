@@ -56,7 +56,7 @@ for label, run, prefix in (("1 thread", one, "one"), (f"{cores} threads", alln, 
           f"to end, {run / base:.1f}x validate; peak memory {m['peak_rss_mb']:.0f} MB; split:",
           {k: round(v, 2) for k, v in m["timing_s"].items()})
 m = json.load(open(f"{out}/idle/manifest.json"))
-given = (f"; the kernel reported {(k1 - k0) / 1024:.0f} MB of freed memory to the host meanwhile"
+given = (f"; the kernel reported {(k1 - k0) / 1024:.0f} MiB of freed memory to the host meanwhile"
          if k0 >= 0 and k1 >= 0 else "")
 print(f"{cores} threads after 3 s without work: {idle:.2f} s = {m['cycles'] / idle:.0f} scans/s, "
       f"{idle / alln:.2f}x the median{given}; split:",
